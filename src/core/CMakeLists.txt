@@ -1,0 +1,23 @@
+# facexfer_core: mesh type, I/O, geometry, cleaning. Depends on Eigen and the standard library only.
+add_library(facexfer_core STATIC
+  errors.cpp
+  mesh.cpp
+  io/file_bytes.cpp
+  io/text_scan.cpp
+  io/obj_io.cpp
+  io/ply_io.cpp
+  io/mesh_io.cpp
+  io/data_paths.cpp
+  geometry/bounding_box.cpp
+  geometry/measures.cpp
+  geometry/adjacency.cpp
+  geometry/boundary_loops.cpp
+  geometry/triangle_bvh.cpp
+  clean/weld_vertices.cpp
+  clean/degenerate_triangles.cpp
+  clean/connected_components.cpp
+  clean/inner_pieces.cpp
+  clean/clean_mesh.cpp
+)
+target_include_directories(facexfer_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(facexfer_core PUBLIC Eigen3::Eigen PRIVATE facexfer_warnings)

@@ -1,0 +1,53 @@
+// facexfer — the target preprocessing stage: weld, drop degenerate faces, keep the outer skin.
+#pragma once
+
+#include "core/clean/degenerate_triangles.h"
+#include "core/clean/inner_pieces.h"
+#include "core/clean/weld_vertices.h"
+#include "core/mesh.h"
+
+#include <vector>
+
+namespace fx {
+
+struct CleanParams {
+  bool weld = true;            //!< merge coincident vertices first (polygon soup → mesh)
+  bool remove_pieces = true;   //!< drop components that are not outer skin
+  //! How components are told apart. ManifoldEdge separates pieces that only touch the skin
+  //! (after welding, lashes and eye shells share rim vertices with the eyelids).
+  Connectivity connectivity = Connectivity::ManifoldEdge;
+  WeldParams weld_params;
+  DegenerateParams degenerate_params;
+  PieceParams piece_params;
+};
+
+struct CleanReport {
+  int input_vertices = 0;
+  int input_triangles = 0;
+  int welded_vertices = 0;         //!< vertices merged into a coincident one
+  double weld_tolerance = 0;       //!< absolute, in mesh units
+  DegenerateResult degenerate;     //!< counts of dropped triangles (keep vector cleared)
+  int components = 0;              //!< after welding and degenerate removal
+  std::vector<Piece> pieces;       //!< every component with its fate, largest first
+  int removed_piece_count = 0;
+  int removed_piece_triangles = 0;
+  int removed_piece_vertices = 0;
+  double removed_piece_area = 0;
+  int unreferenced_vertices = 0;   //!< vertices no kept triangle uses, dropped at the end
+  int output_vertices = 0;
+  int output_triangles = 0;
+};
+
+struct CleanResult {
+  Mesh mesh;                         //!< the surface to fit (polygons kept where whole)
+  std::vector<int> vertex_origin;    //!< per output vertex: its (lowest) input vertex id
+  std::vector<int> triangle_origin;  //!< per output triangle: its input triangle id
+  CleanReport report;
+};
+
+//! Cleans a target mesh for fitting (see CleanParams). Vertex and triangle order are otherwise
+//! kept. Throws InvalidInputError naming `what` when no triangle survives.
+CleanResult clean_mesh(const Mesh& input, const CleanParams& params = {},
+                       const std::string& what = "mesh");
+
+}  // namespace fx

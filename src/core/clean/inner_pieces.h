@@ -1,0 +1,54 @@
+// facexfer — tell the outer skin from dangling inner pieces (eyeballs, teeth, lashes, shells).
+#pragma once
+
+#include "core/clean/connected_components.h"
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace fx {
+
+struct PieceParams {
+  //! A component whose area is below this fraction of the largest component's area is a piece
+  //! (tooth, eyeball, lash strip, scan debris), never skin.
+  double min_skin_area_fraction = 0.01;
+  //! A larger component is skin only if it is open to the outside: the fraction of rays from
+  //! points on it that escape the largest component must reach this. Measured on the ICT head and
+  //! the ict-dev targets: gums and tongue 0.00, eyeballs 0.13–0.22 (they see out through the lid
+  //! opening only); an outer surface sees at least a half-space (about 0.5 and more).
+  double min_openness = 0.35;
+  int openness_samples = 32;     //!< points per component (triangle centroids, spread evenly)
+  int openness_directions = 64;  //!< rays per point (Fibonacci sphere)
+};
+
+enum class PieceFate {
+  Skin,    //!< kept: part of the outer surface to fit
+  Small,   //!< dropped: too small to be skin
+  Inside,  //!< dropped: enclosed by the skin (hidden from outside)
+};
+
+const char* to_string(PieceFate fate);
+
+struct Piece {
+  int component = -1;
+  int vertices = 0;
+  int triangles = 0;
+  double area = 0;
+  double area_fraction = 0;  //!< of the largest component
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  //!< area-weighted
+  double openness = -1;      //!< fraction of escaping rays; -1 when not evaluated
+  PieceFate fate = PieceFate::Skin;
+};
+
+struct PieceResult {
+  std::vector<Piece> pieces;        //!< one per component, largest area first
+  std::vector<bool> keep_triangle;  //!< #F true for triangles of skin components
+};
+
+//! Decides, per connected component, whether it is outer skin or a dangling piece to remove. The
+//! largest component is skin; others by the size and openness tests of PieceParams.
+PieceResult classify_pieces(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
+                            const Components& components, const PieceParams& params = {});
+
+}  // namespace fx

@@ -1,0 +1,123 @@
+#include "core/geometry/triangle_bvh.h"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <numeric>
+
+namespace fx {
+
+TriangleBvh::TriangleBvh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) : V_(V), F_(F) {
+  order_.resize(F.rows());
+  std::iota(order_.begin(), order_.end(), 0);
+  std::vector<Eigen::Vector3d> centroids(F.rows());
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    centroids[f] = (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))).transpose() / 3.0;
+  nodes_.reserve(2 * F.rows() / 4 + 2);
+  if (F.rows() > 0) build(0, static_cast<int>(F.rows()), centroids);
+}
+
+int TriangleBvh::build(int begin, int end, std::vector<Eigen::Vector3d>& centroids) {
+  const int index = static_cast<int>(nodes_.size());
+  nodes_.push_back({});
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo, clo = lo, chi = -lo;
+  for (int i = begin; i < end; ++i) {
+    const int f = order_[i];
+    for (int k = 0; k < 3; ++k) {
+      lo = lo.cwiseMin(V_.row(F_(f, k)).transpose());
+      hi = hi.cwiseMax(V_.row(F_(f, k)).transpose());
+    }
+    clo = clo.cwiseMin(centroids[f]);
+    chi = chi.cwiseMax(centroids[f]);
+  }
+  nodes_[index].lo = lo;
+  nodes_[index].hi = hi;
+  const int n = end - begin;
+  int axis;
+  (chi - clo).maxCoeff(&axis);
+  if (n <= 4 || chi[axis] - clo[axis] <= 0) {
+    nodes_[index].first = begin;
+    nodes_[index].count = n;
+    return index;
+  }
+  const int mid = begin + n / 2;
+  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
+                   [&](int a, int b) { return centroids[a][axis] < centroids[b][axis]; });
+  build(begin, mid, centroids);
+  const int right = build(mid, end, centroids);
+  nodes_[index].first = right;
+  return index;
+}
+
+namespace {
+// Slab test; returns the entry distance or +inf when the box is missed within [t_min, t_max].
+double box_entry(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eigen::Vector3d& o,
+                 const Eigen::Vector3d& inv_d, double t_min, double t_max) {
+  for (int a = 0; a < 3; ++a) {
+    double t0 = (lo[a] - o[a]) * inv_d[a], t1 = (hi[a] - o[a]) * inv_d[a];
+    if (t0 > t1) std::swap(t0, t1);
+    if (std::isnan(t0)) t0 = -std::numeric_limits<double>::infinity();
+    if (std::isnan(t1)) t1 = std::numeric_limits<double>::infinity();
+    t_min = std::max(t_min, t0);
+    t_max = std::min(t_max, t1);
+    if (t_min > t_max) return std::numeric_limits<double>::infinity();
+  }
+  return t_min;
+}
+}  // namespace
+
+template <bool AnyHit>
+std::optional<RayHit> TriangleBvh::traverse(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                            double t_min, double t_max) const {
+  if (nodes_.empty()) return std::nullopt;
+  const Eigen::Vector3d inv_d = d.cwiseInverse();
+  std::optional<RayHit> best;
+  int stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[stack[--top]];
+    if (box_entry(node.lo, node.hi, o, inv_d, t_min, t_max) == std::numeric_limits<double>::infinity())
+      continue;
+    if (node.count == 0) {
+      const int left = static_cast<int>(&node - nodes_.data()) + 1;
+      stack[top++] = node.first;
+      stack[top++] = left;
+      continue;
+    }
+    for (int i = node.first; i < node.first + node.count; ++i) {
+      const int f = order_[i];
+      const Eigen::Vector3d a = V_.row(F_(f, 0)), b = V_.row(F_(f, 1)), c = V_.row(F_(f, 2));
+      const Eigen::Vector3d e1 = b - a, e2 = c - a, p = d.cross(e2);
+      const double det = e1.dot(p);
+      if (det == 0) continue;
+      const double inv = 1.0 / det;
+      const Eigen::Vector3d s = o - a;
+      const double u = s.dot(p) * inv;
+      if (u < 0 || u > 1) continue;
+      const Eigen::Vector3d q = s.cross(e1);
+      const double v = d.dot(q) * inv;
+      if (v < 0 || u + v > 1) continue;
+      const double t = e2.dot(q) * inv;
+      if (t <= t_min || t >= t_max) continue;
+      best = RayHit{f, t, Eigen::Vector3d(1 - u - v, u, v)};
+      if constexpr (AnyHit) return best;
+      t_max = t;
+    }
+  }
+  return best;
+}
+
+std::optional<RayHit> TriangleBvh::intersect(const Eigen::Vector3d& origin,
+                                             const Eigen::Vector3d& direction, double t_min,
+                                             double t_max) const {
+  return traverse<false>(origin, direction, t_min, t_max);
+}
+
+bool TriangleBvh::occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                           double t_min, double t_max) const {
+  return traverse<true>(origin, direction, t_min, t_max).has_value();
+}
+
+}  // namespace fx

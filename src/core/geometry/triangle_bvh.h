@@ -1,0 +1,53 @@
+// facexfer — bounding-volume hierarchy over triangles for ray queries.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <limits>
+#include <optional>
+#include <vector>
+
+namespace fx {
+
+struct RayHit {
+  int triangle = -1;
+  double t = 0;                 //!< distance along the (unit or not) direction
+  Eigen::Vector3d barycentric;  //!< weights of the triangle's corners 0, 1, 2
+};
+
+//! Axis-aligned BVH (median split on the longest axis, leaves of ≤ 4 triangles) with
+//! Möller–Trumbore ray/triangle tests. Keeps copies of V and F; immutable after construction,
+//! so one instance may be queried from several threads.
+class TriangleBvh {
+public:
+  TriangleBvh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F);
+
+  //! Closest hit with t in (t_min, t_max), either side of the triangle.
+  std::optional<RayHit> intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                                  double t_min = 0,
+                                  double t_max = std::numeric_limits<double>::infinity()) const;
+
+  //! True when any triangle is hit with t in (t_min, t_max) (faster than intersect).
+  bool occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_min = 0,
+                double t_max = std::numeric_limits<double>::infinity()) const;
+
+  int triangle_count() const { return static_cast<int>(F_.rows()); }
+
+private:
+  struct Node {
+    Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
+    int first = 0;  // leaf: first index into order_; inner: right child (left is next node)
+    int count = 0;  // > 0 for leaves
+  };
+  int build(int begin, int end, std::vector<Eigen::Vector3d>& centroids);
+  template <bool AnyHit>
+  std::optional<RayHit> traverse(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min,
+                                 double t_max) const;
+
+  Eigen::MatrixX3d V_;
+  Eigen::MatrixX3i F_;
+  std::vector<Node> nodes_;
+  std::vector<int> order_;
+};
+
+}  // namespace fx

@@ -1,0 +1,29 @@
+// facexfer — options shared by the mesh readers and writers.
+#pragma once
+
+#include <cstdint>
+
+namespace fx {
+
+struct ReadParams {
+  //! Accept NaN/Inf coordinates instead of rejecting the file. Off by default: a non-finite
+  //! coordinate almost always means a broken exporter; `clean` drops such faces if allowed.
+  bool allow_non_finite = false;
+  //! Upper bound on any element count a file may claim (vertices, faces, corners). Guards
+  //! allocation against lying headers; 2^28 (268M) is far above any face scan.
+  std::int64_t max_elements = std::int64_t{1} << 28;
+};
+
+enum class PlyEncoding { BinaryLittleEndian, BinaryBigEndian, Ascii };
+
+struct WriteParams {
+  //! PLY only: encoding of the body.
+  PlyEncoding ply_encoding = PlyEncoding::BinaryLittleEndian;
+  //! PLY only: store coordinates as float64 (exact round trip) rather than float32 (half size).
+  bool ply_double = true;
+  //! Write texture coordinates and normals when the mesh has them.
+  bool write_uvs = true;
+  bool write_normals = true;
+};
+
+}  // namespace fx

@@ -1,0 +1,44 @@
+#include "core/io/mesh_io.h"
+
+#include "core/errors.h"
+#include "core/io/file_bytes.h"
+#include "core/io/obj_io.h"
+#include "core/io/ply_io.h"
+
+#include <algorithm>
+#include <filesystem>
+
+namespace fx {
+
+namespace {
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+}  // namespace
+
+bool is_mesh_path(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  return ext == ".obj" || ext == ".ply";
+}
+
+Mesh read_mesh(const std::string& path, const ReadParams& params) {
+  const std::string bytes = read_file_bytes(path);
+  const std::string ext = lower_extension(path);
+  if (bytes.size() >= 4 && bytes.compare(0, 3, "ply") == 0 && (bytes[3] == '\n' || bytes[3] == '\r'))
+    return parse_ply(bytes, path, params);
+  if (ext == ".ply") return parse_ply(bytes, path, params);
+  if (ext == ".obj") return parse_obj(bytes, path, params);
+  throw ParseError(path, "unsupported mesh format '" + ext + "' (facexfer reads .obj and .ply)",
+                   std::nullopt);
+}
+
+void write_mesh(const Mesh& mesh, const std::string& path, const WriteParams& params) {
+  const std::string ext = lower_extension(path);
+  if (ext == ".obj") return write_obj(mesh, path, params);
+  if (ext == ".ply") return write_ply(mesh, path, params);
+  throw InvalidInputError(path + ": cannot write '" + ext + "' (facexfer writes .obj and .ply)");
+}
+
+}  // namespace fx

@@ -1,0 +1,31 @@
+// facexfer — Wavefront OBJ reader and writer.
+#pragma once
+
+#include "core/io/io_params.h"
+#include "core/mesh.h"
+
+#include <string>
+#include <string_view>
+
+namespace fx {
+
+//! Reads an OBJ file: `v` (extra values such as w or vertex colours ignored), `vt`, `vn`, `f`
+//! with `v`, `v/vt`, `v//vn`, `v/vt/vn` corners and negative (relative) indices, polygons of any
+//! size, `o`/`g`/`usemtl` names, `mtllib`, comments, CRLF, a missing final newline. Other
+//! statements (`s`, `l`, `p`, curves, ...) are ignored. Vertex order is preserved exactly.
+//! Throws IoError when the file cannot be read and ParseError (file, line, problem) when its
+//! content is not a valid mesh: empty, binary or non-UTF-8 bytes, missing or non-numeric
+//! coordinates, NaN/Inf (unless allowed), index 0 or out of range, faces with < 3 corners.
+Mesh read_obj(const std::string& path, const ReadParams& params = {});
+
+//! Parses OBJ text already in memory; `name` is used in error messages.
+Mesh parse_obj(std::string_view text, const std::string& name, const ReadParams& params = {});
+
+//! Serialises a mesh as OBJ text: numbers in their shortest exact form (so reading the text back
+//! gives the same doubles), polygons and groups as stored, triangles when there are no polygons.
+std::string format_obj(const Mesh& mesh, const WriteParams& params = {});
+
+//! Writes `format_obj(mesh)` to `path` atomically (temp file + rename). Throws IoError.
+void write_obj(const Mesh& mesh, const std::string& path, const WriteParams& params = {});
+
+}  // namespace fx

@@ -1,0 +1,527 @@
+#include "core/io/ply_io.h"
+
+#include "core/errors.h"
+#include "core/io/file_bytes.h"
+#include "core/io/text_scan.h"
+
+#include <algorithm>
+#include <bit>
+#include <limits>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+namespace fx {
+
+namespace {
+
+enum class Type { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
+
+int type_size(Type t) {
+  switch (t) {
+    case Type::Int8: case Type::UInt8: return 1;
+    case Type::Int16: case Type::UInt16: return 2;
+    case Type::Int32: case Type::UInt32: case Type::Float32: return 4;
+    case Type::Float64: return 8;
+  }
+  return 0;
+}
+
+bool is_integer(Type t) { return t != Type::Float32 && t != Type::Float64; }
+
+bool parse_type(std::string_view s, Type& t) {
+  static const std::pair<const char*, Type> names[] = {
+      {"char", Type::Int8},      {"int8", Type::Int8},       {"uchar", Type::UInt8},
+      {"uint8", Type::UInt8},    {"short", Type::Int16},     {"int16", Type::Int16},
+      {"ushort", Type::UInt16},  {"uint16", Type::UInt16},   {"int", Type::Int32},
+      {"int32", Type::Int32},    {"uint", Type::UInt32},     {"uint32", Type::UInt32},
+      {"float", Type::Float32},  {"float32", Type::Float32}, {"double", Type::Float64},
+      {"float64", Type::Float64}};
+  for (const auto& [name, type] : names)
+    if (s == name) {
+      t = type;
+      return true;
+    }
+  return false;
+}
+
+struct Property {
+  std::string name;
+  Type type = Type::Float32;
+  bool is_list = false;
+  Type count_type = Type::UInt8;
+};
+
+struct Element {
+  std::string name;
+  std::int64_t count = 0;
+  std::vector<Property> properties;
+};
+
+enum class Format { Ascii, BinaryLE, BinaryBE };
+
+struct Header {
+  Format format = Format::Ascii;
+  std::vector<Element> elements;
+  std::size_t body_offset = 0;
+};
+
+std::vector<std::string_view> split_words(std::string_view line) {
+  std::vector<std::string_view> w;
+  const char* p = line.data();
+  const char* end = p + line.size();
+  for (;;) {
+    p = detail::skip_blanks(p, end);
+    if (p == end) break;
+    const char* q = detail::skip_token(p, end);
+    w.emplace_back(p, q - p);
+    p = q;
+  }
+  return w;
+}
+
+Header parse_header(std::string_view data, const std::string& name, const ReadParams& params) {
+  if (data.empty()) throw ParseError(name, "empty file", std::nullopt);
+  Header h;
+  std::size_t pos = 0;
+  std::int64_t line = 0;
+  bool have_format = false;
+  auto fail = [&](const std::string& problem) -> void { throw ParseError(name, problem, line); };
+  for (;;) {
+    ++line;
+    if (pos >= data.size()) fail("header has no end_header line");
+    std::size_t eol = data.find('\n', pos);
+    if (eol == std::string_view::npos) eol = data.size();
+    std::string_view l = data.substr(pos, eol - pos);
+    pos = eol + 1;
+    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+    if (line == 1) {
+      if (l != "ply") fail("not a PLY file (first line must be 'ply')");
+      continue;
+    }
+    if (detail::find_invalid_text_byte(l) >= 0) fail("header contains binary or non-UTF-8 bytes");
+    const auto w = split_words(l);
+    if (w.empty()) continue;
+    if (w[0] == "comment" || w[0] == "obj_info") continue;
+    if (w[0] == "end_header") {
+      if (!have_format) fail("header has no format line");
+      h.body_offset = std::min(pos, data.size());
+      return h;
+    }
+    if (w[0] == "format") {
+      if (w.size() < 2) fail("format line without a format");
+      if (w[1] == "ascii") h.format = Format::Ascii;
+      else if (w[1] == "binary_little_endian") h.format = Format::BinaryLE;
+      else if (w[1] == "binary_big_endian") h.format = Format::BinaryBE;
+      else fail("unknown PLY format '" + std::string(w[1]) + "'");
+      if (w.size() >= 3 && w[2] != "1.0") fail("unsupported PLY version '" + std::string(w[2]) + "'");
+      have_format = true;
+    } else if (w[0] == "element") {
+      if (w.size() != 3) fail("element line must be 'element NAME COUNT'");
+      Element e;
+      e.name = std::string(w[1]);
+      std::int64_t count = -1;
+      const auto* end = w[2].data() + w[2].size();
+      auto r = std::from_chars(w[2].data(), end, count);
+      if (r.ec != std::errc() || r.ptr != end || count < 0)
+        fail("invalid element count '" + std::string(w[2]) + "'");
+      if (count > params.max_elements)
+        fail("element " + e.name + " claims " + std::string(w[2]) + " entries, above the limit of " +
+             std::to_string(params.max_elements));
+      e.count = count;
+      h.elements.push_back(std::move(e));
+    } else if (w[0] == "property") {
+      if (h.elements.empty()) fail("property before any element");
+      Property p;
+      if (w.size() >= 2 && w[1] == "list") {
+        if (w.size() != 5) fail("list property must be 'property list COUNT_TYPE ITEM_TYPE NAME'");
+        if (!parse_type(w[2], p.count_type) || !is_integer(p.count_type))
+          fail("invalid list count type '" + std::string(w[2]) + "'");
+        if (!parse_type(w[3], p.type)) fail("unknown property type '" + std::string(w[3]) + "'");
+        p.is_list = true;
+        p.name = std::string(w[4]);
+      } else {
+        if (w.size() != 3) fail("property line must be 'property TYPE NAME'");
+        if (!parse_type(w[1], p.type)) fail("unknown property type '" + std::string(w[1]) + "'");
+        p.name = std::string(w[2]);
+      }
+      h.elements.back().properties.push_back(std::move(p));
+    } else {
+      fail("unknown header line '" + std::string(w[0]) + "'");
+    }
+  }
+}
+
+// Body readers share one interface so the element loop is written once.
+class BinaryBody {
+public:
+  BinaryBody(std::string_view data, std::size_t offset, bool big_endian, const std::string& name)
+      : data_(data), pos_(offset), swap_(big_endian != (std::endian::native == std::endian::big)),
+        name_(name) {}
+
+  double real(Type t) { return read_as<double>(t); }
+  std::int64_t integer(Type t) {
+    if (!is_integer(t)) return static_cast<std::int64_t>(read_as<double>(t));
+    return read_as<std::int64_t>(t);
+  }
+  void skip(Type t, std::int64_t n) {
+    const std::int64_t bytes = n * type_size(t);
+    need(bytes);
+    pos_ += static_cast<std::size_t>(bytes);
+  }
+  [[noreturn]] void fail(const std::string& problem) const {
+    throw ParseError(name_, problem, std::nullopt, static_cast<std::int64_t>(pos_));
+  }
+  std::int64_t remaining() const { return static_cast<std::int64_t>(data_.size() - pos_); }
+  void finish() {
+    for (std::size_t i = pos_; i < data_.size(); ++i)
+      if (!detail::is_blank(data_[i]) && data_[i] != '\n' && data_[i] != '\0')
+        fail("data left over after the last element (" + std::to_string(data_.size() - pos_) +
+             " bytes): the header's counts do not match the body");
+  }
+
+private:
+  void need(std::int64_t n) const {
+    if (n > remaining()) fail("truncated: data ends inside an element");
+  }
+  template <class Out>
+  Out read_as(Type t) {
+    const int n = type_size(t);
+    need(n);
+    unsigned char b[8];
+    std::memcpy(b, data_.data() + pos_, n);
+    pos_ += n;
+    if (swap_)
+      for (int i = 0; i < n / 2; ++i) std::swap(b[i], b[n - 1 - i]);
+    switch (t) {
+      case Type::Int8: { std::int8_t v; std::memcpy(&v, b, 1); return static_cast<Out>(v); }
+      case Type::UInt8: return static_cast<Out>(b[0]);
+      case Type::Int16: { std::int16_t v; std::memcpy(&v, b, 2); return static_cast<Out>(v); }
+      case Type::UInt16: { std::uint16_t v; std::memcpy(&v, b, 2); return static_cast<Out>(v); }
+      case Type::Int32: { std::int32_t v; std::memcpy(&v, b, 4); return static_cast<Out>(v); }
+      case Type::UInt32: { std::uint32_t v; std::memcpy(&v, b, 4); return static_cast<Out>(v); }
+      case Type::Float32: { float v; std::memcpy(&v, b, 4); return static_cast<Out>(v); }
+      case Type::Float64: { double v; std::memcpy(&v, b, 8); return static_cast<Out>(v); }
+    }
+    return Out{};
+  }
+
+  std::string_view data_;
+  std::size_t pos_;
+  bool swap_;
+  const std::string& name_;
+};
+
+class AsciiBody {
+public:
+  AsciiBody(std::string_view data, std::size_t offset, std::int64_t first_line,
+            const std::string& name)
+      : p_(data.data() + offset), end_(data.data() + data.size()), line_(first_line), name_(name) {
+    if (detail::find_invalid_text_byte(data.substr(offset)) >= 0)
+      throw ParseError(name, "ascii PLY body contains binary or non-UTF-8 bytes", std::nullopt);
+  }
+
+  double real(Type t) {
+    next();
+    double v;
+    const char* q = detail::parse_double(p_, end_, v);
+    if (!q || (q < end_ && !space(*q))) fail("expected a number");
+    p_ = q;
+    return v;
+  }
+  std::int64_t integer(Type t) {
+    if (!is_integer(t)) return static_cast<std::int64_t>(real(t));
+    next();
+    std::int64_t v;
+    const char* q = detail::parse_int64(p_, end_, v);
+    if (!q || (q < end_ && !space(*q))) fail("expected an integer");
+    p_ = q;
+    return v;
+  }
+  void skip(Type t, std::int64_t n) {
+    for (std::int64_t i = 0; i < n; ++i) real(t);
+  }
+  [[noreturn]] void fail(const std::string& problem) const {
+    throw ParseError(name_, problem, line_);
+  }
+  std::int64_t remaining() const { return end_ - p_; }
+  void finish() {
+    skip_space();
+    if (p_ < end_)
+      fail("data left over after the last element: the header's counts do not match the body");
+  }
+
+private:
+  static bool space(char c) { return detail::is_blank(c) || c == '\n'; }
+  void skip_space() {
+    while (p_ < end_ && space(*p_)) {
+      if (*p_ == '\n') ++line_;
+      ++p_;
+    }
+  }
+  void next() {
+    skip_space();
+    if (p_ == end_) fail("truncated: file ends inside an element");
+  }
+  const char* p_;
+  const char* end_;
+  std::int64_t line_;
+  const std::string& name_;
+};
+
+struct VertexSlots {
+  int x = -1, y = -1, z = -1, u = -1, v = -1;
+};
+
+VertexSlots vertex_slots(const Element& e) {
+  VertexSlots s;
+  for (int i = 0; i < static_cast<int>(e.properties.size()); ++i) {
+    const auto& n = e.properties[i].name;
+    if (e.properties[i].is_list) continue;
+    if (n == "x") s.x = i;
+    else if (n == "y") s.y = i;
+    else if (n == "z") s.z = i;
+    else if (n == "u" || n == "s" || n == "texture_u" || n == "texture_s") s.u = i;
+    else if (n == "v" || n == "t" || n == "texture_v" || n == "texture_t") s.v = i;
+  }
+  return s;
+}
+
+template <class Body>
+Mesh read_body(Body& body, const Header& h, const std::string& name, const ReadParams& params) {
+  Mesh m;
+  std::vector<double> positions, vertex_uv, corner_uv;
+  bool have_vertices = false;
+  const std::int64_t max_corners = params.max_elements;
+  for (const Element& e : h.elements) {
+    if (e.name == "vertex") {
+      if (have_vertices) body.fail("more than one vertex element");
+      have_vertices = true;
+      const VertexSlots s = vertex_slots(e);
+      if (s.x < 0 || s.y < 0 || s.z < 0) body.fail("vertex element lacks x, y or z");
+      const bool uv = s.u >= 0 && s.v >= 0;
+      positions.resize(static_cast<std::size_t>(e.count) * 3);
+      if (uv) vertex_uv.resize(static_cast<std::size_t>(e.count) * 2);
+      for (std::int64_t i = 0; i < e.count; ++i) {
+        for (int k = 0; k < static_cast<int>(e.properties.size()); ++k) {
+          const Property& p = e.properties[k];
+          if (p.is_list) {
+            const std::int64_t n = body.integer(p.count_type);
+            if (n < 0 || n > body.remaining()) body.fail("invalid list length");
+            body.skip(p.type, n);
+            continue;
+          }
+          const double value = body.real(p.type);
+          if (k == s.x || k == s.y || k == s.z) {
+            if (!std::isfinite(value) && !params.allow_non_finite)
+              body.fail("non-finite coordinate (NaN or Inf) in vertex " + std::to_string(i));
+            positions[i * 3 + (k == s.x ? 0 : k == s.y ? 1 : 2)] = value;
+          } else if (uv && (k == s.u || k == s.v)) {
+            vertex_uv[i * 2 + (k == s.u ? 0 : 1)] = value;
+          }
+        }
+      }
+    } else if (e.name == "face") {
+      int indices = -1, texcoord = -1;
+      for (int k = 0; k < static_cast<int>(e.properties.size()); ++k) {
+        const Property& p = e.properties[k];
+        if (p.is_list && (p.name == "vertex_indices" || p.name == "vertex_index")) indices = k;
+        if (p.is_list && p.name == "texcoord") texcoord = k;
+      }
+      if (indices < 0 && e.count > 0) body.fail("face element has no vertex_indices list");
+      Polygons& P = m.polygons;
+      if (texcoord >= 0) P.uvs.reserve(std::min<std::int64_t>(e.count * 3, max_corners));
+      P.vertices.reserve(std::min<std::int64_t>(e.count * 3, max_corners));
+      P.offsets.reserve(e.count + 1);
+      for (std::int64_t f = 0; f < e.count; ++f) {
+        std::int64_t corners = -1, uv_values = -1;
+        std::size_t uv_base = 0;
+        for (int k = 0; k < static_cast<int>(e.properties.size()); ++k) {
+          const Property& p = e.properties[k];
+          if (!p.is_list) {
+            body.real(p.type);
+            continue;
+          }
+          const std::int64_t n = body.integer(p.count_type);
+          if (n < 0 || n > body.remaining()) body.fail("invalid list length " + std::to_string(n));
+          if (k == indices) {
+            if (n < 3)
+              body.fail("face " + std::to_string(f) + " has " + std::to_string(n) +
+                        " vertices (needs at least 3)");
+            corners = n;
+            for (std::int64_t c = 0; c < n; ++c) {
+              const std::int64_t v = body.integer(p.type);
+              if (v < 0 || v > std::numeric_limits<int>::max())
+                body.fail("face " + std::to_string(f) + " has vertex index " + std::to_string(v));
+              P.vertices.push_back(static_cast<int>(v));
+            }
+            if (static_cast<std::int64_t>(P.vertices.size()) > max_corners)
+              body.fail("more face corners than the limit");
+          } else if (k == texcoord) {
+            uv_values = n;
+            uv_base = corner_uv.size() / 2;
+            for (std::int64_t c = 0; c < n; ++c) corner_uv.push_back(body.real(p.type));
+          } else {
+            body.skip(p.type, n);
+          }
+        }
+        if (texcoord >= 0) {
+          if (uv_values != 2 * corners)
+            body.fail("face " + std::to_string(f) + " texcoord list has " +
+                      std::to_string(uv_values) + " values for " + std::to_string(corners) +
+                      " corners");
+          for (std::int64_t c = 0; c < corners; ++c)
+            P.uvs.push_back(static_cast<int>(uv_base + c));
+        }
+        P.offsets.push_back(static_cast<int>(P.vertices.size()));
+      }
+    } else {
+      for (std::int64_t i = 0; i < e.count; ++i)
+        for (const Property& p : e.properties) {
+          if (!p.is_list) {
+            body.real(p.type);
+            continue;
+          }
+          const std::int64_t n = body.integer(p.count_type);
+          if (n < 0 || n > body.remaining()) body.fail("invalid list length");
+          body.skip(p.type, n);
+        }
+    }
+  }
+  body.finish();
+  if (!have_vertices || positions.empty())
+    throw ParseError(name, "no vertices (vertex element missing or empty)", std::nullopt);
+  const Eigen::Index nv = static_cast<Eigen::Index>(positions.size() / 3);
+  m.V = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(positions.data(),
+                                                                                    nv, 3);
+  for (std::size_t c = 0; c < m.polygons.vertices.size(); ++c)
+    if (m.polygons.vertices[c] >= nv) {
+      std::size_t f = 0;
+      while (static_cast<std::size_t>(m.polygons.offsets[f + 1]) <= c) ++f;
+      throw ParseError(name,
+                       "face " + std::to_string(f) + " uses vertex " +
+                           std::to_string(m.polygons.vertices[c]) + " but there are only " +
+                           std::to_string(nv) + " vertices",
+                       std::nullopt);
+    }
+  if (!corner_uv.empty()) {
+    m.UV = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>>(
+        corner_uv.data(), static_cast<Eigen::Index>(corner_uv.size() / 2), 2);
+  } else if (!vertex_uv.empty()) {
+    m.UV = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>>(
+        vertex_uv.data(), nv, 2);
+    m.polygons.uvs = m.polygons.vertices;
+  }
+  triangulate_polygons(m);
+  return m;
+}
+
+template <class T>
+void put(std::string& out, T v, bool big_endian) {
+  unsigned char b[sizeof(T)];
+  std::memcpy(b, &v, sizeof(T));
+  if (big_endian != (std::endian::native == std::endian::big))
+    for (std::size_t i = 0; i < sizeof(T) / 2; ++i) std::swap(b[i], b[sizeof(T) - 1 - i]);
+  out.append(reinterpret_cast<const char*>(b), sizeof(T));
+}
+
+}  // namespace
+
+Mesh parse_ply(std::string_view bytes, const std::string& name, const ReadParams& params) {
+  const Header h = parse_header(bytes, name, params);
+  // Refuse counts the body cannot hold before allocating anything for them.
+  const std::int64_t body_bytes = static_cast<std::int64_t>(bytes.size() - h.body_offset);
+  long double needed = 0;
+  for (const Element& e : h.elements) {
+    std::int64_t per = 0;
+    for (const Property& p : e.properties)
+      per += h.format == Format::Ascii ? 2 : type_size(p.is_list ? p.count_type : p.type);
+    needed += static_cast<long double>(per) * e.count;
+    if (needed > static_cast<long double>(body_bytes) + 1)
+      throw ParseError(name,
+                       "header claims " + std::to_string(e.count) + " " + e.name +
+                           " elements but the file holds only " + std::to_string(body_bytes) +
+                           " bytes of data (truncated or lying header)",
+                       std::nullopt, static_cast<std::int64_t>(h.body_offset));
+  }
+  if (h.format == Format::Ascii) {
+    const std::int64_t header_lines = detail::line_of_offset(bytes, h.body_offset);
+    AsciiBody body(bytes, h.body_offset, header_lines, name);
+    return read_body(body, h, name, params);
+  }
+  BinaryBody body(bytes, h.body_offset, h.format == Format::BinaryBE, name);
+  return read_body(body, h, name, params);
+}
+
+Mesh read_ply(const std::string& path, const ReadParams& params) {
+  const std::string bytes = read_file_bytes(path);
+  return parse_ply(bytes, path, params);
+}
+
+std::string format_ply(const Mesh& mesh, const WriteParams& params) {
+  const bool ascii = params.ply_encoding == PlyEncoding::Ascii;
+  const bool be = params.ply_encoding == PlyEncoding::BinaryBigEndian;
+  const bool dbl = params.ply_double;
+  const Polygons* P = mesh.polygons.empty() ? nullptr : &mesh.polygons;
+  const int faces = P ? P->count() : mesh.triangle_count();
+  int max_corners = 3;
+  if (P)
+    for (int p = 0; p < P->count(); ++p) max_corners = std::max(max_corners, P->size(p));
+  const bool uvs = params.write_uvs && P && P->has_uvs() && mesh.UV.rows() > 0;
+  const char* count_type = max_corners > 255 ? "int" : "uchar";
+
+  std::string out;
+  out.reserve(256 + mesh.vertex_count() * (dbl ? 24 : 12) + faces * (uvs ? 80 : 20));
+  out += "ply\nformat ";
+  out += ascii ? "ascii" : be ? "binary_big_endian" : "binary_little_endian";
+  out += " 1.0\ncomment written by facexfer\nelement vertex " + std::to_string(mesh.vertex_count()) + "\n";
+  for (const char* axis : {"x", "y", "z"}) out += std::string("property ") + (dbl ? "double " : "float ") + axis + "\n";
+  out += "element face " + std::to_string(faces) + "\n";
+  out += std::string("property list ") + count_type + " int vertex_indices\n";
+  if (uvs) out += std::string("property list ") + count_type + (dbl ? " double" : " float") + " texcoord\n";
+  out += "end_header\n";
+
+  detail::TextOut text(ascii ? mesh.vertex_count() * 40 + faces * 40 : 0);
+  auto real = [&](double v) {
+    if (ascii) text << detail::num(dbl ? v : static_cast<double>(static_cast<float>(v)));
+    else if (dbl) put<double>(out, v, be);
+    else put<float>(out, static_cast<float>(v), be);
+  };
+  auto count = [&](int n) {
+    if (ascii) text << detail::num(n);
+    else if (max_corners > 255) put<std::int32_t>(out, n, be);
+    else put<std::uint8_t>(out, static_cast<std::uint8_t>(n), be);
+  };
+  auto index = [&](int v) {
+    if (ascii) text << detail::num(v);
+    else put<std::int32_t>(out, v, be);
+  };
+  auto sep = [&](char c) {
+    if (ascii) text << c;
+  };
+  for (int v = 0; v < mesh.vertex_count(); ++v) {
+    real(mesh.V(v, 0)), sep(' '), real(mesh.V(v, 1)), sep(' '), real(mesh.V(v, 2)), sep('\n');
+  }
+  for (int f = 0; f < faces; ++f) {
+    const int n = P ? P->size(f) : 3;
+    count(n);
+    for (int c = 0; c < n; ++c) sep(' '), index(P ? P->vertices[P->offsets[f] + c] : mesh.F(f, c));
+    if (uvs) {
+      sep(' '), count(2 * n);
+      for (int c = 0; c < n; ++c) {
+        const int t = P->uvs[P->offsets[f] + c];
+        sep(' '), real(t >= 0 ? mesh.UV(t, 0) : 0.0), sep(' '), real(t >= 0 ? mesh.UV(t, 1) : 0.0);
+      }
+    }
+    sep('\n');
+  }
+  if (ascii) out += text.take();
+  return out;
+}
+
+void write_ply(const Mesh& mesh, const std::string& path, const WriteParams& params) {
+  write_file_atomic(path, format_ply(mesh, params));
+}
+
+}  // namespace fx

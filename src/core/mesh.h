@@ -1,0 +1,88 @@
+// facexfer — the mesh type every module exchanges.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+namespace fx {
+
+//! Polygon faces exactly as a file gave them, in corner-list (CSR) form, so a template written
+//! back out keeps its quads, UV seams and normals. Polygon p has corners
+//! [offsets[p], offsets[p+1]); each corner has a vertex id and, when present, a UV id and a
+//! normal id (-1 = none). `uvs`/`normals` are either empty or as long as `vertices`.
+struct Polygons {
+  std::vector<int> offsets{0};
+  std::vector<int> vertices;
+  std::vector<int> uvs;
+  std::vector<int> normals;
+
+  int count() const { return static_cast<int>(offsets.size()) - 1; }
+  int size(int p) const { return offsets[p + 1] - offsets[p]; }
+  bool empty() const { return count() == 0; }
+  bool has_uvs() const { return !uvs.empty(); }
+  bool has_normals() const { return !normals.empty(); }
+  bool operator==(const Polygons&) const = default;
+};
+
+//! Object / group / material names an OBJ face belongs to. Kept so writing preserves them.
+struct FaceGroup {
+  std::string object;
+  std::string group;
+  std::string material;
+  bool operator==(const FaceGroup&) const = default;
+};
+
+//! A surface mesh. `V` and `F` are what every algorithm reads; the remaining members carry what a
+//! template must keep to be written back out unchanged (polygons, UVs, normals, groups).
+//!
+//! Invariants (checked by `validate`):
+//!  - `F` is the fan triangulation of `polygons` when polygons are present; triangle t came from
+//!    polygon `triangle_polygon[t]`. A mesh made in code may leave `polygons` empty: then `F` is
+//!    the face list and `triangle_polygon` is empty.
+//!  - `face_group` is empty or has one entry per polygon (or per triangle when `polygons` is
+//!    empty), indexing `groups`.
+struct Mesh {
+  Eigen::MatrixX3d V;                  //!< #V by 3 vertex positions, in file order.
+  Eigen::MatrixX3i F;                  //!< #F by 3 triangles (counter-clockwise = outward).
+  Polygons polygons;                   //!< the original faces (may be empty, see above).
+  std::vector<int> triangle_polygon;   //!< #F polygon of each triangle (empty without polygons).
+  Eigen::MatrixX2d UV;                 //!< #UV by 2 texture coordinates (vt).
+  Eigen::MatrixX3d N;                  //!< #N by 3 normals as read (vn); not recomputed.
+  std::vector<int> face_group;         //!< group id per polygon (or triangle), or empty.
+  std::vector<FaceGroup> groups;       //!< distinct object/group/material triples.
+  std::vector<std::string> material_libraries;  //!< OBJ `mtllib` names, written back as given.
+
+  int vertex_count() const { return static_cast<int>(V.rows()); }
+  int triangle_count() const { return static_cast<int>(F.rows()); }
+  //! Faces as a file would count them: polygons when present, triangles otherwise.
+  int face_count() const { return polygons.empty() ? triangle_count() : polygons.count(); }
+};
+
+//! Fan-triangulates `polygons` into `F`, filling `triangle_polygon` (corner 0 is the fan apex, as
+//! most tools do for convex quads). Polygons with fewer than 3 corners are an invariant violation.
+void triangulate_polygons(Mesh& mesh);
+
+//! Corner index (into `polygons.vertices`) of corner k (0..2) of triangle t. Requires polygons.
+int triangle_corner(const Mesh& mesh, int t, int k);
+
+//! Checks the invariants above and that every index is in range; throws InvalidInputError naming
+//! `what` (usually the file) on the first violation.
+void validate(const Mesh& mesh, const std::string& what);
+
+//! Builds a triangle mesh from plain V/F (no polygons, UVs or groups).
+Mesh make_mesh(Eigen::MatrixX3d V, Eigen::MatrixX3i F);
+
+//! Keeps the triangles with keep[t] true. Polygons whose triangles are all kept stay polygons;
+//! a polygon that lost some triangles is replaced by its surviving triangles (with their UV and
+//! normal corners). Vertices are left as they are (see `remove_unreferenced_vertices`).
+Mesh keep_triangles(const Mesh& mesh, const std::vector<bool>& keep);
+
+//! Drops vertices no triangle uses. Returns old->new vertex ids (-1 for dropped ones).
+std::vector<int> remove_unreferenced_vertices(Mesh& mesh);
+
+//! Rewrites every vertex reference through `old_to_new` and replaces V by `new_V`.
+void remap_vertices(Mesh& mesh, const std::vector<int>& old_to_new, Eigen::MatrixX3d new_V);
+
+}  // namespace fx
