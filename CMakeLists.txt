@@ -19,7 +19,9 @@ option(FACEXFER_CORE_ONLY "Build only src/core, its CLI-free tests and fuzzers (
 option(FACEXFER_WERROR "Treat warnings as errors" OFF)
 
 add_library(facexfer_warnings INTERFACE)
-target_compile_options(facexfer_warnings INTERFACE -Wall -Wextra -Wshadow -Wno-unused-parameter)
+target_compile_options(facexfer_warnings INTERFACE -Wall -Wextra -Wshadow -Wno-unused-parameter
+  -Wno-missing-field-initializers  # designated initialisers of Params structs leave the rest at defaults
+  -Wno-restrict)                   # GCC 12 false positive on std::string operator+ (GCC bug 105329)
 if(FACEXFER_WERROR)
   target_compile_options(facexfer_warnings INTERFACE -Werror)
 endif()

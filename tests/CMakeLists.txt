@@ -1,1 +1,23 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(facexfer_test_support STATIC support/test_support.cpp)
+target_include_directories(facexfer_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(facexfer_test_support PUBLIC facexfer_core GTest::gtest)
+target_compile_definitions(facexfer_test_support PRIVATE FACEXFER_SHARED_DIR="${FACEXFER_SHARED_DIR}")
+
+# facexfer_add_test(NAME LABELS SOURCES... LIBS ...)
+function(facexfer_add_test name)
+  cmake_parse_arguments(T "" "" "LABELS;SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE facexfer_test_support ${T_LIBS} GTest::gtest_main facexfer_warnings)
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
 add_subdirectory(core)
+if(NOT FACEXFER_CORE_ONLY)
+  add_subdirectory(cli)
+endif()
+if(FACEXFER_FUZZ)
+  add_subdirectory(fuzz)
+endif()

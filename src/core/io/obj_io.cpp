@@ -195,7 +195,15 @@ private:
     if (any_uv_) m.polygons.uvs = std::move(corner_t_);
     if (any_normal_) m.polygons.normals = std::move(corner_n_);
     if (named_) {
-      m.groups = std::move(groups_);
+      // Keep only the groups faces use, numbered by first use.
+      std::vector<int> renumber(groups_.size(), -1);
+      for (int& g : face_group_) {
+        if (renumber[g] < 0) {
+          renumber[g] = static_cast<int>(m.groups.size());
+          m.groups.push_back(groups_[g]);
+        }
+        g = renumber[g];
+      }
       m.face_group = std::move(face_group_);
     }
     m.material_libraries = std::move(libraries_);

@@ -1,0 +1,3 @@
+facexfer_add_test(cli_tests LABELS "cli;io" SOURCES cli_test.cpp)
+target_compile_definitions(cli_tests PRIVATE FACEXFER_BINARY="$<TARGET_FILE:facexfer>")
+add_dependencies(cli_tests facexfer)

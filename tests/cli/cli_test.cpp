@@ -1,0 +1,110 @@
+// Runs the facexfer binary as a user would: exit codes, messages, nothing written on failure.
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sys/wait.h>
+
+namespace fx {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CommandResult {
+  int code;
+  std::string out;  // stdout and stderr
+};
+
+CommandResult run(const std::string& args) {
+  const std::string cmd = std::string(FACEXFER_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+int file_count(const fs::path& dir) {
+  return static_cast<int>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
+}
+
+TEST(Cli, HelpAndUsage) {
+  EXPECT_EQ(run("--help").code, 0);
+  EXPECT_EQ(run("info --help").code, 0);
+  EXPECT_EQ(run("").code, 2);
+  EXPECT_EQ(run("frobnicate").code, 2);
+  EXPECT_EQ(run("clean only-one-arg.obj").code, 2);
+}
+
+TEST(Cli, InfoAndCleanOnAGoodMesh) {
+  test::TempDir dir;
+  test::write_text(dir.file("soup.obj"),
+                   "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 4 5 6\n");
+  const CommandResult info = run("info --json " + dir.file("soup.obj"));
+  ASSERT_EQ(info.code, 0) << info.out;
+  EXPECT_NE(info.out.find("\"welded_vertices\": 2"), std::string::npos) << info.out;
+  const CommandResult clean = run("clean " + dir.file("soup.obj") + " -o " + dir.file("clean.ply") +
+                        " --report " + dir.file("report.json"));
+  ASSERT_EQ(clean.code, 0) << clean.out;
+  EXPECT_TRUE(fs::exists(dir.file("clean.ply")));
+  EXPECT_TRUE(fs::exists(dir.file("report.json")));
+  EXPECT_NE(clean.out.find("kept: 4 vertices, 2 triangles"), std::string::npos) << clean.out;
+}
+
+struct BadInput {
+  const char* name;
+  std::string content;
+  const char* message;
+};
+
+TEST(Cli, BadInputsFailCleanlyAndWriteNothing) {
+  const std::vector<BadInput> cases = {
+      {"empty.obj", "", "empty file"},
+      {"garbage.obj", std::string("\x7f" "ELF\x02\x01\x01\0\0\0", 10), "binary"},
+      {"nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "non-finite"},
+      {"range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", "out of range"},
+      {"zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", "index 0"},
+      {"short.obj", "v 0 0 0\nv 1 0 0\nf 1 2\n", "at least 3"},
+      {"latin1.obj", "v 0 0 0\ng t\xeate\n", "UTF-8"},
+      {"huge.ply", std::string("ply\nformat binary_little_endian 1.0\nelement vertex 2000000000\n"
+                               "property float x\nproperty float y\nproperty float z\nend_header\n"),
+       "claims"},
+      {"format.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n", "unknown PLY format"},
+      {"trunc.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+       "end_header\n0 0 0\n1 0",
+       "truncated"},
+      {"flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n", "no usable triangles"},
+  };
+  for (const auto& c : cases) {
+    test::TempDir dir;
+    test::write_text(dir.file(c.name), c.content);
+    const CommandResult r = run("clean " + dir.file(c.name) + " -o " + dir.file("out.obj"));
+    EXPECT_EQ(r.code, 3) << c.name << ": " << r.out;
+    EXPECT_NE(r.out.find(dir.file(c.name)), std::string::npos) << c.name << ": " << r.out;
+    EXPECT_NE(r.out.find(c.message), std::string::npos) << c.name << ": " << r.out;
+    EXPECT_EQ(file_count(dir.path()), 1) << c.name << ": something was written";
+  }
+}
+
+TEST(Cli, MissingFileIsIoError) {
+  const CommandResult r = run("info /nonexistent/head.obj");
+  EXPECT_EQ(r.code, 4);
+  EXPECT_NE(r.out.find("/nonexistent/head.obj"), std::string::npos);
+}
+
+TEST(Cli, InfoOnDefaultTemplate) {
+  const auto shared = test::shared_dir();
+  if (shared.empty()) return;
+  const CommandResult r = run("info");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("vertices 26719"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("kept: 14062 vertices"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace fx

@@ -1,0 +1,130 @@
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <random>
+
+namespace fx::test {
+
+namespace fs = std::filesystem;
+
+fs::path shared_dir() {
+  fs::path dir = FACEXFER_SHARED_DIR;
+  if (const char* env = std::getenv("FACEXFER_SHARED"); env && *env) dir = env;
+  if (fs::exists(dir / "data" / "ict-facekit" / "template" / "neutral.obj") &&
+      fs::exists(dir / "bench" / "ict-dev")) {
+    return dir;
+  }
+  if (const char* ci = std::getenv("CI"); ci && *ci) {
+    ADD_FAILURE() << "CI is set but the shared data is missing at " << dir;
+  } else {
+    GTEST_LOG_(WARNING) << "shared data missing at " << dir << ": real-data checks skipped";
+  }
+  return {};
+}
+
+TempDir::TempDir() {
+  std::random_device rd;
+  path_ = fs::temp_directory_path() / ("facexfer-test-" + std::to_string(rd()) + std::to_string(rd()));
+  fs::create_directories(path_);
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+}
+
+Mesh cube_mesh() {
+  Eigen::MatrixX3d V(8, 3);
+  V << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1;
+  Eigen::MatrixX3i F(12, 3);
+  F << 0, 2, 1, 0, 3, 2,  // bottom (z=0), normal -z
+      4, 5, 6, 4, 6, 7,   // top
+      0, 1, 5, 0, 5, 4,   // y=0
+      2, 3, 7, 2, 7, 6,   // y=1
+      1, 2, 6, 1, 6, 5,   // x=1
+      3, 0, 4, 3, 4, 7;   // x=0
+  return make_mesh(V, F);
+}
+
+Mesh sphere_mesh(double radius, int subdivisions, const Eigen::Vector3d& center) {
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+  std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
+                                    {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
+                                    {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<Eigen::Vector3i> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                    {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                    {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                    {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  for (auto& p : v) p.normalize();
+  for (int s = 0; s < subdivisions; ++s) {
+    std::map<std::pair<int, int>, int> mid;
+    auto midpoint = [&](int a, int b) {
+      auto key = std::minmax(a, b);
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      v.push_back((v[a] + v[b]).normalized());
+      return mid[key] = static_cast<int>(v.size()) - 1;
+    };
+    std::vector<Eigen::Vector3i> next;
+    for (const auto& tri : f) {
+      const int a = midpoint(tri[0], tri[1]), b = midpoint(tri[1], tri[2]), c = midpoint(tri[2], tri[0]);
+      next.push_back({tri[0], a, c});
+      next.push_back({tri[1], b, a});
+      next.push_back({tri[2], c, b});
+      next.push_back({a, b, c});
+    }
+    f = std::move(next);
+  }
+  Eigen::MatrixX3d V(v.size(), 3);
+  for (std::size_t i = 0; i < v.size(); ++i) V.row(i) = (center + radius * v[i]).transpose();
+  Eigen::MatrixX3i F(f.size(), 3);
+  for (std::size_t i = 0; i < f.size(); ++i) F.row(i) = f[i].transpose();
+  return make_mesh(V, F);
+}
+
+Mesh grid_mesh(int n) {
+  Mesh m;
+  m.V.resize((n + 1) * (n + 1), 3);
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) m.V.row(j * (n + 1) + i) << double(i) / n, double(j) / n, 0.0;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int a = j * (n + 1) + i;
+      for (int v : {a, a + 1, a + n + 2, a + n + 1}) m.polygons.vertices.push_back(v);
+      m.polygons.offsets.push_back(static_cast<int>(m.polygons.vertices.size()));
+    }
+  triangulate_polygons(m);
+  return m;
+}
+
+Mesh concatenate(const Mesh& a, const Mesh& b) {
+  Eigen::MatrixX3d V(a.V.rows() + b.V.rows(), 3);
+  V << a.V, b.V;
+  Eigen::MatrixX3i F(a.F.rows() + b.F.rows(), 3);
+  F << a.F, (b.F.array() + static_cast<int>(a.V.rows())).matrix();
+  return make_mesh(V, F);
+}
+
+Mesh to_soup(const Mesh& m) {
+  Eigen::MatrixX3d V(m.F.rows() * 3, 3);
+  Eigen::MatrixX3i F(m.F.rows(), 3);
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      V.row(3 * f + k) = m.V.row(m.F(f, k));
+      F(f, k) = static_cast<int>(3 * f + k);
+    }
+  return make_mesh(V, F);
+}
+
+}  // namespace fx::test

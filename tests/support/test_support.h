@@ -1,0 +1,44 @@
+// facexfer tests — shared helpers: meshes made by code and access to ../shared data.
+#pragma once
+
+#include "core/mesh.h"
+
+#include <filesystem>
+#include <string>
+
+namespace fx::test {
+
+//! `../shared` (FACEXFER_SHARED_DIR at configure time, or $FACEXFER_SHARED). When it is missing
+//! the calling test is skipped locally but FAILS when the CI environment variable is set.
+//! Use as: `const auto shared = shared_dir(); if (shared.empty()) return;`
+std::filesystem::path shared_dir();
+
+//! A fresh empty temporary directory, removed with all contents when the object dies.
+class TempDir {
+public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+private:
+  std::filesystem::path path_;
+};
+
+void write_text(const std::string& path, const std::string& text);
+
+//! Axis-aligned unit cube [0,1]^3 as 12 outward triangles, 8 vertices.
+Mesh cube_mesh();
+//! Icosphere of `radius` around `center` with `subdivisions` 1:4 splits (outward triangles).
+Mesh sphere_mesh(double radius = 1.0, int subdivisions = 3,
+                 const Eigen::Vector3d& center = Eigen::Vector3d::Zero());
+//! n×n quads on the unit square in z=0 (as quads in `polygons`), (n+1)^2 vertices.
+Mesh grid_mesh(int n);
+//! Concatenates meshes as separate components (triangles only).
+Mesh concatenate(const Mesh& a, const Mesh& b);
+//! Every triangle with its own three vertices (polygon soup), triangles only.
+Mesh to_soup(const Mesh& m);
+
+}  // namespace fx::test
