@@ -31,6 +31,14 @@ if(FACEXFER_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(FACEXFER_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FACEXFER_FUZZ needs clang (CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 # Directory a test may read real data from; tests fail (not skip) when CI is set and it is missing.

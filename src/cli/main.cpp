@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
   CleanOptions clean;
   auto* clean_cmd = app.add_subcommand(
       "clean", "Weld, drop degenerate faces and inner pieces; write the surface to fit");
-  clean_cmd->add_option("MESH", clean.mesh, "OBJ or PLY file")->required();
+  clean_cmd->add_option("MESH", clean.mesh, "OBJ or PLY file (default: the ICT-FaceKit neutral)");
   clean_cmd->add_option("-o,--out", clean.out, "Output mesh (.obj or .ply)")->required();
   clean_cmd->add_option("--report", clean.report, "Also write the cleaning report as JSON");
   clean_cmd->add_flag("--no-weld", clean.no_weld, "Do not merge coincident vertices");

@@ -37,7 +37,8 @@ TEST(Cli, HelpAndUsage) {
   EXPECT_EQ(run("info --help").code, 0);
   EXPECT_EQ(run("").code, 2);
   EXPECT_EQ(run("frobnicate").code, 2);
-  EXPECT_EQ(run("clean only-one-arg.obj").code, 2);
+  EXPECT_EQ(run("clean only-one-arg.obj").code, 2);  // no -o
+  EXPECT_EQ(run("info a.obj b.obj").code, 2);
 }
 
 TEST(Cli, InfoAndCleanOnAGoodMesh) {

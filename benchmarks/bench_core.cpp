@@ -1,0 +1,89 @@
+// facexfer — benchmarks of the core stages on real data (../shared). Run:
+//   build/benchmarks/bench_core --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include "core/clean/clean_mesh.h"
+#include "core/io/file_bytes.h"
+#include "core/io/obj_io.h"
+#include "core/io/ply_io.h"
+
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+namespace {
+
+std::string shared(const std::string& rel) {
+  std::filesystem::path dir = FACEXFER_SHARED_DIR;
+  if (const char* env = std::getenv("FACEXFER_SHARED")) dir = env;
+  return (dir / rel).string();
+}
+
+const std::string kIct = "data/ict-facekit/template/neutral.obj";
+
+void BM_ReadObjIct(benchmark::State& state) {
+  const std::string bytes = fx::read_file_bytes(shared(kIct));
+  for (auto _ : state) benchmark::DoNotOptimize(fx::parse_obj(bytes, "ict"));
+  state.SetBytesProcessed(state.iterations() * bytes.size());
+}
+BENCHMARK(BM_ReadObjIct)->Unit(benchmark::kMillisecond);
+
+void BM_ReadObjIctFromDisk(benchmark::State& state) {
+  const std::string path = shared(kIct);
+  const auto size = std::filesystem::file_size(path);
+  for (auto _ : state) benchmark::DoNotOptimize(fx::read_obj(path));
+  state.SetBytesProcessed(state.iterations() * size);
+}
+BENCHMARK(BM_ReadObjIctFromDisk)->Unit(benchmark::kMillisecond);
+
+void BM_ReadFileBytesIct(benchmark::State& state) {
+  const std::string path = shared(kIct);
+  for (auto _ : state) benchmark::DoNotOptimize(fx::read_file_bytes(path));
+  state.SetBytesProcessed(state.iterations() * std::filesystem::file_size(path));
+}
+BENCHMARK(BM_ReadFileBytesIct)->Unit(benchmark::kMillisecond);
+
+void BM_FormatObjIct(benchmark::State& state) {
+  const fx::Mesh m = fx::read_obj(shared(kIct));
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    const std::string s = fx::format_obj(m);
+    bytes = s.size();
+    benchmark::DoNotOptimize(s.data());
+  }
+  state.SetBytesProcessed(state.iterations() * bytes);
+}
+BENCHMARK(BM_FormatObjIct)->Unit(benchmark::kMillisecond);
+
+void BM_WriteObjIct(benchmark::State& state) {
+  const fx::Mesh m = fx::read_obj(shared(kIct));
+  const std::string out = (std::filesystem::temp_directory_path() / "facexfer-bench.obj").string();
+  for (auto _ : state) fx::write_obj(m, out);
+  state.SetBytesProcessed(state.iterations() * std::filesystem::file_size(out));
+  std::filesystem::remove(out);
+}
+BENCHMARK(BM_WriteObjIct)->Unit(benchmark::kMillisecond);
+
+void BM_ReadPlyIct02(benchmark::State& state) {
+  const std::string bytes = fx::read_file_bytes(shared("bench/ict-dev/ict-02-pieces-mm/target.ply"));
+  for (auto _ : state) benchmark::DoNotOptimize(fx::parse_ply(bytes, "ict-02"));
+  state.SetBytesProcessed(state.iterations() * bytes.size());
+}
+BENCHMARK(BM_ReadPlyIct02)->Unit(benchmark::kMillisecond);
+
+void BM_CleanIct05Soup(benchmark::State& state) {
+  const fx::Mesh m = fx::read_obj(shared("bench/ict-dev/ict-05-soup/target.obj"));
+  for (auto _ : state) benchmark::DoNotOptimize(fx::clean_mesh(m));
+  state.counters["triangles"] = static_cast<double>(m.triangle_count());
+}
+BENCHMARK(BM_CleanIct05Soup)->Unit(benchmark::kMillisecond);
+
+void BM_CleanIct02Pieces(benchmark::State& state) {
+  const fx::Mesh m = fx::read_ply(shared("bench/ict-dev/ict-02-pieces-mm/target.ply"));
+  for (auto _ : state) benchmark::DoNotOptimize(fx::clean_mesh(m));
+}
+BENCHMARK(BM_CleanIct02Pieces)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

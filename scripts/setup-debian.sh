@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Installs what facexfer needs from Debian 12 packages — only the packages that are missing.
+# Usage: scripts/setup-debian.sh [--fuzz]   (--fuzz adds clang and its libFuzzer runtime)
+set -euo pipefail
+
+PACKAGES=(
+  cmake g++ make pkg-config
+  libeigen3-dev libnanoflann-dev libceres-dev
+  libopencv-dev opencv-data libosmesa6-dev libdlib-dev libdlib-data
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libcli11-dev nlohmann-json3-dev libtinygltf-dev
+  python3-numpy python3-scipy   # Debian's python3 for ../shared/tools/score.py
+)
+if [[ "${1:-}" == "--fuzz" ]]; then PACKAGES+=(clang libclang-rt-14-dev); fi
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if [[ ${#missing[@]} -eq 0 ]]; then
+  echo "setup: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+SUDO=""
+if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+echo "setup: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
