@@ -21,7 +21,7 @@ option(FACEXFER_WERROR "Treat warnings as errors" OFF)
 add_library(facexfer_warnings INTERFACE)
 target_compile_options(facexfer_warnings INTERFACE -Wall -Wextra -Wshadow -Wno-unused-parameter
   -Wno-missing-field-initializers  # designated initialisers of Params structs leave the rest at defaults
-  -Wno-restrict)                   # GCC 12 false positive on std::string operator+ (GCC bug 105329)
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)  # GCC 12 false positive on string operator+ (bug 105329)
 if(FACEXFER_WERROR)
   target_compile_options(facexfer_warnings INTERFACE -Werror)
 endif()
