@@ -53,4 +53,10 @@ public:
   using Error::Error;
 };
 
+//! The offscreen renderer could not be created or failed (OSMesa/GL error).
+class RenderError : public Error {
+public:
+  using Error::Error;
+};
+
 }  // namespace fx

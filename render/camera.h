@@ -1,0 +1,54 @@
+// facexfer — pinhole / orthographic camera shared by the renderer and back-projection.
+#pragma once
+
+#include <Eigen/Core>
+
+namespace fx::render {
+
+//! A camera looking from `eye` at `target`. Image coordinates: x to the right, y down, in
+//! pixels; pixel (i, j) covers [i, i+1) × [j, j+1), so its centre is (i + 0.5, j + 0.5).
+struct Camera {
+  Eigen::Vector3d eye = Eigen::Vector3d(0, 0, 1);
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();
+  Eigen::Vector3d up = Eigen::Vector3d::UnitY();
+  bool orthographic = false;
+  double vertical_fov_deg = 20.0;  //!< perspective only
+  double ortho_height = 1.0;       //!< orthographic only: world units spanned vertically
+  double near_plane = 0.01;        //!< world units, > 0
+  double far_plane = 100.0;        //!< world units
+  int width = 512;
+  int height = 512;
+
+  //! Orthonormal camera frame: right, true up, forward (from eye towards target).
+  Eigen::Matrix3d axes() const;
+  //! World → camera (OpenGL convention: camera looks down −Z).
+  Eigen::Matrix4d view_matrix() const;
+  //! Camera → clip (OpenGL convention).
+  Eigen::Matrix4d projection_matrix() const;
+  //! Pixel coordinates of a world point (x right, y down); z of the result is its depth along
+  //! the forward axis.
+  Eigen::Vector3d project(const Eigen::Vector3d& world) const;
+  //! Ray through image point (x, y): origin and unit direction in world space.
+  void pixel_ray(double x, double y, Eigen::Vector3d& origin, Eigen::Vector3d& direction) const;
+};
+
+struct FramingParams {
+  double vertical_fov_deg = 20.0;  //!< a long lens, as in photos that face detectors know
+  //! Fraction of the image height the framed sphere spans (1 = touches top and bottom).
+  double fill = 0.9;
+  bool orthographic = false;
+  int width = 512;
+  int height = 512;
+};
+
+//! Camera looking along `view_direction` (from the camera towards the object) with image-up
+//! `up`, framing the sphere (center, radius); near/far planes enclose the sphere.
+Camera frame_sphere(const Eigen::Vector3d& center, double radius,
+                    const Eigen::Vector3d& view_direction, const Eigen::Vector3d& up,
+                    const FramingParams& params = {});
+
+//! frame_sphere around the bounding sphere of the finite rows of V (box centre, half diagonal).
+Camera frame_points(const Eigen::MatrixX3d& V, const Eigen::Vector3d& view_direction,
+                    const Eigen::Vector3d& up, const FramingParams& params = {});
+
+}  // namespace fx::render

@@ -1,0 +1,76 @@
+// facexfer — offscreen rendering with OSMesa (no display, no GPU).
+#pragma once
+
+#include "render/camera.h"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace fx::render {
+
+struct RenderParams {
+  //! Skin-like diffuse colour and a dark grey background: untextured renders that 2D face
+  //! detectors recognise (see ../shared/docs/field-notes.md).
+  Eigen::Vector3f albedo{0.9f, 0.75f, 0.65f};
+  Eigen::Vector3f background{0.25f, 0.25f, 0.25f};
+  //! Lights in camera space (x right, y up, z towards the viewer), directions towards the light.
+  Eigen::Vector3f key_direction{-0.35f, 0.45f, 1.0f};
+  float key_intensity = 0.75f;
+  Eigen::Vector3f fill_direction{0.6f, -0.1f, 1.0f};
+  float fill_intensity = 0.25f;
+  float ambient = 0.12f;
+  float specular = 0.08f;  //!< Blinn highlight strength (a little sheen helps creases read)
+  bool shaded = true;      //!< produce the colour image (the id/depth images are always made)
+};
+
+//! What one render produces. Images are row-major with the top row first, `width × height`.
+struct Render {
+  Camera camera;
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> rgb;  //!< 3 bytes per pixel (empty when !shaded)
+  std::vector<int> triangle;      //!< triangle id under each pixel centre, -1 for background
+  //! Distance along the camera's forward axis to the surface at the pixel centre (world
+  //! units), exact (ray/triangle in double precision); +inf for background.
+  std::vector<float> depth;
+
+  int triangle_at(int x, int y) const { return triangle[static_cast<std::size_t>(y) * width + x]; }
+  float depth_at(int x, int y) const { return depth[static_cast<std::size_t>(y) * width + x]; }
+};
+
+//! A point on the mesh surface.
+struct SurfacePoint {
+  int triangle = -1;
+  Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();  //!< weights of corners 0, 1, 2
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+
+//! Renders one mesh from any number of cameras. Owns nothing heavier than the mesh arrays: the
+//! OSMesa context is created once per thread and shared by every renderer on that thread, so a
+//! renderer must be used on the thread that created it. Throws RenderError when OSMesa fails.
+class OffscreenRenderer {
+public:
+  OffscreenRenderer(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F);
+  ~OffscreenRenderer();
+  OffscreenRenderer(const OffscreenRenderer&) = delete;
+  OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
+
+  Render render(const Camera& camera, const RenderParams& params = {}) const;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+//! The surface point seen at image position (x, y) (pixels, subpixel allowed): the camera ray
+//! intersected with the triangle under that pixel (or a neighbouring pixel's, when the ray
+//! crosses an edge there). nullopt over background.
+std::optional<SurfacePoint> back_project(const Render& render, const Eigen::MatrixX3d& V,
+                                         const Eigen::MatrixX3i& F, double x, double y);
+
+}  // namespace fx::render
