@@ -1,75 +1,19 @@
 // facexfer — command-line entry point: parse, run one library call, map errors to exit codes.
 #include "cli/exit_codes.h"
-#include "cli/mesh_summary.h"
-#include "core/clean/clean_mesh.h"
+#include "cli/commands.h"
 #include "core/errors.h"
-#include "core/io/data_paths.h"
-#include "core/io/file_bytes.h"
-#include "core/io/mesh_io.h"
 
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <iostream>
 
-namespace {
-
-using namespace fx;
-
-std::string default_mesh_or_throw() {
-  if (auto t = find_default_template()) return (*t / "neutral.obj").string();
-  throw IoError("../shared/data/ict-facekit/template/neutral.obj",
-                "no MESH given and the default ICT-FaceKit template was not found (set "
-                "FACEXFER_DATA or pass a mesh)");
-}
-
-struct InfoOptions {
-  std::string mesh;
-  bool json = false;
-  bool allow_non_finite = false;
-};
-
-struct CleanOptions {
-  std::string mesh;
-  std::string out;
-  std::string report;
-  bool no_weld = false;
-  bool keep_pieces = false;
-  bool allow_non_finite = false;
-  bool quiet = false;
-};
-
-int run_info(const InfoOptions& o) {
-  const std::string path = o.mesh.empty() ? default_mesh_or_throw() : o.mesh;
-  const Mesh mesh = read_mesh(path, {.allow_non_finite = o.allow_non_finite});
-  const CleanResult cleaned = clean_mesh(mesh, {}, path);
-  std::cout << (o.json ? cli::summary_json(path, mesh, cleaned) : cli::summary_text(path, mesh, cleaned));
-  return cli::kOk;
-}
-
-int run_clean(const CleanOptions& o) {
-  const std::string path = o.mesh.empty() ? default_mesh_or_throw() : o.mesh;
-  if (!is_mesh_path(o.out))
-    throw InvalidInputError(o.out + ": output must end in .obj or .ply");
-  const Mesh mesh = read_mesh(path, {.allow_non_finite = o.allow_non_finite});
-  CleanParams params;
-  params.weld = !o.no_weld;
-  params.remove_pieces = !o.keep_pieces;
-  const CleanResult cleaned = clean_mesh(mesh, params, path);
-  write_mesh(cleaned.mesh, o.out);
-  if (!o.report.empty()) write_file_atomic(o.report, cli::summary_json(path, mesh, cleaned));
-  if (!o.quiet) std::cout << cli::summary_text(path, mesh, cleaned) << "  wrote " << o.out << "\n";
-  return cli::kOk;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   CLI::App app{"facexfer — retarget facial expressions between face meshes of any topology"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "facexfer 0.1.0");
 
-  InfoOptions info;
+  fx::cli::InfoOptions info;
   auto* info_cmd = app.add_subcommand(
       "info", "Counts, bounding box, components and what cleaning would remove from MESH");
   info_cmd->add_option("MESH", info.mesh, "OBJ or PLY file (default: the ICT-FaceKit neutral)");
@@ -77,7 +21,7 @@ int main(int argc, char** argv) {
   info_cmd->add_flag("--allow-nonfinite", info.allow_non_finite,
                      "Accept NaN/Inf coordinates (their faces are dropped) instead of rejecting");
 
-  CleanOptions clean;
+  fx::cli::CleanOptions clean;
   auto* clean_cmd = app.add_subcommand(
       "clean", "Weld, drop degenerate faces and inner pieces; write the surface to fit");
   clean_cmd->add_option("MESH", clean.mesh, "OBJ or PLY file (default: the ICT-FaceKit neutral)");
@@ -89,6 +33,17 @@ int main(int argc, char** argv) {
                       "Accept NaN/Inf coordinates (their faces are dropped)");
   clean_cmd->add_flag("-q,--quiet", clean.quiet, "Print nothing on success");
 
+  fx::cli::LandmarksOptions lm;
+  auto* lm_cmd = app.add_subcommand(
+      "landmarks", "Find 3D facial landmarks automatically (render, detect, back-project, fuse)");
+  lm_cmd->add_option("MESH", lm.mesh, "OBJ or PLY file (default: the ICT-FaceKit neutral)");
+  lm_cmd->add_option("-o,--out", lm.out, "Landmarks JSON to write")->required();
+  lm_cmd->add_option("--overlay", lm.overlay, "Also write the frontal render with the points (PNG)");
+  lm_cmd->add_option("--backend", lm.backend, "Landmark backend: dlib (68 points)")->capture_default_str();
+  lm_cmd->add_option("--shape-predictor", lm.shape_predictor, "dlib 68-point model (.dat)");
+  lm_cmd->add_flag("--no-clean", lm.no_clean, "Render the mesh as it is (keep inner pieces)");
+  lm_cmd->add_flag("-q,--quiet", lm.quiet, "Print nothing on success");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -97,8 +52,9 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*info_cmd) return run_info(info);
-    if (*clean_cmd) return run_clean(clean);
+    if (*info_cmd) return fx::cli::run_info(info);
+    if (*clean_cmd) return fx::cli::run_clean(clean);
+    if (*lm_cmd) return fx::cli::run_landmarks(lm);
   } catch (const fx::ParseError& e) {
     std::cerr << "facexfer: error: " << e.what() << "\n";
     return fx::cli::kInvalidInput;

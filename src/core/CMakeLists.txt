@@ -2,12 +2,14 @@
 add_library(facexfer_core STATIC
   errors.cpp
   mesh.cpp
+  landmarks.cpp
   io/file_bytes.cpp
   io/text_scan.cpp
   io/obj_io.cpp
   io/ply_io.cpp
   io/mesh_io.cpp
   io/data_paths.cpp
+  io/landmark_io.cpp
   geometry/bounding_box.cpp
   geometry/measures.cpp
   geometry/adjacency.cpp
@@ -20,4 +22,5 @@ add_library(facexfer_core STATIC
   clean/clean_mesh.cpp
 )
 target_include_directories(facexfer_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(facexfer_core PUBLIC Eigen3::Eigen PRIVATE facexfer_warnings)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(facexfer_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json facexfer_warnings)

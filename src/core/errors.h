@@ -53,6 +53,12 @@ public:
   using Error::Error;
 };
 
+//! No face could be found on a mesh (landmark detection gave up after trying its views).
+class NoFaceError : public Error {
+public:
+  using Error::Error;
+};
+
 //! The offscreen renderer could not be created or failed (OSMesa/GL error).
 class RenderError : public Error {
 public:

@@ -1,0 +1,45 @@
+// facexfer — dlib's HOG face detector + 68-point shape predictor on rendered images.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace fx::detect {
+
+//! Debian libdlib-data's model (trained on iBUG 300-W, whose licence excludes commercial use).
+inline constexpr const char* kDefaultShapePredictor = "/usr/share/dlib/shape_predictor_68_face_landmarks.dat";
+
+//! A face found in an image: box (x, y, width, height in pixels), detector confidence (HOG SVM
+//! margin; > 0 is a detection at dlib's default threshold) and the 68 iBUG points (x right, y down).
+struct FaceDetection2D {
+  Eigen::Vector4d box = Eigen::Vector4d::Zero();
+  double score = 0;
+  Eigen::Matrix<double, 68, 2> points = Eigen::Matrix<double, 68, 2>::Zero();
+};
+
+//! Loads the shape predictor once (0.7 s); detection is thread-safe (one HOG scanner per thread).
+class DlibFaceModel {
+public:
+  //! Throws IoError when the model file is missing or unreadable.
+  explicit DlibFaceModel(const std::string& shape_predictor_path = kDefaultShapePredictor);
+  ~DlibFaceModel();
+
+  //! The most confident face in a 3-channel RGB image (rows top-down), or nullopt. Faces scoring
+  //! below `min_score` are ignored (negative values accept weaker detections).
+  std::optional<FaceDetection2D> detect(const std::uint8_t* rgb, int width, int height,
+                                        double min_score = 0.0) const;
+
+  //! HOG detection score only (no landmarks): used to rank candidate views.
+  std::optional<double> face_score(const std::uint8_t* rgb, int width, int height,
+                                   double min_score = -0.5) const;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fx::detect

@@ -1,0 +1,64 @@
+// facexfer — automatic 3D facial landmarks: render, detect in 2D, back-project, fuse views.
+#pragma once
+
+#include "core/landmarks.h"
+#include "detect/dlib_face_model.h"
+#include "render/offscreen_renderer.h"
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+namespace fx::detect {
+
+struct LandmarkParams {
+  int search_size = 256;        //!< px: candidate views of the orientation search
+  int final_size = 512;         //!< px: the views that are fused
+  //! Framing of the final views: the face sphere's radius in outer inter-ocular distances, and
+  //! the fraction of the image height it fills (the face then spans about half the image, as in
+  //! the photos dlib's detector was trained on).
+  double face_radius_iod = 1.6;
+  double face_fill = 0.95;
+  double yaw_offset_deg = 12;   //!< extra views at ±yaw and ±pitch around the frontal one
+  double pitch_offset_deg = 8;
+  int frame_iterations = 2;     //!< frontal re-renders to settle the face frame
+  double min_score = 0.0;       //!< HOG score a view needs to count as a face
+  //! Points whose views disagree by more than this (in inter-ocular distances, median absolute
+  //! deviation) are rejected instead of guessed.
+  double max_spread_iod = 0.08;
+  bool refine_nose_tip = true;  //!< move the nose tip to the surface extremum along the face axis
+};
+
+struct ViewRecord {
+  Eigen::Vector3d view_direction = Eigen::Vector3d::Zero();  //!< camera → face
+  Eigen::Vector3d up = Eigen::Vector3d::Zero();
+  double score = 0;      //!< HOG score, NaN when no face
+  bool fused = false;    //!< contributed points to the fused landmarks
+};
+
+struct LandmarkResult {
+  LandmarkSet landmarks;  //!< up to 68 points (named as ibug_name), in the mesh's frame and units
+  //! Face frame in mesh coordinates: columns subject's left, up, out of the face (unit).
+  Eigen::Matrix3d face_frame = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d face_center = Eigen::Vector3d::Zero();
+  double interocular = 0;  //!< outer eye-corner distance, mesh units
+  std::vector<ViewRecord> views;  //!< every view tried, in order
+  int rejected = 0;        //!< points dropped (holes, disagreement)
+  render::Render frontal;  //!< the frontal face view (for overlays)
+};
+
+//! Finds the 68 iBUG landmarks on a mesh without any hint of its orientation or unit: searches
+//! candidate views for the one dlib's face detector trusts most, settles the face frame from the
+//! back-projected points, then fuses several views around the frontal one (per-point median;
+//! confidence from their agreement). Render only the surface to fit (cleaned skin): hits on
+//! inner pieces cannot happen and hits into holes are rejected.
+//! Throws NoFaceError ("no face found in <what> after N views").
+LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
+                                const DlibFaceModel& model, const LandmarkParams& params = {},
+                                const std::string& what = "mesh");
+
+//! Pixel positions of landmarks in a render (projection of their 3D points).
+Eigen::MatrixX2d project_landmarks(const LandmarkSet& set, const render::Camera& camera);
+
+}  // namespace fx::detect

@@ -1,0 +1,24 @@
+// facexfer — review images: a render with landmarks drawn and named.
+#pragma once
+
+#include "render/offscreen_renderer.h"
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+namespace fx::detect {
+
+struct OverlayPoint {
+  Eigen::Vector2d pixel;
+  std::string label;          //!< drawn next to the point when non-empty
+  Eigen::Vector3i colour{0, 255, 0};  //!< RGB
+};
+
+//! Encodes the render's colour image with the points as PNG and writes it atomically.
+//! Throws IoError when writing fails, InvalidInputError when the render has no colour image.
+void write_overlay_png(const render::Render& render, const std::vector<OverlayPoint>& points,
+                       const std::string& path);
+
+}  // namespace fx::detect

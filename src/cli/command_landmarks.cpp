@@ -1,0 +1,53 @@
+// facexfer CLI — `landmarks`: automatic 3D landmarks on a mesh, with an overlay for review.
+#include "cli/commands.h"
+#include "cli/exit_codes.h"
+#include "core/clean/clean_mesh.h"
+#include "core/errors.h"
+#include "core/io/landmark_io.h"
+#include "core/io/mesh_io.h"
+#include "detect/face_landmarks.h"
+#include "detect/overlay.h"
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+namespace fx::cli {
+
+int run_landmarks(const LandmarksOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::string path = mesh_or_default(o.mesh);
+  if (o.backend != "dlib")
+    throw InvalidInputError("--backend " + o.backend + ": unknown backend (available: dlib)");
+  const Mesh mesh = read_mesh(path);
+  CleanResult cleaned;
+  if (o.no_clean) cleaned.mesh = mesh;
+  else cleaned = clean_mesh(mesh, {}, path);
+  const detect::DlibFaceModel model(o.shape_predictor.empty() ? detect::kDefaultShapePredictor : o.shape_predictor);
+  detect::LandmarkResult r = detect::detect_landmarks(cleaned.mesh.V, cleaned.mesh.F, model, {}, path);
+  // Triangle ids refer to the input file's triangles.
+  if (!o.no_clean)
+    for (Landmark& l : r.landmarks.points)
+      if (l.triangle >= 0) l.triangle = cleaned.triangle_origin[l.triangle];
+  write_landmarks_json(r.landmarks, o.out);
+  if (!o.overlay.empty()) {
+    std::vector<detect::OverlayPoint> pts;
+    const Eigen::MatrixX2d px = detect::project_landmarks(r.landmarks, r.frontal.camera);
+    for (std::size_t i = 0; i < r.landmarks.points.size(); ++i) {
+      const std::string& name = r.landmarks.points[i].name;
+      const bool semantic = name.rfind("ibug68_", 0) != 0;
+      pts.push_back({px.row(i).transpose(), semantic ? name : "", semantic ? Eigen::Vector3i(255, 255, 0) : Eigen::Vector3i(0, 255, 0)});
+    }
+    detect::write_overlay_png(r.frontal, pts, o.overlay);
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!o.quiet) {
+    int fused = 0;
+    for (const auto& v : r.views) fused += v.fused;
+    std::printf("%s: %zu landmarks (%d rejected), %zu views tried, %d fused, inter-ocular %.4g, %.2f s\n",
+                path.c_str(), r.landmarks.points.size(), r.rejected, r.views.size(), fused, r.interocular, seconds);
+  }
+  return kOk;
+}
+
+}  // namespace fx::cli

@@ -1,0 +1,41 @@
+// facexfer CLI — one function per subcommand; main.cpp only parses arguments into these options.
+#pragma once
+
+#include <string>
+
+namespace fx::cli {
+
+struct InfoOptions {
+  std::string mesh;
+  bool json = false;
+  bool allow_non_finite = false;
+};
+
+struct CleanOptions {
+  std::string mesh;
+  std::string out;
+  std::string report;
+  bool no_weld = false;
+  bool keep_pieces = false;
+  bool allow_non_finite = false;
+  bool quiet = false;
+};
+
+struct LandmarksOptions {
+  std::string mesh;
+  std::string out;
+  std::string overlay;
+  std::string backend = "dlib";
+  std::string shape_predictor;
+  bool no_clean = false;
+  bool quiet = false;
+};
+
+int run_info(const InfoOptions& o);
+int run_clean(const CleanOptions& o);
+int run_landmarks(const LandmarksOptions& o);
+
+//! MESH, or the default template's neutral when MESH is empty (IoError when not found).
+std::string mesh_or_default(const std::string& mesh);
+
+}  // namespace fx::cli

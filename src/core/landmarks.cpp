@@ -1,0 +1,32 @@
+#include "core/landmarks.h"
+
+#include <cctype>
+#include <cstdio>
+
+namespace fx {
+
+std::string ibug_name(int k) {
+  for (const auto& s : kSemanticLandmarks)
+    if (s.ibug == k) return s.name;
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "ibug68_%02d", k);
+  return buf;
+}
+
+std::optional<int> ibug_index(const std::string& name) {
+  for (const auto& s : kSemanticLandmarks)
+    if (name == s.name) return s.ibug;
+  if (name.size() == 9 && name.rfind("ibug68_", 0) == 0 && std::isdigit(name[7]) && std::isdigit(name[8])) {
+    const int k = (name[7] - '0') * 10 + (name[8] - '0');
+    if (k < 68) return k;
+  }
+  return std::nullopt;
+}
+
+const Landmark* LandmarkSet::find(const std::string& name) const {
+  for (const auto& p : points)
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+}  // namespace fx

@@ -1,0 +1,41 @@
+// facexfer — named facial landmarks (iBUG 68 + semantic names) as plain data.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace fx {
+
+//! The 9 named points and their iBUG-68 indices (subject's own left/right).
+struct SemanticLandmark {
+  const char* name;
+  int ibug;
+};
+inline constexpr SemanticLandmark kSemanticLandmarks[] = {
+    {"right_eye_outer", 36}, {"right_eye_inner", 39},    {"left_eye_inner", 42},
+    {"left_eye_outer", 45},  {"nose_tip", 30},           {"subnasale", 33},
+    {"right_mouth_corner", 48}, {"left_mouth_corner", 54}, {"chin", 8},
+};
+
+//! Canonical name of iBUG point k (0..67): its semantic name when it has one, else "ibug68_NN".
+std::string ibug_name(int k);
+//! iBUG index of a name (semantic or "ibug68_NN"), or nullopt.
+std::optional<int> ibug_index(const std::string& name);
+
+struct Landmark {
+  std::string name;
+  Eigen::Vector3d xyz = Eigen::Vector3d::Zero();  //!< in the mesh's own frame and units
+  int triangle = -1;                              //!< surface triangle when known
+  Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();
+  double confidence = -1;                         //!< 0..1 when known, -1 unknown
+};
+
+struct LandmarkSet {
+  std::vector<Landmark> points;
+  const Landmark* find(const std::string& name) const;
+};
+
+}  // namespace fx
