@@ -47,9 +47,12 @@ def main():
     for name, target, gtV, scale, L in jobs:
         out = os.path.join(a.out, name)
         os.makedirs(out, exist_ok=True)
+        gt_path = os.path.join(out, 'ground_truth.json')
+        json.dump({'landmarks': {name_of(k): list(gtV[L[k]]) for k in range(68)}}, open(gt_path, 'w'))
         t0 = time.time()
         p = subprocess.run([a.binary, 'landmarks', target, '-o', os.path.join(out, 'landmarks.json'),
-                            '--overlay', os.path.join(out, 'overlay.png'), '-q'] + a.extra, capture_output=True, text=True)
+                            '--overlay', os.path.join(out, 'overlay.png'), '--reference', gt_path, '-q'] + a.extra,
+                           capture_output=True, text=True)
         dt = time.time() - t0
         if p.returncode != 0:
             failed.append((name, p.stderr.strip()))

@@ -10,6 +10,8 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <cstdio>
+#include <cstdlib>
 
 namespace fx::detect {
 
@@ -32,11 +34,37 @@ struct ViewPoints {
   std::array<bool, 68> valid{};
 };
 
+// A point dlib puts at the edge of an opening (eye corners, lips) may land a pixel inside it and
+// back-project into the socket behind, a centimetre deep. Such a point moves to the nearest pixel
+// within `radius` px whose depth is within `step` of the nearest surface there: the rim.
+Eigen::Vector2d onto_rim(const Render& r, const Eigen::Vector2d& p, int radius, double step) {
+  const int px = static_cast<int>(std::floor(p.x())), py = static_cast<int>(std::floor(p.y()));
+  if (px < 0 || py < 0 || px >= r.width || py >= r.height) return p;
+  float nearest = std::numeric_limits<float>::infinity();
+  for (int y = std::max(0, py - radius); y <= std::min(r.height - 1, py + radius); ++y)
+    for (int x = std::max(0, px - radius); x <= std::min(r.width - 1, px + radius); ++x) nearest = std::min(nearest, r.depth_at(x, y));
+  if (!std::isfinite(nearest) || r.depth_at(px, py) <= nearest + step) return p;
+  Eigen::Vector2d best = p;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (int y = std::max(0, py - radius); y <= std::min(r.height - 1, py + radius); ++y)
+    for (int x = std::max(0, px - radius); x <= std::min(r.width - 1, px + radius); ++x) {
+      if (r.depth_at(x, y) > nearest + step) continue;
+      const Eigen::Vector2d q(x + 0.5, y + 0.5);
+      const double d = (q - p).squaredNorm();
+      if (d < best_d) best_d = d, best = q;
+    }
+  return best;
+}
+
 ViewPoints back_project_points(const Render& r, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
-                               const FaceDetection2D& d) {
+                               const FaceDetection2D& d, int rim_radius = 0, double rim_step = 0) {
   ViewPoints vp;
   for (int k = 0; k < 68; ++k) {
-    const auto sp = render::back_project(r, V, F, d.points(k, 0), d.points(k, 1));
+    Eigen::Vector2d p = d.points.row(k).transpose();
+    // Only points that sit on the rim of an opening: eye contours, mouth corners, inner lips.
+    const bool rim_point = (k >= 36 && k <= 47) || k == 48 || k == 54 || k >= 60;
+    if (rim_radius > 0 && rim_point) p = onto_rim(r, p, rim_radius, rim_step);
+    const auto sp = render::back_project(r, V, F, p.x(), p.y());
     vp.valid[k] = sp.has_value();
     vp.xyz.row(k) = sp ? Eigen::RowVector3d(sp->position.transpose()) : Eigen::RowVector3d::Zero();
   }
@@ -139,6 +167,122 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+
+// Where the eye is an opening into a socket (eyeballs removed, or never modelled), the eye's
+// outline is the rim of a pocket that the depth image shows far behind the lids. On untextured
+// renders dlib draws the eye a few millimetres high, on the upper-lid fold; the pocket's rim is
+// where the lids really meet. Replaces the six points of one eye (corners `a`, `b`, upper lid
+// `up1`, `up2`, lower lid `lo1`, `lo2`, each pair ordered from a to b) by the pocket's ends and
+// its upper/lower rim at 1/3 and 2/3 of the way. Leaves them when no pocket of plausible size is
+// found near dlib's eye (eyes closed, eyeballs in place).
+void snap_eye_to_opening(const Render& r, FaceDetection2D& d, std::array<int, 6> ids, double depth_step,
+                         const LandmarkParams& params) {
+  const auto [a, up1, up2, b, lo2, lo1] = ids;
+  const Eigen::Vector2d pa = d.points.row(a).transpose(), pb = d.points.row(b).transpose();
+  const double w = (pb - pa).norm();
+  if (w < 6) return;
+  const Eigen::Vector2d u = (pb - pa) / w, v(-u.y(), u.x());  // v points down in the image
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  for (int k : ids) c += d.points.row(k).transpose();
+  c /= 6;
+  const double half_u = (0.5 + params.corner_search) * w, half_v = 0.7 * w;
+  const int x0 = std::max(0, static_cast<int>(c.x() - half_u - half_v)), x1 = std::min(r.width - 1, static_cast<int>(c.x() + half_u + half_v));
+  const int y0 = std::max(0, static_cast<int>(c.y() - half_u - half_v)), y1 = std::min(r.height - 1, static_cast<int>(c.y() + half_u + half_v));
+  const int W = x1 - x0 + 1, H = y1 - y0 + 1;
+  auto in_roi = [&](int x, int y) {
+    const Eigen::Vector2d q(x + 0.5, y + 0.5);
+    return std::abs((q - c).dot(u)) <= half_u && std::abs((q - c).dot(v)) <= half_v;
+  };
+  std::vector<double> depths;
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x)
+      if (in_roi(x, y) && std::isfinite(r.depth_at(x, y))) depths.push_back(r.depth_at(x, y));
+  if (depths.size() < 32) return;
+  std::nth_element(depths.begin(), depths.begin() + depths.size() / 4, depths.end());
+  const double reference = depths[depths.size() / 4];  // lids, brow and cheek: the front of the ROI
+  std::vector<char> deep(static_cast<std::size_t>(W) * H, 0);
+  auto at = [&](std::vector<char>& m, int x, int y) -> char& { return m[static_cast<std::size_t>(y - y0) * W + (x - x0)]; };
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x) at(deep, x, y) = in_roi(x, y) && r.depth_at(x, y) > reference + depth_step;
+  // The pocket: grown from the deepest pixel near dlib's eye centre over deep pixels whose depth
+  // changes smoothly (the socket floor); the lids rise by a jump, which stops the growth.
+  int sx = -1, sy = -1;
+  double deepest = -std::numeric_limits<double>::infinity();
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x)
+      if (at(deep, x, y) && (Eigen::Vector2d(x + 0.5, y + 0.5) - c).norm() < 0.4 * w && r.depth_at(x, y) > deepest)
+        deepest = r.depth_at(x, y), sx = x, sy = y;
+  if (sx < 0) return;
+  const double smooth = params.pocket_smoothness * depth_step;
+  std::vector<char> mark(deep.size(), 0);
+  std::vector<std::pair<int, int>> stack{{sx, sy}}, region;
+  at(mark, sx, sy) = 1;
+  while (!stack.empty()) {
+    const auto [x, y] = stack.back();
+    stack.pop_back();
+    region.emplace_back(x, y);
+    for (const auto& [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+      const int nx = x + dx, ny = y + dy;
+      if (nx < x0 || ny < y0 || nx > x1 || ny > y1 || at(mark, nx, ny) || !at(deep, nx, ny)) continue;
+      if (std::abs(r.depth_at(nx, ny) - r.depth_at(x, y)) > smooth) continue;
+      at(mark, nx, ny) = 1, stack.emplace_back(nx, ny);
+    }
+  }
+  double tmin = std::numeric_limits<double>::infinity(), tmax = -tmin;
+  for (const auto& [x, y] : region) {
+    const double t = (Eigen::Vector2d(x + 0.5, y + 0.5) - c).dot(u);
+    tmin = std::min(tmin, t), tmax = std::max(tmax, t);
+  }
+  const double width = tmax - tmin;
+  if (region.size() < 12 || width < 0.5 * w || width > 1.8 * w) return;
+  // Rim point: from a pocket pixel, step along `dir` until the raw deep mask ends.
+  auto rim = [&](Eigen::Vector2d q, const Eigen::Vector2d& dir) {
+    for (int step = 0; step < 6; ++step) {
+      const Eigen::Vector2d n = q + dir;
+      const int nx = static_cast<int>(std::floor(n.x())), ny = static_cast<int>(std::floor(n.y()));
+      if (nx < x0 || ny < y0 || nx > x1 || ny > y1 || !at(deep, nx, ny)) return n;
+      q = n;
+    }
+    return q;
+  };
+  // Corners: mean of the pocket pixels within a pixel of each end, then out to the rim.
+  auto end_point = [&](double t_end, double sign) {
+    Eigen::Vector2d s = Eigen::Vector2d::Zero();
+    int n = 0;
+    for (const auto& [x, y] : region) {
+      const Eigen::Vector2d q(x + 0.5, y + 0.5);
+      if (std::abs((q - c).dot(u) - t_end) <= 1.0) s += q, ++n;
+    }
+    return rim(s / n, sign * u);
+  };
+  // Lid points: the pocket's extreme along ±v in the column at fraction f from corner a.
+  auto lid_point = [&](double f, double sign) {
+    const double t = tmin + f * width;
+    std::optional<Eigen::Vector2d> e;
+    double ext = -std::numeric_limits<double>::infinity();
+    for (const auto& [x, y] : region) {
+      const Eigen::Vector2d q(x + 0.5, y + 0.5);
+      if (std::abs((q - c).dot(u) - t) > 0.75) continue;
+      const double h = sign * (q - c).dot(v);
+      if (h > ext) ext = h, e = q;
+    }
+    return e ? rim(*e, sign * v) : Eigen::Vector2d(c + u * t);
+  };
+  if (std::getenv("FX_DEBUG")) {
+    for (int yy = static_cast<int>(c.y()) - 20; yy <= static_cast<int>(c.y()) + 20; yy += 2) std::fprintf(stderr, "%.1f ", r.depth_at(static_cast<int>(c.x()), yy));
+    std::fprintf(stderr, "\n");
+    for (int xx = static_cast<int>(c.x()) - 40; xx <= static_cast<int>(c.x()) + 40; xx += 3) std::fprintf(stderr, "%.1f ", r.depth_at(xx, static_cast<int>(c.y()) + 4));
+    std::fprintf(stderr, "\n");
+    const Eigen::Vector2d ea = end_point(tmin, -1), eb = end_point(tmax, +1);
+    std::fprintf(stderr, "eye %d: w=%.1f region=%zu width=%.1f ref=%.2f a(%.1f,%.1f)->(%.1f,%.1f) b(%.1f,%.1f)->(%.1f,%.1f)\n", a, w, region.size(), width, reference, pa.x(), pa.y(), ea.x(), ea.y(), pb.x(), pb.y(), eb.x(), eb.y());
+  }
+  d.points.row(a) = end_point(tmin, -1).transpose();
+  d.points.row(b) = end_point(tmax, +1).transpose();
+  d.points.row(up1) = lid_point(1.0 / 3, -1).transpose();
+  d.points.row(up2) = lid_point(2.0 / 3, -1).transpose();
+  d.points.row(lo1) = lid_point(1.0 / 3, +1).transpose();
+  d.points.row(lo2) = lid_point(2.0 / 3, +1).transpose();
+}
 }  // namespace
 
 Eigen::MatrixX2d project_landmarks(const LandmarkSet& set, const Camera& camera) {
@@ -215,13 +359,18 @@ LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
     const Camera cam = face_camera(*frame, yaw, pitch, params.final_size, params);
     Render r = renderer.render(cam);
     result.views.push_back({cam.axes().col(2), cam.axes().col(1), std::nan(""), false});
-    const auto det = model.detect(r.rgb.data(), r.width, r.height, params.min_score - 0.5);
+    auto det = model.detect(r.rgb.data(), r.width, r.height, params.min_score - 0.5);
+    if (det && params.snap_eyes) {
+      const double step = params.opening_depth_iod * frame->iod;
+      snap_eye_to_opening(r, *det, {36, 37, 38, 39, 40, 41}, step, params);
+      snap_eye_to_opening(r, *det, {42, 43, 44, 45, 46, 47}, step, params);
+    }
     if (yaw == 0 && pitch == 0) result.frontal = std::move(r);
     if (!det) continue;
     const Render& used = (yaw == 0 && pitch == 0) ? result.frontal : r;
     result.views.back().score = det->score;
     result.views.back().fused = true;
-    const ViewPoints vp = back_project_points(used, V, F, *det);
+    const ViewPoints vp = back_project_points(used, V, F, *det, params.rim_radius_px, params.opening_depth_iod * frame->iod);
     for (int k = 0; k < 68; ++k)
       if (vp.valid[k]) samples[k].push_back(vp.xyz.row(k).transpose());
   }

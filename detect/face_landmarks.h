@@ -28,6 +28,17 @@ struct LandmarkParams {
   //! deviation) are rejected instead of guessed.
   double max_spread_iod = 0.08;
   bool refine_nose_tip = true;  //!< move the nose tip to the surface extremum along the face axis
+  //! Redraw each eye on the rim of the opening into its socket — a depth pocket at least
+  //! `opening_depth_iod` inter-ocular distances behind the lids — when one of plausible size lies
+  //! within `corner_search` eye widths of dlib's eye.
+  bool snap_eyes = true;
+  //! A point that back-projects into an opening (deeper than `opening_depth_iod` behind the
+  //! nearest surface within this many pixels) moves to that rim instead. 0 turns it off.
+  int rim_radius_px = 4;
+  double opening_depth_iod = 0.06;
+  //! Neighbouring pocket pixels differ in depth by less than this fraction of the pocket depth.
+  double pocket_smoothness = 0.25;
+  double corner_search = 0.35;
 };
 
 struct ViewRecord {

@@ -7,6 +7,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 namespace fx::detect {
 
 void write_overlay_png(const render::Render& r, const std::vector<OverlayPoint>& points, const std::string& path) {
@@ -27,4 +31,24 @@ void write_overlay_png(const render::Render& r, const std::vector<OverlayPoint>&
   write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
 }
 
+}  // namespace fx::detect
+
+namespace fx::detect {
+void write_depth_png(const render::Render& r, const std::string& path) {
+  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+  for (int y = r.height / 4; y < 3 * r.height / 4; ++y)
+    for (int x = r.width / 4; x < 3 * r.width / 4; ++x)
+      if (std::isfinite(r.depth_at(x, y))) lo = std::min(lo, r.depth_at(x, y)), hi = std::max(hi, r.depth_at(x, y));
+  cv::Mat img(r.height, r.width, CV_8UC1, cv::Scalar(0));
+  for (int y = 0; y < r.height; ++y)
+    for (int x = 0; x < r.width; ++x) {
+      const float d = r.depth_at(x, y);
+      if (!std::isfinite(d)) continue;
+      const float t = hi > lo ? (d - lo) / (hi - lo) : 0.f;
+      img.at<unsigned char>(y, x) = static_cast<unsigned char>(255 - std::clamp(t, 0.f, 1.f) * 230);
+    }
+  std::vector<unsigned char> png;
+  if (!cv::imencode(".png", img, png)) throw IoError(path, "PNG encoding failed");
+  write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+}
 }  // namespace fx::detect

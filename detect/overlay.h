@@ -22,3 +22,9 @@ void write_overlay_png(const render::Render& render, const std::vector<OverlayPo
                        const std::string& path);
 
 }  // namespace fx::detect
+
+namespace fx::detect {
+//! Writes the render's depth as an 8-bit PNG (near = bright, background black), normalised to
+//! the depth range of the central half of the image: a quick look at sockets, holes and creases.
+void write_depth_png(const render::Render& render, const std::string& path);
+}  // namespace fx::detect

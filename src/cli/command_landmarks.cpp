@@ -38,8 +38,14 @@ int run_landmarks(const LandmarksOptions& o) {
       const bool semantic = name.rfind("ibug68_", 0) != 0;
       pts.push_back({px.row(i).transpose(), semantic ? name : "", semantic ? Eigen::Vector3i(255, 255, 0) : Eigen::Vector3i(0, 255, 0)});
     }
+    if (!o.reference.empty()) {
+      const LandmarkSet ref = read_landmarks(o.reference, &mesh);
+      const Eigen::MatrixX2d rpx = detect::project_landmarks(ref, r.frontal.camera);
+      for (std::size_t i = 0; i < ref.points.size(); ++i) pts.push_back({rpx.row(i).transpose(), "", Eigen::Vector3i(255, 40, 40)});
+    }
     detect::write_overlay_png(r.frontal, pts, o.overlay);
   }
+  if (!o.depth_png.empty()) detect::write_depth_png(r.frontal, o.depth_png);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!o.quiet) {
     int fused = 0;

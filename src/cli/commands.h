@@ -25,6 +25,8 @@ struct LandmarksOptions {
   std::string mesh;
   std::string out;
   std::string overlay;
+  std::string depth_png;
+  std::string reference;
   std::string backend = "dlib";
   std::string shape_predictor;
   bool no_clean = false;
