@@ -380,7 +380,9 @@ LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
     throw NoFaceError("no face found in " + what + " after " + std::to_string(result.views.size()) +
                       " views (lost in the frontal views)");
 
-  result.face_frame = frame->axes;
+  // Report the head's frame: the eye–mouth frame leans back with the face.
+  const Eigen::Matrix3d lean = Eigen::AngleAxisd(params.frame_pitch_deg * kDeg, frame->axes.col(0)).toRotationMatrix();
+  result.face_frame = lean * frame->axes;
   result.face_center = frame->center;
   result.interocular = frame->iod;
   const Eigen::Vector3d out = frame->axes.col(2);
@@ -418,29 +420,33 @@ LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
     result.landmarks.points.push_back(std::move(l));
   }
 
-  // 4. The nose tip is the surface's extremum along the face axis near the detected point.
+  // 4. The nose tip is the surface's extremum along the face's forward axis near the detected
+  //    point: the centroid of the cap of vertices within `nose_cap_iod` of the top (robust to
+  //    scan noise), put back on the surface.
   if (params.refine_nose_tip) {
+    const Eigen::Vector3d axis =
+        Eigen::AngleAxisd(params.nose_axis_tilt_deg * kDeg, frame->axes.col(0)) * out;
     for (Landmark& l : result.landmarks.points) {
       if (l.name != "nose_tip") continue;
-      const double r2 = std::pow(0.15 * frame->iod, 2);
-      int best_v = -1;
-      double best_h = -std::numeric_limits<double>::infinity();
-      for (int v = 0; v < V.rows(); ++v) {
-        const Eigen::Vector3d p = V.row(v).transpose();
-        if ((p - l.xyz).squaredNorm() > r2) continue;
-        const double h = p.dot(out);
-        if (h > best_h) best_h = h, best_v = v;
-      }
-      if (best_v >= 0) {
-        l.xyz = V.row(best_v).transpose();
-        l.triangle = -1;
-        for (int t = 0; t < F.rows() && l.triangle < 0; ++t)
-          for (int c = 0; c < 3; ++c)
-            if (F(t, c) == best_v) {
-              l.triangle = t;
-              l.barycentric = Eigen::Vector3d::Zero();
-              l.barycentric(c) = 1;
-            }
+      const double r2 = std::pow(params.nose_search_iod * frame->iod, 2);
+      std::vector<int> near;
+      double top = -std::numeric_limits<double>::infinity();
+      for (int v = 0; v < V.rows(); ++v)
+        if ((V.row(v).transpose() - l.xyz).squaredNorm() <= r2) {
+          near.push_back(v);
+          top = std::max(top, V.row(v).dot(axis));
+        }
+      Eigen::Vector3d cap = Eigen::Vector3d::Zero();
+      int n = 0;
+      for (int v : near)
+        if (V.row(v).dot(axis) >= top - params.nose_cap_iod * frame->iod) cap += V.row(v).transpose(), ++n;
+      if (n == 0) continue;
+      cap /= n;
+      const Eigen::Vector3d origin = cap + axis * (0.25 * frame->iod);
+      if (const auto hit = bvh.intersect(origin, -axis, 0, 0.5 * frame->iod)) {
+        l.xyz = origin - axis * hit->t;
+        l.triangle = hit->triangle;
+        l.barycentric = hit->barycentric;
       }
     }
   }

@@ -27,7 +27,16 @@ struct LandmarkParams {
   //! Points whose views disagree by more than this (in inter-ocular distances, median absolute
   //! deviation) are rejected instead of guessed.
   double max_spread_iod = 0.08;
+  //! The frame built from eyes and mouth leans back with the face: on the ICT mean face its
+  //! forward axis points 16° above the head's. `face_frame` is reported turned back by this.
+  double frame_pitch_deg = 16;
   bool refine_nose_tip = true;  //!< move the nose tip to the surface extremum along the face axis
+  //! The eye–mouth frame leans back with the face (16° on the ICT mean face); the tip is the
+  //! extremum along its forward axis tilted down by this much (the ICT tip sits 4–18° from the
+  //! template's forward axis; 6° lands mid-range).
+  double nose_axis_tilt_deg = 10;
+  double nose_search_iod = 0.15;  //!< search radius around dlib's tip
+  double nose_cap_iod = 0.01;     //!< height of the cap averaged at the top
   //! Redraw each eye on the rim of the opening into its socket — a depth pocket at least
   //! `opening_depth_iod` inter-ocular distances behind the lids — when one of plausible size lies
   //! within `corner_search` eye widths of dlib's eye.
@@ -50,7 +59,8 @@ struct ViewRecord {
 
 struct LandmarkResult {
   LandmarkSet landmarks;  //!< up to 68 points (named as ibug_name), in the mesh's frame and units
-  //! Face frame in mesh coordinates: columns subject's left, up, out of the face (unit).
+  //! Head frame in mesh coordinates: columns subject's left, up, out of the face (unit); for the
+  //! ICT template it is close to its own X, Y, Z.
   Eigen::Matrix3d face_frame = Eigen::Matrix3d::Identity();
   Eigen::Vector3d face_center = Eigen::Vector3d::Zero();
   double interocular = 0;  //!< outer eye-corner distance, mesh units

@@ -1,0 +1,1 @@
+facexfer_add_test(detect_tests LABELS "detect" SOURCES detect_test.cpp LIBS facexfer_detect)
