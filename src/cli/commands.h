@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace fx::cli {
 
@@ -39,5 +40,29 @@ int run_landmarks(const LandmarksOptions& o);
 
 //! MESH, or the default template's neutral when MESH is empty (IoError when not found).
 std::string mesh_or_default(const std::string& mesh);
+
+}  // namespace fx::cli
+
+namespace fx::cli {
+
+struct FitOptions {
+  std::string template_dir;
+  std::string target;
+  std::string out;
+  std::string target_landmarks;
+  std::string template_landmarks;
+  std::string projection = "closest";
+  std::vector<int> rbf_levels{-1};  //!< -1: the library default
+  int icp_rounds = -1;
+  double landmark_regularization = -1;
+  bool no_relax = false;
+  bool no_smooth = false;
+  bool quiet = false;
+};
+
+int run_fit(const FitOptions& o);
+
+//! --template DIR, or the default ICT-FaceKit template (IoError when not found).
+std::string template_or_default(const std::string& dir);
 
 }  // namespace fx::cli

@@ -46,6 +46,21 @@ int main(int argc, char** argv) {
   lm_cmd->add_flag("--no-clean", lm.no_clean, "Render the mesh as it is (keep inner pieces)");
   lm_cmd->add_flag("-q,--quiet", lm.quiet, "Print nothing on success");
 
+  fx::cli::FitOptions fit;
+  auto* fit_cmd = app.add_subcommand("fit", "Fit the template onto one target: template topology on the target's surface");
+  fit_cmd->add_option("--template", fit.template_dir, "Template folder (neutral.obj, expressions/; default: ICT-FaceKit)");
+  fit_cmd->add_option("--target", fit.target, "Target mesh (OBJ or PLY)")->required();
+  fit_cmd->add_option("--out", fit.out, "Output folder")->required();
+  fit_cmd->add_option("--target-landmarks", fit.target_landmarks, "Target landmarks (JSON or .pp); default: detect");
+  fit_cmd->add_option("--template-landmarks", fit.template_landmarks, "Template landmarks (vertex ids, JSON or .pp)");
+  fit_cmd->add_option("--projection", fit.projection, "closest (surface point) or vertex (seed paper)")->capture_default_str();
+  fit_cmd->add_option("--rbf-levels", fit.rbf_levels, "Dense RBF centres per level (0 for none)")->delimiter(',');
+  fit_cmd->add_option("--icp-rounds", fit.icp_rounds, "Dense ICP rounds refining the similarity");
+  fit_cmd->add_option("--landmark-regularization", fit.landmark_regularization, "Landmark RBF regularisation (inter-ocular distances)");
+  fit_cmd->add_flag("--no-relax", fit.no_relax, "Skip fold relaxation");
+  fit_cmd->add_flag("--no-smooth", fit.no_smooth, "Skip bilateral-normal smoothing");
+  fit_cmd->add_flag("-q,--quiet", fit.quiet, "Print nothing on success");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -57,6 +72,7 @@ int main(int argc, char** argv) {
     if (*info_cmd) return fx::cli::run_info(info);
     if (*clean_cmd) return fx::cli::run_clean(clean);
     if (*lm_cmd) return fx::cli::run_landmarks(lm);
+    if (*fit_cmd) return fx::cli::run_fit(fit);
   } catch (const fx::ParseError& e) {
     std::cerr << "facexfer: error: " << e.what() << "\n";
     return fx::cli::kInvalidInput;

@@ -15,12 +15,20 @@ add_library(facexfer_core STATIC
   geometry/adjacency.cpp
   geometry/boundary_loops.cpp
   geometry/triangle_bvh.cpp
+  geometry/closest_point.cpp
   clean/weld_vertices.cpp
   clean/degenerate_triangles.cpp
   clean/connected_components.cpp
   clean/inner_pieces.cpp
   clean/clean_mesh.cpp
+  deform/similarity.cpp
+  deform/rbf_warp.cpp
+  deform/project_to_surface.cpp
+  deform/laplacian.cpp
+  deform/relax_folds.cpp
+  deform/bilateral_smoothing.cpp
 )
 target_include_directories(facexfer_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 find_package(nlohmann_json 3 REQUIRED)
-target_link_libraries(facexfer_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json facexfer_warnings)
+find_package(nanoflann REQUIRED)
+target_link_libraries(facexfer_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json nanoflann::nanoflann facexfer_warnings)

@@ -1,0 +1,6 @@
+# facexfer_fit: template fitting. The only target that sees Ceres.
+find_package(Ceres REQUIRED)
+
+add_library(facexfer_fit STATIC refine_similarity.cpp fit_template.cpp)
+target_include_directories(facexfer_fit PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(facexfer_fit PUBLIC facexfer_core PRIVATE Ceres::ceres facexfer_warnings)

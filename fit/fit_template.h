@@ -1,0 +1,80 @@
+// facexfer — fit a template mesh onto a target surface of any topology.
+#pragma once
+
+#include "core/deform/bilateral_smoothing.h"
+#include "core/deform/project_to_surface.h"
+#include "core/deform/rbf_warp.h"
+#include "core/deform/relax_folds.h"
+#include "core/deform/similarity.h"
+#include "core/landmarks.h"
+#include "fit/refine_similarity.h"
+
+#include <Eigen/Core>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace fx::fit {
+
+struct FitParams {
+  //! Dense closest-point rounds that refine the landmark similarity (ICP with a robust loss).
+  int similarity_icp_rounds = 3;
+  int icp_samples = 1500;  //!< template skin points used per ICP round
+  //! Landmark RBF: regularisation in inter-ocular distances (landmarks carry detector noise).
+  double landmark_regularization_iod = 0.02;
+  //! Coarse-to-fine dense RBF levels: centres per level (farthest-point samples of the skin).
+  std::vector<int> rbf_levels = {150, 500, 1500};
+  int iterations_per_level = 2;
+  //! Dense correspondence gate: farthest accepted closest point per level, in inter-ocular
+  //! distances, shrinking from the first level to the last.
+  double gate_first_iod = 0.25;
+  double gate_last_iod = 0.06;
+  double dense_regularization_iod = 0.01;
+  ProjectionParams projection;       //!< max_distance is set from `projection_gate_iod`
+  double projection_gate_iod = 0.1;  //!< farthest a skin vertex may be snapped
+  bool relax = true;
+  RelaxParams relax_params;
+  bool smooth = true;
+  BilateralParams smoothing;
+};
+
+struct FitInput {
+  const Eigen::MatrixX3d* template_V = nullptr;  //!< template neutral, #V by 3
+  const Eigen::MatrixX3i* template_F = nullptr;  //!< its triangles
+  const std::vector<char>* skin = nullptr;       //!< #V: vertices that lie on the outer skin
+  const LandmarkSet* template_landmarks = nullptr;
+  const Eigen::MatrixX3d* target_V = nullptr;    //!< target surface (cleaned)
+  const Eigen::MatrixX3i* target_F = nullptr;
+  const LandmarkSet* target_landmarks = nullptr;
+};
+
+struct StageTime {
+  std::string stage;
+  double seconds = 0;
+};
+
+struct FitResult {
+  Eigen::MatrixX3d V;              //!< template topology, target frame and units
+  Similarity similarity;           //!< template → target
+  SimilarityFitResult similarity_fit;
+  std::vector<std::pair<std::string, double>> landmark_residuals;  //!< after the fit, target units
+  int landmark_pairs = 0;
+  int snapped = 0;                 //!< skin vertices on the target
+  int unsnapped = 0;               //!< skin vertices that followed the warp (no trustworthy target)
+  int folded_before_relax = 0;
+  int folded_after = 0;
+  double mean_distance = 0;        //!< skin vertices to the target surface, target units
+  double max_distance = 0;
+  double interocular = 0;          //!< target units (scaled template landmarks 36–45)
+  std::vector<StageTime> timings;
+};
+
+//! The whole fit: landmark similarity (Umeyama, Ceres refinement, robust ICP), landmark RBF and
+//! coarse-to-fine dense RBF warp, projection of skin vertices onto the target (closest point with
+//! normal compatibility; others follow the warp by harmonic interpolation), fold relaxation and
+//! bilateral-normal smoothing with re-projection. Inner (non-skin) vertices follow the warp.
+//! Throws InvalidInputError for fewer than 4 landmark pairs.
+FitResult fit_template(const FitInput& in, const FitParams& params = {});
+
+}  // namespace fx::fit

@@ -1,0 +1,56 @@
+// facexfer CLI — `fit`: one target, template topology out.
+#include "cli/commands.h"
+#include "cli/exit_codes.h"
+#include "core/errors.h"
+#include "core/io/data_paths.h"
+#include "detect/dlib_face_model.h"
+#include "pipeline/fit_target.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+namespace fx::cli {
+
+std::string template_or_default(const std::string& dir) {
+  if (!dir.empty()) return dir;
+  if (auto t = find_default_template()) return t->string();
+  throw IoError("../shared/data/ict-facekit/template",
+                "no --template given and the default ICT-FaceKit template was not found (set FACEXFER_DATA)");
+}
+
+int run_fit(const FitOptions& o) {
+  const std::string dir = template_or_default(o.template_dir);
+  if (o.projection != "closest" && o.projection != "vertex")
+    throw InvalidInputError("--projection " + o.projection + ": use 'closest' or 'vertex'");
+  const pipeline::FaceTemplate tmpl =
+      pipeline::load_template(dir, {.load_expressions = false, .landmarks_file = o.template_landmarks});
+  std::unique_ptr<detect::DlibFaceModel> model;
+  if (o.target_landmarks.empty()) model = std::make_unique<detect::DlibFaceModel>();
+  pipeline::FitTargetParams params;
+  params.fit.relax = !o.no_relax;
+  params.fit.smooth = !o.no_smooth;
+  if (o.rbf_levels != std::vector<int>{-1}) {
+    params.fit.rbf_levels.clear();
+    for (int n : o.rbf_levels)
+      if (n > 0) params.fit.rbf_levels.push_back(n);
+  }
+  if (o.icp_rounds >= 0) params.fit.similarity_icp_rounds = o.icp_rounds;
+  if (o.landmark_regularization >= 0) params.fit.landmark_regularization_iod = o.landmark_regularization;
+  if (o.projection == "vertex") params.fit.projection.mode = ProjectionMode::NearestVertex;
+  pipeline::TargetJob job;
+  job.name = std::filesystem::path(o.target).stem().string();
+  job.target = o.target;
+  job.landmarks = o.target_landmarks;
+  job.out_dir = o.out;
+  const pipeline::FitTargetResult r = pipeline::fit_target(tmpl, job, model.get(), params);
+  if (!o.quiet)
+    std::printf("%s: %d landmark pairs (%s), surface distance mean %.4g max %.4g, folds %d -> %d, %d skin vertices "
+                "followed the warp, %.2f s -> %s\n",
+                o.target.c_str(), r.fit.landmark_pairs, r.landmarks_source.c_str(), r.fit.mean_distance,
+                r.fit.max_distance, r.fit.folded_before_relax, r.fit.folded_after, r.fit.unsnapped, r.seconds,
+                o.out.c_str());
+  return kOk;
+}
+
+}  // namespace fx::cli

@@ -1,0 +1,76 @@
+#include "core/deform/project_to_surface.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+namespace fx {
+
+std::vector<char> border_triangles(const Eigen::MatrixX3i& F) {
+  std::unordered_map<std::uint64_t, int> uses;
+  uses.reserve(F.rows() * 3);
+  auto key = [](int a, int b) { return (std::uint64_t(std::min(a, b)) << 32) | std::uint32_t(std::max(a, b)); };
+  for (Eigen::Index t = 0; t < F.rows(); ++t)
+    for (int k = 0; k < 3; ++k) ++uses[key(F(t, k), F(t, (k + 1) % 3))];
+  std::vector<char> border(F.rows(), 0);
+  for (Eigen::Index t = 0; t < F.rows(); ++t)
+    for (int k = 0; k < 3; ++k)
+      if (uses[key(F(t, k), F(t, (k + 1) % 3))] == 1) border[t] = 1;
+  return border;
+}
+
+ProjectionResult project_to_surface(const Eigen::MatrixX3d& V, const Eigen::MatrixX3d& normals,
+                                    const std::vector<char>& movable, const SurfaceIndex& target,
+                                    const Eigen::MatrixX3d& target_face_normals,
+                                    const std::vector<char>& border, const ProjectionParams& params) {
+  ProjectionResult r;
+  r.V = V;
+  r.snapped.assign(V.rows(), 0);
+  r.triangle.assign(V.rows(), -1);
+  const Eigen::MatrixX3d& TV = target.V();
+  const Eigen::MatrixX3i& TF = target.F();
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    if (!movable[v]) continue;
+    const Eigen::Vector3d p = V.row(v).transpose(), n = normals.row(v).transpose();
+    ClosestPoint c = params.mode == ProjectionMode::NearestVertex ? target.closest_vertex(p) : target.closest(p);
+    if (c.triangle < 0 || c.distance > params.max_distance) {
+      ++r.rejected_far;
+      continue;
+    }
+    auto compatible = [&](int t) { return target_face_normals.row(t).dot(n) >= params.min_normal_dot; };
+    if (!compatible(c.triangle)) {
+      // The nearest compatible surface within reach (the other lip, the other lid, ...).
+      ClosestPoint best;
+      best.distance = std::numeric_limits<double>::infinity();
+      if (params.mode == ProjectionMode::ClosestPoint) {
+        for (int t : target.triangles_near(p, params.max_distance)) {
+          if (!compatible(t)) continue;
+          ClosestPoint q = closest_point_on_triangle(p, TV.row(TF(t, 0)), TV.row(TF(t, 1)), TV.row(TF(t, 2)));
+          q.triangle = t;
+          if (q.distance < best.distance) best = q;
+        }
+      }
+      if (best.triangle < 0 || best.distance > params.max_distance) {
+        ++r.rejected_normal;
+        continue;
+      }
+      c = best;
+    }
+    if (params.reject_border && border[c.triangle] && c.distance > 0) {
+      // On a border triangle, only accept when the vertex sits over the surface (the offset runs
+      // along the normal), not beside the border edge.
+      const Eigen::Vector3d off = p - c.point;
+      if (std::abs(off.dot(target_face_normals.row(c.triangle).transpose())) < 0.95 * off.norm()) {
+        ++r.rejected_border;
+        continue;
+      }
+    }
+    r.V.row(v) = c.point.transpose();
+    r.snapped[v] = 1;
+    r.triangle[v] = c.triangle;
+    ++r.snapped_count;
+  }
+  return r;
+}
+
+}  // namespace fx

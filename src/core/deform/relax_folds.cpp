@@ -1,0 +1,81 @@
+#include "core/deform/relax_folds.h"
+
+#include "core/geometry/adjacency.h"
+#include "core/geometry/measures.h"
+
+#include <Eigen/Geometry>
+
+namespace fx {
+
+std::vector<int> folded_triangles(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
+                                  const Eigen::MatrixX3d& reference_normals, const std::vector<char>& checked) {
+  std::vector<int> out;
+  for (Eigen::Index t = 0; t < F.rows(); ++t) {
+    if (!checked[t]) continue;
+    const Eigen::Vector3d a = V.row(F(t, 0)), b = V.row(F(t, 1)), c = V.row(F(t, 2));
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    const double scale = std::max({(b - a).squaredNorm(), (c - a).squaredNorm(), (c - b).squaredNorm()});
+    if (n.norm() <= 1e-12 * scale || n.dot(reference_normals.row(t).transpose()) < 0) out.push_back(static_cast<int>(t));
+  }
+  return out;
+}
+
+RelaxResult relax_folds(const Eigen::MatrixX3d& V0, const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& rest,
+                        const Eigen::MatrixX3d& reference_normals,
+                        const std::vector<char>& checked, const std::vector<char>& movable,
+                        const std::vector<char>& snapped, const SurfaceIndex* target, const RelaxParams& params) {
+  RelaxResult r;
+  r.V = V0;
+  const int n = static_cast<int>(V0.rows());
+  const Adjacency vv = vertex_vertex_adjacency(F, n);
+  std::vector<int> folds = folded_triangles(r.V, F, reference_normals, checked);
+  r.folded_before = static_cast<int>(folds.size());
+  std::vector<char> held = snapped;  // vertices kept on the target
+
+  int rings = 1;
+  for (int it = 0; it < params.max_iterations && !folds.empty(); ++it) {
+    r.iterations = it + 1;
+    if (it > 0 && it % params.grow_every == 0) ++rings;
+    // Folds the target surface itself forces (closest points out of order along a crease) cannot
+    // be undone on it: after half the rounds, their corners are let off the surface.
+    if (it == params.max_iterations / 2)
+      for (int t : folds)
+        for (int k = 0; k < 3; ++k) held[F(t, k)] = 0;
+    // The region: vertices of folded triangles and `rings` rings around them.
+    std::vector<char> active(n, 0);
+    std::vector<int> frontier;
+    for (int t : folds)
+      for (int k = 0; k < 3; ++k)
+        if (!active[F(t, k)]) active[F(t, k)] = 1, frontier.push_back(F(t, k));
+    for (int ring = 0; ring < rings; ++ring) {
+      std::vector<int> next;
+      for (int v : frontier)
+        for (int w : vv[v])
+          if (!active[w]) active[w] = 1, next.push_back(w);
+      frontier = std::move(next);
+    }
+    const Eigen::MatrixX3d normals = vertex_normals(r.V, F);
+    Eigen::MatrixX3d next = r.V;
+    for (int v = 0; v < n; ++v) {
+      if (!active[v] || !movable[v] || vv[v].empty()) continue;
+      Eigen::Vector3d c = Eigen::Vector3d::Zero(), rest_c = Eigen::Vector3d::Zero();
+      for (int w : vv[v]) c += r.V.row(w).transpose(), rest_c += rest.row(w).transpose();
+      c /= static_cast<double>(vv[v].size());
+      rest_c /= static_cast<double>(vv[v].size());
+      c += rest.row(v).transpose() - rest_c;  // the rest shape's Laplacian coordinate
+      Eigen::Vector3d d = params.step * (c - r.V.row(v).transpose());
+      const Eigen::Vector3d nv = normals.row(v).transpose();
+      // Tangential for vertices held on the target (they will be re-projected anyway); free
+      // vertices take the full Laplacian step, which also irons out folds across the normal.
+      if (held[v] && nv.squaredNorm() > 0) d -= nv * nv.dot(d);
+      next.row(v) += d.transpose();
+      if (held[v] && target) next.row(v) = target->closest(next.row(v).transpose()).point.transpose();
+    }
+    r.V = std::move(next);
+    folds = folded_triangles(r.V, F, reference_normals, checked);
+  }
+  r.folded_after = static_cast<int>(folds.size());
+  return r;
+}
+
+}  // namespace fx

@@ -1,0 +1,41 @@
+// facexfer — find and remove folded-over triangles (seed paper, Fig. 7: relaxation).
+#pragma once
+
+#include "core/geometry/closest_point.h"
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace fx {
+
+//! Triangles (with checked[t]) whose normal points against `reference_normals` (dot < 0) or
+//! whose area collapsed (below 1e-12 of the reference area scale): turned over by the fit.
+std::vector<int> folded_triangles(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
+                                  const Eigen::MatrixX3d& reference_normals, const std::vector<char>& checked);
+
+struct RelaxParams {
+  int max_iterations = 200;  //!< rounds of relaxation
+  double step = 0.5;         //!< fraction of the way to the neighbours' centroid per round
+  //! Grow the relaxed region by one ring every this many rounds that leave folds.
+  int grow_every = 10;
+};
+
+struct RelaxResult {
+  Eigen::MatrixX3d V;
+  int folded_before = 0;
+  int folded_after = 0;
+  int iterations = 0;
+};
+
+//! Relaxes the neighbourhoods of folded triangles towards the local shape of `rest` (a fold-free
+//! mesh of the same topology, e.g. the warped template): each movable vertex moves towards its
+//! neighbours' centroid plus its Laplacian coordinate in `rest` (so the template's own spacing is
+//! kept, not a uniform one), tangentially and back onto `target` for vertices with snapped[v],
+//! until no checked triangle is folded or the rounds run out.
+RelaxResult relax_folds(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& rest,
+                        const Eigen::MatrixX3d& reference_normals,
+                        const std::vector<char>& checked, const std::vector<char>& movable,
+                        const std::vector<char>& snapped, const SurfaceIndex* target, const RelaxParams& params = {});
+
+}  // namespace fx

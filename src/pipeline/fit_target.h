@@ -1,0 +1,39 @@
+// facexfer — one target through the pipeline: read, clean, landmarks, fit, write.
+#pragma once
+
+#include "fit/fit_template.h"
+#include "pipeline/face_template.h"
+
+#include <string>
+
+namespace fx::detect {
+class DlibFaceModel;
+}
+
+namespace fx::pipeline {
+
+struct TargetJob {
+  std::string name;             //!< output sub-folder name
+  std::string target;           //!< mesh file
+  std::string landmarks;        //!< optional landmark file (JSON, .pp); empty: detect
+  std::string out_dir;          //!< where neutral.obj, landmarks.json, report.json go
+};
+
+struct FitTargetParams {
+  fit::FitParams fit;
+  bool write_report = true;
+};
+
+struct FitTargetResult {
+  fit::FitResult fit;
+  std::string landmarks_source;  //!< "auto" or the file
+  double seconds = 0;
+};
+
+//! Runs the pipeline for one target and writes `out_dir/neutral.obj` (template topology, vertex
+//! order, faces, UVs, groups; target frame and units), `landmarks.json` and `report.json`
+//! (atomically; the folder is created). `model` is needed only when the job has no landmarks.
+FitTargetResult fit_target(const FaceTemplate& tmpl, const TargetJob& job, const detect::DlibFaceModel* model,
+                           const FitTargetParams& params = {});
+
+}  // namespace fx::pipeline
