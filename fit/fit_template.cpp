@@ -63,8 +63,12 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
   // Landmark pairs by name.
   std::vector<std::string> names;
   std::vector<Eigen::Vector3d> a, b;
-  for (const Landmark& t : in.target_landmarks->points)
+  for (const Landmark& t : in.target_landmarks->points) {
+    const auto k = ibug_index(t.name);
+    if (params.ignore_jaw_contour && k && *k <= 16) continue;
+    if (t.confidence >= 0 && t.confidence < params.min_landmark_confidence) continue;
     if (const Landmark* s = in.template_landmarks->find(t.name)) names.push_back(t.name), a.push_back(s->xyz), b.push_back(t.xyz);
+  }
   r.landmark_pairs = static_cast<int>(names.size());
   if (names.size() < 4)
     throw InvalidInputError("fit: only " + std::to_string(names.size()) + " landmark pairs shared by template and target (need 4)");

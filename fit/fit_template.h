@@ -18,10 +18,16 @@
 namespace fx::fit {
 
 struct FitParams {
+  //! Detected iBUG jaw-line points (0–16) follow the 2D silhouette, not a fixed place on the
+  //! skin: with automatic landmarks leave them out of the fit (they stay in landmarks.json).
+  bool ignore_jaw_contour = false;
+  //! Landmarks below this confidence (when known) are left out.
+  double min_landmark_confidence = 0.0;
   //! Dense closest-point rounds that refine the landmark similarity (ICP with a robust loss).
   int similarity_icp_rounds = 3;
   int icp_samples = 1500;  //!< template skin points used per ICP round
-  //! Landmark RBF: regularisation in inter-ocular distances (landmarks carry detector noise).
+  //! Landmark RBF: smoothing in inter-ocular distances. Manual landmarks are near exact (small
+  //! value); detected ones carry a few millimetres of noise and should only guide (≈ 0.5).
   double landmark_regularization_iod = 0.02;
   //! Coarse-to-fine dense RBF levels: centres per level (farthest-point samples of the skin).
   std::vector<int> rbf_levels = {150, 500, 1500};

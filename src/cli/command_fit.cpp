@@ -23,10 +23,13 @@ int run_fit(const FitOptions& o) {
   const std::string dir = template_or_default(o.template_dir);
   if (o.projection != "closest" && o.projection != "vertex")
     throw InvalidInputError("--projection " + o.projection + ": use 'closest' or 'vertex'");
-  const pipeline::FaceTemplate tmpl =
+  pipeline::FaceTemplate tmpl =
       pipeline::load_template(dir, {.load_expressions = false, .landmarks_file = o.template_landmarks});
   std::unique_ptr<detect::DlibFaceModel> model;
-  if (o.target_landmarks.empty()) model = std::make_unique<detect::DlibFaceModel>();
+  if (o.target_landmarks.empty()) {
+    model = std::make_unique<detect::DlibFaceModel>();
+    pipeline::detect_template_landmarks(tmpl, *model);
+  }
   pipeline::FitTargetParams params;
   params.fit.relax = !o.no_relax;
   params.fit.smooth = !o.no_smooth;
@@ -36,7 +39,8 @@ int run_fit(const FitOptions& o) {
       if (n > 0) params.fit.rbf_levels.push_back(n);
   }
   if (o.icp_rounds >= 0) params.fit.similarity_icp_rounds = o.icp_rounds;
-  if (o.landmark_regularization >= 0) params.fit.landmark_regularization_iod = o.landmark_regularization;
+  if (o.landmark_regularization >= 0)
+    params.fit.landmark_regularization_iod = params.auto_landmark_regularization_iod = o.landmark_regularization;
   if (o.projection == "vertex") params.fit.projection.mode = ProjectionMode::NearestVertex;
   pipeline::TargetJob job;
   job.name = std::filesystem::path(o.target).stem().string();

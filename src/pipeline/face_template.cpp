@@ -4,6 +4,7 @@
 #include "core/errors.h"
 #include "core/io/landmark_io.h"
 #include "core/io/mesh_io.h"
+#include "detect/face_landmarks.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -63,6 +64,14 @@ FaceTemplate load_template(const std::string& dir, const TemplateParams& params)
   t.landmarks = read_landmarks(lm, &t.neutral);
   t.landmarks_source = lm;
   return t;
+}
+
+void detect_template_landmarks(FaceTemplate& tmpl, const detect::DlibFaceModel& model) {
+  const CleanResult skin = clean_mesh(tmpl.neutral, {.weld = false}, tmpl.dir);
+  detect::LandmarkResult r = detect::detect_landmarks(skin.mesh.V, skin.mesh.F, model, {}, tmpl.dir + "/neutral");
+  for (Landmark& l : r.landmarks.points)
+    if (l.triangle >= 0) l.triangle = skin.triangle_origin[l.triangle];
+  tmpl.auto_landmarks = std::move(r.landmarks);
 }
 
 }  // namespace fx::pipeline

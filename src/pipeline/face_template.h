@@ -22,13 +22,28 @@ struct FaceTemplate {
   std::vector<std::string> expression_names;  //!< file stems, sorted
   std::vector<Mesh> expressions;              //!< same topology as `neutral`
   std::vector<char> skin;                     //!< per vertex: on the outer skin (what gets fitted)
-  LandmarkSet landmarks;
+  LandmarkSet landmarks;          //!< given (vertex ids / file): pair with manual target landmarks
   std::string landmarks_source;
+  //! Detected on the template's skin like a target's (triangle ids refer to `neutral.F`): pair
+  //! with automatic target landmarks, so the detector's systematic offsets on untextured renders
+  //! (brows, eye and mouth contours) cancel out. Empty until detect_template_landmarks().
+  LandmarkSet auto_landmarks;
 };
 
 //! Loads `dir/neutral.(obj|ply)` and `dir/expressions/*.(obj|ply)`. Every expression must have
 //! the neutral's vertex count and faces: InvalidInputError naming the file otherwise. Throws
 //! InvalidInputError when no template landmarks are found (pass landmarks_file).
 FaceTemplate load_template(const std::string& dir, const TemplateParams& params = {});
+
+}  // namespace fx::pipeline
+
+namespace fx::detect {
+class DlibFaceModel;
+}
+
+namespace fx::pipeline {
+
+//! Fills `tmpl.auto_landmarks` by running the automatic detector on the template's skin.
+void detect_template_landmarks(FaceTemplate& tmpl, const detect::DlibFaceModel& model);
 
 }  // namespace fx::pipeline

@@ -44,11 +44,18 @@ FitTargetResult fit_target(const FaceTemplate& tmpl, const TargetJob& job, const
   in.template_V = &tmpl.neutral.V;
   in.template_F = &tmpl.neutral.F;
   in.skin = &tmpl.skin;
-  in.template_landmarks = &tmpl.landmarks;
+  // Pair like with like: detected target landmarks with the template's detected ones.
+  const bool automatic = result.landmarks_source == "auto" && !tmpl.auto_landmarks.points.empty();
+  in.template_landmarks = automatic ? &tmpl.auto_landmarks : &tmpl.landmarks;
   in.target_V = &cleaned.mesh.V;
   in.target_F = &cleaned.mesh.F;
   in.target_landmarks = &landmarks;
-  result.fit = fit::fit_template(in, params.fit);
+  fit::FitParams fp = params.fit;
+  if (automatic) {
+    fp.ignore_jaw_contour = true;
+    fp.landmark_regularization_iod = params.auto_landmark_regularization_iod;
+  }
+  result.fit = fit::fit_template(in, fp);
 
   std::filesystem::create_directories(job.out_dir);
   Mesh out = tmpl.neutral;

@@ -20,7 +20,10 @@ struct TargetJob {
 };
 
 struct FitTargetParams {
-  fit::FitParams fit;
+  fit::FitParams fit;  //!< as given for manual landmarks; adjusted for detected ones (below)
+  //! With detected landmarks: the landmark RBF's smoothing (inter-ocular distances) and no jaw
+  //! line. Measured on ict-dev: 0.5 gives 2.7 mm mean fit error against 3.0 for 0.02.
+  double auto_landmark_regularization_iod = 0.5;
   bool write_report = true;
 };
 

@@ -39,7 +39,11 @@ RbfWarp fit_rbf(const Eigen::MatrixX3d& centers, const Eigen::MatrixX3d& D, cons
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n + m, n + m);
   for (Eigen::Index i = 0; i < n; ++i) {
     for (Eigen::Index j = i + 1; j < n; ++j) A(i, j) = A(j, i) = kernel(params, (centers.row(i) - centers.row(j)).norm());
-    A(i, i) = kernel(params, 0) + params.regularization;
+    // Smoothing splines add λ times the Green's function's sign: the biharmonic Green's function
+    // in 3D is −r/(8π), so for φ(r) = r the term enters negatively (keeping the system definite
+    // on the polynomial-free subspace); r³ and the Gaussian are conditionally positive definite.
+    const double sign = params.kernel == RbfKernel::Linear ? -1.0 : 1.0;
+    A(i, i) = kernel(params, 0) + sign * params.regularization;
   }
   if (m) {
     A.block(0, n, n, 3) = centers;
