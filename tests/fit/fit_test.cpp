@@ -1,0 +1,104 @@
+#include "core/errors.h"
+#include "core/geometry/closest_point.h"
+#include "core/geometry/measures.h"
+#include "fit/fit_template.h"
+#include "fit/refine_similarity.h"
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <random>
+
+namespace fx::fit {
+namespace {
+
+Similarity known() {
+  Similarity s;
+  s.scale = 10.0;
+  s.R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, -0.5).normalized()).toRotationMatrix();
+  s.t = Eigen::Vector3d(3, -40, 250);
+  return s;
+}
+
+TEST(RefineSimilarity, RecoversAKnownTransformFromAPerturbedStart) {
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-5, 5);
+  Eigen::MatrixX3d P(40, 3);
+  for (int i = 0; i < 40; ++i) P.row(i) << u(rng), u(rng), u(rng);
+  const Similarity truth = known();
+  Similarity start = truth;
+  start.scale *= 1.1;
+  start.R = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()).toRotationMatrix() * start.R;
+  start.t += Eigen::Vector3d(2, 1, -3);
+  const SimilarityFitResult r = refine_similarity(P, truth.apply(P), start);
+  EXPECT_NEAR(r.similarity.scale, truth.scale, 1e-9);
+  EXPECT_LT((r.similarity.R - truth.R).norm(), 1e-9);
+  EXPECT_LT((r.similarity.t - truth.t).norm(), 1e-7);
+  EXPECT_LT(r.residuals.maxCoeff(), 1e-7);
+  EXPECT_LT(r.final_cost, r.initial_cost);
+}
+
+TEST(RefineSimilarity, HuberLossResistsOutliers) {
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> u(-5, 5);
+  Eigen::MatrixX3d P(50, 3);
+  for (int i = 0; i < 50; ++i) P.row(i) << u(rng), u(rng), u(rng);
+  const Similarity truth = known();
+  Eigen::MatrixX3d Q = truth.apply(P);
+  for (int i = 0; i < 8; ++i) Q.row(i) += Eigen::RowVector3d(30, -20, 25);  // 16 % gross outliers
+  const Similarity start = umeyama_similarity(P, Q);
+  const auto plain = refine_similarity(P, Q, start);
+  const auto robust = refine_similarity(P, Q, start, Eigen::VectorXd(), {.huber_scale = 0.5});
+  EXPECT_LT(std::abs(robust.similarity.scale - truth.scale), 0.2 * std::abs(plain.similarity.scale - truth.scale));
+  EXPECT_LT((robust.similarity.t - truth.t).norm(), (plain.similarity.t - truth.t).norm());
+}
+
+// A template sphere (its "landmarks" a few vertices) fitted onto a differently tessellated,
+// scaled, rotated, moved and bulged target: the result lies on the target, keeps the template's
+// topology and has no folded triangle.
+TEST(FitTemplate, LandsOnADifferentTopologyTargetWithoutFolds) {
+  const Mesh tmpl = test::sphere_mesh(1.0, 3);
+  Mesh target = test::sphere_mesh(1.0, 4);
+  // A smooth bulge (an identity change) then a similarity (pose and unit).
+  auto bulge = [](const Eigen::Vector3d& p) { return Eigen::Vector3d(p * (1.0 + 0.15 * std::exp(-4 * (p - Eigen::Vector3d(0, 0, 1)).squaredNorm()))); };
+  const Similarity S = known();
+  for (int v = 0; v < target.vertex_count(); ++v) target.V.row(v) = S.apply(bulge(target.V.row(v).transpose())).transpose();
+  LandmarkSet tl, gl;
+  for (int k : {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11}) {  // the 12 icosahedron corners, in both meshes
+    const Eigen::Vector3d p = tmpl.V.row(k).transpose();
+    tl.points.push_back({"p" + std::to_string(k), p, -1, Eigen::Vector3d::Zero(), -1});
+    gl.points.push_back({"p" + std::to_string(k), S.apply(bulge(p)), -1, Eigen::Vector3d::Zero(), -1});
+  }
+  const std::vector<char> skin(tmpl.vertex_count(), 1);
+  FitInput in{&tmpl.V, &tmpl.F, &skin, &tl, &target.V, &target.F, &gl};
+  const FitResult r = fit_template(in);
+  ASSERT_EQ(r.V.rows(), tmpl.V.rows());
+  EXPECT_NEAR(r.similarity.scale, S.scale, 0.05 * S.scale);
+  EXPECT_EQ(r.folded_after, 0);
+  const SurfaceIndex index(target.V, target.F);
+  double worst = 0;
+  for (int v = 0; v < r.V.rows(); ++v) worst = std::max(worst, index.closest(r.V.row(v).transpose()).distance);
+  EXPECT_LT(worst, 1e-6 * S.scale);
+  EXPECT_EQ(r.snapped, tmpl.vertex_count());
+  // Each vertex lands near where the known deformation takes it (the fit slides a little).
+  double err = 0;
+  for (int v = 0; v < r.V.rows(); ++v) err += (r.V.row(v).transpose() - S.apply(bulge(tmpl.V.row(v).transpose()))).norm();
+  EXPECT_LT(err / r.V.rows(), 0.02 * S.scale);
+}
+
+TEST(FitTemplate, NeedsFourLandmarkPairs) {
+  const Mesh s = test::sphere_mesh(1.0, 2);
+  LandmarkSet a, b;
+  for (int k = 0; k < 3; ++k) {
+    a.points.push_back({"p" + std::to_string(k), s.V.row(k).transpose(), -1, Eigen::Vector3d::Zero(), -1});
+    b.points.push_back(a.points.back());
+  }
+  const std::vector<char> skin(s.vertex_count(), 1);
+  FitInput in{&s.V, &s.F, &skin, &a, &s.V, &s.F, &b};
+  EXPECT_THROW(fit_template(in), InvalidInputError);
+}
+
+}  // namespace
+}  // namespace fx::fit
