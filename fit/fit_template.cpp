@@ -116,9 +116,14 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
 
   // 2. Landmark RBF on the similarity-placed template.
   Eigen::MatrixX3d X = S.apply(TV);
-  {
+  if (params.landmark_rbf) {
     const Eigen::MatrixX3d c = S.apply(LA);
-    const RbfWarp w = fit_rbf(c, LB - c, {.regularization = params.landmark_regularization_iod * iod});
+    const bool gaussian = params.landmark_kernel == RbfKernel::Gaussian;
+    const RbfWarp w = fit_rbf(c, LB - c,
+                              {.kernel = params.landmark_kernel,
+                               .regularization = params.landmark_regularization_iod * (gaussian ? 1.0 : iod),
+                               .gaussian_width = params.landmark_gaussian_width_iod * iod,
+                               .affine = !gaussian});
     X += w.displacement(X);
   }
   timer.lap("rbf_landmarks");

@@ -26,9 +26,18 @@ struct FitParams {
   //! Dense closest-point rounds that refine the landmark similarity (ICP with a robust loss).
   int similarity_icp_rounds = 3;
   int icp_samples = 1500;  //!< template skin points used per ICP round
+  //! Warp the template by an RBF through the landmark pairs. Off for detected landmarks: their
+  //! few millimetres of inconsistent noise bend the template more than they help (measured on
+  //! ict-dev: 1.93 mm mean fit error without, 2.10–3.2 mm with).
+  bool landmark_rbf = true;
   //! Landmark RBF: smoothing in inter-ocular distances. Manual landmarks are near exact (small
   //! value); detected ones carry a few millimetres of noise and should only guide (≈ 0.5).
   double landmark_regularization_iod = 0.02;
+  //! Kernel of the landmark RBF. Linear (biharmonic, with affine part) extrapolates the face's
+  //! displacements across the head; Gaussian (width in inter-ocular distances, no affine part)
+  //! keeps them local, leaving regions far from landmarks to the similarity and dense steps.
+  RbfKernel landmark_kernel = RbfKernel::Linear;
+  double landmark_gaussian_width_iod = 0.8;
   //! Coarse-to-fine dense RBF levels: centres per level (farthest-point samples of the skin).
   std::vector<int> rbf_levels = {150, 500, 1500};
   int iterations_per_level = 2;

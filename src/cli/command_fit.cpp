@@ -41,6 +41,10 @@ int run_fit(const FitOptions& o) {
   if (o.icp_rounds >= 0) params.fit.similarity_icp_rounds = o.icp_rounds;
   if (o.landmark_regularization >= 0)
     params.fit.landmark_regularization_iod = params.auto_landmark_regularization_iod = o.landmark_regularization;
+  if (o.landmark_regularization >= 0 || !o.landmark_kernel.empty()) params.auto_landmark_rbf = true;
+  if (o.landmark_kernel == "gaussian") params.fit.landmark_kernel = params.auto_landmark_kernel = RbfKernel::Gaussian;
+  else if (o.landmark_kernel == "linear") params.fit.landmark_kernel = params.auto_landmark_kernel = RbfKernel::Linear;
+  else if (!o.landmark_kernel.empty()) throw InvalidInputError("--landmark-kernel " + o.landmark_kernel + ": use linear or gaussian");
   if (o.projection == "vertex") params.fit.projection.mode = ProjectionMode::NearestVertex;
   pipeline::TargetJob job;
   job.name = std::filesystem::path(o.target).stem().string();

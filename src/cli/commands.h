@@ -55,6 +55,7 @@ struct FitOptions {
   std::vector<int> rbf_levels{-1};  //!< -1: the library default
   int icp_rounds = -1;
   double landmark_regularization = -1;
+  std::string landmark_kernel;
   bool no_relax = false;
   bool no_smooth = false;
   bool quiet = false;

@@ -54,6 +54,8 @@ FitTargetResult fit_target(const FaceTemplate& tmpl, const TargetJob& job, const
   if (automatic) {
     fp.ignore_jaw_contour = true;
     fp.landmark_regularization_iod = params.auto_landmark_regularization_iod;
+    fp.landmark_kernel = params.auto_landmark_kernel;
+    fp.landmark_rbf = params.auto_landmark_rbf;
   }
   result.fit = fit::fit_template(in, fp);
 

@@ -21,9 +21,11 @@ struct TargetJob {
 
 struct FitTargetParams {
   fit::FitParams fit;  //!< as given for manual landmarks; adjusted for detected ones (below)
-  //! With detected landmarks: the landmark RBF's smoothing (inter-ocular distances) and no jaw
-  //! line. Measured on ict-dev: 0.5 gives 2.7 mm mean fit error against 3.0 for 0.02.
+  //! With detected landmarks: no landmark RBF (similarity only, then the dense steps) and no jaw
+  //! line. The kernel and smoothing apply when `auto_landmark_rbf` is switched back on.
+  bool auto_landmark_rbf = false;
   double auto_landmark_regularization_iod = 0.5;
+  RbfKernel auto_landmark_kernel = RbfKernel::Gaussian;
   bool write_report = true;
 };
 
