@@ -66,6 +66,7 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
   for (const Landmark& t : in.target_landmarks->points) {
     const auto k = ibug_index(t.name);
     if (params.ignore_jaw_contour && k && *k <= 16) continue;
+    if (params.ignore_brows && k && *k >= 17 && *k <= 26) continue;
     if (t.confidence >= 0 && t.confidence < params.min_landmark_confidence) continue;
     if (const Landmark* s = in.template_landmarks->find(t.name)) names.push_back(t.name), a.push_back(s->xyz), b.push_back(t.xyz);
   }

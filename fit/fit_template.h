@@ -21,6 +21,9 @@ struct FitParams {
   //! Detected iBUG jaw-line points (0–16) follow the 2D silhouette, not a fixed place on the
   //! skin: with automatic landmarks leave them out of the fit (they stay in landmarks.json).
   bool ignore_jaw_contour = false;
+  //! Also leave out the brows (iBUG 17–26): on untextured renders the detector has little to
+  //! see there and their place varies with the brow ridge.
+  bool ignore_brows = false;
   //! Landmarks below this confidence (when known) are left out.
   double min_landmark_confidence = 0.0;
   //! Dense closest-point rounds that refine the landmark similarity (ICP with a robust loss).
@@ -39,7 +42,7 @@ struct FitParams {
   RbfKernel landmark_kernel = RbfKernel::Linear;
   double landmark_gaussian_width_iod = 0.8;
   //! Coarse-to-fine dense RBF levels: centres per level (farthest-point samples of the skin).
-  std::vector<int> rbf_levels = {150, 500, 1500};
+  std::vector<int> rbf_levels = {100, 300, 1000};
   int iterations_per_level = 2;
   //! Dense correspondence gate: farthest accepted closest point per level, in inter-ocular
   //! distances, shrinking from the first level to the last.

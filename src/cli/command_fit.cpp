@@ -42,6 +42,7 @@ int run_fit(const FitOptions& o) {
   if (o.landmark_regularization >= 0)
     params.fit.landmark_regularization_iod = params.auto_landmark_regularization_iod = o.landmark_regularization;
   if (o.landmark_regularization >= 0 || !o.landmark_kernel.empty()) params.auto_landmark_rbf = true;
+  if (o.no_brows) params.fit.ignore_brows = params.auto_ignore_brows = true;
   if (o.landmark_kernel == "gaussian") params.fit.landmark_kernel = params.auto_landmark_kernel = RbfKernel::Gaussian;
   else if (o.landmark_kernel == "linear") params.fit.landmark_kernel = params.auto_landmark_kernel = RbfKernel::Linear;
   else if (!o.landmark_kernel.empty()) throw InvalidInputError("--landmark-kernel " + o.landmark_kernel + ": use linear or gaussian");

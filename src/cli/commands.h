@@ -56,6 +56,7 @@ struct FitOptions {
   int icp_rounds = -1;
   double landmark_regularization = -1;
   std::string landmark_kernel;
+  bool no_brows = false;
   bool no_relax = false;
   bool no_smooth = false;
   bool quiet = false;

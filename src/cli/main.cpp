@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
   fit_cmd->add_option("--icp-rounds", fit.icp_rounds, "Dense ICP rounds refining the similarity");
   fit_cmd->add_option("--landmark-regularization", fit.landmark_regularization, "Landmark RBF regularisation (inter-ocular distances)");
   fit_cmd->add_option("--landmark-kernel", fit.landmark_kernel, "Landmark RBF kernel: linear or gaussian");
+  fit_cmd->add_flag("--no-brows", fit.no_brows, "Leave the brow landmarks (iBUG 17-26) out of the fit");
   fit_cmd->add_flag("--no-relax", fit.no_relax, "Skip fold relaxation");
   fit_cmd->add_flag("--no-smooth", fit.no_smooth, "Skip bilateral-normal smoothing");
   fit_cmd->add_flag("-q,--quiet", fit.quiet, "Print nothing on success");

@@ -56,6 +56,7 @@ FitTargetResult fit_target(const FaceTemplate& tmpl, const TargetJob& job, const
     fp.landmark_regularization_iod = params.auto_landmark_regularization_iod;
     fp.landmark_kernel = params.auto_landmark_kernel;
     fp.landmark_rbf = params.auto_landmark_rbf;
+    fp.ignore_brows = params.auto_ignore_brows;
   }
   result.fit = fit::fit_template(in, fp);
 

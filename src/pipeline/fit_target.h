@@ -24,6 +24,7 @@ struct FitTargetParams {
   //! With detected landmarks: no landmark RBF (similarity only, then the dense steps) and no jaw
   //! line. The kernel and smoothing apply when `auto_landmark_rbf` is switched back on.
   bool auto_landmark_rbf = false;
+  bool auto_ignore_brows = false;
   double auto_landmark_regularization_iod = 0.5;
   RbfKernel auto_landmark_kernel = RbfKernel::Gaussian;
   bool write_report = true;
