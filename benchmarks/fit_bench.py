@@ -7,6 +7,9 @@ usage: fit_bench.py [--bench DIR] [--template DIR] [--out DIR] [--binary PATH] [
 import argparse, json, os, subprocess, sys, time
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_common import name_of, read_obj_vertices  # noqa: E402
+
 CONFIGS = [
     # name, uses ground-truth landmarks, extra fit arguments
     ('seed method, 68 true landmarks, nearest target vertex', True,
@@ -18,16 +21,7 @@ CONFIGS = [
     ('full, automatic landmarks', False, []),
 ]
 
-def read_obj_vertices(path):
-    V = []
-    with open(path) as f:
-        for line in f:
-            if line.startswith('v '):
-                V.append([float(x) for x in line.split()[1:4]])
-    return np.array(V)
 
-NAMED = {36: 'right_eye_outer', 39: 'right_eye_inner', 42: 'left_eye_inner', 45: 'left_eye_outer', 30: 'nose_tip',
-         33: 'subnasale', 48: 'right_mouth_corner', 54: 'left_mouth_corner', 8: 'chin'}
 
 def main():
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -46,7 +40,7 @@ def main():
         cj = json.load(open(os.path.join(a.bench, c, 'case.json')))
         G = read_obj_vertices(os.path.join(a.bench, c, 'gt_neutral.obj'))
         L = cj['landmarks68_template_vertices']
-        json.dump({'landmarks': {NAMED.get(k, 'ibug68_%02d' % k): list(G[L[k]]) for k in range(68)}},
+        json.dump({'landmarks': {name_of(k): list(G[L[k]]) for k in range(68)}},
                   open(os.path.join(gt_dir, c + '.json'), 'w'))
     rows = []
     for i, (name, gt, extra) in enumerate(CONFIGS):

@@ -8,22 +8,11 @@ usage: landmarks_bench.py [--bench DIR] [--template DIR] [--out DIR] [--binary P
 import argparse, json, os, subprocess, sys, time
 import numpy as np
 
-NAMED = [('right_eye_outer', 36), ('right_eye_inner', 39), ('left_eye_inner', 42), ('left_eye_outer', 45),
-         ('nose_tip', 30), ('subnasale', 33), ('right_mouth_corner', 48), ('left_mouth_corner', 54), ('chin', 8)]
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_common import NAMED, name_of, read_obj_vertices  # noqa: E402
 
-def read_obj_vertices(path):
-    V = []
-    with open(path) as f:
-        for line in f:
-            if line.startswith('v '):
-                V.append([float(x) for x in line.split()[1:4]])
-    return np.array(V)
 
-def name_of(k):
-    for n, i in NAMED:
-        if i == k:
-            return n
-    return 'ibug68_%02d' % k
+
 
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
