@@ -8,14 +8,16 @@
 namespace fx {
 
 std::vector<int> folded_triangles(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
-                                  const Eigen::MatrixX3d& reference_normals, const std::vector<char>& checked) {
+                                  const Eigen::MatrixX3d& reference_normals, const std::vector<char>& checked,
+                                  double min_dot) {
   std::vector<int> out;
   for (Eigen::Index t = 0; t < F.rows(); ++t) {
     if (!checked[t]) continue;
     const Eigen::Vector3d a = V.row(F(t, 0)), b = V.row(F(t, 1)), c = V.row(F(t, 2));
     const Eigen::Vector3d n = (b - a).cross(c - a);
     const double scale = std::max({(b - a).squaredNorm(), (c - a).squaredNorm(), (c - b).squaredNorm()});
-    if (n.norm() <= 1e-12 * scale || n.dot(reference_normals.row(t).transpose()) < 0) out.push_back(static_cast<int>(t));
+    const double len = n.norm();
+    if (len <= 1e-12 * scale || n.dot(reference_normals.row(t).transpose()) < min_dot * len) out.push_back(static_cast<int>(t));
   }
   return out;
 }
@@ -28,19 +30,28 @@ RelaxResult relax_folds(const Eigen::MatrixX3d& V0, const Eigen::MatrixX3i& F, c
   r.V = V0;
   const int n = static_cast<int>(V0.rows());
   const Adjacency vv = vertex_vertex_adjacency(F, n);
-  std::vector<int> folds = folded_triangles(r.V, F, reference_normals, checked);
-  r.folded_before = static_cast<int>(folds.size());
+  std::vector<int> folds = folded_triangles(r.V, F, reference_normals, checked, params.min_dot);
+  r.folded_before = static_cast<int>(folded_triangles(r.V, F, reference_normals, checked).size());
   std::vector<char> held = snapped;  // vertices kept on the target
 
   int rings = 1;
   for (int it = 0; it < params.max_iterations && !folds.empty(); ++it) {
     r.iterations = it + 1;
     if (it > 0 && it % params.grow_every == 0) ++rings;
-    // Folds the target surface itself forces (closest points out of order along a crease) cannot
-    // be undone on it: after half the rounds, their corners are let off the surface.
-    if (it == params.max_iterations / 2)
+    // Folds the target surface itself forces (closest points out of order along a lid or lip
+    // crease) cannot be undone on it: after a third of the rounds their corners, after two
+    // thirds also the ring around them, are let off the surface to take the rest shape.
+    if (it == params.max_iterations / 3 || it == 2 * params.max_iterations / 3) {
+      std::vector<int> release;
       for (int t : folds)
-        for (int k = 0; k < 3; ++k) held[F(t, k)] = 0;
+        for (int k = 0; k < 3; ++k) release.push_back(F(t, k));
+      if (it == 2 * params.max_iterations / 3) {
+        const std::size_t corners = release.size();
+        for (std::size_t i = 0; i < corners; ++i)
+          for (int w : vv[release[i]]) release.push_back(w);
+      }
+      for (int v : release) held[v] = 0;
+    }
     // The region: vertices of folded triangles and `rings` rings around them.
     std::vector<char> active(n, 0);
     std::vector<int> frontier;
@@ -72,9 +83,9 @@ RelaxResult relax_folds(const Eigen::MatrixX3d& V0, const Eigen::MatrixX3i& F, c
       if (held[v] && target) next.row(v) = target->closest(next.row(v).transpose()).point.transpose();
     }
     r.V = std::move(next);
-    folds = folded_triangles(r.V, F, reference_normals, checked);
+    folds = folded_triangles(r.V, F, reference_normals, checked, params.min_dot);
   }
-  r.folded_after = static_cast<int>(folds.size());
+  r.folded_after = static_cast<int>(folded_triangles(r.V, F, reference_normals, checked).size());
   return r;
 }
 

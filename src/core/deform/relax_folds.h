@@ -9,16 +9,21 @@
 
 namespace fx {
 
-//! Triangles (with checked[t]) whose normal points against `reference_normals` (dot < 0) or
-//! whose area collapsed (below 1e-12 of the reference area scale): turned over by the fit.
+//! Triangles (with checked[t]) whose unit normal makes a dot product below `min_dot` with
+//! `reference_normals` (0: turned over; a small positive value also catches triangles stood on
+//! edge) or whose area collapsed (below 1e-12 of their squared edge length).
 std::vector<int> folded_triangles(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
-                                  const Eigen::MatrixX3d& reference_normals, const std::vector<char>& checked);
+                                  const Eigen::MatrixX3d& reference_normals, const std::vector<char>& checked,
+                                  double min_dot = 0.0);
 
 struct RelaxParams {
   int max_iterations = 200;  //!< rounds of relaxation
   double step = 0.5;         //!< fraction of the way to the neighbours' centroid per round
   //! Grow the relaxed region by one ring every this many rounds that leave folds.
   int grow_every = 10;
+  //! Relax triangles whose normal is more than acos(min_dot) from the reference, not only those
+  //! turned over: thin lid and lip triangles stood on edge flip at the next nudge (≈ 80°).
+  double min_dot = 0.17;
 };
 
 struct RelaxResult {
