@@ -12,4 +12,12 @@ namespace fx {
 //! Cholesky solve). Unknown rows with no path to a known one get zero. Rows are #V values.
 Eigen::MatrixX3d harmonic_fill(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& values, const std::vector<char>& known);
 
+//! Laplacian editing (Sorkine et al., "Laplacian Surface Editing", SGP 2004, with the uniform
+//! Laplacian): solves for the rows where `known` is false so that every unknown vertex's offset
+//! from its neighbours' centroid equals the one it has in `rest`; known rows stay fixed. With a
+//! fold-free `rest` this rebuilds a region in the rest's local shape. harmonic_fill is the case
+//! rest = 0.
+Eigen::MatrixX3d laplacian_edit(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& values, const std::vector<char>& known,
+                                const Eigen::MatrixX3d& rest);
+
 }  // namespace fx

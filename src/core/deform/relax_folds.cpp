@@ -1,5 +1,6 @@
 #include "core/deform/relax_folds.h"
 
+#include "core/deform/laplacian.h"
 #include "core/geometry/adjacency.h"
 #include "core/geometry/measures.h"
 
@@ -83,6 +84,24 @@ RelaxResult relax_folds(const Eigen::MatrixX3d& V0, const Eigen::MatrixX3i& F, c
       if (held[v] && target) next.row(v) = target->closest(next.row(v).transpose()).point.transpose();
     }
     r.V = std::move(next);
+    folds = folded_triangles(r.V, F, reference_normals, checked, params.min_dot);
+  }
+  // What the local rounds could not undo: rebuild growing regions around the folds in the rest
+  // shape's local form with one sparse solve each (their border stays where it is).
+  for (int ring = 1; ring <= params.solve_rings && !folds.empty(); ++ring) {
+    std::vector<char> known(n, 1);
+    std::vector<int> frontier;
+    for (int t : folds)
+      for (int k = 0; k < 3; ++k)
+        if (movable[F(t, k)] && known[F(t, k)]) known[F(t, k)] = 0, frontier.push_back(F(t, k));
+    for (int g = 0; g < ring; ++g) {
+      std::vector<int> next;
+      for (int v : frontier)
+        for (int w : vv[v])
+          if (movable[w] && known[w]) known[w] = 0, next.push_back(w);
+      frontier = std::move(next);
+    }
+    r.V = laplacian_edit(F, r.V, known, rest);
     folds = folded_triangles(r.V, F, reference_normals, checked, params.min_dot);
   }
   r.folded_after = static_cast<int>(folded_triangles(r.V, F, reference_normals, checked).size());
