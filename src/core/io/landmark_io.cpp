@@ -84,8 +84,8 @@ std::string attribute(const std::string& tag, const std::string& key) {
 
 }  // namespace
 
-LandmarkSet read_landmarks_json(const std::string& path) {
-  const json doc = parse_json(path);
+namespace {
+LandmarkSet coordinates_from(const json& doc, const std::string& path) {
   LandmarkSet set;
   for (const auto& [name, value] : landmark_object(doc, path).items()) {
     Landmark l;
@@ -105,6 +105,9 @@ LandmarkSet read_landmarks_json(const std::string& path) {
   if (set.points.empty()) throw ParseError(path, "no landmarks in the file", std::nullopt);
   return set;
 }
+}  // namespace
+
+LandmarkSet read_landmarks_json(const std::string& path) { return coordinates_from(parse_json(path), path); }
 
 void write_landmarks_json(const LandmarkSet& set, const std::string& path) {
   json pts = json::object();
@@ -147,8 +150,8 @@ LandmarkSet read_picked_points(const std::string& path) {
   return set;
 }
 
-LandmarkSet read_vertex_landmarks(const std::string& path, const Mesh& mesh) {
-  const json doc = parse_json(path);
+namespace {
+LandmarkSet vertices_from(const json& doc, const std::string& path, const Mesh& mesh) {
   LandmarkSet set;
   if (doc.contains("idx_to_landmark_verts")) {
     const json& ids = doc["idx_to_landmark_verts"];
@@ -166,6 +169,11 @@ LandmarkSet read_vertex_landmarks(const std::string& path, const Mesh& mesh) {
   }
   return set;
 }
+}  // namespace
+
+LandmarkSet read_vertex_landmarks(const std::string& path, const Mesh& mesh) {
+  return vertices_from(parse_json(path), path, mesh);
+}
 
 LandmarkSet read_landmarks(const std::string& path, const Mesh* mesh) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -174,9 +182,9 @@ LandmarkSet read_landmarks(const std::string& path, const Mesh* mesh) {
   const json doc = parse_json(path);
   if (is_vertex_file(doc)) {
     if (!mesh) throw InvalidInputError(path + ": landmarks given as vertex ids need their mesh");
-    return read_vertex_landmarks(path, *mesh);
+    return vertices_from(doc, path, *mesh);
   }
-  return read_landmarks_json(path);
+  return coordinates_from(doc, path);
 }
 
 }  // namespace fx
