@@ -18,6 +18,7 @@ CONFIGS = [
      ['--rbf-levels', '0', '--icp-rounds', '0', '--landmark-regularization', '0', '--no-relax', '--no-smooth']),
     ('+ dense RBF + ICP, 68 true landmarks', True, ['--no-relax', '--no-smooth']),
     ('+ relaxation + smoothing (full), 68 true landmarks', True, []),
+    ('full, 9 manual landmarks (manual_landmarks.pp)', 'pp', []),
     ('full, automatic landmarks', False, []),
 ]
 
@@ -52,7 +53,9 @@ def main():
             cj = json.load(open(os.path.join(a.bench, c, 'case.json')))
             args = [a.binary, 'fit', '--template', a.template, '--target', os.path.join(a.bench, c, cj['target']),
                     '--out', os.path.join(out, c), '-q'] + extra
-            if gt:
+            if gt == 'pp':
+                args += ['--target-landmarks', os.path.join(a.bench, c, 'manual_landmarks.pp')]
+            elif gt:
                 args += ['--target-landmarks', os.path.join(gt_dir, c + '.json')]
             t0 = time.time()
             p = subprocess.run(args, capture_output=True, text=True)

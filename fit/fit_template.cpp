@@ -119,10 +119,13 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
   Eigen::MatrixX3d X = S.apply(TV);
   if (params.landmark_rbf) {
     const Eigen::MatrixX3d c = S.apply(LA);
-    const bool gaussian = params.landmark_kernel == RbfKernel::Gaussian;
+    const bool sparse = static_cast<int>(names.size()) < params.sparse_landmark_count;
+    const RbfKernel kernel = sparse ? RbfKernel::Gaussian : params.landmark_kernel;
+    const bool gaussian = kernel == RbfKernel::Gaussian;
+    const double lambda = sparse ? params.sparse_landmark_regularization_iod : params.landmark_regularization_iod;
     const RbfWarp w = fit_rbf(c, LB - c,
-                              {.kernel = params.landmark_kernel,
-                               .regularization = params.landmark_regularization_iod * (gaussian ? 1.0 : iod),
+                              {.kernel = kernel,
+                               .regularization = lambda * (gaussian ? 1.0 : iod),
                                .gaussian_width = params.landmark_gaussian_width_iod * iod,
                                .affine = !gaussian});
     X += w.displacement(X);

@@ -41,6 +41,12 @@ struct FitParams {
   //! keeps them local, leaving regions far from landmarks to the similarity and dense steps.
   RbfKernel landmark_kernel = RbfKernel::Linear;
   double landmark_gaussian_width_iod = 0.8;
+  //! With fewer landmark pairs than this (e.g. the 9 named points a person picks), a biharmonic
+  //! warp extrapolates their small errors across the head: use the local Gaussian kernel with
+  //! `sparse_landmark_regularization_iod` instead. Measured on ict-dev with the 9 manual points:
+  //! 1.73 mm mean fit error against 2.30 mm for the linear kernel.
+  int sparse_landmark_count = 20;
+  double sparse_landmark_regularization_iod = 0.5;
   //! Coarse-to-fine dense RBF levels: centres per level (farthest-point samples of the skin).
   std::vector<int> rbf_levels = {100, 300, 1000};
   int iterations_per_level = 2;
