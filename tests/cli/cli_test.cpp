@@ -1,4 +1,5 @@
 // Runs the facexfer binary as a user would: exit codes, messages, nothing written on failure.
+#include "core/mesh.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
@@ -96,6 +97,33 @@ TEST(Cli, MissingFileIsIoError) {
   const CommandResult r = run("info /nonexistent/head.obj");
   EXPECT_EQ(r.code, 4);
   EXPECT_NE(r.out.find("/nonexistent/head.obj"), std::string::npos);
+}
+
+TEST(Cli, LandmarksOnAFacelessMeshSayNoFaceAndWriteNothing) {
+  test::TempDir dir;
+  const Mesh sphere = test::sphere_mesh(3.0, 3);
+  std::string obj;
+  for (int v = 0; v < sphere.vertex_count(); ++v)
+    obj += "v " + std::to_string(sphere.V(v, 0)) + " " + std::to_string(sphere.V(v, 1)) + " " + std::to_string(sphere.V(v, 2)) + "\n";
+  for (int t = 0; t < sphere.triangle_count(); ++t)
+    obj += "f " + std::to_string(sphere.F(t, 0) + 1) + " " + std::to_string(sphere.F(t, 1) + 1) + " " + std::to_string(sphere.F(t, 2) + 1) + "\n";
+  test::write_text(dir.file("ball.obj"), obj);
+  const CommandResult r = run("landmarks " + dir.file("ball.obj") + " -o " + dir.file("l.json") + " --overlay " + dir.file("o.png"));
+  EXPECT_EQ(r.code, 5) << r.out;
+  EXPECT_NE(r.out.find("no face found in " + dir.file("ball.obj") + " after"), std::string::npos) << r.out;
+  EXPECT_EQ(file_count(dir.path()), 1);
+}
+
+TEST(Cli, FitRejectsABrokenTargetAndWritesNothing) {
+  const auto shared = test::shared_dir();
+  if (shared.empty()) return;
+  test::TempDir dir;
+  test::write_text(dir.file("broken.ply"), "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n");
+  const CommandResult r = run("fit --target " + dir.file("broken.ply") + " --out " + dir.file("out") + " --target-landmarks " +
+                              (shared / "bench/ict-dev/ict-01-scan-cm/manual_landmarks.pp").string());
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("broken.ply"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir.file("out")));
 }
 
 TEST(Cli, InfoOnDefaultTemplate) {
