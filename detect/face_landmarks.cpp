@@ -420,35 +420,40 @@ LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
     result.landmarks.points.push_back(std::move(l));
   }
 
-  // 4. The nose tip is the surface's extremum along the face's forward axis near the detected
-  //    point: the centroid of the cap of vertices within `nose_cap_iod` of the top (robust to
-  //    scan noise), put back on the surface.
-  if (params.refine_nose_tip) {
-    const Eigen::Vector3d axis =
-        Eigen::AngleAxisd(params.nose_axis_tilt_deg * kDeg, frame->axes.col(0)) * out;
-    for (Landmark& l : result.landmarks.points) {
-      if (l.name != "nose_tip") continue;
-      const double r2 = std::pow(params.nose_search_iod * frame->iod, 2);
-      std::vector<int> near;
-      double top = -std::numeric_limits<double>::infinity();
-      for (int v = 0; v < V.rows(); ++v)
-        if ((V.row(v).transpose() - l.xyz).squaredNorm() <= r2) {
-          near.push_back(v);
-          top = std::max(top, V.row(v).dot(axis));
-        }
-      Eigen::Vector3d cap = Eigen::Vector3d::Zero();
-      int n = 0;
-      for (int v : near)
-        if (V.row(v).dot(axis) >= top - params.nose_cap_iod * frame->iod) cap += V.row(v).transpose(), ++n;
-      if (n == 0) continue;
-      cap /= n;
-      const Eigen::Vector3d origin = cap + axis * (0.25 * frame->iod);
-      if (const auto hit = bvh.intersect(origin, -axis, 0, 0.5 * frame->iod)) {
-        l.xyz = origin - axis * hit->t;
-        l.triangle = hit->triangle;
-        l.barycentric = hit->barycentric;
-      }
+  // 4. Points that are extrema of the surface: the centroid of the cap of vertices within
+  //    `nose_cap_iod` of the top along `axis`, near the detected point (and, with a band, near
+  //    the face's mid-plane), put back on the surface. Robust to scan noise. (The chin as the
+  //    mid-line extremum 45° between down and forward was tried: 4.0 mm mean against dlib's 3.6 —
+  //    the head frame is not known well enough for so steep a surface.)
+  auto snap_to_extremum = [&](Landmark& l, const Eigen::Vector3d& axis, double search_iod, double band_iod) {
+    const double r2 = std::pow(search_iod * frame->iod, 2);
+    const Eigen::Vector3d left = frame->axes.col(0);
+    std::vector<int> near;
+    double top = -std::numeric_limits<double>::infinity();
+    for (int v = 0; v < V.rows(); ++v) {
+      const Eigen::Vector3d p = V.row(v).transpose();
+      if ((p - l.xyz).squaredNorm() > r2) continue;
+      if (band_iod > 0 && std::abs((p - l.xyz).dot(left)) > band_iod * frame->iod) continue;
+      near.push_back(v);
+      top = std::max(top, p.dot(axis));
     }
+    Eigen::Vector3d cap = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (int v : near)
+      if (V.row(v).dot(axis) >= top - params.nose_cap_iod * frame->iod) cap += V.row(v).transpose(), ++n;
+    if (n == 0) return;
+    cap /= n;
+    const Eigen::Vector3d origin = cap + axis * (0.25 * frame->iod);
+    if (const auto hit = bvh.intersect(origin, -axis, 0, 0.5 * frame->iod)) {
+      l.xyz = origin - axis * hit->t;
+      l.triangle = hit->triangle;
+      l.barycentric = hit->barycentric;
+    }
+  };
+  for (Landmark& l : result.landmarks.points) {
+    if (l.name == "nose_tip" && params.refine_nose_tip)
+      snap_to_extremum(l, Eigen::AngleAxisd(params.nose_axis_tilt_deg * kDeg, frame->axes.col(0)) * out,
+                       params.nose_search_iod, 0.0);
   }
   return result;
 }

@@ -36,7 +36,7 @@ struct LandmarkParams {
   //! template's forward axis; 6° lands mid-range).
   double nose_axis_tilt_deg = 10;
   double nose_search_iod = 0.15;  //!< search radius around dlib's tip
-  double nose_cap_iod = 0.01;     //!< height of the cap averaged at the top
+  double nose_cap_iod = 0.01;     //!< height of the cap averaged at the top (all extrema)
   //! Redraw each eye on the rim of the opening into its socket — a depth pocket at least
   //! `opening_depth_iod` inter-ocular distances behind the lids — when one of plausible size lies
   //! within `corner_search` eye widths of dlib's eye.
