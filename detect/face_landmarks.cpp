@@ -276,8 +276,23 @@ void snap_eye_to_opening(const Render& r, FaceDetection2D& d, std::array<int, 6>
     const Eigen::Vector2d ea = end_point(tmin, -1), eb = end_point(tmax, +1);
     std::fprintf(stderr, "eye %d: w=%.1f region=%zu width=%.1f ref=%.2f a(%.1f,%.1f)->(%.1f,%.1f) b(%.1f,%.1f)->(%.1f,%.1f)\n", a, w, region.size(), width, reference, pa.x(), pa.y(), ea.x(), ea.y(), pb.x(), pb.y(), eb.x(), eb.y());
   }
-  d.points.row(a) = end_point(tmin, -1).transpose();
-  d.points.row(b) = end_point(tmax, +1).transpose();
+  // The pocket tapers into a slit at each end; the lids meet where it is still a fraction of its
+  // full height (the slit's tail would put the corner a few pixels too far out).
+  const int bins = static_cast<int>(std::ceil(width)) + 1;
+  std::vector<double> lo(bins, std::numeric_limits<double>::infinity()), hi(bins, -std::numeric_limits<double>::infinity());
+  for (const auto& [x, y] : region) {
+    const Eigen::Vector2d q(x + 0.5, y + 0.5);
+    const int bin = std::clamp(static_cast<int>((q - c).dot(u) - tmin), 0, bins - 1);
+    lo[bin] = std::min(lo[bin], (q - c).dot(v));
+    hi[bin] = std::max(hi[bin], (q - c).dot(v));
+  }
+  double tallest = 0;
+  for (int i = 0; i < bins; ++i) tallest = std::max(tallest, hi[i] - lo[i]);
+  int first = 0, last = bins - 1;
+  while (first < last && hi[first] - lo[first] < params.corner_height_fraction * tallest) ++first;
+  while (last > first && hi[last] - lo[last] < params.corner_height_fraction * tallest) --last;
+  d.points.row(a) = end_point(tmin + first, -1).transpose();
+  d.points.row(b) = end_point(tmin + last, +1).transpose();
   d.points.row(up1) = lid_point(1.0 / 3, -1).transpose();
   d.points.row(up2) = lid_point(2.0 / 3, -1).transpose();
   d.points.row(lo1) = lid_point(1.0 / 3, +1).transpose();

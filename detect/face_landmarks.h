@@ -47,6 +47,8 @@ struct LandmarkParams {
   double opening_depth_iod = 0.06;
   //! Neighbouring pocket pixels differ in depth by less than this fraction of the pocket depth.
   double pocket_smoothness = 0.25;
+  //! An eye corner is where the pocket is still this fraction of its tallest height.
+  double corner_height_fraction = 0.25;
   double corner_search = 0.35;
 };
 
