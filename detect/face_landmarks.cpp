@@ -403,6 +403,17 @@ LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
   const Eigen::Vector3d out = frame->axes.col(2);
   const TriangleBvh bvh(V, F);
   const int min_views = fused_views >= 3 ? 2 : 1;
+  // Puts `l` on the surface where a ray from a quarter inter-ocular distance above `p` down
+  // `axis` first meets it; false (l unchanged) when it meets nothing within half that distance.
+  auto drop_onto_surface = [&](Landmark& l, const Eigen::Vector3d& p, const Eigen::Vector3d& axis) {
+    const Eigen::Vector3d origin = p + axis * (0.25 * frame->iod);
+    const auto hit = bvh.intersect(origin, -axis, 0, 0.5 * frame->iod);
+    if (!hit) return false;
+    l.xyz = origin - axis * hit->t;
+    l.triangle = hit->triangle;
+    l.barycentric = hit->barycentric;
+    return true;
+  };
   for (int k = 0; k < 68; ++k) {
     if (static_cast<int>(samples[k].size()) < min_views) {
       ++result.rejected;
@@ -420,13 +431,7 @@ LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
     l.name = ibug_name(k);
     l.confidence = std::exp(-spread / (0.02 * frame->iod));
     // Back onto the surface along the face axis (the median of surface points is a hair off it).
-    const Eigen::Vector3d origin = m + out * (0.25 * frame->iod);
-    const auto hit = bvh.intersect(origin, -out, 0, 0.5 * frame->iod);
-    if (hit) {
-      l.triangle = hit->triangle;
-      l.barycentric = hit->barycentric;
-      l.xyz = origin - out * hit->t;
-    } else {
+    if (!drop_onto_surface(l, m, out)) {
       // Silhouette points (jaw line) seen edge-on: keep the nearest view sample, on the surface.
       l.xyz = *std::min_element(samples[k].begin(), samples[k].end(), [&](const auto& a, const auto& b) {
         return (a - m).norm() < (b - m).norm();
@@ -458,12 +463,7 @@ LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
       if (V.row(v).dot(axis) >= top - params.nose_cap_iod * frame->iod) cap += V.row(v).transpose(), ++n;
     if (n == 0) return;
     cap /= n;
-    const Eigen::Vector3d origin = cap + axis * (0.25 * frame->iod);
-    if (const auto hit = bvh.intersect(origin, -axis, 0, 0.5 * frame->iod)) {
-      l.xyz = origin - axis * hit->t;
-      l.triangle = hit->triangle;
-      l.barycentric = hit->barycentric;
-    }
+    drop_onto_surface(l, cap, axis);
   };
   for (Landmark& l : result.landmarks.points) {
     if (l.name == "nose_tip" && params.refine_nose_tip)

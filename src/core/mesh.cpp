@@ -25,15 +25,6 @@ void triangulate_polygons(Mesh& mesh) {
   }
 }
 
-int triangle_corner(const Mesh& mesh, int t, int k) {
-  assert(!mesh.polygons.empty() && k >= 0 && k < 3);
-  const int p = mesh.triangle_polygon[t];
-  int first = t;
-  while (first > 0 && mesh.triangle_polygon[first - 1] == p) --first;
-  const int c0 = mesh.polygons.offsets[p];
-  return k == 0 ? c0 : c0 + (t - first) + k;
-}
-
 namespace {
 [[noreturn]] void fail(const std::string& what, const std::string& problem) {
   throw InvalidInputError(what + ": " + problem);

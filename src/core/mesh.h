@@ -64,9 +64,6 @@ struct Mesh {
 //! most tools do for convex quads). Polygons with fewer than 3 corners are an invariant violation.
 void triangulate_polygons(Mesh& mesh);
 
-//! Corner index (into `polygons.vertices`) of corner k (0..2) of triangle t. Requires polygons.
-int triangle_corner(const Mesh& mesh, int t, int k);
-
 //! Checks the invariants above and that every index is in range; throws InvalidInputError naming
 //! `what` (usually the file) on the first violation.
 void validate(const Mesh& mesh, const std::string& what);

@@ -13,8 +13,8 @@ TEST(Mesh, GridQuadsTriangulateTwoPerQuad) {
   EXPECT_EQ(m.triangle_count(), 32);
   EXPECT_EQ(m.face_count(), 16);
   EXPECT_NO_THROW(validate(m, "grid"));
-  EXPECT_EQ(triangle_corner(m, 3, 0), m.polygons.offsets[1]);
-  EXPECT_EQ(triangle_corner(m, 3, 2), m.polygons.offsets[1] + 3);
+  EXPECT_EQ(m.triangle_polygon[3], 1);  // quad 1's second fan triangle
+  EXPECT_EQ(m.F.row(3), Eigen::RowVector3i(m.polygons.vertices[4], m.polygons.vertices[6], m.polygons.vertices[7]));
 }
 
 TEST(Mesh, KeepAllTrianglesIsIdentity) {
