@@ -1,7 +1,7 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-add_executable(facexfer main.cpp mesh_summary.cpp command_mesh.cpp command_landmarks.cpp command_fit.cpp)
+add_executable(facexfer main.cpp mesh_summary.cpp command_mesh.cpp command_landmarks.cpp command_fit.cpp command_batch.cpp command_compare.cpp)
 target_include_directories(facexfer PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(facexfer PRIVATE facexfer_pipeline facexfer_detect facexfer_core CLI11::CLI11 nlohmann_json::nlohmann_json
                       facexfer_warnings)

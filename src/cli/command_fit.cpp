@@ -19,17 +19,14 @@ std::string template_or_default(const std::string& dir) {
                 "no --template given and the default ICT-FaceKit template was not found (set FACEXFER_DATA)");
 }
 
-int run_fit(const FitOptions& o) {
-  const std::string dir = template_or_default(o.template_dir);
+pipeline::FitTargetParams fit_params(const FitOptions& o) {
   if (o.projection != "closest" && o.projection != "vertex")
     throw InvalidInputError("--projection " + o.projection + ": use 'closest' or 'vertex'");
-  pipeline::FaceTemplate tmpl =
-      pipeline::load_template(dir, {.load_expressions = false, .landmarks_file = o.template_landmarks});
-  std::unique_ptr<detect::DlibFaceModel> model;
-  if (o.target_landmarks.empty()) {
-    model = std::make_unique<detect::DlibFaceModel>();
-    pipeline::detect_template_landmarks(tmpl, *model);
-  }
+  const OutputOptions& out = o.output;
+  if (out.transfer != "similarity" && out.transfer != "local")
+    throw InvalidInputError("--transfer " + out.transfer + ": use 'similarity' or 'local'");
+  if (out.sweep_frames < 0 || out.sweep_frames == 1) throw InvalidInputError("--sweep needs at least 2 frames per expression");
+  if (!(out.fps > 0)) throw InvalidInputError("--fps must be positive");
   pipeline::FitTargetParams params;
   params.fit.relax = !o.no_relax;
   params.fit.smooth = !o.no_smooth;
@@ -47,18 +44,48 @@ int run_fit(const FitOptions& o) {
   else if (o.landmark_kernel == "linear") params.fit.landmark_kernel = params.auto_landmark_kernel = RbfKernel::Linear;
   else if (!o.landmark_kernel.empty()) throw InvalidInputError("--landmark-kernel " + o.landmark_kernel + ": use linear or gaussian");
   if (o.projection == "vertex") params.fit.projection.mode = ProjectionMode::NearestVertex;
+  params.output = {.expressions = !out.no_expressions,
+                   .ply = out.ply,
+                   .glb = !out.no_glb,
+                   .animation_csv = out.animation,
+                   .sweep_frames = out.sweep_frames,
+                   .fps = out.fps,
+                   .frames = out.frames};
+  params.transfer.mode = out.transfer == "local" ? TransferMode::LocalFrames : TransferMode::Similarity;
+  return params;
+}
+
+pipeline::FaceTemplate prepare_template(const std::string& template_dir, const std::string& template_landmarks,
+                                        bool expressions, const detect::DlibFaceModel* model) {
+  pipeline::FaceTemplate tmpl = pipeline::load_template(template_or_default(template_dir),
+                                                        {.load_expressions = expressions, .landmarks_file = template_landmarks});
+  if (model) pipeline::detect_template_landmarks(tmpl, *model);
+  return tmpl;
+}
+
+int run_fit(const FitOptions& o) {
+  const pipeline::FitTargetParams params = fit_params(o);
+  std::unique_ptr<detect::DlibFaceModel> model;
+  if (o.target_landmarks.empty()) model = std::make_unique<detect::DlibFaceModel>();
+  const pipeline::FaceTemplate tmpl =
+      prepare_template(o.template_dir, o.template_landmarks, params.output.expressions, model.get());
   pipeline::TargetJob job;
-  job.name = std::filesystem::path(o.target).stem().string();
+  // OUT/<name>/<name>.glb: the folder names the target.
+  job.name = std::filesystem::path(o.out).lexically_normal().filename().string();
+  if (job.name.empty() || job.name == ".") job.name = std::filesystem::path(o.target).stem().string();
   job.target = o.target;
   job.landmarks = o.target_landmarks;
   job.out_dir = o.out;
   const pipeline::FitTargetResult r = pipeline::fit_target(tmpl, job, model.get(), params);
-  if (!o.quiet)
+  if (!o.quiet) {
     std::printf("%s: %d landmark pairs (%s), surface distance mean %.4g max %.4g, folds %d -> %d, %d skin vertices "
-                "followed the warp, %.2f s -> %s\n",
+                "followed the warp, %zu expressions, %.2f s -> %s\n",
                 o.target.c_str(), r.fit.landmark_pairs, r.landmarks_source.c_str(), r.fit.mean_distance,
-                r.fit.max_distance, r.fit.folded_before_relax, r.fit.folded_after, r.fit.unsnapped, r.seconds,
+                r.fit.max_distance, r.fit.folded_before_relax, r.fit.folded_after, r.fit.unsnapped,
+                params.output.expressions ? tmpl.expressions.size() : std::size_t{0}, r.seconds.back().second,
                 o.out.c_str());
+    for (const std::string& flag : r.review_flags) std::printf("  review: %s\n", flag.c_str());
+  }
   return kOk;
 }
 

@@ -45,6 +45,18 @@ std::string mesh_or_default(const std::string& mesh);
 
 namespace fx::cli {
 
+//! What fit and batch write per target (see pipeline::OutputParams).
+struct OutputOptions {
+  bool no_expressions = false;
+  bool ply = false;
+  bool no_glb = false;
+  std::string animation;
+  int sweep_frames = 0;
+  double fps = 30;
+  bool frames = false;
+  std::string transfer = "similarity";
+};
+
 struct FitOptions {
   std::string template_dir;
   std::string target;
@@ -60,9 +72,49 @@ struct FitOptions {
   bool no_relax = false;
   bool no_smooth = false;
   bool quiet = false;
+  OutputOptions output;
 };
 
 int run_fit(const FitOptions& o);
+
+struct BatchOptions {
+  FitOptions fit;  //!< template, fit and output options (target/out/landmarks unused)
+  std::string targets;
+  std::string out;
+  int threads = 1;
+  std::string shard;
+  bool no_resume = false;
+};
+
+int run_batch(const BatchOptions& o);
+
+struct CompareOptions {
+  FitOptions fit;
+  std::string target, manual;  //!< one target
+  std::string targets;         //!< or a CSV list mesh,manual[,name]
+  std::string out;
+  std::string units;           //!< mm, cm or m: also report mm
+};
+
+int run_compare(const CompareOptions& o);
+
+}  // namespace fx::cli
+
+namespace fx::pipeline {
+struct FitTargetParams;
+struct FaceTemplate;
+}  // namespace fx::pipeline
+namespace fx::detect {
+class DlibFaceModel;
+}
+
+namespace fx::cli {
+
+//! Pipeline parameters from fit's options (InvalidInputError on a bad value).
+pipeline::FitTargetParams fit_params(const FitOptions& o);
+//! Loads the template (or the default) and, with a model, detects its landmarks once.
+pipeline::FaceTemplate prepare_template(const std::string& template_dir, const std::string& template_landmarks,
+                                        bool expressions, const detect::DlibFaceModel* model);
 
 //! --template DIR, or the default ICT-FaceKit template (IoError when not found).
 std::string template_or_default(const std::string& dir);

@@ -8,6 +8,35 @@
 #include <cstdio>
 #include <iostream>
 
+namespace {
+
+// Options shared by fit, batch and compare: how the fit runs and what it writes.
+void add_fit_options(CLI::App* cmd, fx::cli::FitOptions& fit) {
+  cmd->add_option("--template", fit.template_dir, "Template folder (neutral.obj, expressions/; default: ICT-FaceKit)");
+  cmd->add_option("--template-landmarks", fit.template_landmarks, "Template landmarks (vertex ids, JSON or .pp)");
+  cmd->add_option("--projection", fit.projection, "closest (surface point) or vertex (seed paper)")->capture_default_str();
+  cmd->add_option("--rbf-levels", fit.rbf_levels, "Dense RBF centres per level (0 for none)")->delimiter(',');
+  cmd->add_option("--icp-rounds", fit.icp_rounds, "Dense ICP rounds refining the similarity");
+  cmd->add_option("--landmark-regularization", fit.landmark_regularization, "Landmark RBF regularisation (inter-ocular distances)");
+  cmd->add_option("--landmark-kernel", fit.landmark_kernel, "Landmark RBF kernel: linear or gaussian");
+  cmd->add_flag("--no-brows", fit.no_brows, "Leave the brow landmarks (iBUG 17-26) out of the fit");
+  cmd->add_flag("--no-relax", fit.no_relax, "Skip fold relaxation");
+  cmd->add_flag("--no-smooth", fit.no_smooth, "Skip bilateral-normal smoothing");
+  fx::cli::OutputOptions& out = fit.output;
+  cmd->add_flag("--no-expressions", out.no_expressions, "Fit the neutral only (no expressions, no .glb morph targets)");
+  cmd->add_flag("--ply", out.ply, "Also write neutral.ply and expressions/<name>.ply");
+  cmd->add_flag("--no-glb", out.no_glb, "Do not write <target>.glb");
+  cmd->add_option("--transfer", out.transfer, "Expression transfer: similarity (global) or local (per-vertex frames)")
+      ->capture_default_str();
+  cmd->add_option("--animation", out.animation, "Weights CSV (frame,name,weight) animated in the .glb");
+  cmd->add_option("--sweep", out.sweep_frames, "Animate each expression 0->1->0 over N frames (no CSV)");
+  cmd->add_option("--fps", out.fps, "Animation frames per second")->capture_default_str();
+  cmd->add_flag("--frames", out.frames, "Also write frames/frame_NNNNN.obj for every animation frame");
+  cmd->add_flag("-q,--quiet", fit.quiet, "Print nothing on success");
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"facexfer — retarget facial expressions between face meshes of any topology"};
   app.require_subcommand(1);
@@ -48,20 +77,30 @@ int main(int argc, char** argv) {
 
   fx::cli::FitOptions fit;
   auto* fit_cmd = app.add_subcommand("fit", "Fit the template onto one target: template topology on the target's surface");
-  fit_cmd->add_option("--template", fit.template_dir, "Template folder (neutral.obj, expressions/; default: ICT-FaceKit)");
   fit_cmd->add_option("--target", fit.target, "Target mesh (OBJ or PLY)")->required();
-  fit_cmd->add_option("--out", fit.out, "Output folder")->required();
+  fit_cmd->add_option("--out", fit.out, "Output folder (replaced if it holds an earlier output)")->required();
   fit_cmd->add_option("--target-landmarks", fit.target_landmarks, "Target landmarks (JSON or .pp); default: detect");
-  fit_cmd->add_option("--template-landmarks", fit.template_landmarks, "Template landmarks (vertex ids, JSON or .pp)");
-  fit_cmd->add_option("--projection", fit.projection, "closest (surface point) or vertex (seed paper)")->capture_default_str();
-  fit_cmd->add_option("--rbf-levels", fit.rbf_levels, "Dense RBF centres per level (0 for none)")->delimiter(',');
-  fit_cmd->add_option("--icp-rounds", fit.icp_rounds, "Dense ICP rounds refining the similarity");
-  fit_cmd->add_option("--landmark-regularization", fit.landmark_regularization, "Landmark RBF regularisation (inter-ocular distances)");
-  fit_cmd->add_option("--landmark-kernel", fit.landmark_kernel, "Landmark RBF kernel: linear or gaussian");
-  fit_cmd->add_flag("--no-brows", fit.no_brows, "Leave the brow landmarks (iBUG 17-26) out of the fit");
-  fit_cmd->add_flag("--no-relax", fit.no_relax, "Skip fold relaxation");
-  fit_cmd->add_flag("--no-smooth", fit.no_smooth, "Skip bilateral-normal smoothing");
-  fit_cmd->add_flag("-q,--quiet", fit.quiet, "Print nothing on success");
+  add_fit_options(fit_cmd, fit);
+
+  fx::cli::BatchOptions batch;
+  auto* batch_cmd = app.add_subcommand(
+      "batch", "Fit and transfer every target of a folder or CSV list; resumable, in parallel, shardable");
+  batch_cmd->add_option("--targets", batch.targets, "Folder of OBJ/PLY targets, or CSV: mesh[,landmarks[,name]]")->required();
+  batch_cmd->add_option("--out", batch.out, "Output folder: OUT/<name>/..., OUT/summary.json, OUT/summary.csv")->required();
+  batch_cmd->add_option("-j,--jobs", batch.threads, "Targets processed in parallel")->capture_default_str();
+  batch_cmd->add_option("--shard", batch.shard, "K/N: process only shard K of N (stable split by target name)");
+  batch_cmd->add_flag("--no-resume", batch.no_resume, "Redo targets whose output is already complete");
+  add_fit_options(batch_cmd, batch.fit);
+
+  fx::cli::CompareOptions compare;
+  auto* compare_cmd = app.add_subcommand(
+      "compare", "Fit with automatic and with manual landmarks; report how far apart landmarks, neutrals and expressions are");
+  compare_cmd->add_option("--target", compare.target, "Target mesh (OBJ or PLY)");
+  compare_cmd->add_option("--manual", compare.manual, "Manual landmarks of the target (JSON or MeshLab .pp)");
+  compare_cmd->add_option("--targets", compare.targets, "Or a CSV list: mesh,manual_landmarks[,name]");
+  compare_cmd->add_option("--out", compare.out, "Output folder: auto/, manual/, compare.json (per target)")->required();
+  compare_cmd->add_option("--units", compare.units, "Target units (mm, cm, m): also report millimetres");
+  add_fit_options(compare_cmd, compare.fit);
 
   try {
     app.parse(argc, argv);
@@ -75,6 +114,8 @@ int main(int argc, char** argv) {
     if (*clean_cmd) return fx::cli::run_clean(clean);
     if (*lm_cmd) return fx::cli::run_landmarks(lm);
     if (*fit_cmd) return fx::cli::run_fit(fit);
+    if (*batch_cmd) return fx::cli::run_batch(batch);
+    if (*compare_cmd) return fx::cli::run_compare(compare);
   } catch (const fx::ParseError& e) {
     std::cerr << "facexfer: error: " << e.what() << "\n";
     return fx::cli::kInvalidInput;

@@ -10,6 +10,8 @@ add_library(facexfer_core STATIC
   io/mesh_io.cpp
   io/data_paths.cpp
   io/landmark_io.cpp
+  io/gltf_io.cpp
+  io/weights_csv.cpp
   geometry/bounding_box.cpp
   geometry/measures.cpp
   geometry/adjacency.cpp
@@ -27,8 +29,10 @@ add_library(facexfer_core STATIC
   deform/laplacian.cpp
   deform/relax_folds.cpp
   deform/bilateral_smoothing.cpp
+  deform/expression_transfer.cpp
 )
 target_include_directories(facexfer_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(nanoflann REQUIRED)
-target_link_libraries(facexfer_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json nanoflann::nanoflann facexfer_warnings)
+find_package(TinyGLTF REQUIRED)
+target_link_libraries(facexfer_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json nanoflann::nanoflann TinyGLTF::TinyGLTF facexfer_warnings)

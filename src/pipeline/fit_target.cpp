@@ -3,42 +3,170 @@
 #include "core/clean/clean_mesh.h"
 #include "core/errors.h"
 #include "core/io/file_bytes.h"
+#include "core/io/gltf_io.h"
 #include "core/io/landmark_io.h"
 #include "core/io/mesh_io.h"
+#include "core/io/weights_csv.h"
 #include "detect/face_landmarks.h"
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 
 namespace fx::pipeline {
 
+namespace fs = std::filesystem;
+
 namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
 nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+std::vector<std::string> quality_flags(const fit::FitResult& f, int skin_count, const QualityGate& q) {
+  std::vector<std::string> flags;
+  const double iod = f.interocular > 0 ? f.interocular : 1;
+  std::vector<double> residuals;
+  for (const auto& [name, d] : f.landmark_residuals) residuals.push_back(d);
+  if (!residuals.empty()) {
+    std::nth_element(residuals.begin(), residuals.begin() + residuals.size() / 2, residuals.end());
+    const double median = residuals[residuals.size() / 2] / iod;
+    if (median > q.max_landmark_median_residual_iod)
+      flags.push_back("landmark residual median " + std::to_string(median) + " IOD > " +
+                      std::to_string(q.max_landmark_median_residual_iod));
+  }
+  if (f.mean_distance / iod > q.max_mean_surface_distance_iod)
+    flags.push_back("mean surface distance " + std::to_string(f.mean_distance / iod) + " IOD > " +
+                    std::to_string(q.max_mean_surface_distance_iod));
+  const double snapped = skin_count > 0 ? static_cast<double>(f.snapped) / skin_count : 0;
+  if (snapped < q.min_snapped_fraction)
+    flags.push_back("only " + std::to_string(snapped) + " of the skin on the target < " + std::to_string(q.min_snapped_fraction));
+  if (f.folded_after > q.max_folded_triangles)
+    flags.push_back(std::to_string(f.folded_after) + " folded triangles left");
+  return flags;
+}
+
+nlohmann::json report_json(const FaceTemplate& tmpl, const TargetJob& job, const FitTargetResult& r,
+                           const CleanReport& cleaning, const FitTargetParams& params, int expressions) {
+  using nlohmann::json;
+  const fit::FitResult& f = r.fit;
+  json residuals = json::object();
+  for (const auto& [name, d] : f.landmark_residuals) residuals[name] = d;
+  json timings = json::object();
+  for (const auto& [stage, s] : r.seconds) timings[stage] = s;
+  return {
+      {"target", job.target},
+      {"template", tmpl.dir},
+      {"status", r.review_flags.empty() ? "done" : "flagged"},
+      {"review", r.review_flags},
+      {"landmarks_source", r.landmarks_source},
+      {"landmark_pairs", f.landmark_pairs},
+      {"similarity",
+       {{"scale", f.similarity.scale},
+        {"rotation", {vec(f.similarity.R.row(0).transpose()), vec(f.similarity.R.row(1).transpose()), vec(f.similarity.R.row(2).transpose())}},
+        {"translation", vec(f.similarity.t)},
+        {"refinement", {{"initial_cost", f.similarity_fit.initial_cost}, {"final_cost", f.similarity_fit.final_cost},
+                        {"iterations", f.similarity_fit.iterations}, {"converged", f.similarity_fit.converged}}}}},
+      {"landmark_residuals", residuals},
+      {"interocular", f.interocular},
+      {"surface_distance", {{"mean", f.mean_distance}, {"max", f.max_distance}}},
+      {"skin_vertices", {{"snapped", f.snapped}, {"followed_warp", f.unsnapped}}},
+      {"folded_triangles", {{"before_relaxation", f.folded_before_relax}, {"after", f.folded_after}}},
+      {"cleaning", {{"welded", cleaning.welded_vertices}, {"removed_pieces", cleaning.removed_piece_count},
+                    {"removed_triangles", cleaning.removed_piece_triangles + cleaning.degenerate.dropped()}}},
+      {"expressions", expressions},
+      {"transfer", params.transfer.mode == TransferMode::Similarity ? "similarity" : "local-frames"},
+      {"seconds", timings}};
+}
+
+// The fitted template as a mesh: template faces, UVs and groups; its normals no longer apply.
+Mesh fitted_mesh(const FaceTemplate& tmpl, const Eigen::MatrixX3d& V) {
+  Mesh out = tmpl.neutral;
+  out.V = V;
+  out.N.resize(0, 3);
+  out.polygons.normals.clear();
+  return out;
+}
+
+void write_outputs(const FaceTemplate& tmpl, const TargetJob& job, FitTargetResult& r, const CleanReport& cleaning,
+                   const FitTargetParams& params, Clock::time_point job_start) {
+  const OutputParams& o = params.output;
+  const auto start = Clock::now();
+  StagedFolder folder(job.out_dir);
+  const fs::path dir = folder.path();
+  Mesh out = fitted_mesh(tmpl, r.fit.V);
+  write_mesh(out, (dir / "neutral.obj").string());
+  if (o.ply) write_mesh(out, (dir / "neutral.ply").string());
+
+  const std::size_t count = o.expressions ? tmpl.expressions.size() : 0;
+  std::vector<Eigen::MatrixX3d> motions;
+  if (count > 0) fs::create_directory(dir / "expressions");
+  for (std::size_t k = 0; k < count; ++k) {
+    motions.push_back(transfer_motion(r.transfer, tmpl.expressions[k].V - tmpl.neutral.V));
+    out.V = r.fit.V + motions.back();
+    const fs::path stem = dir / "expressions" / tmpl.expression_names[k];
+    write_mesh(out, stem.string() + ".obj");
+    if (o.ply) write_mesh(out, stem.string() + ".ply");
+  }
+  r.seconds.emplace_back("write_expressions", since(start));
+
+  const auto t_glb = Clock::now();
+  MorphAnimation animation;
+  if (count > 0 && !o.animation_csv.empty()) animation = read_weights_csv(o.animation_csv, tmpl.expression_names, o.fps);
+  else if (count > 0 && o.sweep_frames > 0) animation = expression_sweep(tmpl.expression_names, o.sweep_frames, o.fps);
+  const std::vector<std::string> names(tmpl.expression_names.begin(), tmpl.expression_names.begin() + count);
+  if (o.glb) {
+    out.V = r.fit.V;
+    write_glb((dir / (job.name + ".glb")).string(), out, names, motions, animation.times.empty() ? nullptr : &animation);
+  }
+  if (o.frames && !animation.times.empty()) {
+    fs::create_directory(dir / "frames");
+    for (Eigen::Index f = 0; f < animation.weights.rows(); ++f) {
+      const Eigen::RowVectorXd w = animation.weights.row(f);
+      out.V = blend_motions(r.fit.V, motions, std::vector<double>(w.data(), w.data() + w.size()));
+      char file[32];
+      std::snprintf(file, sizeof file, "frame_%05d.obj", static_cast<int>(f));
+      write_mesh(out, (dir / "frames" / file).string());
+    }
+  }
+  write_landmarks_json(r.landmarks, (dir / "landmarks.json").string());
+  r.seconds.emplace_back("write_glb_landmarks", since(t_glb));
+  r.seconds.emplace_back("total", since(job_start));  // all but the report itself
+  // report.json last: its presence marks a complete folder (see is_target_output).
+  write_file_atomic((dir / "report.json").string(),
+                    report_json(tmpl, job, r, cleaning, params, static_cast<int>(count)).dump(1) + "\n");
+  folder.publish(&is_target_output);
+}
+
 }  // namespace
+
+bool is_target_output(const std::string& dir) { return fs::is_regular_file(fs::path(dir) / "report.json"); }
 
 FitTargetResult fit_target(const FaceTemplate& tmpl, const TargetJob& job, const detect::DlibFaceModel* model,
                            const FitTargetParams& params) {
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = Clock::now();
   FitTargetResult result;
   const Mesh target = read_mesh(job.target);
   const CleanResult cleaned = clean_mesh(target, {}, job.target);
-  const auto t_clean = std::chrono::steady_clock::now();
+  result.seconds.emplace_back("read_clean", since(start));
 
-  LandmarkSet landmarks;
+  const auto t_landmarks = Clock::now();
   if (!job.landmarks.empty()) {
-    landmarks = read_landmarks(job.landmarks, &target);
+    result.landmarks = read_landmarks(job.landmarks, &target);
     result.landmarks_source = job.landmarks;
   } else {
     if (!model) throw InvalidInputError(job.target + ": no target landmarks given and no detector loaded");
     detect::LandmarkResult lr = detect::detect_landmarks(cleaned.mesh.V, cleaned.mesh.F, *model, {}, job.target);
     for (Landmark& l : lr.landmarks.points)
       if (l.triangle >= 0) l.triangle = cleaned.triangle_origin[l.triangle];
-    landmarks = std::move(lr.landmarks);
+    result.landmarks = std::move(lr.landmarks);
     result.landmarks_source = "auto";
   }
-  const auto t_landmarks = std::chrono::steady_clock::now();
+  result.seconds.emplace_back("landmarks", since(t_landmarks));
 
   fit::FitInput in;
   in.template_V = &tmpl.neutral.V;
@@ -49,7 +177,7 @@ FitTargetResult fit_target(const FaceTemplate& tmpl, const TargetJob& job, const
   in.template_landmarks = automatic ? &tmpl.auto_landmarks : &tmpl.landmarks;
   in.target_V = &cleaned.mesh.V;
   in.target_F = &cleaned.mesh.F;
-  in.target_landmarks = &landmarks;
+  in.target_landmarks = &result.landmarks;
   fit::FitParams fp = params.fit;
   if (automatic) {
     fp.ignore_jaw_contour = true;
@@ -59,48 +187,23 @@ FitTargetResult fit_target(const FaceTemplate& tmpl, const TargetJob& job, const
     fp.ignore_brows = params.auto_ignore_brows;
   }
   result.fit = fit::fit_template(in, fp);
+  for (const auto& s : result.fit.timings) result.seconds.emplace_back(s.stage, s.seconds);
 
-  std::filesystem::create_directories(job.out_dir);
-  Mesh out = tmpl.neutral;
-  out.V = result.fit.V;
-  out.N.resize(0, 3);  // normals of the template no longer apply
-  out.polygons.normals.clear();
-  write_mesh(out, (std::filesystem::path(job.out_dir) / "neutral.obj").string());
-  write_landmarks_json(landmarks, (std::filesystem::path(job.out_dir) / "landmarks.json").string());
-  const auto end = std::chrono::steady_clock::now();
-  result.seconds = std::chrono::duration<double>(end - start).count();
+  const auto t_transfer = Clock::now();
+  result.transfer =
+      prepare_expression_transfer(tmpl.neutral.V, tmpl.neutral.F, result.fit.V, result.fit.similarity, params.transfer);
+  result.seconds.emplace_back("transfer", since(t_transfer));
+  result.interocular = result.fit.interocular;
+  const int skin_count = static_cast<int>(std::count(tmpl.skin.begin(), tmpl.skin.end(), 1));
+  result.review_flags = quality_flags(result.fit, skin_count, params.quality);
 
-  if (params.write_report) {
-    using nlohmann::json;
-    const fit::FitResult& f = result.fit;
-    json residuals = json::object();
-    for (const auto& [name, d] : f.landmark_residuals) residuals[name] = d;
-    json timings = {{"read_clean", std::chrono::duration<double>(t_clean - start).count()},
-                    {"landmarks", std::chrono::duration<double>(t_landmarks - t_clean).count()}};
-    for (const auto& s : f.timings) timings[s.stage] = s.seconds;
-    timings["total"] = result.seconds;
-    const json report = {
-        {"target", job.target},
-        {"template", tmpl.dir},
-        {"landmarks_source", result.landmarks_source},
-        {"landmark_pairs", f.landmark_pairs},
-        {"similarity",
-         {{"scale", f.similarity.scale},
-          {"rotation", {vec(f.similarity.R.row(0).transpose()), vec(f.similarity.R.row(1).transpose()), vec(f.similarity.R.row(2).transpose())}},
-          {"translation", vec(f.similarity.t)},
-          {"refinement", {{"initial_cost", f.similarity_fit.initial_cost}, {"final_cost", f.similarity_fit.final_cost},
-                          {"iterations", f.similarity_fit.iterations}, {"converged", f.similarity_fit.converged}}}}},
-        {"landmark_residuals", residuals},
-        {"interocular", f.interocular},
-        {"surface_distance", {{"mean", f.mean_distance}, {"max", f.max_distance}}},
-        {"skin_vertices", {{"snapped", f.snapped}, {"followed_warp", f.unsnapped}}},
-        {"folded_triangles", {{"before_relaxation", f.folded_before_relax}, {"after", f.folded_after}}},
-        {"cleaning", {{"welded", cleaned.report.welded_vertices}, {"removed_pieces", cleaned.report.removed_piece_count},
-                      {"removed_triangles", cleaned.report.removed_piece_triangles + cleaned.report.degenerate.dropped()}}},
-        {"seconds", timings}};
-    write_file_atomic((std::filesystem::path(job.out_dir) / "report.json").string(), report.dump(1) + "\n");
-  }
+  if (!job.out_dir.empty()) write_outputs(tmpl, job, result, cleaned.report, params, start);
+  else result.seconds.emplace_back("total", since(start));
   return result;
+}
+
+Eigen::MatrixX3d transferred_expression(const FaceTemplate& tmpl, const FitTargetResult& r, std::size_t k) {
+  return r.fit.V + transfer_motion(r.transfer, tmpl.expressions.at(k).V - tmpl.neutral.V);
 }
 
 }  // namespace fx::pipeline

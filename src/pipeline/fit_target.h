@@ -1,10 +1,12 @@
-// facexfer — one target through the pipeline: read, clean, landmarks, fit, write.
+// facexfer — one target through the pipeline: read, clean, landmarks, fit, transfer, write.
 #pragma once
 
+#include "core/deform/expression_transfer.h"
 #include "fit/fit_template.h"
 #include "pipeline/face_template.h"
 
 #include <string>
+#include <vector>
 
 namespace fx::detect {
 class DlibFaceModel;
@@ -13,10 +15,32 @@ class DlibFaceModel;
 namespace fx::pipeline {
 
 struct TargetJob {
-  std::string name;             //!< output sub-folder name
-  std::string target;           //!< mesh file
-  std::string landmarks;        //!< optional landmark file (JSON, .pp); empty: detect
-  std::string out_dir;          //!< where neutral.obj, landmarks.json, report.json go
+  std::string name;       //!< output sub-folder name
+  std::string target;     //!< mesh file
+  std::string landmarks;  //!< optional landmark file (JSON, .pp); empty: detect
+  std::string out_dir;    //!< the target's output folder; empty: compute only, write nothing
+};
+
+//! What goes into a target's folder besides neutral.obj, landmarks.json and report.json.
+struct OutputParams {
+  bool expressions = true;      //!< expressions/<name>.obj for every template expression
+  bool ply = false;             //!< also neutral.ply and expressions/<name>.ply
+  bool glb = true;              //!< <target>.glb: neutral + expressions as named morph targets
+  std::string animation_csv;    //!< weights file (frame,name,weight) → animation in the .glb
+  int sweep_frames = 0;         //!< > 0 and no CSV: each expression 0→1→0 over this many frames
+  double fps = 30;              //!< frames per second of the animation
+  bool frames = false;          //!< also frames/frame_NNNNN.obj for every animation frame
+};
+
+//! A fit whose metrics pass one of these is flagged for review (in report.json and the batch
+//! summary), not failed: the outputs are written. Distances are fractions of the target's outer
+//! inter-ocular distance, so the gate does not depend on units. Defaults sit about 2× above the
+//! worst value measured on ict-dev with automatic landmarks.
+struct QualityGate {
+  double max_landmark_median_residual_iod = 0.05;  //!< landmarks the fit could not follow
+  double max_mean_surface_distance_iod = 0.05;     //!< skin left off the target (crops, holes)
+  double min_snapped_fraction = 0.5;               //!< skin vertices placed on the target
+  int max_folded_triangles = 0;                    //!< left after relaxation
 };
 
 struct FitTargetParams {
@@ -27,19 +51,33 @@ struct FitTargetParams {
   bool auto_ignore_brows = false;
   double auto_landmark_regularization_iod = 0.5;
   RbfKernel auto_landmark_kernel = RbfKernel::Gaussian;
-  bool write_report = true;
+  TransferParams transfer;
+  OutputParams output;
+  QualityGate quality;
 };
 
 struct FitTargetResult {
   fit::FitResult fit;
+  LandmarkSet landmarks;         //!< the target's, as used (target frame)
   std::string landmarks_source;  //!< "auto" or the file
-  double seconds = 0;
+  ExpressionTransfer transfer;   //!< template-frame motion → target-frame motion
+  std::vector<std::string> review_flags;  //!< quality-gate findings; empty: passed
+  double interocular = 0;        //!< target's outer inter-ocular distance (target units)
+  std::vector<std::pair<std::string, double>> seconds;  //!< per stage, then "total"
 };
 
-//! Runs the pipeline for one target and writes `out_dir/neutral.obj` (template topology, vertex
-//! order, faces, UVs, groups; target frame and units), `landmarks.json` and `report.json`
-//! (atomically; the folder is created). `model` is needed only when the job has no landmarks.
+//! Runs the pipeline for one target. When `job.out_dir` is set, writes `neutral.obj` (template
+//! topology, vertex order, faces, UVs, groups; target frame and units), `expressions/<name>.obj`,
+//! `<name>.glb`, `landmarks.json` and `report.json` as one folder that appears complete or not at
+//! all (an earlier output there is replaced). `model` is needed only when the job has no landmarks.
 FitTargetResult fit_target(const FaceTemplate& tmpl, const TargetJob& job, const detect::DlibFaceModel* model,
                            const FitTargetParams& params = {});
+
+//! Template expression k carried onto the fitted neutral (target frame).
+Eigen::MatrixX3d transferred_expression(const FaceTemplate& tmpl, const FitTargetResult& r, std::size_t k);
+
+//! True when `dir` holds a complete output of fit_target (its report.json), so it may be skipped
+//! by a resumed batch or replaced by a new fit.
+bool is_target_output(const std::string& dir);
 
 }  // namespace fx::pipeline

@@ -16,3 +16,33 @@ std::string read_file_bytes(const std::string& path);
 void write_file_atomic(const std::string& path, std::string_view data, bool durable = false);
 
 }  // namespace fx
+
+namespace fx {
+
+//! A folder written in full before it appears: files go into a hidden staging folder beside
+//! `final_dir` (".<name>.partial.<host>.<pid>.<n>"), and `publish()` renames it into place, replacing an
+//! earlier `final_dir` only if `replaceable(final_dir)` allows it. Until then (crash, exception,
+//! `kill -9`) `final_dir` is untouched; an abandoned staging folder is removed by the destructor
+//! or, after a kill, by `remove_stale_staging` on the next run.
+class StagedFolder {
+public:
+  explicit StagedFolder(const std::string& final_dir);
+  ~StagedFolder();
+  StagedFolder(const StagedFolder&) = delete;
+  StagedFolder& operator=(const StagedFolder&) = delete;
+
+  const std::string& path() const { return staging_; }
+  //! Throws IoError when `final_dir` exists and is not replaceable, or a rename fails.
+  void publish(bool (*replaceable)(const std::string& dir));
+
+private:
+  std::string final_;
+  std::string staging_;
+  bool published_ = false;
+};
+
+//! Removes staging folders left in `parent` by killed runs: those made on this machine by a
+//! process that is gone, and those of other machines untouched for an hour. Returns how many.
+int remove_stale_staging(const std::string& parent);
+
+}  // namespace fx

@@ -1,0 +1,277 @@
+#include "core/io/gltf_io.h"
+
+#include "core/errors.h"
+#include "core/geometry/measures.h"
+#include "core/io/file_bytes.h"
+
+#include <tiny_gltf.h>
+
+#include <cstring>
+#include <map>
+#include <sstream>
+
+namespace fx {
+
+namespace {
+
+constexpr int kArrayBuffer = 34962;
+constexpr int kElementArrayBuffer = 34963;
+
+// Appends raw values as a new buffer view + accessor; returns the accessor id.
+template <class T>
+int add_accessor(tinygltf::Model& m, const std::vector<T>& values, int component_type, int type, int count,
+                 int target, bool with_bounds, int components) {
+  tinygltf::Buffer& buffer = m.buffers[0];
+  const std::size_t offset = buffer.data.size();
+  buffer.data.resize(offset + values.size() * sizeof(T));
+  std::memcpy(buffer.data.data() + offset, values.data(), values.size() * sizeof(T));
+  tinygltf::BufferView view;
+  view.buffer = 0;
+  view.byteOffset = offset;
+  view.byteLength = values.size() * sizeof(T);
+  if (target) view.target = target;
+  m.bufferViews.push_back(view);
+  tinygltf::Accessor a;
+  a.bufferView = static_cast<int>(m.bufferViews.size()) - 1;
+  a.componentType = component_type;
+  a.type = type;
+  a.count = static_cast<std::size_t>(count);
+  if (with_bounds) {  // glTF requires min/max on POSITION and animation inputs
+    a.minValues.assign(components, std::numeric_limits<double>::infinity());
+    a.maxValues.assign(components, -std::numeric_limits<double>::infinity());
+    for (int i = 0; i < count; ++i)
+      for (int c = 0; c < components; ++c) {
+        const double v = static_cast<double>(values[static_cast<std::size_t>(i) * components + c]);
+        a.minValues[c] = std::min(a.minValues[c], v);
+        a.maxValues[c] = std::max(a.maxValues[c], v);
+      }
+    if (count == 0) a.minValues.assign(components, 0.0), a.maxValues.assign(components, 0.0);
+  }
+  m.accessors.push_back(a);
+  return static_cast<int>(m.accessors.size()) - 1;
+}
+
+std::vector<float> rows_as_floats(const Eigen::MatrixXd& M, const std::vector<int>& source_row) {
+  std::vector<float> out(source_row.size() * M.cols());
+  for (std::size_t i = 0; i < source_row.size(); ++i)
+    for (Eigen::Index c = 0; c < M.cols(); ++c) out[i * M.cols() + c] = static_cast<float>(M(source_row[i], c));
+  return out;
+}
+
+// The UV id of each triangle corner, from the polygons' fan triangulation; -1 without UVs.
+Eigen::MatrixX3i triangle_uv_corners(const Mesh& mesh) {
+  Eigen::MatrixX3i uv = Eigen::MatrixX3i::Constant(mesh.F.rows(), 3, -1);
+  if (mesh.polygons.empty() || !mesh.polygons.has_uvs() || mesh.UV.rows() == 0) return uv;
+  const Polygons& P = mesh.polygons;
+  Eigen::Index t = 0;
+  for (int p = 0; p < P.count() && t < mesh.F.rows(); ++p)
+    for (int k = 1; k + 1 < P.size(p) && t < mesh.F.rows(); ++k, ++t) {
+      const int c[3] = {P.offsets[p], P.offsets[p] + k, P.offsets[p] + k + 1};
+      for (int j = 0; j < 3; ++j) {
+        if (P.vertices[c[j]] != mesh.F(t, j)) return Eigen::MatrixX3i::Constant(mesh.F.rows(), 3, -1);
+        uv(t, j) = P.uvs[c[j]];
+      }
+    }
+  return uv;
+}
+
+}  // namespace
+
+void write_glb(const std::string& path, const Mesh& base, const std::vector<std::string>& names,
+               const std::vector<Eigen::MatrixX3d>& deltas, const MorphAnimation* animation) {
+  const int nv = base.vertex_count();
+  if (names.size() != deltas.size())
+    throw InvalidInputError(path + ": " + std::to_string(names.size()) + " morph target names for " +
+                            std::to_string(deltas.size()) + " targets");
+  for (std::size_t k = 0; k < deltas.size(); ++k)
+    if (deltas[k].rows() != nv)
+      throw InvalidInputError(path + ": morph target " + names[k] + " has " + std::to_string(deltas[k].rows()) +
+                              " vertices, the mesh " + std::to_string(nv));
+  if (animation && (animation->weights.cols() != static_cast<Eigen::Index>(deltas.size()) ||
+                    animation->weights.rows() != static_cast<Eigen::Index>(animation->times.size())))
+    throw InvalidInputError(path + ": animation weights do not match its frames and morph targets");
+
+  // glTF vertices: the mesh's own first, then one copy per further (vertex, UV) pair on seams.
+  const Eigen::MatrixX3i uv_corner = triangle_uv_corners(base);
+  const bool has_uv = uv_corner.size() > 0 && uv_corner.minCoeff() >= 0;
+  std::vector<int> source(nv), uv_of(nv, -1);
+  for (int v = 0; v < nv; ++v) source[v] = v;
+  std::map<std::pair<int, int>, int> seam_copy;
+  std::vector<std::uint32_t> indices(static_cast<std::size_t>(base.F.rows()) * 3);
+  for (Eigen::Index t = 0; t < base.F.rows(); ++t)
+    for (int j = 0; j < 3; ++j) {
+      int v = base.F(t, j);
+      if (has_uv) {
+        const int uv = uv_corner(t, j);
+        if (uv_of[v] < 0) uv_of[v] = uv;
+        else if (uv_of[v] != uv) {
+          auto [it, fresh] = seam_copy.try_emplace({v, uv}, static_cast<int>(source.size()));
+          if (fresh) source.push_back(v), uv_of.push_back(uv);
+          v = it->second;
+        }
+      }
+      indices[static_cast<std::size_t>(t) * 3 + j] = static_cast<std::uint32_t>(v);
+    }
+  const int count = static_cast<int>(source.size());
+
+  tinygltf::Model m;
+  m.asset.version = "2.0";
+  m.asset.generator = "facexfer";
+  m.buffers.emplace_back();
+  tinygltf::Primitive prim;
+  prim.mode = TINYGLTF_MODE_TRIANGLES;
+  prim.attributes["POSITION"] = add_accessor(m, rows_as_floats(base.V, source), TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                             TINYGLTF_TYPE_VEC3, count, kArrayBuffer, true, 3);
+  prim.attributes["NORMAL"] = add_accessor(m, rows_as_floats(vertex_normals(base.V, base.F), source),
+                                           TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, count, kArrayBuffer, false, 3);
+  if (has_uv) {
+    std::vector<float> uv(static_cast<std::size_t>(count) * 2, 0.f);
+    for (int i = 0; i < count; ++i)
+      if (uv_of[i] >= 0) {
+        uv[2 * i] = static_cast<float>(base.UV(uv_of[i], 0));
+        uv[2 * i + 1] = static_cast<float>(1.0 - base.UV(uv_of[i], 1));  // glTF's v runs downwards
+      }
+    prim.attributes["TEXCOORD_0"] =
+        add_accessor(m, uv, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, count, kArrayBuffer, false, 2);
+  }
+  prim.indices = add_accessor(m, indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
+                              static_cast<int>(indices.size()), kElementArrayBuffer, false, 1);
+  for (const Eigen::MatrixX3d& d : deltas)
+    prim.targets.push_back({{"POSITION", add_accessor(m, rows_as_floats(d, source), TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                                      TINYGLTF_TYPE_VEC3, count, kArrayBuffer, true, 3)}});
+  tinygltf::Mesh mesh;
+  mesh.name = "face";
+  mesh.primitives.push_back(prim);
+  mesh.weights.assign(deltas.size(), 0.0);
+  tinygltf::Value::Array target_names;
+  for (const std::string& n : names) target_names.emplace_back(n);
+  mesh.extras = tinygltf::Value(tinygltf::Value::Object{{"targetNames", tinygltf::Value(target_names)},
+                                                        {"sourceVertexCount", tinygltf::Value(nv)}});
+  m.meshes.push_back(mesh);
+  tinygltf::Node node;
+  node.mesh = 0;
+  node.name = "face";
+  m.nodes.push_back(node);
+  tinygltf::Scene scene;
+  scene.nodes.push_back(0);
+  m.scenes.push_back(scene);
+  m.defaultScene = 0;
+
+  if (animation && !animation->times.empty()) {
+    std::vector<float> times(animation->times.begin(), animation->times.end());
+    std::vector<float> weights(animation->weights.size());
+    for (Eigen::Index f = 0; f < animation->weights.rows(); ++f)
+      for (Eigen::Index k = 0; k < animation->weights.cols(); ++k)
+        weights[f * animation->weights.cols() + k] = static_cast<float>(animation->weights(f, k));
+    tinygltf::AnimationSampler sampler;
+    sampler.input = add_accessor(m, times, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR,
+                                 static_cast<int>(times.size()), 0, true, 1);
+    sampler.output = add_accessor(m, weights, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR,
+                                  static_cast<int>(weights.size()), 0, false, 1);
+    sampler.interpolation = "LINEAR";
+    tinygltf::AnimationChannel channel;
+    channel.sampler = 0;
+    channel.target_node = 0;
+    channel.target_path = "weights";
+    tinygltf::Animation anim;
+    anim.name = animation->name;
+    anim.samplers.push_back(sampler);
+    anim.channels.push_back(channel);
+    m.animations.push_back(anim);
+  }
+
+  std::ostringstream bytes;
+  tinygltf::TinyGLTF writer;
+  if (!writer.WriteGltfSceneToStream(&m, bytes, false, true)) throw IoError(path, "glTF serialisation failed");
+  write_file_atomic(path, bytes.str());
+}
+
+namespace {
+
+// Dense accessor data as doubles, row-major (count × components).
+std::vector<double> accessor_values(const tinygltf::Model& m, int index, const std::string& path) {
+  if (index < 0 || index >= static_cast<int>(m.accessors.size())) throw ParseError(path, "accessor out of range", std::nullopt);
+  const tinygltf::Accessor& a = m.accessors[index];
+  if (a.sparse.isSparse) throw ParseError(path, "sparse accessors are not supported", std::nullopt);
+  const int components = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
+  const int size = tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(a.componentType));
+  if (components <= 0 || size <= 0 || a.bufferView < 0 || a.bufferView >= static_cast<int>(m.bufferViews.size()))
+    throw ParseError(path, "malformed accessor " + std::to_string(index), std::nullopt);
+  const tinygltf::BufferView& view = m.bufferViews[a.bufferView];
+  const std::vector<unsigned char>& data = m.buffers.at(view.buffer).data;
+  const std::size_t stride = view.byteStride ? view.byteStride : static_cast<std::size_t>(components) * size;
+  const std::size_t begin = view.byteOffset + a.byteOffset;
+  if (a.count > 0 && begin + (a.count - 1) * stride + static_cast<std::size_t>(components) * size > data.size())
+    throw ParseError(path, "accessor " + std::to_string(index) + " runs past its buffer", std::nullopt);
+  std::vector<double> out(a.count * components);
+  for (std::size_t i = 0; i < a.count; ++i)
+    for (int c = 0; c < components; ++c) {
+      const unsigned char* p = data.data() + begin + i * stride + static_cast<std::size_t>(c) * size;
+      double v = 0;
+      switch (a.componentType) {
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: { float f; std::memcpy(&f, p, 4); v = f; break; }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { std::uint32_t u; std::memcpy(&u, p, 4); v = u; break; }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { std::uint16_t u; std::memcpy(&u, p, 2); v = u; break; }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: v = *p; break;
+        default: throw ParseError(path, "unsupported component type in accessor " + std::to_string(index), std::nullopt);
+      }
+      out[i * components + c] = v;
+    }
+  return out;
+}
+
+template <class M>
+M as_matrix(const std::vector<double>& values, int cols) {
+  M out(static_cast<Eigen::Index>(values.size() / cols), cols);
+  for (Eigen::Index i = 0; i < out.rows(); ++i)
+    for (int c = 0; c < cols; ++c) out(i, c) = static_cast<typename M::Scalar>(values[i * cols + c]);
+  return out;
+}
+
+}  // namespace
+
+GlbContents read_glb(const std::string& path) {
+  tinygltf::Model m;
+  tinygltf::TinyGLTF loader;
+  std::string err, warn;
+  const std::string bytes = read_file_bytes(path);
+  if (!loader.LoadBinaryFromMemory(&m, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
+                                   static_cast<unsigned>(bytes.size())))
+    throw ParseError(path, "not a readable glTF binary: " + err, std::nullopt);
+  if (m.meshes.empty() || m.meshes[0].primitives.empty()) throw ParseError(path, "no mesh in the file", std::nullopt);
+  const tinygltf::Primitive& prim = m.meshes[0].primitives[0];
+  GlbContents out;
+  const auto pos = prim.attributes.find("POSITION");
+  if (pos == prim.attributes.end()) throw ParseError(path, "mesh has no POSITION", std::nullopt);
+  out.V = as_matrix<Eigen::MatrixX3d>(accessor_values(m, pos->second, path), 3);
+  if (const auto uv = prim.attributes.find("TEXCOORD_0"); uv != prim.attributes.end())
+    out.UV = as_matrix<Eigen::MatrixX2d>(accessor_values(m, uv->second, path), 2);
+  out.F = as_matrix<Eigen::MatrixX3i>(accessor_values(m, prim.indices, path), 3);
+  for (const auto& target : prim.targets) {
+    const auto p = target.find("POSITION");
+    out.deltas.push_back(p == target.end() ? Eigen::MatrixX3d::Zero(out.V.rows(), 3)
+                                           : as_matrix<Eigen::MatrixX3d>(accessor_values(m, p->second, path), 3));
+  }
+  const tinygltf::Value& extras = m.meshes[0].extras;
+  if (extras.Has("targetNames"))
+    for (std::size_t i = 0; i < extras.Get("targetNames").ArrayLen(); ++i)
+      out.target_names.push_back(extras.Get("targetNames").Get(static_cast<int>(i)).Get<std::string>());
+  if (extras.Has("sourceVertexCount")) out.source_vertex_count = extras.Get("sourceVertexCount").GetNumberAsInt();
+  for (const tinygltf::Animation& a : m.animations)
+    for (const tinygltf::AnimationChannel& ch : a.channels) {
+      if (ch.target_path != "weights") continue;
+      const tinygltf::AnimationSampler& s = a.samplers.at(ch.sampler);
+      MorphAnimation anim;
+      anim.name = a.name;
+      anim.times = accessor_values(m, s.input, path);
+      const std::vector<double> w = accessor_values(m, s.output, path);
+      const std::size_t targets = out.deltas.size();
+      if (targets == 0 || w.size() != anim.times.size() * targets)
+        throw ParseError(path, "animation '" + a.name + "' does not match the morph targets", std::nullopt);
+      anim.weights = as_matrix<Eigen::MatrixXd>(w, static_cast<int>(targets));
+      out.animations.push_back(std::move(anim));
+    }
+  return out;
+}
+
+}  // namespace fx

@@ -1,0 +1,43 @@
+// facexfer — glTF 2.0 binary (.glb) with blendshapes as named morph targets.
+#pragma once
+
+#include "core/mesh.h"
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+namespace fx {
+
+//! Morph-target weights over time: weights(frame, target) at times[frame] seconds.
+struct MorphAnimation {
+  std::string name = "sequence";
+  std::vector<double> times;
+  Eigen::MatrixXd weights;  //!< frames × targets
+};
+
+//! Writes `base` (triangles, UVs when the mesh has them) with one morph target per entry of
+//! `deltas` (per-vertex position offsets, named by `names` in `mesh.extras.targetNames`, as
+//! three.js and Blender read them), and `animation` as a weights channel when given. Vertices
+//! whose UV differs between faces are duplicated for glTF; the first #V glTF vertices are the
+//! mesh's own, in its order (`mesh.extras.sourceVertexCount` says how many). Written atomically.
+//! Throws InvalidInputError on mismatched sizes, IoError when the file cannot be written.
+void write_glb(const std::string& path, const Mesh& base, const std::vector<std::string>& names,
+               const std::vector<Eigen::MatrixX3d>& deltas, const MorphAnimation* animation = nullptr);
+
+//! What a .glb holds, as read back by a standard loader (tinygltf): the first mesh primitive.
+struct GlbContents {
+  Eigen::MatrixX3d V;
+  Eigen::MatrixX3i F;
+  Eigen::MatrixX2d UV;  //!< empty without TEXCOORD_0
+  std::vector<std::string> target_names;
+  std::vector<Eigen::MatrixX3d> deltas;
+  int source_vertex_count = -1;     //!< from extras, -1 when absent
+  std::vector<MorphAnimation> animations;
+};
+
+//! Reads a .glb written by any tool (dense float accessors). Throws ParseError naming the file.
+GlbContents read_glb(const std::string& path);
+
+}  // namespace fx

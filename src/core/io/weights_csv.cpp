@@ -1,0 +1,79 @@
+#include "core/io/weights_csv.h"
+
+#include "core/errors.h"
+#include "core/io/file_bytes.h"
+
+#include <charconv>
+#include <filesystem>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+namespace fx {
+
+namespace {
+
+std::string trim(std::string s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  const auto e = s.find_last_not_of(" \t\r");
+  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+}
+
+}  // namespace
+
+MorphAnimation read_weights_csv(const std::string& path, const std::vector<std::string>& names, double fps) {
+  if (!(fps > 0)) throw InvalidInputError(path + ": frames per second must be positive");
+  std::map<std::string, int> index;
+  for (std::size_t k = 0; k < names.size(); ++k) index[names[k]] = static_cast<int>(k);
+  std::istringstream in(read_file_bytes(path));
+  std::string line;
+  std::vector<std::tuple<int, int, double>> rows;
+  int last_frame = -1;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
+    if (trim(line).empty()) continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(trim(cell));
+    if (cells.size() != 3) throw ParseError(path, "expected 'frame,name,weight', got " + std::to_string(cells.size()) + " fields", number);
+    if (rows.empty() && last_frame < 0 && cells[0] == "frame") continue;  // header
+    int frame = -1;
+    double weight = 0;
+    const auto fr = std::from_chars(cells[0].data(), cells[0].data() + cells[0].size(), frame);
+    if (fr.ec != std::errc() || fr.ptr != cells[0].data() + cells[0].size() || frame < 0)
+      throw ParseError(path, "frame '" + cells[0] + "' is not an integer >= 0", number);
+    const auto wr = std::from_chars(cells[2].data(), cells[2].data() + cells[2].size(), weight);
+    if (wr.ec != std::errc() || wr.ptr != cells[2].data() + cells[2].size() || !std::isfinite(weight))
+      throw ParseError(path, "weight '" + cells[2] + "' is not a number", number);
+    const auto it = index.find(cells[1]);
+    if (it == index.end()) throw ParseError(path, "no expression named '" + cells[1] + "' in the template", number);
+    rows.emplace_back(frame, it->second, weight);
+    last_frame = std::max(last_frame, frame);
+  }
+  if (rows.empty()) throw ParseError(path, "no weights in the file", std::nullopt);
+  MorphAnimation anim;
+  anim.name = std::filesystem::path(path).stem().string();
+  anim.weights = Eigen::MatrixXd::Zero(last_frame + 1, static_cast<Eigen::Index>(names.size()));
+  for (int f = 0; f <= last_frame; ++f) anim.times.push_back(f / fps);
+  for (const auto& [frame, k, weight] : rows) anim.weights(frame, k) = weight;
+  return anim;
+}
+
+MorphAnimation expression_sweep(const std::vector<std::string>& names, int frames_per_expression, double fps) {
+  if (frames_per_expression < 2) throw InvalidInputError("an expression sweep needs at least 2 frames per expression");
+  if (!(fps > 0)) throw InvalidInputError("frames per second must be positive");
+  MorphAnimation anim;
+  anim.name = "expressions";
+  const int n = static_cast<int>(names.size());
+  anim.weights = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n) * frames_per_expression + 1, n);
+  for (Eigen::Index f = 0; f < anim.weights.rows(); ++f) anim.times.push_back(static_cast<double>(f) / fps);
+  for (int k = 0; k < n; ++k)
+    for (int i = 0; i < frames_per_expression; ++i) {
+      // 0 → 1 → 0: a triangle wave over the expression's frames.
+      const double phase = static_cast<double>(i) / frames_per_expression;
+      anim.weights(static_cast<Eigen::Index>(k) * frames_per_expression + i, k) = 1.0 - std::abs(2.0 * phase - 1.0);
+    }
+  return anim;
+}
+
+}  // namespace fx
