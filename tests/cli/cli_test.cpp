@@ -7,7 +7,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <csignal>
+#include <chrono>
+#include <thread>
+
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace fx {
 namespace {
@@ -124,6 +129,91 @@ TEST(Cli, FitRejectsABrokenTargetAndWritesNothing) {
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_NE(r.out.find("broken.ply"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(dir.file("out")));
+}
+
+// A CSV of `count` copies of the coarse ict-dev case (its manual landmarks), plus extra rows.
+std::string coarse_list(const fs::path& shared, const test::TempDir& dir, int count, const std::string& extra = "") {
+  const fs::path c = shared / "bench/ict-dev/ict-04-coarse-zup";
+  std::string csv = "mesh,landmarks,name\n";
+  for (int i = 0; i < count; ++i)
+    csv += (c / "target.obj").string() + "," + (c / "manual_landmarks.pp").string() + ",head" + std::to_string(i) + "\n";
+  test::write_text(dir.file("list.csv"), csv + extra);
+  return dir.file("list.csv");
+}
+
+std::vector<std::string> entries(const fs::path& dir) {
+  std::vector<std::string> out;
+  if (fs::exists(dir))
+    for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(Cli, BatchKilledMidwayResumesAndLeavesNoHalfWrittenOutput) {
+  const auto shared = test::shared_dir();
+  if (shared.empty()) return;
+  test::TempDir dir;
+  const std::string list = coarse_list(shared, dir, 4);
+  const fs::path out = dir.path() / "out";
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::execl(FACEXFER_BINARY, FACEXFER_BINARY, "batch", "--targets", list.c_str(), "--out", out.c_str(), "-q",
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Kill -9 as soon as the first target is complete (the second is then being written).
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(180);
+  while (!fs::exists(out / "head0" / "report.json") && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ::kill(child, SIGKILL);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  for (const std::string& e : entries(out))
+    if (e[0] != '.') {
+      EXPECT_TRUE(fs::exists(out / e / "report.json")) << e << " is visible but incomplete";
+    }
+
+  const CommandResult again = run("batch --targets " + list + " --out " + out.string());
+  ASSERT_EQ(again.code, 0) << again.out;
+  EXPECT_EQ(entries(out), (std::vector<std::string>{"head0", "head1", "head2", "head3", "summary.csv", "summary.json"}));
+  for (int i = 0; i < 4; ++i) {
+    const fs::path t = out / ("head" + std::to_string(i));
+    EXPECT_TRUE(fs::exists(t / "report.json"));
+    EXPECT_TRUE(fs::exists(t / ("head" + std::to_string(i) + ".glb")));
+    EXPECT_EQ(entries(t / "expressions").size(), 53u);
+  }
+  EXPECT_NE(again.out.find("skipped (complete)"), std::string::npos) << again.out;
+  EXPECT_EQ(again.out.find(" 0 skipped"), std::string::npos) << again.out;  // head0 at least was kept
+}
+
+TEST(Cli, BatchShardsSplitTheListAndBrokenTargetsGiveExitCode6) {
+  const auto shared = test::shared_dir();
+  if (shared.empty()) return;
+  test::TempDir dir;
+  test::write_text(dir.file("broken.obj"), "v 1 2\n");
+  const std::string list = coarse_list(shared, dir, 3, "broken.obj,,broken\n");
+  std::vector<std::string> seen;
+  int broken_code = -1;
+  for (const char* shard : {"1/2", "2/2"}) {
+    const fs::path out = dir.path() / (std::string("out") + shard[0]);
+    const CommandResult r = run("batch --targets " + list + " --out " + out.string() +
+                                " --no-expressions --no-glb -j 2 --shard " + shard);
+    for (const std::string& e : entries(out))
+      if (e.rfind("head", 0) == 0) seen.push_back(e);
+    EXPECT_TRUE(fs::exists(out / ("summary-shard-" + std::string(1, shard[0]) + "-of-2.json"))) << r.out;
+    if (r.out.find("failed broken") != std::string::npos) {
+      broken_code = r.code;
+      EXPECT_NE(r.out.find("broken.obj"), std::string::npos) << r.out;
+    } else {
+      EXPECT_EQ(r.code, 0) << r.out;
+    }
+  }
+  std::sort(seen.begin(), seen.end());
+  EXPECT_EQ(seen, (std::vector<std::string>{"head0", "head1", "head2"}));
+  EXPECT_EQ(broken_code, 6);
+  EXPECT_EQ(run("batch --targets " + list + " --out " + dir.file("x") + " --shard 3/2").code, 3);
 }
 
 TEST(Cli, InfoOnDefaultTemplate) {

@@ -1,0 +1,96 @@
+// Tests for the .glb writer, read back with tinygltf (a standard glTF loader).
+#include "core/errors.h"
+#include "core/io/gltf_io.h"
+#include "core/io/mesh_io.h"
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace fx {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A quad split in two with a UV seam: vertex 1 and 2 carry two UVs each.
+Mesh seamed_mesh(const test::TempDir& dir) {
+  test::write_text(dir.file("seam.obj"),
+                   "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
+                   "vt 0 0\nvt 0.5 0\nvt 0.5 1\nvt 0 1\nvt 0.6 0\nvt 0.6 1\nvt 1 0\nvt 1 1\n"
+                   "f 1/1 2/2 3/3 4/4\nf 2/5 5/7 6/8 3/6\n");
+  return read_mesh(dir.file("seam.obj"));
+}
+
+TEST(Glb, RoundTripsMeshMorphTargetsNamesAndAnimation) {
+  test::TempDir dir;
+  const Mesh m = seamed_mesh(dir);
+  std::vector<Eigen::MatrixX3d> deltas = {Eigen::MatrixX3d::Zero(6, 3), Eigen::MatrixX3d::Zero(6, 3)};
+  deltas[0](1, 2) = 0.5;   // on the seam: both glTF copies must move
+  deltas[1].col(0).setConstant(-0.25);
+  MorphAnimation anim;
+  anim.times = {0, 0.5, 1};
+  anim.weights = Eigen::MatrixXd(3, 2);
+  anim.weights << 0, 0, 1, 0.5, 0, 1;
+  write_glb(dir.file("face.glb"), m, {"jawOpen", "smile_L"}, deltas, &anim);
+
+  const GlbContents g = read_glb(dir.file("face.glb"));
+  EXPECT_EQ(g.source_vertex_count, 6);
+  ASSERT_EQ(g.V.rows(), 8);  // two seam copies
+  EXPECT_LT((g.V.topRows(6) - m.V).cwiseAbs().maxCoeff(), 1e-6);
+  ASSERT_EQ(g.F.rows(), m.F.rows());
+  for (Eigen::Index t = 0; t < g.F.rows(); ++t)
+    for (int k = 0; k < 3; ++k) EXPECT_LT((g.V.row(g.F(t, k)) - m.V.row(m.F(t, k))).norm(), 1e-6);
+  EXPECT_EQ(g.target_names, (std::vector<std::string>{"jawOpen", "smile_L"}));
+  ASSERT_EQ(g.deltas.size(), 2u);
+  for (Eigen::Index i = 0; i < g.V.rows(); ++i) {
+    const bool on_vertex_1 = (g.V.row(i) - m.V.row(1)).norm() < 1e-9;
+    EXPECT_NEAR(g.deltas[0](i, 2), on_vertex_1 ? 0.5 : 0.0, 1e-7) << i;
+    EXPECT_NEAR(g.deltas[1](i, 0), -0.25, 1e-7);
+  }
+  // UVs: glTF's v is flipped; each triangle corner keeps its own UV across the seam.
+  ASSERT_EQ(g.UV.rows(), 8);
+  EXPECT_NEAR(g.UV(g.F(2, 0), 0), 0.6, 1e-6);  // second quad's first corner (vertex 2, vt 5)
+  EXPECT_NEAR(g.UV(g.F(0, 1), 0), 0.5, 1e-6);  // first quad's vertex 2 (vt 2)
+  EXPECT_NEAR(g.UV(g.F(0, 2), 1), 0.0, 1e-6);  // vt 3: v = 1 → 0
+  ASSERT_EQ(g.animations.size(), 1u);
+  EXPECT_EQ(g.animations[0].times, anim.times);
+  EXPECT_LT((g.animations[0].weights - anim.weights).cwiseAbs().maxCoeff(), 1e-7);
+}
+
+TEST(Glb, WithoutTargetsOrUvsIsStillValid) {
+  test::TempDir dir;
+  const Mesh m = test::sphere_mesh(1, 1);
+  write_glb(dir.file("plain.glb"), m, {}, {});
+  const GlbContents g = read_glb(dir.file("plain.glb"));
+  EXPECT_EQ(g.V.rows(), m.V.rows());
+  EXPECT_EQ(g.UV.rows(), 0);
+  EXPECT_TRUE(g.deltas.empty());
+  EXPECT_TRUE(g.animations.empty());
+}
+
+TEST(Glb, MismatchesAreRejectedAndNothingIsWritten) {
+  test::TempDir dir;
+  const Mesh m = test::sphere_mesh(1, 1);
+  EXPECT_THROW(write_glb(dir.file("a.glb"), m, {"a"}, {}), InvalidInputError);
+  EXPECT_THROW(write_glb(dir.file("a.glb"), m, {"a"}, {Eigen::MatrixX3d::Zero(3, 3)}), InvalidInputError);
+  MorphAnimation bad;
+  bad.times = {0};
+  bad.weights = Eigen::MatrixXd::Zero(2, 1);
+  EXPECT_THROW(write_glb(dir.file("a.glb"), m, {"a"}, {Eigen::MatrixX3d::Zero(m.V.rows(), 3)}, &bad), InvalidInputError);
+  EXPECT_TRUE(fs::is_empty(dir.path()));
+}
+
+TEST(Glb, ReadingGarbageIsAParseErrorNamingTheFile) {
+  test::TempDir dir;
+  test::write_text(dir.file("junk.glb"), "glTF but not really");
+  try {
+    read_glb(dir.file("junk.glb"));
+    FAIL();
+  } catch (const ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find("junk.glb"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace fx
