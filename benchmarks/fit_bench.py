@@ -52,7 +52,7 @@ def main():
         for c in cases:
             cj = json.load(open(os.path.join(a.bench, c, 'case.json')))
             args = [a.binary, 'fit', '--template', a.template, '--target', os.path.join(a.bench, c, cj['target']),
-                    '--out', os.path.join(out, c), '-q'] + extra
+                    '--out', os.path.join(out, c), '-q', '--no-expressions', '--no-glb'] + extra
             if gt == 'pp':
                 args += ['--target-landmarks', os.path.join(a.bench, c, 'manual_landmarks.pp')]
             elif gt:
