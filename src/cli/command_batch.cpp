@@ -37,7 +37,7 @@ int run_batch(const BatchOptions& o) {
   const bool any_auto = std::any_of(targets.begin(), targets.end(), [](const auto& t) { return t.landmarks.empty(); });
   if (any_auto) model = std::make_unique<detect::DlibFaceModel>();
   const pipeline::FaceTemplate tmpl =
-      prepare_template(o.fit.template_dir, o.fit.template_landmarks, fit.output.expressions, model.get());
+      prepare_template(o.fit, fit.output.expressions, model.get());
 
   pipeline::BatchParams params;
   params.threads = o.threads;

@@ -47,7 +47,7 @@ int run_compare(const CompareOptions& o) {
   if (!o.target.empty() && o.manual.empty()) throw InvalidInputError("compare: --target needs --manual FILE");
   const detect::DlibFaceModel model;
   const pipeline::FaceTemplate tmpl =
-      prepare_template(o.fit.template_dir, o.fit.template_landmarks, params.output.expressions, &model);
+      prepare_template(o.fit, params.output.expressions, &model);
   const char* unit = mm > 0 ? "mm" : "units";
   const double scale = mm > 0 ? mm : 1;
 

@@ -55,11 +55,12 @@ pipeline::FitTargetParams fit_params(const FitOptions& o) {
   return params;
 }
 
-pipeline::FaceTemplate prepare_template(const std::string& template_dir, const std::string& template_landmarks,
-                                        bool expressions, const detect::DlibFaceModel* model) {
-  pipeline::FaceTemplate tmpl = pipeline::load_template(template_or_default(template_dir),
-                                                        {.load_expressions = expressions, .landmarks_file = template_landmarks});
-  if (model) pipeline::detect_template_landmarks(tmpl, *model);
+pipeline::FaceTemplate prepare_template(const FitOptions& o, bool expressions, const detect::DlibFaceModel* model) {
+  pipeline::FaceTemplate tmpl = pipeline::load_template(template_or_default(o.template_dir),
+                                                        {.load_expressions = expressions, .landmarks_file = o.template_landmarks});
+  if (model)
+    pipeline::detect_template_landmarks(tmpl, *model,
+                                        o.no_cache ? std::string() : (o.cache_dir.empty() ? pipeline::default_cache_dir() : o.cache_dir));
   return tmpl;
 }
 
@@ -68,7 +69,7 @@ int run_fit(const FitOptions& o) {
   std::unique_ptr<detect::DlibFaceModel> model;
   if (o.target_landmarks.empty()) model = std::make_unique<detect::DlibFaceModel>();
   const pipeline::FaceTemplate tmpl =
-      prepare_template(o.template_dir, o.template_landmarks, params.output.expressions, model.get());
+      prepare_template(o, params.output.expressions, model.get());
   pipeline::TargetJob job;
   // OUT/<name>/<name>.glb: the folder names the target.
   job.name = std::filesystem::path(o.out).lexically_normal().filename().string();

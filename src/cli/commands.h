@@ -73,6 +73,8 @@ struct FitOptions {
   bool no_smooth = false;
   bool quiet = false;
   OutputOptions output;
+  std::string cache_dir;  //!< empty: pipeline::default_cache_dir()
+  bool no_cache = false;
 };
 
 int run_fit(const FitOptions& o);
@@ -113,8 +115,9 @@ namespace fx::cli {
 //! Pipeline parameters from fit's options (InvalidInputError on a bad value).
 pipeline::FitTargetParams fit_params(const FitOptions& o);
 //! Loads the template (or the default) and, with a model, detects its landmarks once.
-pipeline::FaceTemplate prepare_template(const std::string& template_dir, const std::string& template_landmarks,
-                                        bool expressions, const detect::DlibFaceModel* model);
+//! `o.template_dir`/`o.template_landmarks`; the detected template landmarks are cached on disk
+//! unless `o.no_cache`.
+pipeline::FaceTemplate prepare_template(const FitOptions& o, bool expressions, const detect::DlibFaceModel* model);
 
 //! --template DIR, or the default ICT-FaceKit template (IoError when not found).
 std::string template_or_default(const std::string& dir);

@@ -6,8 +6,16 @@
 #include "core/io/mesh_io.h"
 #include "detect/face_landmarks.h"
 
+#include "core/io/file_bytes.h"
+
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <optional>
 
 namespace fx::pipeline {
 
@@ -66,12 +74,86 @@ FaceTemplate load_template(const std::string& dir, const TemplateParams& params)
   return t;
 }
 
-void detect_template_landmarks(FaceTemplate& tmpl, const detect::DlibFaceModel& model) {
+namespace {
+
+// FNV-1a over the template's geometry (positions to the bit, faces) and the skin mask.
+std::string template_key(const FaceTemplate& tmpl) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](const void* data, std::size_t size) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < size; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  };
+  const std::string version = kTemplateLandmarksVersion;
+  mix(version.data(), version.size());
+  mix(tmpl.neutral.V.data(), sizeof(double) * tmpl.neutral.V.size());
+  mix(tmpl.neutral.F.data(), sizeof(int) * tmpl.neutral.F.size());
+  mix(tmpl.skin.data(), tmpl.skin.size());
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+std::optional<LandmarkSet> read_cached(const fs::path& file, int triangle_count) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return std::nullopt;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(read_file_bytes(file.string()));
+    if (j.at("version").get<std::string>() != kTemplateLandmarksVersion) return std::nullopt;
+    LandmarkSet set;
+    for (const auto& p : j.at("points")) {
+      Landmark l;
+      l.name = p.at("name").get<std::string>();
+      for (int k = 0; k < 3; ++k) l.xyz(k) = p.at("xyz")[k].get<double>(), l.barycentric(k) = p.at("barycentric")[k].get<double>();
+      l.triangle = p.at("triangle").get<int>();
+      l.confidence = p.at("confidence").get<double>();
+      if (l.triangle >= triangle_count) return std::nullopt;
+      set.points.push_back(std::move(l));
+    }
+    return set;
+  } catch (const std::exception&) {
+    return std::nullopt;  // unreadable or from another version: detect again
+  }
+}
+
+void write_cached(const fs::path& file, const LandmarkSet& set) {
+  nlohmann::json points = nlohmann::json::array();
+  for (const Landmark& l : set.points)
+    points.push_back({{"name", l.name},
+                      {"xyz", {l.xyz.x(), l.xyz.y(), l.xyz.z()}},
+                      {"triangle", l.triangle},
+                      {"barycentric", {l.barycentric.x(), l.barycentric.y(), l.barycentric.z()}},
+                      {"confidence", l.confidence}});
+  try {
+    fs::create_directories(file.parent_path());
+    write_file_atomic(file.string(), nlohmann::json{{"version", kTemplateLandmarksVersion}, {"points", points}}.dump() + "\n");
+  } catch (const std::exception&) {
+    // A read-only or full cache only costs the detection next time.
+  }
+}
+
+}  // namespace
+
+std::string default_cache_dir() {
+  if (const char* c = std::getenv("FACEXFER_CACHE"); c && *c) return c;
+  if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return (fs::path(x) / "facexfer").string();
+  if (const char* home = std::getenv("HOME"); home && *home) return (fs::path(home) / ".cache" / "facexfer").string();
+  return {};
+}
+
+bool detect_template_landmarks(FaceTemplate& tmpl, const detect::DlibFaceModel& model, const std::string& cache_dir) {
+  const fs::path file = cache_dir.empty() ? fs::path() : fs::path(cache_dir) / ("template-" + template_key(tmpl) + ".json");
+  if (!file.empty())
+    if (auto cached = read_cached(file, tmpl.neutral.triangle_count())) {
+      tmpl.auto_landmarks = std::move(*cached);
+      return true;
+    }
   const CleanResult skin = clean_mesh(tmpl.neutral, {.weld = false}, tmpl.dir);
   detect::LandmarkResult r = detect::detect_landmarks(skin.mesh.V, skin.mesh.F, model, {}, tmpl.dir + "/neutral");
   for (Landmark& l : r.landmarks.points)
     if (l.triangle >= 0) l.triangle = skin.triangle_origin[l.triangle];
   tmpl.auto_landmarks = std::move(r.landmarks);
+  if (!file.empty()) write_cached(file, tmpl.auto_landmarks);
+  return false;
 }
 
 }  // namespace fx::pipeline

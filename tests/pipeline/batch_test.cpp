@@ -4,6 +4,7 @@
 #include "core/io/file_bytes.h"
 #include "core/io/gltf_io.h"
 #include "core/io/mesh_io.h"
+#include "detect/dlib_face_model.h"
 #include "pipeline/batch.h"
 #include "pipeline/compare.h"
 #include "test_support.h"
@@ -183,6 +184,44 @@ TEST(Batch, ListsAFolderWithUniqueNamesAndShardsPartitionIt) {
   EXPECT_THROW(list_targets(empty.path().string()), InvalidInputError);
   test::write_text(dir.file("bad.csv"), "a.obj,x.json,../escape\n");
   EXPECT_THROW(list_targets(dir.file("bad.csv")), ParseError);
+}
+
+}  // namespace
+}  // namespace fx::pipeline
+
+namespace fx::pipeline {
+namespace {
+
+TEST(TemplateCache, DetectedTemplateLandmarksAreKeptAndReadBackExactly) {
+  const auto shared = test::shared_dir();
+  if (shared.empty()) return;
+  test::TempDir cache;
+  const detect::DlibFaceModel model;
+  FaceTemplate a = load_template((shared / "data/ict-facekit/template").string(), {.load_expressions = false});
+  FaceTemplate b = a;
+  EXPECT_FALSE(detect_template_landmarks(a, model, cache.path().string()));  // detected, then kept
+  ASSERT_GE(a.auto_landmarks.points.size(), 60u);
+  EXPECT_TRUE(detect_template_landmarks(b, model, cache.path().string()));  // read back
+  ASSERT_EQ(b.auto_landmarks.points.size(), a.auto_landmarks.points.size());
+  for (std::size_t i = 0; i < a.auto_landmarks.points.size(); ++i) {
+    const Landmark &x = a.auto_landmarks.points[i], &y = b.auto_landmarks.points[i];
+    EXPECT_EQ(x.name, y.name);
+    EXPECT_EQ(x.xyz, y.xyz);  // bit for bit
+    EXPECT_EQ(x.triangle, y.triangle);
+    EXPECT_EQ(x.barycentric, y.barycentric);
+    EXPECT_EQ(x.confidence, y.confidence);
+  }
+  // Another template (one vertex moved) does not hit the cache; a corrupt entry is redone.
+  FaceTemplate c = a;
+  c.neutral.V(0, 0) += 1e-9;
+  c.auto_landmarks.points.clear();
+  EXPECT_FALSE(detect_template_landmarks(c, model, cache.path().string()));
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(cache.path())) files.push_back(e.path());
+  ASSERT_EQ(files.size(), 2u);
+  for (const fs::path& f : files) test::write_text(f.string(), "{not json");
+  EXPECT_FALSE(detect_template_landmarks(b, model, cache.path().string()));
+  EXPECT_EQ(b.auto_landmarks.points.size(), a.auto_landmarks.points.size());
 }
 
 }  // namespace
