@@ -50,7 +50,8 @@ pipeline::FitTargetParams fit_params(const FitOptions& o) {
                    .animation_csv = out.animation,
                    .sweep_frames = out.sweep_frames,
                    .fps = out.fps,
-                   .frames = out.frames};
+                   .frames = out.frames,
+                   .preview = !out.no_preview};
   params.transfer.mode = out.transfer == "local" ? TransferMode::LocalFrames : TransferMode::Similarity;
   return params;
 }

@@ -54,6 +54,7 @@ struct OutputOptions {
   int sweep_frames = 0;
   double fps = 30;
   bool frames = false;
+  bool no_preview = false;
   std::string transfer = "similarity";
 };
 

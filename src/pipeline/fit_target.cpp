@@ -7,14 +7,19 @@
 #include "core/io/landmark_io.h"
 #include "core/io/mesh_io.h"
 #include "core/io/weights_csv.h"
+#include "core/geometry/closest_point.h"
 #include "detect/face_landmarks.h"
+#include "detect/preview_sheet.h"
 
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
+#include <tuple>
 
 namespace fx::pipeline {
 
@@ -92,8 +97,65 @@ Mesh fitted_mesh(const FaceTemplate& tmpl, const Eigen::MatrixX3d& V) {
   return out;
 }
 
-void write_outputs(const FaceTemplate& tmpl, const TargetJob& job, FitTargetResult& r, const CleanReport& cleaning,
+// The template's viewing frame from its landmarks (eyes above mouth, subject's left to the
+// viewer's right), carried into the target frame: camera → face direction and image up.
+std::pair<Eigen::Vector3d, Eigen::Vector3d> face_view(const FaceTemplate& tmpl, const Similarity& S) {
+  const Landmark* ro = tmpl.landmarks.find("right_eye_outer");
+  const Landmark* lo = tmpl.landmarks.find("left_eye_outer");
+  const Landmark* rm = tmpl.landmarks.find("right_mouth_corner");
+  const Landmark* lm = tmpl.landmarks.find("left_mouth_corner");
+  Eigen::Vector3d up = Eigen::Vector3d::UnitY(), out = Eigen::Vector3d::UnitZ();
+  if (ro && lo && rm && lm) {
+    const Eigen::Vector3d left = (lo->xyz - ro->xyz).normalized();
+    up = (0.5 * (ro->xyz + lo->xyz) - 0.5 * (rm->xyz + lm->xyz));
+    up = (up - left * left.dot(up)).normalized();
+    out = left.cross(up);
+  }
+  return {-(S.R * out), S.R * up};
+}
+
+void write_preview(const FaceTemplate& tmpl, const TargetJob& job, const FitTargetResult& r, const Mesh& target,
+                   const std::vector<Eigen::MatrixX3d>& motions, const std::string& path) {
+  const SurfaceIndex index(target.V, target.F);
+  detect::PreviewInput in;
+  in.distance = Eigen::VectorXd::Constant(r.fit.V.rows(), std::numeric_limits<double>::quiet_NaN());
+  for (Eigen::Index v = 0; v < r.fit.V.rows(); ++v)
+    if (tmpl.skin[v]) in.distance(v) = index.closest(r.fit.V.row(v).transpose()).distance;
+  in.distance_scale = 0.02 * r.interocular;  // 2 % of the eye distance: about 2 mm on a person
+  char title[256];
+  std::snprintf(title, sizeof title, "%s   landmarks: %s   surface distance mean %.3g max %.3g   folds %d   %s",
+                job.name.c_str(), r.landmarks_source == "auto" ? "automatic" : "given", r.fit.mean_distance,
+                r.fit.max_distance, r.fit.folded_after, r.review_flags.empty() ? "" : "FLAGGED FOR REVIEW");
+  in.title = title;
+  in.target_V = &target.V;
+  in.target_F = &target.F;
+  in.target_landmarks = &r.landmarks;
+  in.fitted_V = &r.fit.V;
+  in.fitted_F = &tmpl.neutral.F;
+  in.skin = &tmpl.skin;
+  std::vector<Eigen::MatrixX3d> shapes;
+  shapes.reserve(motions.size());
+  for (const Eigen::MatrixX3d& m : motions) shapes.push_back(r.fit.V + m);
+  for (std::size_t k = 0; k < shapes.size(); ++k) {
+    in.expression_names.push_back(tmpl.expression_names[k]);
+    in.expressions.push_back(&shapes[k]);
+  }
+  std::tie(in.view_direction, in.up) = face_view(tmpl, r.fit.similarity);
+  // The face: the fitted template landmarks' centre, about one eye distance around it.
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  int count = 0;
+  for (const Landmark& l : tmpl.landmarks.points)
+    if (l.triangle >= 0) {
+      for (int k = 0; k < 3; ++k) centre += l.barycentric(k) * r.fit.V.row(tmpl.neutral.F(l.triangle, k)).transpose();
+      ++count;
+    }
+  if (count > 0 && r.interocular > 0) in.face_center = centre / count, in.face_radius = 1.05 * r.interocular;
+  detect::write_preview_png(in, path);
+}
+
+void write_outputs(const FaceTemplate& tmpl, const TargetJob& job, FitTargetResult& r, const CleanResult& cleaned,
                    const FitTargetParams& params, Clock::time_point job_start) {
+  const CleanReport& cleaning = cleaned.report;
   const OutputParams& o = params.output;
   const auto start = Clock::now();
   StagedFolder folder(job.out_dir);
@@ -135,6 +197,11 @@ void write_outputs(const FaceTemplate& tmpl, const TargetJob& job, FitTargetResu
   }
   write_landmarks_json(r.landmarks, (dir / "landmarks.json").string());
   r.seconds.emplace_back("write_glb_landmarks", since(t_glb));
+  if (o.preview) {
+    const auto t_preview = Clock::now();
+    write_preview(tmpl, job, r, cleaned.mesh, motions, (dir / "preview.png").string());
+    r.seconds.emplace_back("preview", since(t_preview));
+  }
   r.seconds.emplace_back("total", since(job_start));  // all but the report itself
   // report.json last: its presence marks a complete folder (see is_target_output).
   write_file_atomic((dir / "report.json").string(),
@@ -197,7 +264,7 @@ FitTargetResult fit_target(const FaceTemplate& tmpl, const TargetJob& job, const
   const int skin_count = static_cast<int>(std::count(tmpl.skin.begin(), tmpl.skin.end(), 1));
   result.review_flags = quality_flags(result.fit, skin_count, params.quality);
 
-  if (!job.out_dir.empty()) write_outputs(tmpl, job, result, cleaned.report, params, start);
+  if (!job.out_dir.empty()) write_outputs(tmpl, job, result, cleaned, params, start);
   else result.seconds.emplace_back("total", since(start));
   return result;
 }

@@ -30,6 +30,7 @@ struct OutputParams {
   int sweep_frames = 0;         //!< > 0 and no CSV: each expression 0→1→0 over this many frames
   double fps = 30;              //!< frames per second of the animation
   bool frames = false;          //!< also frames/frame_NNNNN.obj for every animation frame
+  bool preview = true;          //!< preview.png: target + landmarks, fit, distance heat map, expressions
 };
 
 //! A fit whose metrics pass one of these is flagged for review (in report.json and the batch

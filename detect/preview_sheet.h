@@ -1,0 +1,45 @@
+// facexfer — one review picture per target: what was found, what was fitted, how well, and
+// every transferred expression.
+#pragma once
+
+#include "core/landmarks.h"
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+namespace fx::detect {
+
+struct PreviewInput {
+  std::string title;                      //!< first line of the sheet (target name, key metrics)
+  const Eigen::MatrixX3d* target_V = nullptr;  //!< cleaned target, its frame
+  const Eigen::MatrixX3i* target_F = nullptr;
+  const LandmarkSet* target_landmarks = nullptr;
+  const Eigen::MatrixX3d* fitted_V = nullptr;  //!< fitted neutral (template topology)
+  const Eigen::MatrixX3i* fitted_F = nullptr;
+  const std::vector<char>* skin = nullptr;     //!< per fitted vertex: framed and heat-mapped
+  Eigen::VectorXd distance;  //!< per fitted vertex: distance to the target (target units); NaN: none
+  double distance_scale = 1;  //!< distance shown as the top of the colour scale (target units)
+  std::vector<std::string> expression_names;
+  std::vector<const Eigen::MatrixX3d*> expressions;  //!< fitted topology, one per name
+  Eigen::Vector3d view_direction = -Eigen::Vector3d::UnitZ();  //!< camera → face, target frame
+  Eigen::Vector3d up = Eigen::Vector3d::UnitY();
+  //! The face to frame (target frame); radius ≤ 0 frames the whole fitted skin instead.
+  Eigen::Vector3d face_center = Eigen::Vector3d::Zero();
+  double face_radius = 0;
+};
+
+struct PreviewParams {
+  int panel = 384;   //!< px: target, fitted and heat-map panels
+  int thumb = 128;   //!< px: expression thumbnails
+  int columns = 9;   //!< thumbnails per row
+};
+
+//! Renders the sheet (OSMesa) and writes it as PNG atomically: top row the target with its
+//! landmarks and names, the fitted neutral, and a heat map of the fitted skin's distance to the
+//! target with a colour scale in the target's units; then a contact sheet of the expressions.
+//! Throws InvalidInputError for missing inputs, IoError when writing fails.
+void write_preview_png(const PreviewInput& in, const std::string& path, const PreviewParams& params = {});
+
+}  // namespace fx::detect
