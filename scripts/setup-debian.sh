@@ -10,6 +10,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libtinygltf-dev
   python3-numpy python3-scipy   # Debian's python3 for ../shared/tools/score.py
+  libjs-three chromium python3-pil  # the batch report's 3D viewer (three.js, copied next to it) and its browser test
 )
 if [[ "${1:-}" == "--fuzz" ]]; then PACKAGES+=(clang libclang-rt-14-dev); fi
 

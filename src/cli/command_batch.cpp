@@ -4,6 +4,7 @@
 #include "core/errors.h"
 #include "detect/dlib_face_model.h"
 #include "pipeline/batch.h"
+#include "pipeline/batch_report.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -58,6 +59,7 @@ int run_batch(const BatchOptions& o) {
   const std::string stem =
       shards > 1 ? "summary-shard-" + std::to_string(shard) + "-of-" + std::to_string(shards) : std::string("summary");
   pipeline::write_batch_summary(r, o.out, stem);
+  const pipeline::ReportResult report = pipeline::write_batch_report(r, o.out, {}, shards > 1 ? "report-" + stem.substr(8) : "report");
 
   const int failed = r.count(pipeline::TargetStatus::Failed);
   if (!o.fit.quiet) {
@@ -68,6 +70,8 @@ int run_batch(const BatchOptions& o) {
     for (const pipeline::TargetOutcome& t : r.outcomes)
       if (t.status == pipeline::TargetStatus::Failed || t.status == pipeline::TargetStatus::Flagged)
         std::printf("  %s %s: %s\n", pipeline::to_string(t.status), t.target.name.c_str(), t.reason.c_str());
+    std::printf("report: %s/%s.html%s%s\n", o.out.c_str(), shards > 1 ? ("report-" + stem.substr(8)).c_str() : "report",
+                report.viewer ? "" : " (", report.viewer ? "" : (report.note + ")").c_str());
   }
   return failed > 0 ? kPartialFailure : kOk;
 }

@@ -55,8 +55,45 @@ std::vector<std::string> quality_flags(const fit::FitResult& f, int skin_count, 
   return flags;
 }
 
+// How to look at the fitted face (target frame): the template's frame from its landmarks (eyes
+// above mouth, subject's left to the viewer's right) carried by the similarity, framing the
+// fitted landmarks' centre with about one eye distance around it.
+struct FaceView {
+  Eigen::Vector3d direction = -Eigen::Vector3d::UnitZ();  //!< camera → face
+  Eigen::Vector3d up = Eigen::Vector3d::UnitY();
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  double radius = 0;
+};
+
+FaceView face_view(const FaceTemplate& tmpl, const FitTargetResult& r) {
+  FaceView view;
+  const Landmark* ro = tmpl.landmarks.find("right_eye_outer");
+  const Landmark* lo = tmpl.landmarks.find("left_eye_outer");
+  const Landmark* rm = tmpl.landmarks.find("right_mouth_corner");
+  const Landmark* lm = tmpl.landmarks.find("left_mouth_corner");
+  Eigen::Vector3d up = Eigen::Vector3d::UnitY(), out = Eigen::Vector3d::UnitZ();
+  if (ro && lo && rm && lm) {
+    const Eigen::Vector3d left = (lo->xyz - ro->xyz).normalized();
+    up = (0.5 * (ro->xyz + lo->xyz) - 0.5 * (rm->xyz + lm->xyz));
+    up = (up - left * left.dot(up)).normalized();
+    out = left.cross(up);
+  }
+  view.direction = -(r.fit.similarity.R * out);
+  view.up = r.fit.similarity.R * up;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  int count = 0;
+  for (const Landmark& l : tmpl.landmarks.points)
+    if (l.triangle >= 0) {
+      for (int k = 0; k < 3; ++k) centre += l.barycentric(k) * r.fit.V.row(tmpl.neutral.F(l.triangle, k)).transpose();
+      ++count;
+    }
+  if (count > 0 && r.interocular > 0) view.center = centre / count, view.radius = 1.05 * r.interocular;
+  return view;
+}
+
 nlohmann::json report_json(const FaceTemplate& tmpl, const TargetJob& job, const FitTargetResult& r,
-                           const CleanReport& cleaning, const FitTargetParams& params, int expressions) {
+                           const CleanReport& cleaning, const FitTargetParams& params, int expressions,
+                           const FaceView& view) {
   using nlohmann::json;
   const fit::FitResult& f = r.fit;
   json residuals = json::object();
@@ -85,6 +122,7 @@ nlohmann::json report_json(const FaceTemplate& tmpl, const TargetJob& job, const
                     {"removed_triangles", cleaning.removed_piece_triangles + cleaning.degenerate.dropped()}}},
       {"expressions", expressions},
       {"transfer", params.transfer.mode == TransferMode::Similarity ? "similarity" : "local-frames"},
+      {"view", {{"direction", vec(view.direction)}, {"up", vec(view.up)}, {"center", vec(view.center)}, {"radius", view.radius}}},
       {"seconds", timings}};
 }
 
@@ -97,25 +135,8 @@ Mesh fitted_mesh(const FaceTemplate& tmpl, const Eigen::MatrixX3d& V) {
   return out;
 }
 
-// The template's viewing frame from its landmarks (eyes above mouth, subject's left to the
-// viewer's right), carried into the target frame: camera → face direction and image up.
-std::pair<Eigen::Vector3d, Eigen::Vector3d> face_view(const FaceTemplate& tmpl, const Similarity& S) {
-  const Landmark* ro = tmpl.landmarks.find("right_eye_outer");
-  const Landmark* lo = tmpl.landmarks.find("left_eye_outer");
-  const Landmark* rm = tmpl.landmarks.find("right_mouth_corner");
-  const Landmark* lm = tmpl.landmarks.find("left_mouth_corner");
-  Eigen::Vector3d up = Eigen::Vector3d::UnitY(), out = Eigen::Vector3d::UnitZ();
-  if (ro && lo && rm && lm) {
-    const Eigen::Vector3d left = (lo->xyz - ro->xyz).normalized();
-    up = (0.5 * (ro->xyz + lo->xyz) - 0.5 * (rm->xyz + lm->xyz));
-    up = (up - left * left.dot(up)).normalized();
-    out = left.cross(up);
-  }
-  return {-(S.R * out), S.R * up};
-}
-
 void write_preview(const FaceTemplate& tmpl, const TargetJob& job, const FitTargetResult& r, const Mesh& target,
-                   const std::vector<Eigen::MatrixX3d>& motions, const std::string& path) {
+                   const std::vector<Eigen::MatrixX3d>& motions, const FaceView& view, const std::string& path) {
   const SurfaceIndex index(target.V, target.F);
   detect::PreviewInput in;
   in.distance = Eigen::VectorXd::Constant(r.fit.V.rows(), std::numeric_limits<double>::quiet_NaN());
@@ -140,22 +161,17 @@ void write_preview(const FaceTemplate& tmpl, const TargetJob& job, const FitTarg
     in.expression_names.push_back(tmpl.expression_names[k]);
     in.expressions.push_back(&shapes[k]);
   }
-  std::tie(in.view_direction, in.up) = face_view(tmpl, r.fit.similarity);
-  // The face: the fitted template landmarks' centre, about one eye distance around it.
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  int count = 0;
-  for (const Landmark& l : tmpl.landmarks.points)
-    if (l.triangle >= 0) {
-      for (int k = 0; k < 3; ++k) centre += l.barycentric(k) * r.fit.V.row(tmpl.neutral.F(l.triangle, k)).transpose();
-      ++count;
-    }
-  if (count > 0 && r.interocular > 0) in.face_center = centre / count, in.face_radius = 1.05 * r.interocular;
+  in.view_direction = view.direction;
+  in.up = view.up;
+  in.face_center = view.center;
+  in.face_radius = view.radius;
   detect::write_preview_png(in, path);
 }
 
 void write_outputs(const FaceTemplate& tmpl, const TargetJob& job, FitTargetResult& r, const CleanResult& cleaned,
                    const FitTargetParams& params, Clock::time_point job_start) {
   const CleanReport& cleaning = cleaned.report;
+  const FaceView view = face_view(tmpl, r);
   const OutputParams& o = params.output;
   const auto start = Clock::now();
   StagedFolder folder(job.out_dir);
@@ -184,6 +200,8 @@ void write_outputs(const FaceTemplate& tmpl, const TargetJob& job, FitTargetResu
   if (o.glb) {
     out.V = r.fit.V;
     write_glb((dir / (job.name + ".glb")).string(), out, names, motions, animation.times.empty() ? nullptr : &animation);
+    // The cleaned target beside it, for the viewer's overlay.
+    write_glb((dir / "target.glb").string(), make_mesh(cleaned.mesh.V, cleaned.mesh.F), {}, {});
   }
   if (o.frames && !animation.times.empty()) {
     fs::create_directory(dir / "frames");
@@ -199,13 +217,13 @@ void write_outputs(const FaceTemplate& tmpl, const TargetJob& job, FitTargetResu
   r.seconds.emplace_back("write_glb_landmarks", since(t_glb));
   if (o.preview) {
     const auto t_preview = Clock::now();
-    write_preview(tmpl, job, r, cleaned.mesh, motions, (dir / "preview.png").string());
+    write_preview(tmpl, job, r, cleaned.mesh, motions, view, (dir / "preview.png").string());
     r.seconds.emplace_back("preview", since(t_preview));
   }
   r.seconds.emplace_back("total", since(job_start));  // all but the report itself
   // report.json last: its presence marks a complete folder (see is_target_output).
   write_file_atomic((dir / "report.json").string(),
-                    report_json(tmpl, job, r, cleaning, params, static_cast<int>(count)).dump(1) + "\n");
+                    report_json(tmpl, job, r, cleaning, params, static_cast<int>(count), view).dump(1) + "\n");
   folder.publish(&is_target_output);
 }
 

@@ -139,6 +139,15 @@ void write_glb(const std::string& path, const Mesh& base, const std::vector<std:
   for (const Eigen::MatrixX3d& d : deltas)
     prim.targets.push_back({{"POSITION", add_accessor(m, rows_as_floats(d, source), TINYGLTF_COMPONENT_TYPE_FLOAT,
                                                       TINYGLTF_TYPE_VEC3, count, kArrayBuffer, true, 3)}});
+  // A plain skin-like, non-metallic material (glTF's default is fully metallic: dark in viewers).
+  tinygltf::Material material;
+  material.name = "skin";
+  material.pbrMetallicRoughness.baseColorFactor = {0.89, 0.74, 0.65, 1.0};
+  material.pbrMetallicRoughness.metallicFactor = 0.0;
+  material.pbrMetallicRoughness.roughnessFactor = 0.65;
+  material.doubleSided = true;
+  m.materials.push_back(material);
+  prim.material = 0;
   tinygltf::Mesh mesh;
   mesh.name = "face";
   mesh.primitives.push_back(prim);

@@ -1,0 +1,92 @@
+#!/usr/bin/python3
+"""Browser test of the batch report and the 3D viewer, in headless Chromium (Debian `chromium`).
+
+A small batch (ict-dev's coarse case with its manual landmarks, and a broken target) is run with
+the facexfer binary; then Chromium, with no network, opens report.html and viewer.html from
+file:// and the test checks: no console errors, one table row per target, the viewer loads the
+.glb and its 53 expressions, the head is drawn (non-background pixels where the face is), and
+moving an expression slider (viewer.html?weights=jawOpen:1) changes the picture.
+
+usage: browser_test.py FACEXFER_BINARY SHARED_DIR
+"""
+import os, re, shutil, subprocess, sys, tempfile
+
+import numpy as np
+from PIL import Image
+
+CHROMIUM_FLAGS = ['--headless', '--no-sandbox', '--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
+                  '--allow-file-access-from-files', '--no-first-run', '--disable-extensions', '--disable-background-networking',
+                  '--proxy-server=127.0.0.1:9', '--window-size=1000,700', '--virtual-time-budget=30000',
+                  '--enable-logging=stderr', '--v=0']
+BACKGROUND = np.array([0x30, 0x30, 0x30])
+
+
+def chromium(extra, url, profile):
+    p = subprocess.run(['chromium'] + CHROMIUM_FLAGS + ['--user-data-dir=' + profile] + extra + [url],
+                       capture_output=True, text=True, timeout=180)
+    errors = [l for l in p.stderr.splitlines() if 'CONSOLE' in l and re.search(r'Uncaught|Error|error', l)
+              and 'GL Driver Message' not in l]
+    return p.stdout, errors
+
+
+def main():
+    binary, shared = sys.argv[1], sys.argv[2]
+    failures = []
+    def check(ok, what):
+        print(('ok   ' if ok else 'FAIL ') + what)
+        if not ok:
+            failures.append(what)
+
+    if shutil.which('chromium') is None or not os.path.isdir(shared):
+        missing = 'chromium' if shutil.which('chromium') is None else shared
+        if os.environ.get('CI'):
+            print('FAIL: %s missing (install with scripts/setup-debian.sh)' % missing); return 1
+        print('skipped: %s missing' % missing); return 0
+    case = os.path.join(shared, 'bench', 'ict-dev', 'ict-04-coarse-zup')
+    with tempfile.TemporaryDirectory() as tmp:
+        with open(os.path.join(tmp, 'broken.obj'), 'w') as f:
+            f.write('v 0 0 0\nf 1 2 3\n')
+        with open(os.path.join(tmp, 'list.csv'), 'w') as f:
+            f.write('mesh,landmarks,name\n%s,%s,coarse\nbroken.obj,,broken\n' % (
+                os.path.join(case, 'target.obj'), os.path.join(case, 'manual_landmarks.pp')))
+        out = os.path.join(tmp, 'out')
+        r = subprocess.run([binary, 'batch', '--targets', os.path.join(tmp, 'list.csv'), '--out', out, '--sweep', '8', '-q'],
+                           capture_output=True, text=True)
+        check(r.returncode == 6, 'batch exits 6 with one broken target (got %d: %s)' % (r.returncode, r.stderr.strip()))
+        for f in ('report.html', 'viewer.html', 'three/three.min.js', 'coarse/coarse.glb', 'coarse/preview.png'):
+            check(os.path.exists(os.path.join(out, f)), f + ' written')
+        profile = os.path.join(tmp, 'profile')
+
+        dom, errors = chromium(['--dump-dom'], 'file://' + os.path.join(out, 'report.html'), profile)
+        check(not errors, 'report.html: no console errors %s' % errors)
+        rows = re.findall(r'<tr class="(\w+)"', dom)
+        check(len(rows) == 2, 'report.html: one row per target (%d)' % len(rows))
+        check(rows[:1] == ['failed'], 'report.html: failures first (%s)' % rows)
+        check('facexfer batch report: 2 targets' in dom, 'report.html: its script ran (title)')
+
+        viewer = 'file://' + os.path.join(out, 'viewer.html') + '?target=coarse'
+        dom, errors = chromium(['--dump-dom'], viewer, profile)
+        check(not errors, 'viewer.html: no console errors %s' % errors)
+        check('data-ready="53"' in dom, 'viewer.html: the .glb and its 53 expressions loaded')
+        check('data-errors' not in dom, 'viewer.html: no error reported by the page')
+
+        shots = []
+        for i, query in enumerate(('', '&weights=jawOpen:1')):
+            png = os.path.join(tmp, 'shot%d.png' % i)
+            chromium(['--screenshot=' + png], viewer + query, profile)
+            check(os.path.exists(png), 'screenshot %d taken' % i)
+            shots.append(np.asarray(Image.open(png).convert('RGB')).astype(int) if os.path.exists(png) else None)
+        if all(s is not None for s in shots):
+            canvas = shots[0][:, :700]  # the 3D view (the panel is on the right)
+            head = np.abs(canvas - BACKGROUND).sum(axis=2) > 30
+            check(head.mean() > 0.2, 'the head is drawn: %.0f %% of the view is not background' % (100 * head.mean()))
+            centre = head[250:450, 250:450].mean()
+            check(centre > 0.9, 'the face fills the middle of the view (%.0f %%)' % (100 * centre))
+            changed = (np.abs(shots[1][:, :700] - shots[0][:, :700]).sum(axis=2) > 30).mean()
+            check(changed > 0.005, 'moving the jawOpen slider changes the picture (%.2f %% of pixels)' % (100 * changed))
+    print('%d failure(s)' % len(failures))
+    return 1 if failures else 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
