@@ -3,6 +3,7 @@
 #include "cli/exit_codes.h"
 #include "core/errors.h"
 #include "core/io/file_bytes.h"
+#include "core/io/mesh_io.h"
 #include "detect/dlib_face_model.h"
 #include "pipeline/batch.h"
 #include "pipeline/compare.h"
@@ -34,6 +35,8 @@ pipeline::FitComparison compare_one(const pipeline::FaceTemplate& tmpl, const pi
       pipeline::fit_target(tmpl, {t.name, t.mesh, t.landmarks, (dir / "manual").string()}, nullptr, params);
   const pipeline::FitComparison c = pipeline::compare_fits(tmpl, automatic, manual);
   pipeline::write_comparison(c, (dir / "compare.json").string(), mm);
+  if (params.output.preview)
+    pipeline::write_comparison_png(tmpl, read_mesh(t.mesh), automatic, manual, c, (dir / "compare.png").string(), mm);
   return c;
 }
 

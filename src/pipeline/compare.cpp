@@ -1,8 +1,13 @@
 #include "pipeline/compare.h"
 
+#include "core/clean/clean_mesh.h"
 #include "core/io/file_bytes.h"
+#include "detect/overlay.h"
+#include "render/offscreen_renderer.h"
 
 #include <nlohmann/json.hpp>
+
+#include <cstdio>
 
 namespace fx::pipeline {
 
@@ -35,6 +40,34 @@ FitComparison compare_fits(const FaceTemplate& tmpl, const FitTargetResult& auto
   c.expressions = static_cast<int>(tmpl.expressions.size());
   c.expressions_mean = count ? sum / static_cast<double>(count) : 0;
   return c;
+}
+
+void write_comparison_png(const FaceTemplate& tmpl, const Mesh& target, const FitTargetResult& automatic,
+                          const FitTargetResult& manual, const FitComparison& c, const std::string& path,
+                          double mm_per_unit) {
+  const FaceView view = face_view(tmpl, manual);
+  const CleanResult cleaned = clean_mesh(target, {}, path);
+  render::FramingParams framing;
+  framing.width = framing.height = 768;
+  framing.fill = 0.95;
+  const render::Camera camera = view.radius > 0
+                                    ? render::frame_sphere(view.center, view.radius, view.direction, view.up, framing)
+                                    : render::frame_points(cleaned.mesh.V, view.direction, view.up, framing);
+  const render::OffscreenRenderer renderer(cleaned.mesh.V, cleaned.mesh.F);
+  const render::Render image = renderer.render(camera);
+  std::vector<detect::OverlayPoint> points;
+  for (const LandmarkDifference& d : c.landmarks) {
+    const Landmark* a = automatic.landmarks.find(d.name);
+    const Landmark* m = manual.landmarks.find(d.name);
+    if (!a || !m) continue;
+    char text[96];
+    if (mm_per_unit > 0) std::snprintf(text, sizeof text, "%s %.1f mm", d.name.c_str(), d.distance * mm_per_unit);
+    else std::snprintf(text, sizeof text, "%s %.1f%%", d.name.c_str(), d.percent_iod);
+    const bool named = d.name.rfind("ibug68_", 0) != 0;
+    points.push_back({camera.project(m->xyz).head<2>(), "", {255, 60, 60}});
+    points.push_back({camera.project(a->xyz).head<2>(), named ? text : "", {255, 220, 0}});
+  }
+  detect::write_overlay_png(image, points, path);
 }
 
 void write_comparison(const FitComparison& c, const std::string& path, double mm_per_unit) {

@@ -27,6 +27,12 @@ struct FitComparison {
 //! template; expressions transferred by each fit's own transfer).
 FitComparison compare_fits(const FaceTemplate& tmpl, const FitTargetResult& automatic, const FitTargetResult& manual);
 
+//! A picture of both landmark sets on one render of the cleaned `target` (automatic yellow,
+//! manual red, each pair joined, labelled with its distance), written atomically as PNG.
+void write_comparison_png(const FaceTemplate& tmpl, const Mesh& target, const FitTargetResult& automatic,
+                          const FitTargetResult& manual, const FitComparison& c, const std::string& path,
+                          double mm_per_unit = 0);
+
 //! `dir/compare.json`: the comparison, with distances also in mm when `mm_per_unit` > 0.
 void write_comparison(const FitComparison& c, const std::string& path, double mm_per_unit = 0);
 

@@ -55,41 +55,6 @@ std::vector<std::string> quality_flags(const fit::FitResult& f, int skin_count, 
   return flags;
 }
 
-// How to look at the fitted face (target frame): the template's frame from its landmarks (eyes
-// above mouth, subject's left to the viewer's right) carried by the similarity, framing the
-// fitted landmarks' centre with about one eye distance around it.
-struct FaceView {
-  Eigen::Vector3d direction = -Eigen::Vector3d::UnitZ();  //!< camera → face
-  Eigen::Vector3d up = Eigen::Vector3d::UnitY();
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();
-  double radius = 0;
-};
-
-FaceView face_view(const FaceTemplate& tmpl, const FitTargetResult& r) {
-  FaceView view;
-  const Landmark* ro = tmpl.landmarks.find("right_eye_outer");
-  const Landmark* lo = tmpl.landmarks.find("left_eye_outer");
-  const Landmark* rm = tmpl.landmarks.find("right_mouth_corner");
-  const Landmark* lm = tmpl.landmarks.find("left_mouth_corner");
-  Eigen::Vector3d up = Eigen::Vector3d::UnitY(), out = Eigen::Vector3d::UnitZ();
-  if (ro && lo && rm && lm) {
-    const Eigen::Vector3d left = (lo->xyz - ro->xyz).normalized();
-    up = (0.5 * (ro->xyz + lo->xyz) - 0.5 * (rm->xyz + lm->xyz));
-    up = (up - left * left.dot(up)).normalized();
-    out = left.cross(up);
-  }
-  view.direction = -(r.fit.similarity.R * out);
-  view.up = r.fit.similarity.R * up;
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  int count = 0;
-  for (const Landmark& l : tmpl.landmarks.points)
-    if (l.triangle >= 0) {
-      for (int k = 0; k < 3; ++k) centre += l.barycentric(k) * r.fit.V.row(tmpl.neutral.F(l.triangle, k)).transpose();
-      ++count;
-    }
-  if (count > 0 && r.interocular > 0) view.center = centre / count, view.radius = 1.05 * r.interocular;
-  return view;
-}
 
 nlohmann::json report_json(const FaceTemplate& tmpl, const TargetJob& job, const FitTargetResult& r,
                            const CleanReport& cleaning, const FitTargetParams& params, int expressions,
@@ -228,6 +193,32 @@ void write_outputs(const FaceTemplate& tmpl, const TargetJob& job, FitTargetResu
 }
 
 }  // namespace
+
+FaceView face_view(const FaceTemplate& tmpl, const FitTargetResult& r) {
+  FaceView view;
+  const Landmark* ro = tmpl.landmarks.find("right_eye_outer");
+  const Landmark* lo = tmpl.landmarks.find("left_eye_outer");
+  const Landmark* rm = tmpl.landmarks.find("right_mouth_corner");
+  const Landmark* lm = tmpl.landmarks.find("left_mouth_corner");
+  Eigen::Vector3d up = Eigen::Vector3d::UnitY(), out = Eigen::Vector3d::UnitZ();
+  if (ro && lo && rm && lm) {
+    const Eigen::Vector3d left = (lo->xyz - ro->xyz).normalized();
+    up = (0.5 * (ro->xyz + lo->xyz) - 0.5 * (rm->xyz + lm->xyz));
+    up = (up - left * left.dot(up)).normalized();
+    out = left.cross(up);
+  }
+  view.direction = -(r.fit.similarity.R * out);
+  view.up = r.fit.similarity.R * up;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  int count = 0;
+  for (const Landmark& l : tmpl.landmarks.points)
+    if (l.triangle >= 0) {
+      for (int k = 0; k < 3; ++k) centre += l.barycentric(k) * r.fit.V.row(tmpl.neutral.F(l.triangle, k)).transpose();
+      ++count;
+    }
+  if (count > 0 && r.interocular > 0) view.center = centre / count, view.radius = 1.05 * r.interocular;
+  return view;
+}
 
 bool is_target_output(const std::string& dir) { return fs::is_regular_file(fs::path(dir) / "report.json"); }
 

@@ -74,6 +74,17 @@ struct FitTargetResult {
 FitTargetResult fit_target(const FaceTemplate& tmpl, const TargetJob& job, const detect::DlibFaceModel* model,
                            const FitTargetParams& params = {});
 
+//! How to look at the fitted face (target frame): the template's frame from its landmarks (eyes
+//! above mouth, subject's left to the viewer's right) carried by the fitted similarity, and the
+//! fitted landmarks' centre with about one eye distance around it (radius 0 when unknown).
+struct FaceView {
+  Eigen::Vector3d direction = -Eigen::Vector3d::UnitZ();  //!< camera → face
+  Eigen::Vector3d up = Eigen::Vector3d::UnitY();
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  double radius = 0;
+};
+FaceView face_view(const FaceTemplate& tmpl, const FitTargetResult& r);
+
 //! Template expression k carried onto the fitted neutral (target frame).
 Eigen::MatrixX3d transferred_expression(const FaceTemplate& tmpl, const FitTargetResult& r, std::size_t k);
 
