@@ -177,7 +177,8 @@ TEST(Cli, BatchKilledMidwayResumesAndLeavesNoHalfWrittenOutput) {
 
   const CommandResult again = run("batch --targets " + list + " --out " + out.string());
   ASSERT_EQ(again.code, 0) << again.out;
-  EXPECT_EQ(entries(out), (std::vector<std::string>{"head0", "head1", "head2", "head3", "summary.csv", "summary.json"}));
+  EXPECT_EQ(entries(out), (std::vector<std::string>{"head0", "head1", "head2", "head3", "report.html", "summary.csv",
+                                                   "summary.json", "three", "viewer.html"}));
   for (int i = 0; i < 4; ++i) {
     const fs::path t = out / ("head" + std::to_string(i));
     EXPECT_TRUE(fs::exists(t / "report.json"));
