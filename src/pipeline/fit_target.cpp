@@ -6,6 +6,7 @@
 #include "core/io/gltf_io.h"
 #include "core/io/landmark_io.h"
 #include "core/io/mesh_io.h"
+#include "core/io/obj_io.h"
 #include "core/io/weights_csv.h"
 #include "core/geometry/closest_point.h"
 #include "detect/face_landmarks.h"
@@ -141,8 +142,11 @@ void write_outputs(const FaceTemplate& tmpl, const TargetJob& job, FitTargetResu
   const auto start = Clock::now();
   StagedFolder folder(job.out_dir);
   const fs::path dir = folder.path();
+  // Nine significant digits: 1e-9 of each coordinate, finer than any scan, half the bytes.
+  const WriteParams obj_params{.significant_digits = 9};
   Mesh out = fitted_mesh(tmpl, r.fit.V);
-  write_mesh(out, (dir / "neutral.obj").string());
+  const ObjFormatter obj(out, obj_params);  // faces, UVs and groups formatted once for every shape
+  obj.write(r.fit.V, (dir / "neutral.obj").string());
   if (o.ply) write_mesh(out, (dir / "neutral.ply").string());
 
   const std::size_t count = o.expressions ? tmpl.expressions.size() : 0;
@@ -152,7 +156,7 @@ void write_outputs(const FaceTemplate& tmpl, const TargetJob& job, FitTargetResu
     motions.push_back(transfer_motion(r.transfer, tmpl.expressions[k].V - tmpl.neutral.V));
     out.V = r.fit.V + motions.back();
     const fs::path stem = dir / "expressions" / tmpl.expression_names[k];
-    write_mesh(out, stem.string() + ".obj");
+    obj.write(out.V, stem.string() + ".obj");
     if (o.ply) write_mesh(out, stem.string() + ".ply");
   }
   r.seconds.emplace_back("write_expressions", since(start));
@@ -175,7 +179,7 @@ void write_outputs(const FaceTemplate& tmpl, const TargetJob& job, FitTargetResu
       out.V = blend_motions(r.fit.V, motions, std::vector<double>(w.data(), w.data() + w.size()));
       char file[32];
       std::snprintf(file, sizeof file, "frame_%05d.obj", static_cast<int>(f));
-      write_mesh(out, (dir / "frames" / file).string());
+      obj.write(out.V, (dir / "frames" / file).string());
     }
   }
   write_landmarks_json(r.landmarks, (dir / "landmarks.json").string());

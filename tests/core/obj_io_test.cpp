@@ -224,3 +224,38 @@ TEST(ObjRealData, IctTemplateReadsExactlyAndRoundTrips) {
 
 }  // namespace
 }  // namespace fx
+
+namespace fx {
+namespace {
+
+TEST(ObjWrite, SignificantDigitsKeepThatManyDigitsOfEveryCoordinate) {
+  Mesh m = make_mesh(Eigen::MatrixX3d(3, 3), Eigen::MatrixX3i(1, 3));
+  m.V << 1.0 / 3.0, -12345.678901234, 1e-7 / 3.0, 2, 0, 0, 0, 2.5, 0;
+  m.F << 0, 1, 2;
+  const std::string exact = format_obj(m), short9 = format_obj(m, {.significant_digits = 9});
+  EXPECT_NE(short9.find("v 0.333333333 -12345.6789 3.33333333e-08\n"), std::string::npos) << short9;
+  EXPECT_LT(short9.size(), exact.size());
+  const Mesh back = parse_obj(short9, "short9");
+  for (Eigen::Index i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(back.V(i, k), m.V(i, k), 1e-8 * std::max(1.0, std::abs(m.V(i, k))));
+  EXPECT_EQ(parse_obj(exact, "exact").V, m.V);  // the default stays bit-exact
+}
+
+}  // namespace
+}  // namespace fx
+
+namespace fx {
+namespace {
+
+TEST(ObjWrite, FormatterOfOneTopologyEqualsFormatObjForEveryShape) {
+  Mesh m = test::grid_mesh(3);
+  const ObjFormatter f(m, {.significant_digits = 9});
+  EXPECT_EQ(f.format(m.V), format_obj(m, {.significant_digits = 9}));
+  Mesh moved = m;
+  moved.V.col(2).setConstant(0.5);
+  EXPECT_EQ(f.format(moved.V), format_obj(moved, {.significant_digits = 9}));
+  EXPECT_THROW(f.format(m.V.topRows(2)), InvalidInputError);
+}
+
+}  // namespace
+}  // namespace fx

@@ -75,6 +75,39 @@ Eigen::MatrixX3i triangle_uv_corners(const Mesh& mesh) {
   return uv;
 }
 
+// A morph target's offsets: sparse (only the moving vertices, over implicit zeros) when fewer
+// than half the vertices move, as most blendshapes do; dense otherwise.
+int add_morph_accessor(tinygltf::Model& m, const std::vector<float>& offsets, int count) {
+  std::vector<std::uint32_t> moving;
+  for (int i = 0; i < count; ++i)
+    if (offsets[3 * i] != 0.f || offsets[3 * i + 1] != 0.f || offsets[3 * i + 2] != 0.f) moving.push_back(static_cast<std::uint32_t>(i));
+  if (moving.empty() || 2 * moving.size() >= static_cast<std::size_t>(count))
+    return add_accessor(m, offsets, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, count, kArrayBuffer, true, 3);
+  std::vector<float> values(moving.size() * 3);
+  for (std::size_t j = 0; j < moving.size(); ++j)
+    for (int c = 0; c < 3; ++c) values[3 * j + c] = offsets[3 * moving[j] + c];
+  // Bounds over every vertex: the moving ones and the zeros of the rest.
+  const int values_accessor = add_accessor(m, values, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3,
+                                           static_cast<int>(moving.size()), 0, true, 3);
+  const int indices_accessor = add_accessor(m, moving, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
+                                            static_cast<int>(moving.size()), 0, false, 1);
+  tinygltf::Accessor a = m.accessors[values_accessor];
+  for (int c = 0; c < 3; ++c) a.minValues[c] = std::min(a.minValues[c], 0.0), a.maxValues[c] = std::max(a.maxValues[c], 0.0);
+  a.bufferView = -1;  // all zeros, then the sparse values
+  a.count = static_cast<std::size_t>(count);
+  a.sparse.isSparse = true;
+  a.sparse.count = static_cast<int>(moving.size());
+  a.sparse.indices.bufferView = m.accessors[indices_accessor].bufferView;
+  a.sparse.indices.byteOffset = 0;
+  a.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+  a.sparse.values.bufferView = m.accessors[values_accessor].bufferView;
+  a.sparse.values.byteOffset = 0;
+  // The helper accessors were only a way to add the views; drop them.
+  m.accessors.resize(m.accessors.size() - 2);
+  m.accessors.push_back(a);
+  return static_cast<int>(m.accessors.size()) - 1;
+}
+
 }  // namespace
 
 void write_glb(const std::string& path, const Mesh& base, const std::vector<std::string>& names,
@@ -137,8 +170,7 @@ void write_glb(const std::string& path, const Mesh& base, const std::vector<std:
   prim.indices = add_accessor(m, indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
                               static_cast<int>(indices.size()), kElementArrayBuffer, false, 1);
   for (const Eigen::MatrixX3d& d : deltas)
-    prim.targets.push_back({{"POSITION", add_accessor(m, rows_as_floats(d, source), TINYGLTF_COMPONENT_TYPE_FLOAT,
-                                                      TINYGLTF_TYPE_VEC3, count, kArrayBuffer, true, 3)}});
+    prim.targets.push_back({{"POSITION", add_morph_accessor(m, rows_as_floats(d, source), count)}});
   // A plain skin-like, non-metallic material (glTF's default is fully metallic: dark in viewers).
   tinygltf::Material material;
   material.name = "skin";
@@ -197,35 +229,58 @@ void write_glb(const std::string& path, const Mesh& base, const std::vector<std:
 
 namespace {
 
-// Dense accessor data as doubles, row-major (count × components).
-std::vector<double> accessor_values(const tinygltf::Model& m, int index, const std::string& path) {
-  if (index < 0 || index >= static_cast<int>(m.accessors.size())) throw ParseError(path, "accessor out of range", std::nullopt);
-  const tinygltf::Accessor& a = m.accessors[index];
-  if (a.sparse.isSparse) throw ParseError(path, "sparse accessors are not supported", std::nullopt);
-  const int components = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
-  const int size = tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(a.componentType));
-  if (components <= 0 || size <= 0 || a.bufferView < 0 || a.bufferView >= static_cast<int>(m.bufferViews.size()))
-    throw ParseError(path, "malformed accessor " + std::to_string(index), std::nullopt);
-  const tinygltf::BufferView& view = m.bufferViews[a.bufferView];
-  const std::vector<unsigned char>& data = m.buffers.at(view.buffer).data;
+// `count` elements of `components` values read from a buffer view, as doubles.
+std::vector<double> view_values(const tinygltf::Model& m, int view_index, std::size_t offset, int component_type,
+                                int components, std::size_t count, const std::string& path) {
+  const int size = tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(component_type));
+  if (size <= 0 || view_index < 0 || view_index >= static_cast<int>(m.bufferViews.size()))
+    throw ParseError(path, "malformed accessor data (buffer view " + std::to_string(view_index) + ")", std::nullopt);
+  const tinygltf::BufferView& view = m.bufferViews[view_index];
+  if (view.buffer < 0 || view.buffer >= static_cast<int>(m.buffers.size()))
+    throw ParseError(path, "buffer view " + std::to_string(view_index) + " names no buffer", std::nullopt);
+  const std::vector<unsigned char>& data = m.buffers[view.buffer].data;
   const std::size_t stride = view.byteStride ? view.byteStride : static_cast<std::size_t>(components) * size;
-  const std::size_t begin = view.byteOffset + a.byteOffset;
-  if (a.count > 0 && begin + (a.count - 1) * stride + static_cast<std::size_t>(components) * size > data.size())
-    throw ParseError(path, "accessor " + std::to_string(index) + " runs past its buffer", std::nullopt);
-  std::vector<double> out(a.count * components);
-  for (std::size_t i = 0; i < a.count; ++i)
+  const std::size_t begin = view.byteOffset + offset;
+  if (count > 0 && begin + (count - 1) * stride + static_cast<std::size_t>(components) * size > data.size())
+    throw ParseError(path, "accessor data runs past its buffer (view " + std::to_string(view_index) + ")", std::nullopt);
+  std::vector<double> out(count * components);
+  for (std::size_t i = 0; i < count; ++i)
     for (int c = 0; c < components; ++c) {
       const unsigned char* p = data.data() + begin + i * stride + static_cast<std::size_t>(c) * size;
       double v = 0;
-      switch (a.componentType) {
+      switch (component_type) {
         case TINYGLTF_COMPONENT_TYPE_FLOAT: { float f; std::memcpy(&f, p, 4); v = f; break; }
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { std::uint32_t u; std::memcpy(&u, p, 4); v = u; break; }
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { std::uint16_t u; std::memcpy(&u, p, 2); v = u; break; }
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: v = *p; break;
-        default: throw ParseError(path, "unsupported component type in accessor " + std::to_string(index), std::nullopt);
+        default: throw ParseError(path, "unsupported component type " + std::to_string(component_type), std::nullopt);
       }
       out[i * components + c] = v;
     }
+  return out;
+}
+
+// Accessor data as doubles, row-major (count × components), sparse substitution applied.
+std::vector<double> accessor_values(const tinygltf::Model& m, int index, const std::string& path) {
+  if (index < 0 || index >= static_cast<int>(m.accessors.size())) throw ParseError(path, "accessor out of range", std::nullopt);
+  const tinygltf::Accessor& a = m.accessors[index];
+  const int components = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
+  if (components <= 0) throw ParseError(path, "malformed accessor " + std::to_string(index), std::nullopt);
+  std::vector<double> out = a.bufferView >= 0
+                                ? view_values(m, a.bufferView, a.byteOffset, a.componentType, components, a.count, path)
+                                : std::vector<double>(a.count * components, 0.0);
+  if (a.sparse.isSparse) {  // replace the listed elements
+    const auto count = static_cast<std::size_t>(a.sparse.count);
+    const std::vector<double> at = view_values(m, a.sparse.indices.bufferView, a.sparse.indices.byteOffset,
+                                               a.sparse.indices.componentType, 1, count, path);
+    const std::vector<double> values =
+        view_values(m, a.sparse.values.bufferView, a.sparse.values.byteOffset, a.componentType, components, count, path);
+    for (std::size_t j = 0; j < count; ++j) {
+      const auto i = static_cast<std::size_t>(at[j]);
+      if (i >= a.count) throw ParseError(path, "sparse index out of range in accessor " + std::to_string(index), std::nullopt);
+      for (int c = 0; c < components; ++c) out[i * components + c] = values[j * components + c];
+    }
+  }
   return out;
 }
 

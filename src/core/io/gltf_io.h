@@ -19,7 +19,8 @@ struct MorphAnimation {
 
 //! Writes `base` (triangles, UVs when the mesh has them) with one morph target per entry of
 //! `deltas` (per-vertex position offsets, named by `names` in `mesh.extras.targetNames`, as
-//! three.js and Blender read them), and `animation` as a weights channel when given. Vertices
+//! three.js and Blender read them; sparse when fewer than half the vertices move), and
+//! `animation` as a weights channel when given. Vertices
 //! whose UV differs between faces are duplicated for glTF; the first #V glTF vertices are the
 //! mesh's own, in its order (`mesh.extras.sourceVertexCount` says how many). Written atomically.
 //! Throws InvalidInputError on mismatched sizes, IoError when the file cannot be written.
@@ -37,7 +38,8 @@ struct GlbContents {
   std::vector<MorphAnimation> animations;
 };
 
-//! Reads a .glb written by any tool (dense float accessors). Throws ParseError naming the file.
+//! Reads a .glb written by any tool (float or integer accessors, dense or sparse). Throws
+//! ParseError naming the file.
 GlbContents read_glb(const std::string& path);
 
 }  // namespace fx

@@ -24,6 +24,10 @@ struct WriteParams {
   //! Write texture coordinates and normals when the mesh has them.
   bool write_uvs = true;
   bool write_normals = true;
+  //! OBJ only: 0 writes every coordinate in its shortest exact form (bit-exact round trip);
+  //! n > 0 writes n significant digits (9 keeps 1e-9 of each value, beyond float precision, in
+  //! about half the bytes and time).
+  int significant_digits = 0;
 };
 
 }  // namespace fx

@@ -14,6 +14,7 @@ namespace fx {
 
 namespace {
 
+using detail::Digits;
 using detail::num;
 using detail::parse_double;
 using detail::parse_int64;
@@ -236,24 +237,36 @@ Mesh read_obj(const std::string& path, const ReadParams& params) {
   return parse_obj(bytes, path, params);
 }
 
-std::string format_obj(const Mesh& mesh, const WriteParams& params) {
-  const Polygons& P = mesh.polygons;
-  TextOut out(static_cast<std::size_t>(mesh.vertex_count()) * 36 + mesh.UV.rows() * 24 +
-              P.vertices.size() * 14 + mesh.F.rows() * 24 + 64);
-  out << "# written by facexfer\n";
-  for (const auto& lib : mesh.material_libraries) out << "mtllib " << lib << '\n';
-  auto row = [&](std::string_view tag, const auto& M, int r) {
+namespace {
+
+// Appends `M`'s rows as "tag x y z" lines.
+template <class M>
+void append_rows(detail::TextOut& out, std::string_view tag, const M& m, const WriteParams& params) {
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
     out << tag;
-    for (int k = 0; k < M.cols(); ++k) out << ' ' << num(M(r, k));
+    for (Eigen::Index k = 0; k < m.cols(); ++k) {
+      out << ' ';
+      if (params.significant_digits > 0) out << Digits{static_cast<double>(m(r, k)), params.significant_digits};
+      else out << num(m(r, k));
+    }
     out << '\n';
-  };
-  for (int v = 0; v < mesh.vertex_count(); ++v) row("v", mesh.V, v);
+  }
+}
+
+}  // namespace
+
+ObjFormatter::ObjFormatter(const Mesh& mesh, const WriteParams& params) : params_(params), vertex_count_(mesh.vertex_count()) {
+  const Polygons& P = mesh.polygons;
+  TextOut head(64);
+  head << "# written by facexfer\n";
+  for (const auto& lib : mesh.material_libraries) head << "mtllib " << lib << '\n';
+  head_ = head.take();
+
+  TextOut out(mesh.UV.rows() * 24 + P.vertices.size() * 14 + mesh.F.rows() * 24 + 64);
   const bool uvs = params.write_uvs && P.has_uvs() && mesh.UV.rows() > 0;
   const bool normals = params.write_normals && P.has_normals() && mesh.N.rows() > 0;
-  if (uvs)
-    for (int t = 0; t < mesh.UV.rows(); ++t) row("vt", mesh.UV, t);
-  if (normals)
-    for (int n = 0; n < mesh.N.rows(); ++n) row("vn", mesh.N, n);
+  if (uvs) append_rows(out, "vt", mesh.UV, params);
+  if (normals) append_rows(out, "vn", mesh.N, params);
 
   FaceGroup current;
   auto switch_group = [&](int face) {
@@ -270,25 +283,40 @@ std::string format_obj(const Mesh& mesh, const WriteParams& params) {
       out << 'f' << ' ' << num(mesh.F(t, 0) + 1) << ' ' << num(mesh.F(t, 1) + 1) << ' '
           << num(mesh.F(t, 2) + 1) << '\n';
     }
-    return out.take();
-  }
-  for (int p = 0; p < P.count(); ++p) {
-    switch_group(p);
-    out << 'f';
-    for (int c = P.offsets[p]; c < P.offsets[p + 1]; ++c) {
-      out << ' ' << num(P.vertices[c] + 1);
-      const int t = uvs ? P.uvs[c] : -1;
-      const int n = normals ? P.normals[c] : -1;
-      if (t >= 0 || n >= 0) {
-        out << '/';
-        if (t >= 0) out << num(t + 1);
-        if (n >= 0) out << '/' << num(n + 1);
+  } else {
+    for (int p = 0; p < P.count(); ++p) {
+      switch_group(p);
+      out << 'f';
+      for (int c = P.offsets[p]; c < P.offsets[p + 1]; ++c) {
+        out << ' ' << num(P.vertices[c] + 1);
+        const int t = uvs ? P.uvs[c] : -1;
+        const int n = normals ? P.normals[c] : -1;
+        if (t >= 0 || n >= 0) {
+          out << '/';
+          if (t >= 0) out << num(t + 1);
+          if (n >= 0) out << '/' << num(n + 1);
+        }
       }
+      out << '\n';
     }
-    out << '\n';
   }
+  tail_ = out.take();
+}
+
+std::string ObjFormatter::format(const Eigen::MatrixX3d& V) const {
+  if (V.rows() != vertex_count_)
+    throw InvalidInputError("OBJ: " + std::to_string(V.rows()) + " positions for a mesh of " + std::to_string(vertex_count_) +
+                            " vertices");
+  TextOut out(head_.size() + static_cast<std::size_t>(V.rows()) * 36 + tail_.size());
+  out << std::string_view(head_);
+  append_rows(out, "v", V, params_);
+  out << std::string_view(tail_);
   return out.take();
 }
+
+void ObjFormatter::write(const Eigen::MatrixX3d& V, const std::string& path) const { write_file_atomic(path, format(V)); }
+
+std::string format_obj(const Mesh& mesh, const WriteParams& params) { return ObjFormatter(mesh, params).format(mesh.V); }
 
 void write_obj(const Mesh& mesh, const std::string& path, const WriteParams& params) {
   write_file_atomic(path, format_obj(mesh, params));

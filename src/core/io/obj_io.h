@@ -25,6 +25,23 @@ Mesh parse_obj(std::string_view text, const std::string& name, const ReadParams&
 //! gives the same doubles), polygons and groups as stored, triangles when there are no polygons.
 std::string format_obj(const Mesh& mesh, const WriteParams& params = {});
 
+//! Formats many meshes of one topology (a template's expressions): everything but the vertex
+//! positions (UVs, normals, groups, faces) is formatted once, so each mesh costs only its `v`
+//! lines. `format(mesh.V)` equals `format_obj(mesh)`.
+class ObjFormatter {
+public:
+  explicit ObjFormatter(const Mesh& mesh, const WriteParams& params = {});
+  //! The OBJ text of the mesh with positions `V`. InvalidInputError for another vertex count.
+  std::string format(const Eigen::MatrixX3d& V) const;
+  //! Writes `format(V)` to `path` atomically. Throws IoError.
+  void write(const Eigen::MatrixX3d& V, const std::string& path) const;
+
+private:
+  WriteParams params_;
+  Eigen::Index vertex_count_ = 0;
+  std::string head_, tail_;
+};
+
 //! Writes `format_obj(mesh)` to `path` atomically (temp file + rename). Throws IoError.
 void write_obj(const Mesh& mesh, const std::string& path, const WriteParams& params = {});
 

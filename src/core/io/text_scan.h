@@ -68,6 +68,12 @@ Num<T> num(T v) {
   return {v};
 }
 
+// A number to append with a fixed count of significant digits (shortest form within them).
+struct Digits {
+  double value;
+  int digits;
+};
+
 class TextOut {
 public:
   explicit TextOut(std::size_t reserve) { s_.reserve(reserve); }
@@ -83,6 +89,12 @@ public:
   TextOut& operator<<(Num<T> n) {
     char buf[32];
     auto r = std::to_chars(buf, buf + sizeof buf, n.value);
+    s_.append(buf, r.ptr);
+    return *this;
+  }
+  TextOut& operator<<(Digits n) {
+    char buf[48];
+    auto r = std::to_chars(buf, buf + sizeof buf, n.value, std::chars_format::general, n.digits);
     s_.append(buf, r.ptr);
     return *this;
   }
