@@ -1,0 +1,36 @@
+// facexfer — image and surface helpers shared by the landmark backends (internal to detect/).
+#pragma once
+
+#include "detect/dlib_face_model.h"
+#include "detect/face_landmarks.h"
+#include "render/offscreen_renderer.h"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <vector>
+
+namespace fx::detect::internal {
+
+//! A point at the edge of an opening (eye corner, lip) may land a pixel inside it and
+//! back-project into the socket behind: moves it to the nearest pixel within `radius` px whose
+//! depth is within `step` of the nearest surface there (the rim).
+Eigen::Vector2d onto_rim(const render::Render& r, const Eigen::Vector2d& p, int radius, double step);
+
+//! Directions on the unit sphere: the 6 axes, then (unless `axes_only`) 12 edge and 8 corner
+//! diagonals.
+std::vector<Eigen::Vector3d> search_directions(bool axes_only);
+//! `count` image-up vectors evenly around `dir`.
+std::vector<Eigen::Vector3d> up_vectors(const Eigen::Vector3d& dir, int count);
+
+//! Geometric median (Weiszfeld), started from the component-wise median.
+Eigen::Vector3d geometric_median(const std::vector<Eigen::Vector3d>& pts);
+double median(std::vector<double> v);
+
+//! Redraws one eye's six iBUG points (corners `a`, `b`, upper `up1`, `up2`, lower `lo1`, `lo2`)
+//! on the rim of the opening into its socket, when a depth pocket of plausible size lies near
+//! them (see face_geometry.cpp).
+void snap_eye_to_opening(const render::Render& r, FaceDetection2D& d, std::array<int, 6> ids, double depth_step,
+                         const LandmarkParams& params);
+
+}  // namespace fx::detect::internal
