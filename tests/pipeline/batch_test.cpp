@@ -11,10 +11,12 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
+#include <cmath>
 #include <set>
 
 namespace fx::pipeline {
@@ -222,6 +224,58 @@ TEST(TemplateCache, DetectedTemplateLandmarksAreKeptAndReadBackExactly) {
   for (const fs::path& f : files) test::write_text(f.string(), "{not json");
   EXPECT_FALSE(detect_template_landmarks(b, model, cache.path().string()));
   EXPECT_EQ(b.auto_landmarks.points.size(), a.auto_landmarks.points.size());
+}
+
+}  // namespace
+}  // namespace fx::pipeline
+
+namespace fx::pipeline {
+namespace {
+
+// The template as a target from "another tool": in mm, Z-up and turned 25° about its up axis,
+// moved, with its quads, groups and every inner piece (eyes, teeth, lashes) as separate parts.
+// Automatic landmarks on both sides must bring the template back onto itself.
+TEST(SelfFit, TheTemplateInAnotherUnitPoseAndLayoutIsRecovered) {
+  const auto shared = test::shared_dir();
+  if (shared.empty()) return;
+  FaceTemplate tmpl = load_template((shared / "data/ict-facekit/template").string());
+  const detect::DlibFaceModel model;
+  test::TempDir cache, dir;
+  detect_template_landmarks(tmpl, model, cache.path().string());
+  Similarity S;
+  S.scale = 10;  // cm → mm
+  S.R = (Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(25 * M_PI / 180, Eigen::Vector3d::UnitY()))
+            .toRotationMatrix();  // Z-up, yawed
+  S.t = Eigen::Vector3d(250, -40, 1200);
+  Mesh target = tmpl.neutral;
+  target.V = S.apply(tmpl.neutral.V);
+  write_mesh(target, dir.file("head_mm.obj"));
+
+  FitTargetParams p;
+  p.output.preview = false;
+  const FitTargetResult r = fit_target(tmpl, {"head_mm", dir.file("head_mm.obj"), "", dir.file("out")}, &model, p);
+  EXPECT_EQ(r.landmarks_source, "auto");
+  EXPECT_NEAR(r.fit.similarity.scale, 10.0, 0.01);  // measured 10.0002
+  const double angle = Eigen::AngleAxisd(Eigen::Matrix3d(r.fit.similarity.R.transpose() * S.R)).angle() * 180 / M_PI;
+  EXPECT_LT(angle, 0.3);  // measured 0.04°
+  double sum = 0, worst = 0;
+  int n = 0;
+  for (Eigen::Index v = 0; v < tmpl.neutral.V.rows(); ++v)
+    if (tmpl.skin[v] && v < 6706) {  // the narrow face
+      const double d = (r.fit.V.row(v) - target.V.row(v)).norm();
+      sum += d, worst = std::max(worst, d), ++n;
+    }
+  // Measured: mean 0.08 mm, max 0.45 mm (the two poses' renders differ a little).
+  EXPECT_LT(sum / n, 0.25);
+  EXPECT_LT(worst, 1.5);
+  EXPECT_EQ(r.fit.folded_after, 0);
+  // Expressions ride along in the target's unit and pose.
+  const Mesh jaw = read_mesh(dir.file("out/expressions/jawOpen.obj"));
+  const std::size_t k = std::find(tmpl.expression_names.begin(), tmpl.expression_names.end(), "jawOpen") - tmpl.expression_names.begin();
+  const Eigen::MatrixX3d expected = S.apply(tmpl.expressions[k].V);
+  double jaw_sum = 0;
+  for (int v = 0; v < 6706; ++v) jaw_sum += (jaw.V.row(v) - expected.row(v)).norm();
+  EXPECT_LT(jaw_sum / 6706, 0.25);  // measured 0.08 mm
 }
 
 }  // namespace
