@@ -189,14 +189,7 @@ void snap_eye_to_opening(const Render& r, FaceDetection2D& d, std::array<int, 6>
     }
     return e ? rim(*e, sign * v) : Eigen::Vector2d(c + u * t);
   };
-  if (std::getenv("FX_DEBUG")) {
-    for (int yy = static_cast<int>(c.y()) - 20; yy <= static_cast<int>(c.y()) + 20; yy += 2) std::fprintf(stderr, "%.1f ", r.depth_at(static_cast<int>(c.x()), yy));
-    std::fprintf(stderr, "\n");
-    for (int xx = static_cast<int>(c.x()) - 40; xx <= static_cast<int>(c.x()) + 40; xx += 3) std::fprintf(stderr, "%.1f ", r.depth_at(xx, static_cast<int>(c.y()) + 4));
-    std::fprintf(stderr, "\n");
-    const Eigen::Vector2d ea = end_point(tmin, -1), eb = end_point(tmax, +1);
-    std::fprintf(stderr, "eye %d: w=%.1f region=%zu width=%.1f ref=%.2f a(%.1f,%.1f)->(%.1f,%.1f) b(%.1f,%.1f)->(%.1f,%.1f)\n", a, w, region.size(), width, reference, pa.x(), pa.y(), ea.x(), ea.y(), pb.x(), pb.y(), eb.x(), eb.y());
-  }
+
   // The pocket tapers into a slit at each end; the lids meet where it is still a fraction of its
   // full height (the slit's tail would put the corner a few pixels too far out).
   const int bins = static_cast<int>(std::ceil(width)) + 1;

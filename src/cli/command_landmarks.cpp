@@ -6,6 +6,7 @@
 #include "core/io/landmark_io.h"
 #include "core/io/mesh_io.h"
 #include "detect/face_landmarks.h"
+#include "detect/geometric_landmarks.h"
 #include "detect/overlay.h"
 
 #include <chrono>
@@ -17,14 +18,19 @@ namespace fx::cli {
 int run_landmarks(const LandmarksOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const std::string path = mesh_or_default(o.mesh);
-  if (o.backend != "dlib")
-    throw InvalidInputError("--backend " + o.backend + ": unknown backend (available: dlib)");
+  if (o.backend != "dlib" && o.backend != "geometric")
+    throw InvalidInputError("--backend " + o.backend + ": unknown backend (available: dlib, geometric)");
   const Mesh mesh = read_mesh(path);
   CleanResult cleaned;
   if (o.no_clean) cleaned.mesh = mesh;
   else cleaned = clean_mesh(mesh, {}, path);
-  const detect::DlibFaceModel model(o.shape_predictor.empty() ? detect::kDefaultShapePredictor : o.shape_predictor);
-  detect::LandmarkResult r = detect::detect_landmarks(cleaned.mesh.V, cleaned.mesh.F, model, {}, path);
+  detect::LandmarkResult r;
+  if (o.backend == "geometric") {
+    r = detect::detect_landmarks_geometric(cleaned.mesh.V, cleaned.mesh.F, {}, path);
+  } else {
+    const detect::DlibFaceModel model(o.shape_predictor.empty() ? detect::kDefaultShapePredictor : o.shape_predictor);
+    r = detect::detect_landmarks(cleaned.mesh.V, cleaned.mesh.F, model, {}, path);
+  }
   // Triangle ids refer to the input file's triangles.
   if (!o.no_clean)
     for (Landmark& l : r.landmarks.points)

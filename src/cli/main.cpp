@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
   lm_cmd->add_option("--overlay", lm.overlay, "Also write the frontal render with the points (PNG)");
   lm_cmd->add_option("--depth-png", lm.depth_png, "Also write the frontal depth image (PNG)");
   lm_cmd->add_option("--reference", lm.reference, "Landmarks to draw in red on the overlay (JSON, .pp, vertex ids)");
-  lm_cmd->add_option("--backend", lm.backend, "Landmark backend: dlib (68 points)")->capture_default_str();
+  lm_cmd->add_option("--backend", lm.backend, "Landmark backend: dlib (68 points, default) or geometric (9 points, no learned landmark model)")->capture_default_str();
   lm_cmd->add_option("--shape-predictor", lm.shape_predictor, "dlib 68-point model (.dat)");
   lm_cmd->add_flag("--no-clean", lm.no_clean, "Render the mesh as it is (keep inner pieces)");
   lm_cmd->add_flag("-q,--quiet", lm.quiet, "Print nothing on success");

@@ -1,0 +1,32 @@
+// facexfer — landmarks without a learned landmark model: OpenCV's Haar face detector finds the
+// face and its orientation, then the depth of the renders gives the points (the nose tip is the
+// nearest point, the eyes are sockets, the mouth is a crease, the chin ends the face's midline).
+// No iBUG 300-W data is involved, so there is no restriction on commercial use.
+#pragma once
+
+#include "detect/face_landmarks.h"
+
+#include <Eigen/Core>
+
+#include <string>
+
+namespace fx::detect {
+
+//! OpenCV's Haar frontal-face cascade (Debian opencv-data; Intel's BSD-licensed training).
+inline constexpr const char* kDefaultFaceCascade = "/usr/share/opencv4/haarcascades/haarcascade_frontalface_default.xml";
+
+struct GeometricParams {
+  std::string cascade = kDefaultFaceCascade;
+  int search_size = 256;  //!< px: candidate views of the orientation search
+  int final_size = 512;   //!< px: the frontal views the points are read from
+  int refinements = 2;    //!< frontal re-renders, each framed by the previous points
+};
+
+//! The 9 named points (right/left eye outer/inner, nose tip, subnasale, right/left mouth corner,
+//! chin) on any mesh without a hint of its orientation or unit, from renders of it alone.
+//! Throws NoFaceError ("no face found in <what> after N views"), IoError when the cascade file
+//! is missing.
+LandmarkResult detect_landmarks_geometric(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
+                                          const GeometricParams& params = {}, const std::string& what = "mesh");
+
+}  // namespace fx::detect
