@@ -2,7 +2,7 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs objdetect)
 find_package(dlib REQUIRED)
 
-add_library(facexfer_detect STATIC dlib_face_model.cpp face_landmarks.cpp face_geometry.cpp overlay.cpp preview_sheet.cpp geometric_landmarks.cpp)
+add_library(facexfer_detect STATIC dlib_face_model.cpp face_landmarks.cpp face_geometry.cpp overlay.cpp preview_sheet.cpp geometric_landmarks.cpp landmark_backend.cpp)
 target_include_directories(facexfer_detect PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(facexfer_detect PUBLIC facexfer_render facexfer_core
                       PRIVATE ${OpenCV_LIBS} dlib::dlib facexfer_warnings)

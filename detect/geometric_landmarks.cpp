@@ -259,9 +259,8 @@ LandmarkResult detect_landmarks_geometric(const Eigen::MatrixX3d& V, const Eigen
   const auto face = detector.detect(r);
   if (!face) throw NoFaceError("no face found in " + what + " after " + std::to_string(result.views.size() + 1) + " views");
   const cv::Rect fb = face->first;
-  const cv::Mat pockets = pocket_depth(r, fb.width / 40.0);
-  Eigen::Vector2d right_eye = deepest(pockets, r, cv::Rect(fb.x + fb.width * 15 / 100, fb.y + fb.height * 3 / 10, fb.width * 35 / 100, fb.height * 3 / 10));
-  Eigen::Vector2d left_eye = deepest(pockets, r, cv::Rect(fb.x + fb.width / 2, fb.y + fb.height * 3 / 10, fb.width * 35 / 100, fb.height * 3 / 10));
+  // The nose tip first (the nearest point in the box's middle), then a socket on each side of
+  // it: the box of a turned face is not centred on the nose.
   Eigen::Vector2d nose(fb.x + fb.width / 2.0, fb.y + 0.6 * fb.height);
   {
     double nearest = std::numeric_limits<double>::infinity();
@@ -269,6 +268,12 @@ LandmarkResult detect_landmarks_geometric(const Eigen::MatrixX3d& V, const Eigen
       for (int x = fb.x + fb.width * 3 / 10; x < fb.x + fb.width * 7 / 10; ++x)
         if (depth(r, x, y) < nearest) nearest = depth(r, x, y), nose = {x + 0.5, y + 0.5};
   }
+  const cv::Mat pockets = pocket_depth(r, fb.width / 40.0);
+  const int nx = static_cast<int>(nose.x()), band_y = fb.y + fb.height * 3 / 10, band_h = fb.height * 3 / 10;
+  const Eigen::Vector2d right_eye = deepest(pockets, r, cv::Rect(nx - fb.width * 45 / 100, band_y, fb.width * 4 / 10, band_h));
+  const Eigen::Vector2d left_eye = deepest(pockets, r, cv::Rect(nx + fb.width * 5 / 100, band_y, fb.width * 4 / 10, band_h));
+  if ((left_eye - right_eye).norm() < 0.2 * fb.width)
+    throw NoFaceError("no face found in " + what + ": no eye sockets on both sides of the nose");
 
   // 3. Frontal views in the face's frame (eyes level, nose below), each read and reframed.
   const LandmarkParams lp;

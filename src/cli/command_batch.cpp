@@ -34,11 +34,9 @@ int run_batch(const BatchOptions& o) {
   for (pipeline::BatchTarget& t : pipeline::list_targets(o.targets))
     if (pipeline::in_shard(t.name, shard, shards)) targets.push_back(std::move(t));
 
-  std::unique_ptr<detect::DlibFaceModel> model;
   const bool any_auto = std::any_of(targets.begin(), targets.end(), [](const auto& t) { return t.landmarks.empty(); });
-  if (any_auto) model = std::make_unique<detect::DlibFaceModel>();
-  const pipeline::FaceTemplate tmpl =
-      prepare_template(o.fit, fit.output.expressions, model.get());
+  const auto model = load_model_if_needed(o.fit, any_auto);
+  const pipeline::FaceTemplate tmpl = prepare_template(o.fit, fit.output.expressions, model.get(), any_auto);
 
   pipeline::BatchParams params;
   params.threads = o.threads;

@@ -27,10 +27,10 @@ double mm_per_unit(const std::string& units) {
 }
 
 pipeline::FitComparison compare_one(const pipeline::FaceTemplate& tmpl, const pipeline::BatchTarget& t,
-                                    const detect::DlibFaceModel& model, const pipeline::FitTargetParams& params,
+                                    const detect::DlibFaceModel* model, const pipeline::FitTargetParams& params,
                                     const fs::path& dir, double mm) {
   if (t.landmarks.empty()) throw InvalidInputError(t.mesh + ": no manual landmark file given");
-  const pipeline::FitTargetResult automatic = pipeline::fit_target(tmpl, {t.name, t.mesh, "", (dir / "auto").string()}, &model, params);
+  const pipeline::FitTargetResult automatic = pipeline::fit_target(tmpl, {t.name, t.mesh, "", (dir / "auto").string()}, model, params);
   const pipeline::FitTargetResult manual =
       pipeline::fit_target(tmpl, {t.name, t.mesh, t.landmarks, (dir / "manual").string()}, nullptr, params);
   const pipeline::FitComparison c = pipeline::compare_fits(tmpl, automatic, manual);
@@ -48,14 +48,13 @@ int run_compare(const CompareOptions& o) {
   if (o.targets.empty() == (o.target.empty()))
     throw InvalidInputError("compare: give either --target MESH --manual FILE or --targets LIST.csv");
   if (!o.target.empty() && o.manual.empty()) throw InvalidInputError("compare: --target needs --manual FILE");
-  const detect::DlibFaceModel model;
-  const pipeline::FaceTemplate tmpl =
-      prepare_template(o.fit, params.output.expressions, &model);
+  const auto model = load_model_if_needed(o.fit, true);
+  const pipeline::FaceTemplate tmpl = prepare_template(o.fit, params.output.expressions, model.get(), true);
   const char* unit = mm > 0 ? "mm" : "units";
   const double scale = mm > 0 ? mm : 1;
 
   if (!o.target.empty()) {
-    const pipeline::FitComparison c = compare_one(tmpl, {"target", o.target, o.manual}, model, params, o.out, mm);
+    const pipeline::FitComparison c = compare_one(tmpl, {"target", o.target, o.manual}, model.get(), params, o.out, mm);
     if (!o.fit.quiet) {
       std::printf("%-20s %10s %8s\n", "landmark", unit, "% IOD");
       for (const auto& d : c.landmarks) std::printf("%-20s %10.3f %8.2f\n", d.name.c_str(), d.distance * scale, d.percent_iod);
@@ -74,7 +73,7 @@ int run_compare(const CompareOptions& o) {
   int failed = 0;
   for (const pipeline::BatchTarget& t : pipeline::list_targets(o.targets)) {
     try {
-      const pipeline::FitComparison c = compare_one(tmpl, t, model, params, fs::path(o.out) / t.name, mm);
+      const pipeline::FitComparison c = compare_one(tmpl, t, model.get(), params, fs::path(o.out) / t.name, mm);
       csv << t.name << ",done,," << c.landmark_mean * scale << ','
           << (c.interocular > 0 ? 100 * c.landmark_mean / c.interocular : 0.0) << ',' << c.neutral_mean * scale << ','
           << c.neutral_max * scale << ',' << c.expressions_mean * scale << ',' << c.expressions_max * scale << ','

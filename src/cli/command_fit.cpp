@@ -53,24 +53,35 @@ pipeline::FitTargetParams fit_params(const FitOptions& o) {
                    .frames = out.frames,
                    .preview = !out.no_preview};
   params.transfer.mode = out.transfer == "local" ? TransferMode::LocalFrames : TransferMode::Similarity;
+  const auto backend = detect::parse_landmark_backend(o.backend);
+  if (!backend) throw InvalidInputError("--backend " + o.backend + ": use dlib or geometric");
+  params.backend = *backend;
   return params;
 }
 
-pipeline::FaceTemplate prepare_template(const FitOptions& o, bool expressions, const detect::DlibFaceModel* model) {
+std::unique_ptr<detect::DlibFaceModel> load_model_if_needed(const FitOptions& o, bool needed) {
+  if (!needed || o.backend != "dlib") return nullptr;
+  return std::make_unique<detect::DlibFaceModel>();
+}
+
+pipeline::FaceTemplate prepare_template(const FitOptions& o, bool expressions, const detect::DlibFaceModel* model,
+                                        bool detect_landmarks) {
   pipeline::FaceTemplate tmpl = pipeline::load_template(template_or_default(o.template_dir),
                                                         {.load_expressions = expressions, .landmarks_file = o.template_landmarks});
-  if (model)
-    pipeline::detect_template_landmarks(tmpl, *model,
+  if (detect_landmarks) {
+    const auto backend = detect::parse_landmark_backend(o.backend);
+    if (!backend) throw InvalidInputError("--backend " + o.backend + ": use dlib or geometric");
+    pipeline::detect_template_landmarks(tmpl, *backend, model,
                                         o.no_cache ? std::string() : (o.cache_dir.empty() ? pipeline::default_cache_dir() : o.cache_dir));
+  }
   return tmpl;
 }
 
 int run_fit(const FitOptions& o) {
   const pipeline::FitTargetParams params = fit_params(o);
-  std::unique_ptr<detect::DlibFaceModel> model;
-  if (o.target_landmarks.empty()) model = std::make_unique<detect::DlibFaceModel>();
-  const pipeline::FaceTemplate tmpl =
-      prepare_template(o, params.output.expressions, model.get());
+  const bool automatic = o.target_landmarks.empty();
+  const auto model = load_model_if_needed(o, automatic);
+  const pipeline::FaceTemplate tmpl = prepare_template(o, params.output.expressions, model.get(), automatic);
   pipeline::TargetJob job;
   // OUT/<name>/<name>.glb: the folder names the target.
   job.name = std::filesystem::path(o.out).lexically_normal().filename().string();

@@ -6,31 +6,30 @@
 #include "core/io/landmark_io.h"
 #include "core/io/mesh_io.h"
 #include "detect/face_landmarks.h"
-#include "detect/geometric_landmarks.h"
+#include "detect/dlib_face_model.h"
+#include "detect/landmark_backend.h"
 #include "detect/overlay.h"
 
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 
 namespace fx::cli {
 
 int run_landmarks(const LandmarksOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const std::string path = mesh_or_default(o.mesh);
-  if (o.backend != "dlib" && o.backend != "geometric")
-    throw InvalidInputError("--backend " + o.backend + ": unknown backend (available: dlib, geometric)");
+  const auto backend = detect::parse_landmark_backend(o.backend);
+  if (!backend) throw InvalidInputError("--backend " + o.backend + ": unknown backend (available: dlib, geometric)");
   const Mesh mesh = read_mesh(path);
   CleanResult cleaned;
   if (o.no_clean) cleaned.mesh = mesh;
   else cleaned = clean_mesh(mesh, {}, path);
-  detect::LandmarkResult r;
-  if (o.backend == "geometric") {
-    r = detect::detect_landmarks_geometric(cleaned.mesh.V, cleaned.mesh.F, {}, path);
-  } else {
-    const detect::DlibFaceModel model(o.shape_predictor.empty() ? detect::kDefaultShapePredictor : o.shape_predictor);
-    r = detect::detect_landmarks(cleaned.mesh.V, cleaned.mesh.F, model, {}, path);
-  }
+  std::unique_ptr<detect::DlibFaceModel> model;
+  if (*backend == detect::LandmarkBackend::Dlib)
+    model = std::make_unique<detect::DlibFaceModel>(o.shape_predictor.empty() ? detect::kDefaultShapePredictor : o.shape_predictor);
+  detect::LandmarkResult r = detect::detect_landmarks_with(*backend, cleaned.mesh.V, cleaned.mesh.F, model.get(), path);
   // Triangle ids refer to the input file's triangles.
   if (!o.no_clean)
     for (Landmark& l : r.landmarks.points)

@@ -1,6 +1,7 @@
 // facexfer CLI — one function per subcommand; main.cpp only parses arguments into these options.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -76,6 +77,7 @@ struct FitOptions {
   OutputOptions output;
   std::string cache_dir;  //!< empty: pipeline::default_cache_dir()
   bool no_cache = false;
+  std::string backend = "dlib";  //!< automatic landmarks: dlib or geometric
 };
 
 int run_fit(const FitOptions& o);
@@ -118,7 +120,10 @@ pipeline::FitTargetParams fit_params(const FitOptions& o);
 //! Loads the template (or the default) and, with a model, detects its landmarks once.
 //! `o.template_dir`/`o.template_landmarks`; the detected template landmarks are cached on disk
 //! unless `o.no_cache`.
-pipeline::FaceTemplate prepare_template(const FitOptions& o, bool expressions, const detect::DlibFaceModel* model);
+pipeline::FaceTemplate prepare_template(const FitOptions& o, bool expressions, const detect::DlibFaceModel* model,
+                                        bool detect_landmarks);
+//! The dlib model when `o.backend` needs it and `needed` (some target has no landmark file).
+std::unique_ptr<detect::DlibFaceModel> load_model_if_needed(const FitOptions& o, bool needed);
 
 //! --template DIR, or the default ICT-FaceKit template (IoError when not found).
 std::string template_or_default(const std::string& dir);

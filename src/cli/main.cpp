@@ -33,6 +33,9 @@ void add_fit_options(CLI::App* cmd, fx::cli::FitOptions& fit) {
   cmd->add_option("--fps", out.fps, "Animation frames per second")->capture_default_str();
   cmd->add_flag("--frames", out.frames, "Also write frames/frame_NNNNN.obj for every animation frame");
   cmd->add_flag("--no-previews", out.no_preview, "Do not render preview.png");
+  cmd->add_option("--backend", fit.backend,
+                  "Automatic landmarks: dlib (68 points, default) or geometric (9 points, no learned landmark model)")
+      ->capture_default_str();
   cmd->add_option("--cache-dir", fit.cache_dir,
                   "Where the template's detected landmarks are kept between runs (default: $FACEXFER_CACHE, "
                   "$XDG_CACHE_HOME/facexfer or ~/.cache/facexfer)");

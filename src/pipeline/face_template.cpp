@@ -77,7 +77,7 @@ FaceTemplate load_template(const std::string& dir, const TemplateParams& params)
 namespace {
 
 // FNV-1a over the template's geometry (positions to the bit, faces) and the skin mask.
-std::string template_key(const FaceTemplate& tmpl) {
+std::string template_key(const FaceTemplate& tmpl, detect::LandmarkBackend backend) {
   std::uint64_t h = 1469598103934665603ull;
   auto mix = [&](const void* data, std::size_t size) {
     const auto* p = static_cast<const unsigned char*>(data);
@@ -85,6 +85,8 @@ std::string template_key(const FaceTemplate& tmpl) {
   };
   const std::string version = kTemplateLandmarksVersion;
   mix(version.data(), version.size());
+  const std::string name = detect::to_string(backend);
+  mix(name.data(), name.size());
   mix(tmpl.neutral.V.data(), sizeof(double) * tmpl.neutral.V.size());
   mix(tmpl.neutral.F.data(), sizeof(int) * tmpl.neutral.F.size());
   mix(tmpl.skin.data(), tmpl.skin.size());
@@ -140,15 +142,17 @@ std::string default_cache_dir() {
   return {};
 }
 
-bool detect_template_landmarks(FaceTemplate& tmpl, const detect::DlibFaceModel& model, const std::string& cache_dir) {
-  const fs::path file = cache_dir.empty() ? fs::path() : fs::path(cache_dir) / ("template-" + template_key(tmpl) + ".json");
+bool detect_template_landmarks(FaceTemplate& tmpl, detect::LandmarkBackend backend, const detect::DlibFaceModel* model,
+                               const std::string& cache_dir) {
+  const fs::path file =
+      cache_dir.empty() ? fs::path() : fs::path(cache_dir) / ("template-" + template_key(tmpl, backend) + ".json");
   if (!file.empty())
     if (auto cached = read_cached(file, tmpl.neutral.triangle_count())) {
       tmpl.auto_landmarks = std::move(*cached);
       return true;
     }
   const CleanResult skin = clean_mesh(tmpl.neutral, {.weld = false}, tmpl.dir);
-  detect::LandmarkResult r = detect::detect_landmarks(skin.mesh.V, skin.mesh.F, model, {}, tmpl.dir + "/neutral");
+  detect::LandmarkResult r = detect::detect_landmarks_with(backend, skin.mesh.V, skin.mesh.F, model, tmpl.dir + "/neutral");
   for (Landmark& l : r.landmarks.points)
     if (l.triangle >= 0) l.triangle = skin.triangle_origin[l.triangle];
   tmpl.auto_landmarks = std::move(r.landmarks);

@@ -37,9 +37,7 @@ FaceTemplate load_template(const std::string& dir, const TemplateParams& params 
 
 }  // namespace fx::pipeline
 
-namespace fx::detect {
-class DlibFaceModel;
-}
+#include "detect/landmark_backend.h"
 
 namespace fx::pipeline {
 
@@ -48,10 +46,10 @@ inline constexpr const char* kTemplateLandmarksVersion = "facexfer-template-land
 
 //! Fills `tmpl.auto_landmarks` by running the automatic detector on the template's skin. With a
 //! `cache_dir`, the result is kept there (`template-<hash>.json`, keyed by the neutral's bytes,
-//! the skin and kTemplateLandmarksVersion) and read back on the next run instead of detecting
+//! the skin, the backend and kTemplateLandmarksVersion) and read back on the next run instead of detecting
 //! again (2–3 s saved per run). Returns true when it came from the cache. A cache that cannot be
 //! written is not an error (the result is simply not kept).
-bool detect_template_landmarks(FaceTemplate& tmpl, const detect::DlibFaceModel& model,
+bool detect_template_landmarks(FaceTemplate& tmpl, detect::LandmarkBackend backend, const detect::DlibFaceModel* model,
                                const std::string& cache_dir = "");
 
 //! The default cache folder: $FACEXFER_CACHE, else $XDG_CACHE_HOME/facexfer, else

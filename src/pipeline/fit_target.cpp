@@ -239,8 +239,9 @@ FitTargetResult fit_target(const FaceTemplate& tmpl, const TargetJob& job, const
     result.landmarks = read_landmarks(job.landmarks, &target);
     result.landmarks_source = job.landmarks;
   } else {
-    if (!model) throw InvalidInputError(job.target + ": no target landmarks given and no detector loaded");
-    detect::LandmarkResult lr = detect::detect_landmarks(cleaned.mesh.V, cleaned.mesh.F, *model, {}, job.target);
+    if (!model && params.backend == detect::LandmarkBackend::Dlib)
+      throw InvalidInputError(job.target + ": no target landmarks given and no detector loaded");
+    detect::LandmarkResult lr = detect::detect_landmarks_with(params.backend, cleaned.mesh.V, cleaned.mesh.F, model, job.target);
     for (Landmark& l : lr.landmarks.points)
       if (l.triangle >= 0) l.triangle = cleaned.triangle_origin[l.triangle];
     result.landmarks = std::move(lr.landmarks);

@@ -3,6 +3,7 @@
 
 #include "core/deform/expression_transfer.h"
 #include "fit/fit_template.h"
+#include "detect/landmark_backend.h"
 #include "pipeline/face_template.h"
 
 #include <string>
@@ -52,6 +53,8 @@ struct FitTargetParams {
   bool auto_ignore_brows = false;
   double auto_landmark_regularization_iod = 0.5;
   RbfKernel auto_landmark_kernel = RbfKernel::Gaussian;
+  //! Automatic landmarks (targets without a landmark file, and the template's) come from this.
+  detect::LandmarkBackend backend = detect::LandmarkBackend::Dlib;
   TransferParams transfer;
   OutputParams output;
   QualityGate quality;

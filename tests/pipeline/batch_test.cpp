@@ -201,9 +201,9 @@ TEST(TemplateCache, DetectedTemplateLandmarksAreKeptAndReadBackExactly) {
   const detect::DlibFaceModel model;
   FaceTemplate a = load_template((shared / "data/ict-facekit/template").string(), {.load_expressions = false});
   FaceTemplate b = a;
-  EXPECT_FALSE(detect_template_landmarks(a, model, cache.path().string()));  // detected, then kept
+  EXPECT_FALSE(detect_template_landmarks(a, detect::LandmarkBackend::Dlib, &model, cache.path().string()));  // detected, then kept
   ASSERT_GE(a.auto_landmarks.points.size(), 60u);
-  EXPECT_TRUE(detect_template_landmarks(b, model, cache.path().string()));  // read back
+  EXPECT_TRUE(detect_template_landmarks(b, detect::LandmarkBackend::Dlib, &model, cache.path().string()));  // read back
   ASSERT_EQ(b.auto_landmarks.points.size(), a.auto_landmarks.points.size());
   for (std::size_t i = 0; i < a.auto_landmarks.points.size(); ++i) {
     const Landmark &x = a.auto_landmarks.points[i], &y = b.auto_landmarks.points[i];
@@ -217,12 +217,12 @@ TEST(TemplateCache, DetectedTemplateLandmarksAreKeptAndReadBackExactly) {
   FaceTemplate c = a;
   c.neutral.V(0, 0) += 1e-9;
   c.auto_landmarks.points.clear();
-  EXPECT_FALSE(detect_template_landmarks(c, model, cache.path().string()));
+  EXPECT_FALSE(detect_template_landmarks(c, detect::LandmarkBackend::Dlib, &model, cache.path().string()));
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(cache.path())) files.push_back(e.path());
   ASSERT_EQ(files.size(), 2u);
   for (const fs::path& f : files) test::write_text(f.string(), "{not json");
-  EXPECT_FALSE(detect_template_landmarks(b, model, cache.path().string()));
+  EXPECT_FALSE(detect_template_landmarks(b, detect::LandmarkBackend::Dlib, &model, cache.path().string()));
   EXPECT_EQ(b.auto_landmarks.points.size(), a.auto_landmarks.points.size());
 }
 
@@ -241,7 +241,7 @@ TEST(SelfFit, TheTemplateInAnotherUnitPoseAndLayoutIsRecovered) {
   FaceTemplate tmpl = load_template((shared / "data/ict-facekit/template").string());
   const detect::DlibFaceModel model;
   test::TempDir cache, dir;
-  detect_template_landmarks(tmpl, model, cache.path().string());
+  detect_template_landmarks(tmpl, detect::LandmarkBackend::Dlib, &model, cache.path().string());
   Similarity S;
   S.scale = 10;  // cm → mm
   S.R = (Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(25 * M_PI / 180, Eigen::Vector3d::UnitY()))

@@ -1,0 +1,26 @@
+// facexfer — choosing the automatic landmark backend.
+#pragma once
+
+#include "detect/face_landmarks.h"
+
+#include <optional>
+#include <string>
+
+namespace fx::detect {
+
+class DlibFaceModel;
+
+enum class LandmarkBackend {
+  Dlib,       //!< dlib's 68-point model on renders (default: measured more accurate on ict-dev)
+  Geometric,  //!< no learned landmark model: 9 named points from the renders' depth
+};
+
+const char* to_string(LandmarkBackend b);
+//! "dlib" or "geometric"; nullopt otherwise.
+std::optional<LandmarkBackend> parse_landmark_backend(const std::string& name);
+
+//! Runs the chosen backend. `model` is needed for Dlib (InvalidInputError without it).
+LandmarkResult detect_landmarks_with(LandmarkBackend backend, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
+                                     const DlibFaceModel* model, const std::string& what);
+
+}  // namespace fx::detect
