@@ -11,6 +11,7 @@ add_library(facexfer_core STATIC
   io/data_paths.cpp
   io/landmark_io.cpp
   io/gltf_io.cpp
+  io/csv_rows.cpp
   io/weights_csv.cpp
   geometry/bounding_box.cpp
   geometry/measures.cpp

@@ -1,6 +1,7 @@
 #include "pipeline/batch.h"
 
 #include "core/errors.h"
+#include "core/io/csv_rows.h"
 #include "core/io/file_bytes.h"
 #include "core/io/mesh_io.h"
 
@@ -23,12 +24,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  const auto e = s.find_last_not_of(" \t\r");
-  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
-}
-
 // Names from file stems; a stem shared by several files gets its extension appended.
 void name_targets(std::vector<BatchTarget>& targets) {
   std::map<std::string, int> uses;
@@ -50,16 +45,11 @@ void name_targets(std::vector<BatchTarget>& targets) {
 }
 
 std::vector<BatchTarget> read_target_csv(const std::string& path) {
-  std::istringstream in(read_file_bytes(path));
   const fs::path base = fs::path(path).parent_path();
   std::vector<BatchTarget> out;
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
-    if (trim(line).empty()) continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(trim(cell));
+  for (const CsvRow& row : read_csv_rows(path)) {
+    const std::vector<std::string>& cells = row.cells;
+    const int number = row.line;
     if (cells.empty() || cells.size() > 3) throw ParseError(path, "expected 'mesh[,landmarks[,name]]'", number);
     if (out.empty() && (cells[0] == "mesh" || cells[0] == "target")) continue;  // header
     auto resolve = [&](const std::string& p) { return p.empty() || fs::path(p).is_absolute() ? p : (base / p).string(); };

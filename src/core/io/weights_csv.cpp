@@ -1,7 +1,7 @@
 #include "core/io/weights_csv.h"
 
 #include "core/errors.h"
-#include "core/io/file_bytes.h"
+#include "core/io/csv_rows.h"
 
 #include <charconv>
 #include <filesystem>
@@ -11,30 +11,15 @@
 
 namespace fx {
 
-namespace {
-
-std::string trim(std::string s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  const auto e = s.find_last_not_of(" \t\r");
-  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
-}
-
-}  // namespace
-
 MorphAnimation read_weights_csv(const std::string& path, const std::vector<std::string>& names, double fps) {
   if (!(fps > 0)) throw InvalidInputError(path + ": frames per second must be positive");
   std::map<std::string, int> index;
   for (std::size_t k = 0; k < names.size(); ++k) index[names[k]] = static_cast<int>(k);
-  std::istringstream in(read_file_bytes(path));
-  std::string line;
   std::vector<std::tuple<int, int, double>> rows;
   int last_frame = -1;
-  for (int number = 1; std::getline(in, line); ++number) {
-    if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
-    if (trim(line).empty()) continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(trim(cell));
+  for (const CsvRow& row : read_csv_rows(path)) {
+    const std::vector<std::string>& cells = row.cells;
+    const int number = row.line;
     if (cells.size() != 3) throw ParseError(path, "expected 'frame,name,weight', got " + std::to_string(cells.size()) + " fields", number);
     if (rows.empty() && last_frame < 0 && cells[0] == "frame") continue;  // header
     int frame = -1;

@@ -1,0 +1,18 @@
+// facexfer — the small CSV files facexfer reads (target lists, animation weights).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace fx {
+
+struct CsvRow {
+  int line = 0;                    //!< 1-based line number in the file
+  std::vector<std::string> cells;  //!< comma-separated, blanks trimmed (no quoting)
+};
+
+//! Rows of a simple CSV file: `#` starts a comment, blank lines are skipped, cells are split at
+//! commas and trimmed. Throws IoError when the file cannot be read.
+std::vector<CsvRow> read_csv_rows(const std::string& path);
+
+}  // namespace fx
