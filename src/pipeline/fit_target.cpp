@@ -193,7 +193,7 @@ void write_outputs(const FaceTemplate& tmpl, const TargetJob& job, FitTargetResu
   // report.json last: its presence marks a complete folder (see is_target_output).
   write_file_atomic((dir / "report.json").string(),
                     report_json(tmpl, job, r, cleaning, params, static_cast<int>(count), view).dump(1) + "\n");
-  folder.publish(&is_target_output);
+  folder.publish(&replaceable_output);
 }
 
 }  // namespace
@@ -226,10 +226,18 @@ FaceView face_view(const FaceTemplate& tmpl, const FitTargetResult& r) {
 
 bool is_target_output(const std::string& dir) { return fs::is_regular_file(fs::path(dir) / "report.json"); }
 
+bool replaceable_output(const std::string& dir) {
+  std::error_code ec;
+  return is_target_output(dir) || (fs::is_directory(dir, ec) && fs::is_empty(dir, ec));
+}
+
 FitTargetResult fit_target(const FaceTemplate& tmpl, const TargetJob& job, const detect::DlibFaceModel* model,
                            const FitTargetParams& params) {
   const auto start = Clock::now();
   FitTargetResult result;
+  // Refuse a foreign output folder before the work, not after it.
+  if (!job.out_dir.empty() && fs::exists(job.out_dir) && !replaceable_output(job.out_dir))
+    throw IoError(job.out_dir, "exists and is not an earlier output of this tool; not replacing it");
   const Mesh target = read_mesh(job.target);
   const CleanResult cleaned = clean_mesh(target, {}, job.target);
   result.seconds.emplace_back("read_clean", since(start));

@@ -95,4 +95,7 @@ Eigen::MatrixX3d transferred_expression(const FaceTemplate& tmpl, const FitTarge
 //! by a resumed batch or replaced by a new fit.
 bool is_target_output(const std::string& dir);
 
+//! An earlier output or an empty folder: fit_target may replace it (anything else is refused).
+bool replaceable_output(const std::string& dir);
+
 }  // namespace fx::pipeline

@@ -217,6 +217,21 @@ TEST(Cli, BatchShardsSplitTheListAndBrokenTargetsGiveExitCode6) {
   EXPECT_EQ(run("batch --targets " + list + " --out " + dir.file("x") + " --shard 3/2").code, 3);
 }
 
+TEST(Cli, FitRefusesToReplaceAFolderThatIsNotItsOutput) {
+  const auto shared = test::shared_dir();
+  if (shared.empty()) return;
+  test::TempDir dir;
+  fs::create_directories(dir.path() / "photos");
+  test::write_text(dir.file("photos/cat.jpg"), "meow");
+  const fs::path c = shared / "bench/ict-dev/ict-04-coarse-zup";
+  const CommandResult r = run("fit --target " + (c / "target.obj").string() + " --target-landmarks " +
+                              (c / "manual_landmarks.pp").string() + " --out " + dir.file("photos"));
+  EXPECT_EQ(r.code, 4) << r.out;
+  EXPECT_NE(r.out.find("not an earlier output"), std::string::npos) << r.out;
+  EXPECT_EQ(entries(dir.path()), std::vector<std::string>{"photos"});
+  EXPECT_EQ(entries(dir.path() / "photos"), std::vector<std::string>{"cat.jpg"});
+}
+
 TEST(Cli, InfoOnDefaultTemplate) {
   const auto shared = test::shared_dir();
   if (shared.empty()) return;
