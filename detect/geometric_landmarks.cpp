@@ -166,7 +166,12 @@ std::optional<Points2D> read_face(const Render& r, Eigen::Vector2d right_eye, Ei
   // The slit between the lips is narrow: at a small scale it stands out from the wider folds of
   // the cheeks, which continue past the mouth corners.
   const int h_slit = std::max(2, static_cast<int>(0.015 * iod));
-  auto slit_at = [&](int x, int y) { return concavity_scaled(x, y, h_slit); };
+  const cv::Mat sharp = smoothed_depth(r, 1.0);
+  auto slit_at = [&](int x, int y) {
+    x = std::clamp(x, 0, r.width - 1);
+    const auto at = [&](int yy) { return static_cast<double>(sharp.at<float>(std::clamp(yy, 0, r.height - 1), x)); };
+    return at(y) - 0.5 * (at(y - h_slit) + at(y + h_slit));
+  };
   auto most_concave = [&](int from, int to) {
     int at = from;
     double best = -std::numeric_limits<double>::infinity();
