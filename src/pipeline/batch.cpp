@@ -18,6 +18,10 @@
 #include <sstream>
 #include <thread>
 
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
 namespace fx::pipeline {
 
 namespace fs = std::filesystem;
@@ -206,6 +210,11 @@ BatchResult run_batch(const FaceTemplate& tmpl, const std::vector<BatchTarget>& 
         }
         o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       }
+#ifdef __GLIBC__
+      // Hand the target's freed memory back: without this glibc keeps the per-thread arenas'
+      // high-water marks and a long batch creeps upwards.
+      malloc_trim(0);
+#endif
       std::lock_guard lock(report_mutex);
       result.outcomes[i] = o;
       --progress.remaining;
