@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 namespace fx::fit {
 
@@ -194,8 +195,10 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
 
   // Report.
   double sum = 0;
+  r.distance = Eigen::VectorXd::Constant(nv, std::numeric_limits<double>::quiet_NaN());
   for (int v : skin_ids) {
     const double d = target.closest(X.row(v).transpose()).distance;
+    r.distance(v) = d;
     sum += d;
     r.max_distance = std::max(r.max_distance, d);
   }

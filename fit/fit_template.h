@@ -89,6 +89,7 @@ struct FitResult {
   int folded_before_relax = 0;
   int folded_after = 0;
   double mean_distance = 0;        //!< skin vertices to the target surface, target units
+  Eigen::VectorXd distance;        //!< per vertex: that distance for skin vertices, NaN for the rest
   double max_distance = 0;
   double interocular = 0;          //!< target units (scaled template landmarks 36–45)
   std::vector<StageTime> timings;

@@ -91,12 +91,7 @@ TargetOutcome outcome_of(const BatchTarget& t, const FitTargetResult& r, int ski
   o.landmark_confidence = mean_named_confidence(r.landmarks);
   const double iod = r.interocular > 0 ? r.interocular : 1;
   o.surface_distance_mean_iod = r.fit.mean_distance / iod;
-  std::vector<double> res;
-  for (const auto& [name, d] : r.fit.landmark_residuals) res.push_back(d);
-  if (!res.empty()) {
-    std::nth_element(res.begin(), res.begin() + res.size() / 2, res.end());
-    o.landmark_residual_median_iod = res[res.size() / 2] / iod;
-  }
+  o.landmark_residual_median_iod = r.landmark_residual_median_iod;
   o.folded_triangles = r.fit.folded_after;
   o.snapped_fraction = skin_count ? static_cast<double>(r.fit.snapped) / skin_count : 0;
   o.seconds = r.seconds.empty() ? 0 : r.seconds.back().second;
@@ -116,12 +111,7 @@ TargetOutcome outcome_from_report(const BatchTarget& t, const fs::path& dir, int
     o.surface_distance_mean_iod = r.at("surface_distance").value("mean", 0.0) / (iod > 0 ? iod : 1);
     o.folded_triangles = r.at("folded_triangles").value("after", 0);
     o.snapped_fraction = skin_count ? r.at("skin_vertices").value("snapped", 0) / static_cast<double>(skin_count) : 0;
-    std::vector<double> res;
-    for (const auto& [k, v] : r.at("landmark_residuals").items()) res.push_back(v.get<double>());
-    if (!res.empty()) {
-      std::nth_element(res.begin(), res.begin() + res.size() / 2, res.end());
-      o.landmark_residual_median_iod = res[res.size() / 2] / (iod > 0 ? iod : 1);
-    }
+    o.landmark_residual_median_iod = r.value("landmark_residual_median_iod", 0.0);
     if (r.value("status", "done") == "flagged") {
       o.reason = "complete output from an earlier run, flagged: ";
       for (const auto& f : r.value("review", nlohmann::json::array())) o.reason += f.get<std::string>() + "; ";

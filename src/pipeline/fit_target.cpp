@@ -8,7 +8,6 @@
 #include "core/io/mesh_io.h"
 #include "core/io/obj_io.h"
 #include "core/io/weights_csv.h"
-#include "core/geometry/closest_point.h"
 #include "detect/face_landmarks.h"
 #include "detect/preview_sheet.h"
 
@@ -33,18 +32,21 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 
 nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
-std::vector<std::string> quality_flags(const fit::FitResult& f, int skin_count, const QualityGate& q) {
-  std::vector<std::string> flags;
-  const double iod = f.interocular > 0 ? f.interocular : 1;
+double median_residual_iod(const fit::FitResult& f) {
   std::vector<double> residuals;
   for (const auto& [name, d] : f.landmark_residuals) residuals.push_back(d);
-  if (!residuals.empty()) {
-    std::nth_element(residuals.begin(), residuals.begin() + residuals.size() / 2, residuals.end());
-    const double median = residuals[residuals.size() / 2] / iod;
-    if (median > q.max_landmark_median_residual_iod)
-      flags.push_back("landmark residual median " + std::to_string(median) + " IOD > " +
-                      std::to_string(q.max_landmark_median_residual_iod));
-  }
+  if (residuals.empty()) return 0;
+  std::nth_element(residuals.begin(), residuals.begin() + residuals.size() / 2, residuals.end());
+  return residuals[residuals.size() / 2] / (f.interocular > 0 ? f.interocular : 1);
+}
+
+std::vector<std::string> quality_flags(const FitTargetResult& r, int skin_count, const QualityGate& q) {
+  const fit::FitResult& f = r.fit;
+  std::vector<std::string> flags;
+  const double iod = f.interocular > 0 ? f.interocular : 1;
+  if (r.landmark_residual_median_iod > q.max_landmark_median_residual_iod)
+    flags.push_back("landmark residual median " + std::to_string(r.landmark_residual_median_iod) + " IOD > " +
+                    std::to_string(q.max_landmark_median_residual_iod));
   if (f.mean_distance / iod > q.max_mean_surface_distance_iod)
     flags.push_back("mean surface distance " + std::to_string(f.mean_distance / iod) + " IOD > " +
                     std::to_string(q.max_mean_surface_distance_iod));
@@ -80,6 +82,7 @@ nlohmann::json report_json(const FaceTemplate& tmpl, const TargetJob& job, const
         {"refinement", {{"initial_cost", f.similarity_fit.initial_cost}, {"final_cost", f.similarity_fit.final_cost},
                         {"iterations", f.similarity_fit.iterations}, {"converged", f.similarity_fit.converged}}}}},
       {"landmark_residuals", residuals},
+      {"landmark_residual_median_iod", r.landmark_residual_median_iod},
       {"interocular", f.interocular},
       {"surface_distance", {{"mean", f.mean_distance}, {"max", f.max_distance}}},
       {"skin_vertices", {{"snapped", f.snapped}, {"followed_warp", f.unsnapped}}},
@@ -103,11 +106,8 @@ Mesh fitted_mesh(const FaceTemplate& tmpl, const Eigen::MatrixX3d& V) {
 
 void write_preview(const FaceTemplate& tmpl, const TargetJob& job, const FitTargetResult& r, const Mesh& target,
                    const std::vector<Eigen::MatrixX3d>& motions, const FaceView& view, const std::string& path) {
-  const SurfaceIndex index(target.V, target.F);
   detect::PreviewInput in;
-  in.distance = Eigen::VectorXd::Constant(r.fit.V.rows(), std::numeric_limits<double>::quiet_NaN());
-  for (Eigen::Index v = 0; v < r.fit.V.rows(); ++v)
-    if (tmpl.skin[v]) in.distance(v) = index.closest(r.fit.V.row(v).transpose()).distance;
+  in.distance = r.fit.distance;  // the fit's own skin-to-target distances
   in.distance_scale = 0.02 * r.interocular;  // 2 % of the eye distance: about 2 mm on a person
   char title[256];
   std::snprintf(title, sizeof title, "%s   landmarks: %s   surface distance mean %.3g max %.3g   folds %d   %s",
@@ -284,7 +284,8 @@ FitTargetResult fit_target(const FaceTemplate& tmpl, const TargetJob& job, const
   result.seconds.emplace_back("transfer", since(t_transfer));
   result.interocular = result.fit.interocular;
   const int skin_count = static_cast<int>(std::count(tmpl.skin.begin(), tmpl.skin.end(), 1));
-  result.review_flags = quality_flags(result.fit, skin_count, params.quality);
+  result.landmark_residual_median_iod = median_residual_iod(result.fit);
+  result.review_flags = quality_flags(result, skin_count, params.quality);
 
   if (!job.out_dir.empty()) write_outputs(tmpl, job, result, cleaned, params, start);
   else result.seconds.emplace_back("total", since(start));

@@ -67,6 +67,7 @@ struct FitTargetResult {
   ExpressionTransfer transfer;   //!< template-frame motion → target-frame motion
   std::vector<std::string> review_flags;  //!< quality-gate findings; empty: passed
   double interocular = 0;        //!< target's outer inter-ocular distance (target units)
+  double landmark_residual_median_iod = 0;  //!< median landmark residual after the fit, in IODs
   std::vector<std::pair<std::string, double>> seconds;  //!< per stage, then "total"
 };
 

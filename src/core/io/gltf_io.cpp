@@ -17,10 +17,9 @@ namespace {
 constexpr int kArrayBuffer = 34962;
 constexpr int kElementArrayBuffer = 34963;
 
-// Appends raw values as a new buffer view + accessor; returns the accessor id.
+// Appends raw values to the buffer as a new view; returns the view id.
 template <class T>
-int add_accessor(tinygltf::Model& m, const std::vector<T>& values, int component_type, int type, int count,
-                 int target, bool with_bounds, int components) {
+int add_view(tinygltf::Model& m, const std::vector<T>& values, int target) {
   tinygltf::Buffer& buffer = m.buffers[0];
   const std::size_t offset = buffer.data.size();
   buffer.data.resize(offset + values.size() * sizeof(T));
@@ -31,22 +30,33 @@ int add_accessor(tinygltf::Model& m, const std::vector<T>& values, int component
   view.byteLength = values.size() * sizeof(T);
   if (target) view.target = target;
   m.bufferViews.push_back(view);
+  return static_cast<int>(m.bufferViews.size()) - 1;
+}
+
+// min/max per component (glTF requires them on POSITION and animation inputs).
+template <class T>
+void set_bounds(tinygltf::Accessor& a, const std::vector<T>& values, int count, int components) {
+  a.minValues.assign(components, std::numeric_limits<double>::infinity());
+  a.maxValues.assign(components, -std::numeric_limits<double>::infinity());
+  for (int i = 0; i < count; ++i)
+    for (int c = 0; c < components; ++c) {
+      const double v = static_cast<double>(values[static_cast<std::size_t>(i) * components + c]);
+      a.minValues[c] = std::min(a.minValues[c], v);
+      a.maxValues[c] = std::max(a.maxValues[c], v);
+    }
+  if (count == 0) a.minValues.assign(components, 0.0), a.maxValues.assign(components, 0.0);
+}
+
+// Appends raw values as a new buffer view + accessor; returns the accessor id.
+template <class T>
+int add_accessor(tinygltf::Model& m, const std::vector<T>& values, int component_type, int type, int count,
+                 int target, bool with_bounds, int components) {
   tinygltf::Accessor a;
-  a.bufferView = static_cast<int>(m.bufferViews.size()) - 1;
+  a.bufferView = add_view(m, values, target);
   a.componentType = component_type;
   a.type = type;
   a.count = static_cast<std::size_t>(count);
-  if (with_bounds) {  // glTF requires min/max on POSITION and animation inputs
-    a.minValues.assign(components, std::numeric_limits<double>::infinity());
-    a.maxValues.assign(components, -std::numeric_limits<double>::infinity());
-    for (int i = 0; i < count; ++i)
-      for (int c = 0; c < components; ++c) {
-        const double v = static_cast<double>(values[static_cast<std::size_t>(i) * components + c]);
-        a.minValues[c] = std::min(a.minValues[c], v);
-        a.maxValues[c] = std::max(a.maxValues[c], v);
-      }
-    if (count == 0) a.minValues.assign(components, 0.0), a.maxValues.assign(components, 0.0);
-  }
+  if (with_bounds) set_bounds(a, values, count, components);
   m.accessors.push_back(a);
   return static_cast<int>(m.accessors.size()) - 1;
 }
@@ -86,24 +96,19 @@ int add_morph_accessor(tinygltf::Model& m, const std::vector<float>& offsets, in
   std::vector<float> values(moving.size() * 3);
   for (std::size_t j = 0; j < moving.size(); ++j)
     for (int c = 0; c < 3; ++c) values[3 * j + c] = offsets[3 * moving[j] + c];
-  // Bounds over every vertex: the moving ones and the zeros of the rest.
-  const int values_accessor = add_accessor(m, values, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3,
-                                           static_cast<int>(moving.size()), 0, true, 3);
-  const int indices_accessor = add_accessor(m, moving, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
-                                            static_cast<int>(moving.size()), 0, false, 1);
-  tinygltf::Accessor a = m.accessors[values_accessor];
-  for (int c = 0; c < 3; ++c) a.minValues[c] = std::min(a.minValues[c], 0.0), a.maxValues[c] = std::max(a.maxValues[c], 0.0);
+  tinygltf::Accessor a;
   a.bufferView = -1;  // all zeros, then the sparse values
+  a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  a.type = TINYGLTF_TYPE_VEC3;
   a.count = static_cast<std::size_t>(count);
+  set_bounds(a, offsets, count, 3);  // over every vertex: the moving ones and the zeros
   a.sparse.isSparse = true;
   a.sparse.count = static_cast<int>(moving.size());
-  a.sparse.indices.bufferView = m.accessors[indices_accessor].bufferView;
+  a.sparse.indices.bufferView = add_view(m, moving, 0);
   a.sparse.indices.byteOffset = 0;
   a.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
-  a.sparse.values.bufferView = m.accessors[values_accessor].bufferView;
+  a.sparse.values.bufferView = add_view(m, values, 0);
   a.sparse.values.byteOffset = 0;
-  // The helper accessors were only a way to add the views; drop them.
-  m.accessors.resize(m.accessors.size() - 2);
   m.accessors.push_back(a);
   return static_cast<int>(m.accessors.size()) - 1;
 }
