@@ -1,6 +1,7 @@
 // facexfer — benchmarks of the core stages on real data (../shared). Run:
 //   build/benchmarks/bench_core --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include "core/clean/clean_mesh.h"
+#include "core/geometry/closest_point.h"
 #include "core/io/file_bytes.h"
 #include "core/io/obj_io.h"
 #include "core/io/ply_io.h"
@@ -83,6 +84,27 @@ void BM_CleanIct02Pieces(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(fx::clean_mesh(m));
 }
 BENCHMARK(BM_CleanIct02Pieces)->Unit(benchmark::kMillisecond);
+
+// Exact closest points on a cleaned 49k-vertex scan target: the query pattern of projection,
+// relaxation and smoothing (points near the surface, as after the warp).
+void BM_ClosestPointIct01(benchmark::State& state) {
+  const fx::Mesh m = fx::clean_mesh(fx::read_obj(shared("bench/ict-dev/ict-01-scan-cm/target.obj"))).mesh;
+  const fx::SurfaceIndex index(m.V, m.F);
+  std::vector<Eigen::Vector3d> queries;
+  const Eigen::Vector3d size = m.V.colwise().maxCoeff() - m.V.colwise().minCoeff();
+  for (Eigen::Index v = 0; v < m.V.rows(); v += 7)
+    queries.push_back(m.V.row(v).transpose() + 0.003 * size.norm() * Eigen::Vector3d(std::sin(v), std::cos(3.0 * v), std::sin(5.0 * v)));
+  for (auto _ : state)
+    for (const Eigen::Vector3d& q : queries) benchmark::DoNotOptimize(index.closest(q));
+  state.SetItemsProcessed(state.iterations() * queries.size());
+}
+BENCHMARK(BM_ClosestPointIct01)->Unit(benchmark::kMillisecond);
+
+void BM_SurfaceIndexBuildIct01(benchmark::State& state) {
+  const fx::Mesh m = fx::clean_mesh(fx::read_obj(shared("bench/ict-dev/ict-01-scan-cm/target.obj"))).mesh;
+  for (auto _ : state) benchmark::DoNotOptimize(fx::SurfaceIndex(m.V, m.F));
+}
+BENCHMARK(BM_SurfaceIndexBuildIct01)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -17,7 +17,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bench_common import read_obj_vertices  # noqa: E402
 
-STAGES = ['read_clean', 'landmarks', 'similarity', 'rbf_dense', 'projection', 'relaxation', 'smoothing', 'transfer',
+STAGES = ['read_clean', 'landmarks', 'similarity', 'rbf_dense', 'projection', 'slide', 'relaxation', 'smoothing', 'transfer',
           'write_expressions', 'write_glb_landmarks', 'preview', 'total']
 
 

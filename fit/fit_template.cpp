@@ -176,7 +176,17 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
   r.unsnapped = static_cast<int>(skin_ids.size()) - proj.snapped_count;
   timer.lap("projection");
 
-  // 5. Relaxation of folds, 6. bilateral-normal smoothing, both keeping snapped vertices on the target.
+  // 5. Even spacing on the target: the snapped skin slides along it towards the warped template's
+  // spacing (folds are then judged and relaxed against the same rest shape).
+  if (params.slide) {
+    const SlideResult slid = slide_on_surface(X, TF, rest, proj.snapped, target, params.slide_params);
+    X = slid.V;
+    r.slide_energy_before = slid.energy_before;
+    r.slide_energy_after = slid.energy_after;
+  }
+  timer.lap("slide");
+
+  // 6. Relaxation of folds, 7. bilateral-normal smoothing, both keeping snapped vertices on the target.
   std::vector<char> checked(TF.rows(), 0);
   for (Eigen::Index t = 0; t < TF.rows(); ++t) checked[t] = skin[TF(t, 0)] && skin[TF(t, 1)] && skin[TF(t, 2)];
   r.folded_before_relax = static_cast<int>(folded_triangles(X, TF, reference_normals, checked).size());

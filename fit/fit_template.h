@@ -6,6 +6,7 @@
 #include "core/deform/rbf_warp.h"
 #include "core/deform/relax_folds.h"
 #include "core/deform/similarity.h"
+#include "core/deform/slide_on_surface.h"
 #include "core/landmarks.h"
 #include "fit/refine_similarity.h"
 
@@ -57,6 +58,12 @@ struct FitParams {
   double dense_regularization_iod = 0.01;
   ProjectionParams projection;       //!< max_distance is set from `projection_gate_iod`
   double projection_gate_iod = 0.1;  //!< farthest a skin vertex may be snapped
+  //! After projection, slide the snapped skin along the target until its displacement from the
+  //! warped template is smoothest (slide_on_surface): undoes the bunching of closest-point
+  //! projection. Measured on ict-dev with automatic landmarks: 1.69 mm mean / 4.42 mm p95 fit
+  //! error against 1.97 / 4.86 without.
+  bool slide = true;
+  SlideParams slide_params;
   bool relax = true;
   RelaxParams relax_params;
   bool smooth = true;
@@ -86,6 +93,9 @@ struct FitResult {
   int landmark_pairs = 0;
   int snapped = 0;                 //!< skin vertices on the target
   int unsnapped = 0;               //!< skin vertices that followed the warp (no trustworthy target)
+  //! Dirichlet energy of the skin's displacement from the warped template before and after the
+  //! slide (squared target units; 0 when the slide is off).
+  double slide_energy_before = 0, slide_energy_after = 0;
   int folded_before_relax = 0;
   int folded_after = 0;
   double mean_distance = 0;        //!< skin vertices to the target surface, target units

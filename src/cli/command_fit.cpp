@@ -28,6 +28,7 @@ pipeline::FitTargetParams fit_params(const FitOptions& o) {
   if (out.sweep_frames < 0 || out.sweep_frames == 1) throw InvalidInputError("--sweep needs at least 2 frames per expression");
   if (!(out.fps > 0)) throw InvalidInputError("--fps must be positive");
   pipeline::FitTargetParams params;
+  params.fit.slide = !o.no_slide;
   params.fit.relax = !o.no_relax;
   params.fit.smooth = !o.no_smooth;
   if (o.rbf_levels != std::vector<int>{-1}) {

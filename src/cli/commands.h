@@ -71,6 +71,7 @@ struct FitOptions {
   double landmark_regularization = -1;
   std::string landmark_kernel;
   bool no_brows = false;
+  bool no_slide = false;
   bool no_relax = false;
   bool no_smooth = false;
   bool quiet = false;

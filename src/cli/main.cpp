@@ -20,6 +20,7 @@ void add_fit_options(CLI::App* cmd, fx::cli::FitOptions& fit) {
   cmd->add_option("--landmark-regularization", fit.landmark_regularization, "Landmark RBF regularisation (inter-ocular distances)");
   cmd->add_option("--landmark-kernel", fit.landmark_kernel, "Landmark RBF kernel: linear or gaussian");
   cmd->add_flag("--no-brows", fit.no_brows, "Leave the brow landmarks (iBUG 17-26) out of the fit");
+  cmd->add_flag("--no-slide", fit.no_slide, "Skip sliding the projected skin along the target (even spacing)");
   cmd->add_flag("--no-relax", fit.no_relax, "Skip fold relaxation");
   cmd->add_flag("--no-smooth", fit.no_smooth, "Skip bilateral-normal smoothing");
   fx::cli::OutputOptions& out = fit.output;

@@ -17,6 +17,7 @@ add_library(facexfer_core STATIC
   geometry/measures.cpp
   geometry/adjacency.cpp
   geometry/boundary_loops.cpp
+  geometry/point_triangle.cpp
   geometry/triangle_bvh.cpp
   geometry/closest_point.cpp
   clean/weld_vertices.cpp
@@ -28,6 +29,7 @@ add_library(facexfer_core STATIC
   deform/rbf_warp.cpp
   deform/project_to_surface.cpp
   deform/laplacian.cpp
+  deform/slide_on_surface.cpp
   deform/relax_folds.cpp
   deform/bilateral_smoothing.cpp
   deform/expression_transfer.cpp

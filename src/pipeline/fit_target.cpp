@@ -86,6 +86,7 @@ nlohmann::json report_json(const FaceTemplate& tmpl, const TargetJob& job, const
       {"interocular", f.interocular},
       {"surface_distance", {{"mean", f.mean_distance}, {"max", f.max_distance}}},
       {"skin_vertices", {{"snapped", f.snapped}, {"followed_warp", f.unsnapped}}},
+      {"slide_energy", {{"before", f.slide_energy_before}, {"after", f.slide_energy_after}}},
       {"folded_triangles", {{"before_relaxation", f.folded_before_relax}, {"after", f.folded_after}}},
       {"cleaning", {{"welded", cleaning.welded_vertices}, {"removed_pieces", cleaning.removed_piece_count},
                     {"removed_triangles", cleaning.removed_piece_triangles + cleaning.degenerate.dropped()}}},

@@ -135,5 +135,38 @@ TEST(TriangleBvh, ClosestHitAmongSeveral) {
   EXPECT_GE(hit->triangle, a.triangle_count());
 }
 
+// Branch and bound must return what testing every triangle returns, also on a mesh whose
+// triangles differ in size by orders of magnitude and with a filter and a distance limit.
+TEST(TriangleBvh, ClosestPointMatchesBruteForceWithFilterAndLimit) {
+  Mesh big = test::sphere_mesh(1.0, 4);
+  Mesh coarse = test::sphere_mesh(3.0, 0, Eigen::Vector3d(0.5, 0, 0));  // 20 huge triangles
+  const Mesh both = test::concatenate(big, coarse);
+  const TriangleBvh bvh(both.V, both.F);
+  auto even = [](int t) { return t % 2 == 0; };
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-4, 4);
+  for (int i = 0; i < 300; ++i) {
+    const Eigen::Vector3d q(u(rng), u(rng), u(rng));
+    double all = std::numeric_limits<double>::infinity(), filtered = all;
+    int all_t = -1;
+    for (int t = 0; t < both.triangle_count(); ++t) {
+      const double d = closest_point_on_triangle(q, both.V.row(both.F(t, 0)), both.V.row(both.F(t, 1)), both.V.row(both.F(t, 2))).distance;
+      if (d < all) all = d, all_t = t;
+      if (even(t)) filtered = std::min(filtered, d);
+    }
+    const ClosestPoint c = bvh.closest(q);
+    EXPECT_NEAR(c.distance, all, 1e-12);
+    EXPECT_NEAR(closest_point_on_triangle(q, both.V.row(both.F(c.triangle, 0)), both.V.row(both.F(c.triangle, 1)),
+                                          both.V.row(both.F(c.triangle, 2))).distance, all, 1e-12) << all_t;
+    EXPECT_NEAR((c.point - q).norm(), c.distance, 1e-12);
+    const ClosestPoint f = bvh.closest(q, std::numeric_limits<double>::infinity(), even);
+    EXPECT_NEAR(f.distance, filtered, 1e-12);
+    EXPECT_TRUE(even(f.triangle));
+    // A limit below the nearest distance finds nothing; one above it finds the same point.
+    EXPECT_EQ(bvh.closest(q, 0.5 * all).triangle, -1);
+    EXPECT_NEAR(bvh.closest(q, 1.01 * all).distance, all, 1e-12);
+  }
+}
+
 }  // namespace
 }  // namespace fx

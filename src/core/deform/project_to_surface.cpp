@@ -27,8 +27,6 @@ ProjectionResult project_to_surface(const Eigen::MatrixX3d& V, const Eigen::Matr
   r.V = V;
   r.snapped.assign(V.rows(), 0);
   r.triangle.assign(V.rows(), -1);
-  const Eigen::MatrixX3d& TV = target.V();
-  const Eigen::MatrixX3i& TF = target.F();
   for (Eigen::Index v = 0; v < V.rows(); ++v) {
     if (!movable[v]) continue;
     const Eigen::Vector3d p = V.row(v).transpose(), n = normals.row(v).transpose();
@@ -41,15 +39,7 @@ ProjectionResult project_to_surface(const Eigen::MatrixX3d& V, const Eigen::Matr
     if (!compatible(c.triangle)) {
       // The nearest compatible surface within reach (the other lip, the other lid, ...).
       ClosestPoint best;
-      best.distance = std::numeric_limits<double>::infinity();
-      if (params.mode == ProjectionMode::ClosestPoint) {
-        for (int t : target.triangles_near(p, params.max_distance)) {
-          if (!compatible(t)) continue;
-          ClosestPoint q = closest_point_on_triangle(p, TV.row(TF(t, 0)), TV.row(TF(t, 1)), TV.row(TF(t, 2)));
-          q.triangle = t;
-          if (q.distance < best.distance) best = q;
-        }
-      }
+      if (params.mode == ProjectionMode::ClosestPoint) best = target.closest(p, params.max_distance, compatible);
       if (best.triangle < 0 || best.distance > params.max_distance) {
         ++r.rejected_normal;
         continue;

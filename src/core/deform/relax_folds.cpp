@@ -53,17 +53,24 @@ RelaxResult relax_folds(const Eigen::MatrixX3d& V0, const Eigen::MatrixX3i& F, c
   std::vector<int> region, front, grown;
   std::vector<Eigen::Vector3d> moved;
   int rings = 1;
+  // Three phases: (0) every snapped vertex held on the target; (1) the corners of the folds
+  // still left let off the surface; (2) also the ring around them. Folds the target surface
+  // itself forces (closest points out of order along a lid or lip crease) cannot be undone on it.
+  // A phase ends when its fold count has not reached a new low for `patience` rounds.
+  int phase = 0, best = static_cast<int>(folds.size()), since_best = 0;
   for (int it = 0; it < params.max_iterations && !folds.empty(); ++it) {
     r.iterations = it + 1;
     if (it > 0 && it % params.grow_every == 0) ++rings;
-    // Folds the target surface itself forces (closest points out of order along a lid or lip
-    // crease) cannot be undone on it: after a third of the rounds their corners, after two
-    // thirds also the ring around them, are let off the surface to take the rest shape.
-    if (it == params.max_iterations / 3 || it == 2 * params.max_iterations / 3) {
+    if (static_cast<int>(folds.size()) < best) best = static_cast<int>(folds.size()), since_best = 0;
+    else if (++since_best >= params.patience) {
+      if (phase == 2) break;
+      ++phase;
+      best = static_cast<int>(folds.size());
+      since_best = 0;
       std::vector<int> release;
       for (int t : folds)
         for (int k = 0; k < 3; ++k) release.push_back(F(t, k));
-      if (it == 2 * params.max_iterations / 3) {
+      if (phase == 2) {
         const std::size_t corners = release.size();
         for (std::size_t i = 0; i < corners; ++i)
           for (int w : vv[release[i]]) release.push_back(w);

@@ -17,7 +17,10 @@ std::vector<int> folded_triangles(const Eigen::MatrixX3d& V, const Eigen::Matrix
                                   double min_dot = 0.0);
 
 struct RelaxParams {
-  int max_iterations = 200;  //!< rounds of relaxation
+  int max_iterations = 200;  //!< rounds of relaxation, at most
+  //! A phase (held on the target, fold corners released, their ring released) ends after this
+  //! many rounds without a new lowest fold count; the last one ends the local rounds.
+  int patience = 10;
   double step = 0.5;         //!< fraction of the way to the neighbours' centroid per round
   //! Grow the relaxed region by one ring every this many rounds that leave folds.
   int grow_every = 10;

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <cassert>
 #include <numeric>
 
 namespace fx {
@@ -15,6 +16,9 @@ TriangleBvh::TriangleBvh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) :
     centroids[f] = (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))).transpose() / 3.0;
   nodes_.reserve(2 * F.rows() / 4 + 2);
   if (F.rows() > 0) build(0, static_cast<int>(F.rows()), centroids);
+  corners_.resize(3 * order_.size());
+  for (std::size_t i = 0; i < order_.size(); ++i)
+    for (int k = 0; k < 3; ++k) corners_[3 * i + k] = V.row(F(order_[i], k)).transpose();
 }
 
 int TriangleBvh::build(int begin, int end, std::vector<Eigen::Vector3d>& centroids) {
@@ -113,6 +117,68 @@ std::optional<RayHit> TriangleBvh::intersect(const Eigen::Vector3d& origin,
                                              const Eigen::Vector3d& direction, double t_min,
                                              double t_max) const {
   return traverse<false>(origin, direction, t_min, t_max);
+}
+
+namespace {
+double box_distance2(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eigen::Vector3d& p) {
+  double d2 = 0;
+  for (int a = 0; a < 3; ++a) {
+    const double e = std::max({lo[a] - p[a], p[a] - hi[a], 0.0});
+    d2 += e * e;
+  }
+  return d2;
+}
+}  // namespace
+
+ClosestPoint TriangleBvh::closest(const Eigen::Vector3d& p, double max_distance,
+                                  const std::function<bool(int)>& accept) const {
+  ClosestPoint best;
+  best.distance = std::numeric_limits<double>::infinity();
+  if (nodes_.empty()) return best;
+  double bound2 = max_distance * max_distance;  // inf stays inf
+  double best_centroid2 = std::numeric_limits<double>::infinity();
+  struct Entry {
+    int node;
+    double d2;
+  };
+  Entry stack[128];
+  int top = 0;
+  if (const double d2 = box_distance2(nodes_[0].lo, nodes_[0].hi, p); d2 <= bound2) stack[top++] = {0, d2};
+  while (top > 0) {
+    const Entry e = stack[--top];
+    if (e.d2 > bound2) continue;
+    const Node& node = nodes_[e.node];
+    if (node.count == 0) {
+      const int left = e.node + 1, right = node.first;
+      const double dl = box_distance2(nodes_[left].lo, nodes_[left].hi, p);
+      const double dr = box_distance2(nodes_[right].lo, nodes_[right].hi, p);
+      // The nearer child goes on top, so it is searched first and tightens the bound.
+      const Entry near{dl <= dr ? left : right, std::min(dl, dr)}, far{dl <= dr ? right : left, std::max(dl, dr)};
+      assert(top + 2 <= 128);
+      if (far.d2 <= bound2) stack[top++] = far;
+      if (near.d2 <= bound2) stack[top++] = near;
+      continue;
+    }
+    for (int i = node.first; i < node.first + node.count; ++i) {
+      const int f = order_[i];
+      if (accept && !accept(f)) continue;
+      const Eigen::Vector3d &a = corners_[3 * i], &b = corners_[3 * i + 1], &c3 = corners_[3 * i + 2];
+      const ClosestPoint c = closest_point_on_triangle(p, a, b, c3);
+      if (c.distance * c.distance > bound2) continue;
+      // Triangles sharing the closest point (an edge or a corner) tie: the one whose centroid
+      // is nearest wins, so the choice depends on the geometry, not on the tree's order.
+      const double centroid2 = ((a + b + c3) / 3.0 - p).squaredNorm();
+      const double tie = 1e-12 * (1.0 + c.distance);
+      if (best.triangle < 0 || c.distance < best.distance - tie ||
+          (c.distance <= best.distance + tie && centroid2 < best_centroid2)) {
+        best = c;
+        best.triangle = f;
+        best_centroid2 = centroid2;
+        bound2 = c.distance * c.distance;
+      }
+    }
+  }
+  return best;
 }
 
 bool TriangleBvh::occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,

@@ -1,7 +1,11 @@
-// facexfer — bounding-volume hierarchy over triangles for ray queries.
+// facexfer — bounding-volume hierarchy over triangles for ray and closest-point queries.
 #pragma once
 
+#include "core/geometry/point_triangle.h"
+
 #include <Eigen/Core>
+
+#include <functional>
 
 #include <limits>
 #include <optional>
@@ -16,7 +20,7 @@ struct RayHit {
 };
 
 //! Axis-aligned BVH (median split on the longest axis, leaves of ≤ 4 triangles) with
-//! Möller–Trumbore ray/triangle tests. Keeps copies of V and F; immutable after construction,
+//! Möller–Trumbore ray/triangle tests and branch-and-bound closest-point queries. Keeps copies of V and F; immutable after construction,
 //! so one instance may be queried from several threads.
 class TriangleBvh {
 public:
@@ -31,7 +35,16 @@ public:
   bool occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_min = 0,
                 double t_max = std::numeric_limits<double>::infinity()) const;
 
+  //! Exact closest point of the surface to p among the triangles t with accept(t) (every
+  //! triangle when `accept` is empty) that lie within max_distance; triangle −1 when none does.
+  //! Boxes are visited nearest first and skipped once they are farther than the best point so
+  //! far, so the cost does not depend on how unevenly the triangles are sized.
+  ClosestPoint closest(const Eigen::Vector3d& p, double max_distance = std::numeric_limits<double>::infinity(),
+                       const std::function<bool(int)>& accept = {}) const;
+
   int triangle_count() const { return static_cast<int>(F_.rows()); }
+  const Eigen::MatrixX3d& V() const { return V_; }
+  const Eigen::MatrixX3i& F() const { return F_; }
 
 private:
   struct Node {
@@ -48,6 +61,8 @@ private:
   Eigen::MatrixX3i F_;
   std::vector<Node> nodes_;
   std::vector<int> order_;
+  //! Corners of triangle order_[i] at 3i, 3i+1, 3i+2: leaves read contiguous memory.
+  std::vector<Eigen::Vector3d> corners_;
 };
 
 }  // namespace fx

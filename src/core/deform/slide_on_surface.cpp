@@ -1,0 +1,99 @@
+#include "core/deform/slide_on_surface.h"
+
+#include "core/geometry/adjacency.h"
+
+#include <Eigen/Geometry>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
+#include <cmath>
+
+namespace fx {
+
+namespace {
+
+double dirichlet_energy(const Eigen::MatrixX3d& V, const Eigen::MatrixX3d& rest, const Adjacency& vv,
+                        const std::vector<char>& involved) {
+  double e = 0;
+  for (int i = 0; i < static_cast<int>(vv.size()); ++i)
+    for (int j : vv[i])
+      if (j > i && (involved[i] || involved[j])) e += ((V.row(i) - rest.row(i)) - (V.row(j) - rest.row(j))).squaredNorm();
+  return e;
+}
+
+}  // namespace
+
+SlideResult slide_on_surface(const Eigen::MatrixX3d& V0, const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& rest,
+                             const std::vector<char>& on_surface, const SurfaceIndex& target, const SlideParams& params) {
+  SlideResult r;
+  r.V = V0;
+  const int n = static_cast<int>(V0.rows());
+  const Adjacency vv = vertex_vertex_adjacency(F, n);
+  std::vector<int> index(n, -1);
+  int unknowns = 0;
+  for (int v = 0; v < n; ++v)
+    if (on_surface[v] && !vv[v].empty()) index[v] = unknowns++;
+  r.energy_before = r.energy_after = dirichlet_energy(r.V, rest, vv, on_surface);
+  if (unknowns == 0) return r;
+  const Eigen::MatrixX3d& TV = target.V();
+  const Eigen::MatrixX3i& TF = target.F();
+  std::vector<Eigen::Matrix<double, 3, 2>> tangent(unknowns);
+  std::vector<Eigen::Triplet<double>> T;
+  Eigen::VectorXd g(2 * unknowns);
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
+  for (int round = 0; round < params.rounds; ++round) {
+    // Tangent frames from the target triangle under each vertex.
+    for (int v = 0; v < n; ++v) {
+      if (index[v] < 0) continue;
+      const ClosestPoint c = target.closest(r.V.row(v).transpose());
+      r.V.row(v) = c.point.transpose();
+      Eigen::Vector3d nrm = Eigen::Vector3d::UnitZ();
+      if (c.triangle >= 0) {
+        const Eigen::Vector3d a = TV.row(TF(c.triangle, 0)), b = TV.row(TF(c.triangle, 1)), cc = TV.row(TF(c.triangle, 2));
+        const Eigen::Vector3d m = (b - a).cross(cc - a);
+        if (m.norm() > 0) nrm = m.normalized();
+      }
+      const Eigen::Vector3d t1 = nrm.unitOrthogonal(), t2 = nrm.cross(t1);
+      tangent[index[v]].col(0) = t1;
+      tangent[index[v]].col(1) = t2;
+    }
+    // Normal equations of Σ_edges |e_ij + T_i u_i − T_j u_j|² + damping Σ |u_i|², with
+    // e_ij = d_i − d_j the current displacement difference.
+    T.clear();
+    g.setZero();
+    std::vector<double> degree(unknowns, 0.0);
+    for (int i = 0; i < n; ++i) {
+      if (index[i] < 0) continue;
+      const int a = index[i];
+      const Eigen::Matrix<double, 3, 2>& Ti = tangent[a];
+      for (int j : vv[i]) {
+        const Eigen::Vector3d e = ((r.V.row(i) - rest.row(i)) - (r.V.row(j) - rest.row(j))).transpose();
+        degree[a] += 1.0;
+        g.segment<2>(2 * a) -= Ti.transpose() * e;
+        if (index[j] >= 0) {
+          const Eigen::Matrix2d off = -Ti.transpose() * tangent[index[j]];
+          for (int p = 0; p < 2; ++p)
+            for (int q = 0; q < 2; ++q) T.emplace_back(2 * a + p, 2 * index[j] + q, off(p, q));
+        }
+      }
+    }
+    for (int a = 0; a < unknowns; ++a)
+      for (int p = 0; p < 2; ++p) T.emplace_back(2 * a + p, 2 * a + p, degree[a] + params.damping);
+    Eigen::SparseMatrix<double> H(2 * unknowns, 2 * unknowns);
+    H.setFromTriplets(T.begin(), T.end());
+    // The pattern is the same every round: order and analyse it once.
+    if (round == 0) solver.analyzePattern(H);
+    solver.factorize(H);
+    if (solver.info() != Eigen::Success) break;
+    const Eigen::VectorXd u = solver.solve(g);
+    for (int v = 0; v < n; ++v)
+      if (index[v] >= 0) r.V.row(v) += (tangent[index[v]] * u.segment<2>(2 * index[v])).transpose();
+    r.rounds = round + 1;
+  }
+  for (int v = 0; v < n; ++v)
+    if (index[v] >= 0) r.V.row(v) = target.closest(r.V.row(v).transpose()).point.transpose();
+  r.energy_after = dirichlet_energy(r.V, rest, vv, on_surface);
+  return r;
+}
+
+}  // namespace fx

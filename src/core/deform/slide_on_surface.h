@@ -1,0 +1,42 @@
+// facexfer — let vertices lying on a target surface slide along it until their displacement
+// from a rest shape is as smooth as possible.
+#pragma once
+
+#include "core/geometry/closest_point.h"
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace fx {
+
+struct SlideParams {
+  int rounds = 6;  //!< linearise–solve–re-project rounds
+  //! Tikhonov damping of each round's tangential step, relative to the edge weights (1 per
+  //! edge): keeps a round's step inside the region where the tangent plane approximates the
+  //! surface. 0 takes the full Gauss–Newton step.
+  double damping = 0.05;
+};
+
+struct SlideResult {
+  Eigen::MatrixX3d V;
+  //! Dirichlet energy of the displacement (Σ over edges of |d_i − d_j|², d = V − rest) before
+  //! the first and after the last round, in squared units of V.
+  double energy_before = 0, energy_after = 0;
+  int rounds = 0;
+};
+
+//! Closest-point projection bunches and stretches a mesh where it meets the target at a slant;
+//! the template's own spacing is in `rest` (e.g. the warped template). This moves every vertex
+//! with on_surface[v] along the target so that the displacement field V − rest has the least
+//! Dirichlet energy over the mesh edges (uniform weights): the fixed point of "each vertex at its
+//! neighbours' centroid plus its rest Laplacian coordinate, tangentially". Each round solves for
+//! a step in every vertex's tangent plane (one sparse Cholesky solve, Gauss–Newton on the
+//! constraint "on the surface") and projects back onto the target. Other vertices stay fixed
+//! and act as the boundary. Identity: when V − rest is already constant over a connected
+//! region, nothing moves.
+SlideResult slide_on_surface(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& rest,
+                             const std::vector<char>& on_surface, const SurfaceIndex& target,
+                             const SlideParams& params = {});
+
+}  // namespace fx
