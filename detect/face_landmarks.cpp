@@ -5,6 +5,7 @@
 #include "core/errors.h"
 #include "core/geometry/bounding_box.h"
 #include "core/geometry/triangle_bvh.h"
+#include "core/geometry/vertex_clustering.h"
 
 #include <Eigen/Geometry>
 
@@ -12,6 +13,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <cstdio>
 #include <cstdlib>
 
@@ -113,11 +115,18 @@ LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
   const BoundingBox box = bounding_box(V);
   const double radius = std::max(box.diagonal() / 2, 1e-12);
 
-  // 1. Orientation: the candidate view the face detector trusts most.
+  // 1. Orientation: the candidate view the face detector trusts most (on a coarse stand-in of a
+  // dense mesh, colour only: nothing is back-projected from these views).
+  std::optional<OffscreenRenderer> proxy;
+  if (F.rows() > params.search_proxy_triangles) {
+    const ClusteredMesh coarse = cluster_vertices(V, F, {.target_triangles = params.search_proxy_triangles});
+    proxy.emplace(coarse.V, coarse.F);
+  }
+  const OffscreenRenderer& search_renderer = proxy ? *proxy : renderer;
   auto try_view = [&](const Eigen::Vector3d& dir, const Eigen::Vector3d& up) {
     const Camera cam = render::frame_sphere(box.center(), radius, dir, up,
                                             {.width = params.search_size, .height = params.search_size});
-    const Render r = renderer.render(cam);
+    const Render r = search_renderer.render(cam, {.ids = false});
     const auto score = model.face_score(r.rgb.data(), r.width, r.height, params.min_score);
     result.views.push_back({dir, up, score ? *score : std::nan(""), false});
   };

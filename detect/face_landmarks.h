@@ -14,6 +14,9 @@ namespace fx::detect {
 
 struct LandmarkParams {
   int search_size = 256;        //!< px: candidate views of the orientation search
+  //! Meshes with more triangles are searched on a vertex-clustered stand-in of about this many
+  //! (shaded image only): the search's two dozen renders cost by triangle count, not by pixel.
+  int search_proxy_triangles = 40000;
   int final_size = 512;         //!< px: the views that are fused
   //! Framing of the final views: the face sphere's radius in outer inter-ocular distances, and
   //! the fraction of the image height it fills (the face then spans about half the image, as in

@@ -204,6 +204,11 @@ Render OffscreenRenderer::render(const Camera& camera, const RenderParams& param
     }
   }
 
+  if (!params.ids) {
+    glDisableVertexAttribArray(0);
+    glDisableVertexAttribArray(1);
+    return out;
+  }
   glClearColor(0, 0, 0, 0);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   draw(ctx.ids);

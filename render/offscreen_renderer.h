@@ -25,7 +25,10 @@ struct RenderParams {
   float fill_intensity = 0.25f;
   float ambient = 0.12f;
   float specular = 0.08f;  //!< Blinn highlight strength (a little sheen helps creases read)
-  bool shaded = true;      //!< produce the colour image (the id/depth images are always made)
+  bool shaded = true;      //!< produce the colour image
+  //! Produce the triangle-id and depth images (a second pass and an exact ray per pixel); off for
+  //! views that only a 2D detector looks at.
+  bool ids = true;
 };
 
 //! What one render produces. Images are row-major with the top row first, `width × height`.
@@ -34,7 +37,7 @@ struct Render {
   int width = 0;
   int height = 0;
   std::vector<std::uint8_t> rgb;  //!< 3 bytes per pixel (empty when !shaded)
-  std::vector<int> triangle;      //!< triangle id under each pixel centre, -1 for background
+  std::vector<int> triangle;      //!< triangle id under each pixel centre, -1 for background (empty when !ids)
   //! Distance along the camera's forward axis to the surface at the pixel centre (world
   //! units), exact (ray/triangle in double precision); +inf for background.
   std::vector<float> depth;

@@ -18,6 +18,7 @@ add_library(facexfer_core STATIC
   geometry/adjacency.cpp
   geometry/boundary_loops.cpp
   geometry/point_triangle.cpp
+  geometry/vertex_clustering.cpp
   geometry/triangle_bvh.cpp
   geometry/closest_point.cpp
   clean/weld_vertices.cpp
