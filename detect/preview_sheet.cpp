@@ -2,6 +2,7 @@
 
 #include "core/errors.h"
 #include "core/io/file_bytes.h"
+#include "core/geometry/vertex_clustering.h"
 #include "render/offscreen_renderer.h"
 
 #include <opencv2/core.hpp>
@@ -11,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 namespace fx::detect {
 
@@ -88,8 +90,12 @@ void write_preview_png(const PreviewInput& in, const std::string& path, const Pr
 
   // 1. The target and its landmarks.
   {
-    const render::OffscreenRenderer renderer(*in.target_V, *in.target_F);
-    cv::Mat img = to_bgr(renderer.render(camera));
+    // A picture for a person: a dense target is drawn from a clustered stand-in of it.
+    std::optional<ClusteredMesh> coarse;
+    if (in.target_F->rows() > p.target_triangles)
+      coarse = cluster_vertices(*in.target_V, *in.target_F, {.target_triangles = p.target_triangles});
+    const render::OffscreenRenderer renderer(coarse ? coarse->V : *in.target_V, coarse ? coarse->F : *in.target_F);
+    cv::Mat img = to_bgr(renderer.render(camera, {.ids = false}));
     if (in.target_landmarks)
       for (const Landmark& l : in.target_landmarks->points) {
         const Eigen::Vector3d q = camera.project(l.xyz);
@@ -144,7 +150,7 @@ void write_preview_png(const PreviewInput& in, const std::string& path, const Pr
   for (std::size_t k = 0; k < in.expressions.size(); ++k) {
     // Fresh normals per expression; the target/fitted framing is kept so expressions compare.
     const render::OffscreenRenderer renderer(*in.expressions[k], F);
-    cv::Mat img = to_bgr(renderer.render(small));
+    cv::Mat img = to_bgr(renderer.render(small, {.ids = false}));
     const int col = static_cast<int>(k) % p.columns, row = static_cast<int>(k) / p.columns;
     const cv::Rect cell(col * p.thumb, header + p.panel + row * thumb_cell, p.thumb, p.thumb);
     img.copyTo(sheet(cell));

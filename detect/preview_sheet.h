@@ -34,6 +34,8 @@ struct PreviewParams {
   int panel = 384;   //!< px: target, fitted and heat-map panels
   int thumb = 128;   //!< px: expression thumbnails
   int columns = 9;   //!< thumbnails per row
+  //! Targets with more triangles are drawn from a vertex-clustered stand-in of about this many.
+  int target_triangles = 200000;
 };
 
 //! Renders the sheet (OSMesa) and writes it as PNG atomically: top row the target with its
