@@ -13,9 +13,10 @@ namespace fx::detect {
 namespace {
 using Scanner = dlib::frontal_face_detector;
 
-// dlib's object_detector keeps scratch state while scanning: one per thread.
-Scanner& thread_scanner() {
-  thread_local Scanner scanner = dlib::get_frontal_face_detector();
+// dlib's object_detector keeps scratch state while scanning: one per thread, copied from the
+// model's (decoding dlib's built-in detector takes about half a second; a copy does not).
+Scanner& thread_scanner(const Scanner& prototype) {
+  thread_local Scanner scanner = prototype;
   return scanner;
 }
 
@@ -29,9 +30,10 @@ dlib::array2d<unsigned char> to_gray(const std::uint8_t* rgb, int w, int h) {
   return img;
 }
 
-std::optional<dlib::rect_detection> best_face(const dlib::array2d<unsigned char>& img, double min_score) {
+std::optional<dlib::rect_detection> best_face(const Scanner& prototype, const dlib::array2d<unsigned char>& img,
+                                              double min_score) {
   std::vector<dlib::rect_detection> dets;
-  thread_scanner()(img, dets, min_score);
+  thread_scanner(prototype)(img, dets, min_score);
   if (dets.empty()) return std::nullopt;
   return *std::max_element(dets.begin(), dets.end(), [](const auto& a, const auto& b) {
     return a.detection_confidence < b.detection_confidence;
@@ -41,6 +43,7 @@ std::optional<dlib::rect_detection> best_face(const dlib::array2d<unsigned char>
 
 struct DlibFaceModel::Impl {
   dlib::shape_predictor predictor;
+  Scanner face_detector = dlib::get_frontal_face_detector();
 };
 
 DlibFaceModel::DlibFaceModel(const std::string& path) : impl_(std::make_unique<Impl>()) {
@@ -61,7 +64,7 @@ DlibFaceModel::~DlibFaceModel() = default;
 std::optional<FaceDetection2D> DlibFaceModel::detect(const std::uint8_t* rgb, int w, int h,
                                                      double min_score) const {
   const auto img = to_gray(rgb, w, h);
-  const auto det = best_face(img, min_score);
+  const auto det = best_face(impl_->face_detector, img, min_score);
   if (!det) return std::nullopt;
   const dlib::full_object_detection shape = impl_->predictor(img, det->rect);
   FaceDetection2D out;
@@ -77,7 +80,7 @@ std::optional<FaceDetection2D> DlibFaceModel::detect(const std::uint8_t* rgb, in
 
 std::optional<double> DlibFaceModel::face_score(const std::uint8_t* rgb, int w, int h,
                                                 double min_score) const {
-  const auto det = best_face(to_gray(rgb, w, h), min_score);
+  const auto det = best_face(impl_->face_detector, to_gray(rgb, w, h), min_score);
   if (!det) return std::nullopt;
   return det->detection_confidence;
 }
