@@ -21,6 +21,29 @@ double dirichlet_energy(const Eigen::MatrixX3d& V, const Eigen::MatrixX3d& rest,
   return e;
 }
 
+// Conjugate gradients on H u = g with the preconditioner z = M⁻¹ r; empty when
+// `max_iterations` do not bring the residual below tolerance · |g|.
+template <class Preconditioner>
+Eigen::VectorXd preconditioned_cg(const Eigen::SparseMatrix<double>& H, const Eigen::VectorXd& g,
+                                  const Preconditioner& precondition, int max_iterations, double tolerance) {
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(g.size()), r = g, z = precondition(r), p = z;
+  double rz = r.dot(z);
+  const double stop = tolerance * g.norm();
+  if (g.norm() == 0) return u;
+  for (int k = 0; k < max_iterations; ++k) {
+    const Eigen::VectorXd Hp = H * p;
+    const double alpha = rz / p.dot(Hp);
+    u += alpha * p;
+    r -= alpha * Hp;
+    if (r.norm() <= stop) return u;
+    z = precondition(r);
+    const double next = r.dot(z);
+    p = z + (next / rz) * p;
+    rz = next;
+  }
+  return {};
+}
+
 }  // namespace
 
 SlideResult slide_on_surface(const Eigen::MatrixX3d& V0, const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& rest,
@@ -40,7 +63,26 @@ SlideResult slide_on_surface(const Eigen::MatrixX3d& V0, const Eigen::MatrixX3i&
   std::vector<Eigen::Matrix<double, 3, 2>> tangent(unknowns);
   std::vector<Eigen::Triplet<double>> T;
   Eigen::VectorXd g(2 * unknowns);
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
+  // Preconditioner: the scalar graph Laplacian of the movable vertices (+ damping), factorised
+  // once. A tangent-plane residual is lifted to 3D through the frames, solved per coordinate and
+  // brought back: exact when the frames agree, close on a smooth surface.
+  for (int i = 0; i < n; ++i) {
+    if (index[i] < 0) continue;
+    T.emplace_back(index[i], index[i], static_cast<double>(vv[i].size()) + params.damping);
+    for (int j : vv[i])
+      if (index[j] >= 0) T.emplace_back(index[i], index[j], -1.0);
+  }
+  Eigen::SparseMatrix<double> L(unknowns, unknowns);
+  L.setFromTriplets(T.begin(), T.end());
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> scalar(L);
+  Eigen::MatrixX3d lifted(unknowns, 3);
+  auto precondition = [&](const Eigen::VectorXd& residual) {
+    for (int a = 0; a < unknowns; ++a) lifted.row(a) = (tangent[a] * residual.segment<2>(2 * a)).transpose();
+    const Eigen::MatrixX3d x = scalar.solve(lifted);
+    Eigen::VectorXd z(residual.size());
+    for (int a = 0; a < unknowns; ++a) z.segment<2>(2 * a) = tangent[a].transpose() * x.row(a).transpose();
+    return z;
+  };
   for (int round = 0; round < params.rounds; ++round) {
     // Tangent frames from the target triangle under each vertex.
     for (int v = 0; v < n; ++v) {
@@ -81,11 +123,12 @@ SlideResult slide_on_surface(const Eigen::MatrixX3d& V0, const Eigen::MatrixX3i&
       for (int p = 0; p < 2; ++p) T.emplace_back(2 * a + p, 2 * a + p, degree[a] + params.damping);
     Eigen::SparseMatrix<double> H(2 * unknowns, 2 * unknowns);
     H.setFromTriplets(T.begin(), T.end());
-    // The pattern is the same every round: order and analyse it once.
-    if (round == 0) solver.analyzePattern(H);
-    solver.factorize(H);
-    if (solver.info() != Eigen::Success) break;
-    const Eigen::VectorXd u = solver.solve(g);
+    Eigen::VectorXd u = preconditioned_cg(H, g, precondition, params.cg_iterations, params.cg_tolerance);
+    if (u.size() == 0) {  // not converged: solve directly
+      const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> direct(H);
+      if (direct.info() != Eigen::Success) break;
+      u = direct.solve(g);
+    }
     for (int v = 0; v < n; ++v)
       if (index[v] >= 0) r.V.row(v) += (tangent[index[v]] * u.segment<2>(2 * index[v])).transpose();
     r.rounds = round + 1;

@@ -16,6 +16,11 @@ struct SlideParams {
   //! edge): keeps a round's step inside the region where the tangent plane approximates the
   //! surface. 0 takes the full Gauss–Newton step.
   double damping = 0.05;
+  //! Each round's linear system is solved by conjugate gradients (preconditioned with the
+  //! scalar graph Laplacian) to this relative residual; a round needing more than
+  //! `cg_iterations` falls back to a direct sparse Cholesky solve.
+  double cg_tolerance = 1e-6;
+  int cg_iterations = 60;
 };
 
 struct SlideResult {
