@@ -56,6 +56,20 @@ void BM_FormatObjIct(benchmark::State& state) {
 }
 BENCHMARK(BM_FormatObjIct)->Unit(benchmark::kMillisecond);
 
+// What the pipeline does per expression: faces and UVs formatted once, positions with 9 digits.
+void BM_FormatExpressionObjIct(benchmark::State& state) {
+  const fx::Mesh m = fx::read_obj(shared(kIct));
+  const fx::ObjFormatter formatter(m, {.significant_digits = 9});
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    const std::string s = formatter.format(m.V);
+    bytes = s.size();
+    benchmark::DoNotOptimize(s.data());
+  }
+  state.SetBytesProcessed(state.iterations() * bytes);
+}
+BENCHMARK(BM_FormatExpressionObjIct)->Unit(benchmark::kMillisecond);
+
 void BM_WriteObjIct(benchmark::State& state) {
   const fx::Mesh m = fx::read_obj(shared(kIct));
   const std::string out = (std::filesystem::temp_directory_path() / "facexfer-bench.obj").string();

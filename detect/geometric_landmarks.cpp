@@ -2,6 +2,7 @@
 
 #include "core/errors.h"
 #include "core/geometry/bounding_box.h"
+#include "core/geometry/vertex_clustering.h"
 #include "detect/face_geometry.h"
 
 #include <Eigen/Geometry>
@@ -240,7 +241,14 @@ LandmarkResult detect_landmarks_geometric(const Eigen::MatrixX3d& V, const Eigen
   const BoundingBox box = bounding_box(V);
   const double radius = std::max(box.diagonal() / 2, 1e-12);
 
-  // 1. Orientation: the candidate view the cascade trusts most (axes first, then diagonals).
+  // 1. Orientation: the candidate view the cascade trusts most (axes first, then diagonals), on
+  // a coarse stand-in of a dense mesh, colour only.
+  std::optional<OffscreenRenderer> proxy;
+  if (F.rows() > params.search_proxy_triangles) {
+    const ClusteredMesh coarse = cluster_vertices(V, F, {.target_triangles = params.search_proxy_triangles});
+    proxy.emplace(coarse.V, coarse.F);
+  }
+  const OffscreenRenderer& search_renderer = proxy ? *proxy : renderer;
   struct Best {
     Eigen::Vector3d dir, up;
     double weight = -std::numeric_limits<double>::infinity();
@@ -249,7 +257,7 @@ LandmarkResult detect_landmarks_geometric(const Eigen::MatrixX3d& V, const Eigen
     for (const auto& d : internal::search_directions(axes_only))
       for (const auto& u : internal::up_vectors(d, axes_only ? 4 : 8)) {
         const Camera cam = render::frame_sphere(box.center(), radius, d, u, {.width = params.search_size, .height = params.search_size});
-        const auto face = detector.detect(renderer.render(cam));
+        const auto face = detector.detect(search_renderer.render(cam, {.ids = false}));
         result.views.push_back({d, u, face ? face->second : std::nan(""), false});
         if (face && face->second > best.weight) best = {d, u, face->second};
       }

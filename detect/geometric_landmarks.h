@@ -18,6 +18,8 @@ inline constexpr const char* kDefaultFaceCascade = "/usr/share/opencv4/haarcasca
 struct GeometricParams {
   std::string cascade = kDefaultFaceCascade;
   int search_size = 256;  //!< px: candidate views of the orientation search
+  //! Meshes with more triangles are searched on a vertex-clustered stand-in of about this many.
+  int search_proxy_triangles = 40000;
   int final_size = 512;   //!< px: the frontal views the points are read from
   int refinements = 2;    //!< frontal re-renders, each framed by the previous points
 };

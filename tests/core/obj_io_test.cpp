@@ -228,17 +228,24 @@ TEST(ObjRealData, IctTemplateReadsExactlyAndRoundTrips) {
 namespace fx {
 namespace {
 
-TEST(ObjWrite, SignificantDigitsKeepThatManyDigitsOfEveryCoordinate) {
+// n significant digits of the largest magnitude, the same absolute precision for every value:
+// with 12345.678901234 the largest, 9 digits are 4 decimal places throughout.
+TEST(ObjWrite, SignificantDigitsOfTheLargestCoordinateForEveryCoordinate) {
   Mesh m = make_mesh(Eigen::MatrixX3d(3, 3), Eigen::MatrixX3i(1, 3));
-  m.V << 1.0 / 3.0, -12345.678901234, 1e-7 / 3.0, 2, 0, 0, 0, 2.5, 0;
+  m.V << 1.0 / 3.0, -12345.678901234, 1e-7 / 3.0, 2, 0, -0.00004, 0, 2.5, 0;
   m.F << 0, 1, 2;
   const std::string exact = format_obj(m), short9 = format_obj(m, {.significant_digits = 9});
-  EXPECT_NE(short9.find("v 0.333333333 -12345.6789 3.33333333e-08\n"), std::string::npos) << short9;
+  EXPECT_NE(short9.find("v 0.3333 -12345.6789 0\nv 2 0 0\nv 0 2.5 0\n"), std::string::npos) << short9;
   EXPECT_LT(short9.size(), exact.size());
   const Mesh back = parse_obj(short9, "short9");
   for (Eigen::Index i = 0; i < 3; ++i)
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(back.V(i, k), m.V(i, k), 1e-8 * std::max(1.0, std::abs(m.V(i, k))));
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(back.V(i, k), m.V(i, k), 0.5e-4 + 1e-12);
   EXPECT_EQ(parse_obj(exact, "exact").V, m.V);  // the default stays bit-exact
+  // Small coordinates keep their digits: magnitude 1e-3 gives 11 decimal places.
+  Mesh small = m;
+  small.V << 1.0 / 3000.0, -0.00123456789012, 0, 0.002, 0, 0, 0, 0.0025, 0;
+  const std::string s9 = format_obj(small, {.significant_digits = 9});
+  EXPECT_NE(s9.find("v 0.00033333333 -0.00123456789 0\n"), std::string::npos) << s9;
 }
 
 }  // namespace

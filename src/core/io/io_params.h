@@ -25,8 +25,10 @@ struct WriteParams {
   bool write_uvs = true;
   bool write_normals = true;
   //! OBJ only: 0 writes every coordinate in its shortest exact form (bit-exact round trip);
-  //! n > 0 writes n significant digits (9 keeps 1e-9 of each value, beyond float precision, in
-  //! about half the bytes and time).
+  //! n > 0 writes each block (positions, UVs, normals) with the same absolute precision: n
+  //! significant digits of its largest magnitude, i.e. every value within 5·10^-n of that
+  //! magnitude (9: about 1e-9 of the mesh's extent, beyond float precision, in about half the
+  //! bytes and a fraction of the time).
   int significant_digits = 0;
 };
 

@@ -242,6 +242,23 @@ namespace {
 // Appends `M`'s rows as "tag x y z" lines.
 template <class M>
 void append_rows(detail::TextOut& out, std::string_view tag, const M& m, const WriteParams& params) {
+  // n significant digits of the largest magnitude, as a fixed number of decimal places for every
+  // value: the same absolute precision throughout, written from integers (several times faster
+  // than formatting each value's own digits).
+  if (params.significant_digits > 0 && m.size() > 0 && m.allFinite()) {
+    const double largest = m.cwiseAbs().maxCoeff();
+    const int places = largest > 0 ? params.significant_digits - 1 - static_cast<int>(std::floor(std::log10(largest))) : 0;
+    if (places >= 0 && places <= 15 && largest * std::pow(10.0, places) < 1e15) {
+      const double unit = std::pow(10.0, places);
+      for (Eigen::Index r = 0; r < m.rows(); ++r) {
+        out << tag;
+        for (Eigen::Index k = 0; k < m.cols(); ++k)
+          out << ' ' << detail::FixedPoint{std::llround(static_cast<double>(m(r, k)) * unit), places};
+        out << '\n';
+      }
+      return;
+    }
+  }
   for (Eigen::Index r = 0; r < m.rows(); ++r) {
     out << tag;
     for (Eigen::Index k = 0; k < m.cols(); ++k) {

@@ -74,6 +74,13 @@ struct Digits {
   int digits;
 };
 
+//! A decimal with a fixed number of places, given as round(value · 10^places): written exactly,
+//! trailing zeros dropped ("-12.5", "3", "0.0001").
+struct FixedPoint {
+  std::int64_t scaled;
+  int places;
+};
+
 class TextOut {
 public:
   explicit TextOut(std::size_t reserve) { s_.reserve(reserve); }
@@ -96,6 +103,26 @@ public:
     char buf[48];
     auto r = std::to_chars(buf, buf + sizeof buf, n.value, std::chars_format::general, n.digits);
     s_.append(buf, r.ptr);
+    return *this;
+  }
+  TextOut& operator<<(FixedPoint n) {
+    char buf[48];
+    char* p = buf;
+    std::uint64_t q = n.scaled < 0 ? 0 - static_cast<std::uint64_t>(n.scaled) : static_cast<std::uint64_t>(n.scaled);
+    if (n.scaled < 0) *p++ = '-';
+    std::uint64_t unit = 1;
+    for (int i = 0; i < n.places; ++i) unit *= 10;
+    p = std::to_chars(p, buf + sizeof buf, q / unit).ptr;
+    std::uint64_t frac = q % unit;
+    if (frac != 0) {
+      int places = n.places;
+      while (frac % 10 == 0) frac /= 10, --places;
+      *p++ = '.';
+      char* end = p + places;
+      for (char* d = end; d-- > p;) *d = static_cast<char>('0' + frac % 10), frac /= 10;
+      p = end;
+    }
+    s_.append(buf, p);
     return *this;
   }
   std::string take() { return std::move(s_); }
