@@ -4,6 +4,7 @@
 
 #include <Eigen/LU>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -20,14 +21,46 @@ double kernel(const RbfParams& p, double r) {
 }
 }  // namespace
 
+namespace {
+// Σ_c φ(|x − c|) w_c over blocks of points (they stay in cache while every centre passes), the
+// distances computed from exact coordinate differences, vectorised by Eigen's array types.
+template <class Phi>
+void add_kernel_sums(const Eigen::MatrixX3d& X, const Eigen::MatrixX3d& centers, const Eigen::MatrixX3d& weights, Phi phi,
+                     Eigen::MatrixX3d& D) {
+  constexpr Eigen::Index kBlock = 512;
+  for (Eigen::Index start = 0; start < X.rows(); start += kBlock) {
+    const Eigen::Index len = std::min(kBlock, X.rows() - start);
+    const Eigen::ArrayXd x = X.col(0).segment(start, len), y = X.col(1).segment(start, len), z = X.col(2).segment(start, len);
+    Eigen::ArrayXd dx = Eigen::ArrayXd::Zero(len), dy = Eigen::ArrayXd::Zero(len), dz = Eigen::ArrayXd::Zero(len), k(len);
+    for (Eigen::Index c = 0; c < centers.rows(); ++c) {
+      k = phi(((x - centers(c, 0)).square() + (y - centers(c, 1)).square() + (z - centers(c, 2)).square()));
+      dx += k * weights(c, 0);
+      dy += k * weights(c, 1);
+      dz += k * weights(c, 2);
+    }
+    D.col(0).segment(start, len).array() += dx;
+    D.col(1).segment(start, len).array() += dy;
+    D.col(2).segment(start, len).array() += dz;
+  }
+}
+}  // namespace
+
 Eigen::MatrixX3d RbfWarp::displacement(const Eigen::MatrixX3d& X) const {
   Eigen::MatrixX3d D(X.rows(), 3);
-  const Eigen::Index n = centers.rows();
-  for (Eigen::Index i = 0; i < X.rows(); ++i) {
-    const Eigen::RowVector3d x = X.row(i);
-    Eigen::RowVector3d d = x * affine.topRows<3>() + affine.row(3);
-    for (Eigen::Index c = 0; c < n; ++c) d += kernel(params, (x - centers.row(c)).norm()) * weights.row(c);
-    D.row(i) = d;
+  for (Eigen::Index i = 0; i < X.rows(); ++i) D.row(i) = X.row(i) * affine.topRows<3>() + affine.row(3);
+  // φ of the squared distance, per kernel.
+  switch (params.kernel) {
+    case RbfKernel::Linear:
+      add_kernel_sums(X, centers, weights, [](const auto& r2) { return r2.sqrt(); }, D);
+      break;
+    case RbfKernel::Cubic:
+      add_kernel_sums(X, centers, weights, [](const auto& r2) { return r2 * r2.sqrt(); }, D);
+      break;
+    case RbfKernel::Gaussian: {
+      const double inv = 1.0 / (params.gaussian_width * params.gaussian_width);
+      add_kernel_sums(X, centers, weights, [inv](const auto& r2) { return (-inv * r2).exp(); }, D);
+      break;
+    }
   }
   return D;
 }

@@ -32,25 +32,34 @@ Adjacency vertex_face_adjacency(const Eigen::MatrixX3i& F, int vertex_count) {
 }
 
 Adjacency vertex_vertex_adjacency(const Eigen::MatrixX3i& F, int vertex_count) {
-  std::vector<std::pair<int, int>> edges;
-  edges.reserve(F.rows() * 6);
+  // Counting sort by the first vertex (linear), then each short list sorted and deduplicated.
+  std::vector<int> count(vertex_count + 1, 0);
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     for (int k = 0; k < 3; ++k) {
       const int a = F(f, k), b = F(f, (k + 1) % 3);
       if (a == b) continue;
-      edges.emplace_back(a, b);
-      edges.emplace_back(b, a);
+      ++count[a + 1];
+      ++count[b + 1];
     }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  for (int v = 0; v < vertex_count; ++v) count[v + 1] += count[v];
+  std::vector<int> all(count.back());
+  std::vector<int> fill(count.begin(), count.end() - 1);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = F(f, k), b = F(f, (k + 1) % 3);
+      if (a == b) continue;
+      all[fill[a]++] = b;
+      all[fill[b]++] = a;
+    }
   Adjacency adj;
   adj.offsets.assign(vertex_count + 1, 0);
-  adj.indices.reserve(edges.size());
-  for (const auto& [a, b] : edges) {
-    ++adj.offsets[a + 1];
-    adj.indices.push_back(b);
+  adj.indices.reserve(all.size() / 2 + 1);
+  for (int v = 0; v < vertex_count; ++v) {
+    const auto begin = all.begin() + count[v], end = all.begin() + count[v + 1];
+    std::sort(begin, end);
+    adj.indices.insert(adj.indices.end(), begin, std::unique(begin, end));
+    adj.offsets[v + 1] = static_cast<int>(adj.indices.size());
   }
-  for (int v = 0; v < vertex_count; ++v) adj.offsets[v + 1] += adj.offsets[v];
   return adj;
 }
 
