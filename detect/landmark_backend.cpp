@@ -1,6 +1,8 @@
 #include "detect/landmark_backend.h"
 
 #include "core/errors.h"
+#include "core/geometry/triangle_bvh.h"
+#include "core/geometry/vertex_clustering.h"
 #include "detect/geometric_landmarks.h"
 
 namespace fx::detect {
@@ -13,11 +15,33 @@ std::optional<LandmarkBackend> parse_landmark_backend(const std::string& name) {
   return std::nullopt;
 }
 
-LandmarkResult detect_landmarks_with(LandmarkBackend backend, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
-                                     const DlibFaceModel* model, const std::string& what) {
+namespace {
+
+LandmarkResult run_backend(LandmarkBackend backend, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
+                           const DlibFaceModel* model, const std::string& what) {
   if (backend == LandmarkBackend::Geometric) return detect_landmarks_geometric(V, F, {}, what);
   if (!model) throw InvalidInputError(what + ": the dlib landmark backend needs its model loaded");
   return detect_landmarks(V, F, *model, {}, what);
+}
+
+}  // namespace
+
+LandmarkResult detect_landmarks_with(LandmarkBackend backend, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
+                                     const DlibFaceModel* model, const std::string& what, const BackendParams& params) {
+  if (F.rows() <= params.max_triangles) return run_backend(backend, V, F, model, what);
+  // Every view rasterises every triangle: a dense scan is detected on a clustered stand-in of
+  // it, and each point then moved to the closest point of the mesh itself.
+  const ClusteredMesh coarse = cluster_vertices(V, F, {.target_triangles = params.max_triangles});
+  LandmarkResult r = run_backend(backend, coarse.V, coarse.F, model, what);
+  const TriangleBvh surface(V, F);
+  for (Landmark& l : r.landmarks.points) {
+    const ClosestPoint c = surface.closest(l.xyz);
+    if (c.triangle < 0) continue;
+    l.xyz = c.point;
+    l.triangle = c.triangle;
+    l.barycentric = c.barycentric;
+  }
+  return r;
 }
 
 }  // namespace fx::detect

@@ -19,8 +19,15 @@ const char* to_string(LandmarkBackend b);
 //! "dlib" or "geometric"; nullopt otherwise.
 std::optional<LandmarkBackend> parse_landmark_backend(const std::string& name);
 
+struct BackendParams {
+  //! Meshes with more triangles are detected on a vertex-clustered stand-in of about this many
+  //! (a pixel of a 512 px view then still covers several of its triangles) and every point is
+  //! moved to the closest point of the mesh itself.
+  int max_triangles = 400000;
+};
+
 //! Runs the chosen backend. `model` is needed for Dlib (InvalidInputError without it).
 LandmarkResult detect_landmarks_with(LandmarkBackend backend, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
-                                     const DlibFaceModel* model, const std::string& what);
+                                     const DlibFaceModel* model, const std::string& what, const BackendParams& params = {});
 
 }  // namespace fx::detect

@@ -1,21 +1,28 @@
 #include "core/deform/project_to_surface.h"
 
+#include "core/geometry/adjacency.h"
+
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
 
 namespace fx {
 
 std::vector<char> border_triangles(const Eigen::MatrixX3i& F) {
-  std::unordered_map<std::uint64_t, int> uses;
-  uses.reserve(F.rows() * 3);
-  auto key = [](int a, int b) { return (std::uint64_t(std::min(a, b)) << 32) | std::uint32_t(std::max(a, b)); };
-  for (Eigen::Index t = 0; t < F.rows(); ++t)
-    for (int k = 0; k < 3; ++k) ++uses[key(F(t, k), F(t, (k + 1) % 3))];
+  // Edge (a, b) of triangle t is a border edge when no other triangle around a also has b.
+  const int n = F.rows() > 0 ? F.maxCoeff() + 1 : 0;
+  const Adjacency vf = vertex_face_adjacency(F, n);
   std::vector<char> border(F.rows(), 0);
   for (Eigen::Index t = 0; t < F.rows(); ++t)
-    for (int k = 0; k < 3; ++k)
-      if (uses[key(F(t, k), F(t, (k + 1) % 3))] == 1) border[t] = 1;
+    for (int k = 0; k < 3 && !border[t]; ++k) {
+      const int a = F(t, k), b = F(t, (k + 1) % 3);
+      bool shared = false;
+      for (int u : vf[a])
+        if (u != t && (F(u, 0) == b || F(u, 1) == b || F(u, 2) == b)) {
+          shared = true;
+          break;
+        }
+      if (!shared) border[t] = 1;
+    }
   return border;
 }
 

@@ -16,31 +16,28 @@ TriangleBvh::TriangleBvh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) :
     centroids[f] = (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))).transpose() / 3.0;
   nodes_.reserve(2 * F.rows() / 4 + 2);
   if (F.rows() > 0) build(0, static_cast<int>(F.rows()), centroids);
-  corners_.resize(3 * order_.size());
-  for (std::size_t i = 0; i < order_.size(); ++i)
-    for (int k = 0; k < 3; ++k) corners_[3 * i + k] = V.row(F(order_[i], k)).transpose();
 }
 
 int TriangleBvh::build(int begin, int end, std::vector<Eigen::Vector3d>& centroids) {
   const int index = static_cast<int>(nodes_.size());
   nodes_.push_back({});
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::Vector3d hi = -lo, clo = lo, chi = -lo;
+  Eigen::Vector3d clo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), chi = -clo;
   for (int i = begin; i < end; ++i) {
-    const int f = order_[i];
-    for (int k = 0; k < 3; ++k) {
-      lo = lo.cwiseMin(V_.row(F_(f, k)).transpose());
-      hi = hi.cwiseMax(V_.row(F_(f, k)).transpose());
-    }
-    clo = clo.cwiseMin(centroids[f]);
-    chi = chi.cwiseMax(centroids[f]);
+    clo = clo.cwiseMin(centroids[order_[i]]);
+    chi = chi.cwiseMax(centroids[order_[i]]);
   }
-  nodes_[index].lo = lo;
-  nodes_[index].hi = hi;
   const int n = end - begin;
   int axis;
   (chi - clo).maxCoeff(&axis);
   if (n <= 4 || chi[axis] - clo[axis] <= 0) {
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (int i = begin; i < end; ++i)
+      for (int k = 0; k < 3; ++k) {
+        lo = lo.cwiseMin(V_.row(F_(order_[i], k)).transpose());
+        hi = hi.cwiseMax(V_.row(F_(order_[i], k)).transpose());
+      }
+    nodes_[index].lo = lo;
+    nodes_[index].hi = hi;
     nodes_[index].first = begin;
     nodes_[index].count = n;
     return index;
@@ -48,8 +45,11 @@ int TriangleBvh::build(int begin, int end, std::vector<Eigen::Vector3d>& centroi
   const int mid = begin + n / 2;
   std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
                    [&](int a, int b) { return centroids[a][axis] < centroids[b][axis]; });
-  build(begin, mid, centroids);
+  const int left = build(begin, mid, centroids);
   const int right = build(mid, end, centroids);
+  // An inner node's box is its children's union: every corner is read once, at the leaves.
+  nodes_[index].lo = nodes_[left].lo.cwiseMin(nodes_[right].lo);
+  nodes_[index].hi = nodes_[left].hi.cwiseMax(nodes_[right].hi);
   nodes_[index].first = right;
   return index;
 }
@@ -162,7 +162,7 @@ ClosestPoint TriangleBvh::closest(const Eigen::Vector3d& p, double max_distance,
     for (int i = node.first; i < node.first + node.count; ++i) {
       const int f = order_[i];
       if (accept && !accept(f)) continue;
-      const Eigen::Vector3d &a = corners_[3 * i], &b = corners_[3 * i + 1], &c3 = corners_[3 * i + 2];
+      const Eigen::Vector3d a = V_.row(F_(f, 0)), b = V_.row(F_(f, 1)), c3 = V_.row(F_(f, 2));
       const ClosestPoint c = closest_point_on_triangle(p, a, b, c3);
       if (c.distance * c.distance > bound2) continue;
       // Triangles sharing the closest point (an edge or a corner) tie: the one whose centroid

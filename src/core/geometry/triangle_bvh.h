@@ -61,8 +61,6 @@ private:
   Eigen::MatrixX3i F_;
   std::vector<Node> nodes_;
   std::vector<int> order_;
-  //! Corners of triangle order_[i] at 3i, 3i+1, 3i+2: leaves read contiguous memory.
-  std::vector<Eigen::Vector3d> corners_;
 };
 
 }  // namespace fx
