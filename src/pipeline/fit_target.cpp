@@ -2,6 +2,7 @@
 
 #include "core/clean/clean_mesh.h"
 #include "core/errors.h"
+#include "core/geometry/vertex_clustering.h"
 #include "core/io/file_bytes.h"
 #include "core/io/gltf_io.h"
 #include "core/io/landmark_io.h"
@@ -170,8 +171,14 @@ void write_outputs(const FaceTemplate& tmpl, const TargetJob& job, FitTargetResu
   if (o.glb) {
     out.V = r.fit.V;
     write_glb((dir / (job.name + ".glb")).string(), out, names, motions, animation.times.empty() ? nullptr : &animation);
-    // The cleaned target beside it, for the viewer's overlay.
-    write_glb((dir / "target.glb").string(), make_mesh(cleaned.mesh.V, cleaned.mesh.F), {}, {});
+    // The cleaned target beside it, for the viewer's translucent overlay: a dense scan as a
+    // clustered stand-in (a browser draws it at once; the overlay is for looking, not measuring).
+    if (cleaned.mesh.F.rows() > o.overlay_triangles) {
+      const ClusteredMesh coarse = cluster_vertices(cleaned.mesh.V, cleaned.mesh.F, {.target_triangles = o.overlay_triangles});
+      write_glb((dir / "target.glb").string(), make_mesh(coarse.V, coarse.F), {}, {});
+    } else {
+      write_glb((dir / "target.glb").string(), make_mesh(cleaned.mesh.V, cleaned.mesh.F), {}, {});
+    }
   }
   if (o.frames && !animation.times.empty()) {
     fs::create_directory(dir / "frames");

@@ -27,6 +27,8 @@ struct OutputParams {
   bool expressions = true;      //!< expressions/<name>.obj for every template expression
   bool ply = false;             //!< also neutral.ply and expressions/<name>.ply
   bool glb = true;              //!< <target>.glb: neutral + expressions as named morph targets
+  //! target.glb (the viewer's overlay): denser targets are written as a clustered stand-in.
+  int overlay_triangles = 200000;
   std::string animation_csv;    //!< weights file (frame,name,weight) → animation in the .glb
   int sweep_frames = 0;         //!< > 0 and no CSV: each expression 0→1→0 over this many frames
   double fps = 30;              //!< frames per second of the animation
