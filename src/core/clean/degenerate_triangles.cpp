@@ -6,20 +6,11 @@
 
 #include <algorithm>
 #include <array>
-#include <unordered_set>
+#include <utility>
+#include <vector>
 
 namespace fx {
 
-namespace {
-struct TripleHash {
-  std::size_t operator()(const std::array<int, 3>& t) const {
-    std::uint64_t h = static_cast<std::uint32_t>(t[0]);
-    h = h * 0x9E3779B97F4A7C15ull ^ static_cast<std::uint32_t>(t[1]);
-    h = h * 0x9E3779B97F4A7C15ull ^ static_cast<std::uint32_t>(t[2]);
-    return static_cast<std::size_t>(h ^ (h >> 29));
-  }
-};
-}  // namespace
 
 DegenerateResult degenerate_triangles(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
                                       const DegenerateParams& params) {
@@ -27,8 +18,10 @@ DegenerateResult degenerate_triangles(const Eigen::MatrixX3d& V, const Eigen::Ma
   r.keep.assign(F.rows(), true);
   const double diag = bounding_box(V).diagonal();
   const double min_area2 = 4.0 * std::pow(params.relative_area * diag * diag, 2);  // |cross|^2
-  std::unordered_set<std::array<int, 3>, TripleHash> seen;
-  seen.reserve(static_cast<std::size_t>(F.rows()));
+  // Duplicates found by sorting (corner set, index): the first of each run, the earliest in the
+  // file, is kept.
+  std::vector<std::pair<std::array<int, 3>, int>> keys;
+  keys.reserve(static_cast<std::size_t>(F.rows()));
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
     if (a == b || b == c || a == c) {
@@ -46,8 +39,11 @@ DegenerateResult degenerate_triangles(const Eigen::MatrixX3d& V, const Eigen::Ma
     }
     std::array<int, 3> key{a, b, c};
     std::sort(key.begin(), key.end());
-    if (!seen.insert(key).second) r.keep[f] = false, ++r.duplicate;
+    keys.emplace_back(key, static_cast<int>(f));
   }
+  std::sort(keys.begin(), keys.end());
+  for (std::size_t i = 1; i < keys.size(); ++i)
+    if (keys[i].first == keys[i - 1].first) r.keep[keys[i].second] = false, ++r.duplicate;
   return r;
 }
 

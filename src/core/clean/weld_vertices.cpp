@@ -33,14 +33,18 @@ WeldResult weld_vertices(const Eigen::MatrixX3d& V, const WeldParams& params) {
   const BoundingBox box = bounding_box(V);
   WeldResult r;
   r.tolerance = params.relative_tolerance * box.diagonal();
-  // A cell a little larger than the tolerance: every partner lies in the 27 cells around.
-  const double cell = r.tolerance > 0 ? r.tolerance : 1.0;
+  // Cells four tolerances wide: a partner can only be in a neighbouring cell along an axis where
+  // the point lies within one tolerance of its cell's face, so about 3 cells are searched, not 27.
+  const double cell = r.tolerance > 0 ? 4 * r.tolerance : 1.0;
+  const double margin = r.tolerance / cell;
   const double tol2 = r.tolerance * r.tolerance;
 
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
-  std::unordered_map<CellKey, std::vector<int>, CellHash> grid;
-  grid.reserve(static_cast<std::size_t>(n));
+  // Per cell the last vertex put there, per vertex the one before it in its cell: no list per cell.
+  std::unordered_map<CellKey, int, CellHash> head;
+  head.reserve(static_cast<std::size_t>(n));
+  std::vector<int> next(n, -1);
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d p = V.row(i).transpose();
     if (!p.allFinite()) continue;
@@ -48,18 +52,22 @@ WeldResult weld_vertices(const Eigen::MatrixX3d& V, const WeldParams& params) {
     const CellKey k{static_cast<std::int64_t>(std::floor(q.x())),
                     static_cast<std::int64_t>(std::floor(q.y())),
                     static_cast<std::int64_t>(std::floor(q.z()))};
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          auto it = grid.find({k.x + dx, k.y + dy, k.z + dz});
-          if (it == grid.end()) continue;
-          for (int j : it->second)
+    const Eigen::Vector3d frac(q.x() - k.x, q.y() - k.y, q.z() - k.z);
+    int lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) lo[a] = frac[a] < margin ? -1 : 0, hi[a] = frac[a] > 1 - margin ? 1 : 0;
+    for (int dx = lo[0]; dx <= hi[0]; ++dx)
+      for (int dy = lo[1]; dy <= hi[1]; ++dy)
+        for (int dz = lo[2]; dz <= hi[2]; ++dz) {
+          auto it = head.find({k.x + dx, k.y + dy, k.z + dz});
+          if (it == head.end()) continue;
+          for (int j = it->second; j >= 0; j = next[j])
             if ((V.row(j).transpose() - p).squaredNorm() <= tol2) {
               const int a = find(parent, i), b = find(parent, j);
               if (a != b) parent[std::max(a, b)] = std::min(a, b);
             }
         }
-    grid[k].push_back(i);
+    auto [it, fresh] = head.try_emplace(k, i);
+    if (!fresh) next[i] = it->second, it->second = i;
   }
   r.old_to_new.assign(n, -1);
   for (int i = 0; i < n; ++i) {
