@@ -13,10 +13,12 @@ from bench_common import name_of, read_obj_vertices  # noqa: E402
 CONFIGS = [
     # name, uses ground-truth landmarks, extra fit arguments
     ('seed method, 68 true landmarks, nearest target vertex', True,
-     ['--projection', 'vertex', '--rbf-levels', '0', '--icp-rounds', '0', '--landmark-regularization', '0', '--no-relax', '--no-smooth']),
+     ['--projection', 'vertex', '--rbf-levels', '0', '--icp-rounds', '0', '--landmark-regularization', '0', '--no-slide',
+      '--no-relax', '--no-smooth']),
     ('seed method, 68 true landmarks, closest surface point', True,
-     ['--rbf-levels', '0', '--icp-rounds', '0', '--landmark-regularization', '0', '--no-relax', '--no-smooth']),
-    ('+ dense RBF + ICP, 68 true landmarks', True, ['--no-relax', '--no-smooth']),
+     ['--rbf-levels', '0', '--icp-rounds', '0', '--landmark-regularization', '0', '--no-slide', '--no-relax', '--no-smooth']),
+    ('+ dense RBF + ICP, 68 true landmarks', True, ['--no-slide', '--no-relax', '--no-smooth']),
+    ('+ slide on the surface, 68 true landmarks', True, ['--no-relax', '--no-smooth']),
     ('+ relaxation + smoothing (full), 68 true landmarks', True, []),
     ('full, 9 manual landmarks (manual_landmarks.pp)', 'pp', []),
     ('full, automatic landmarks', False, []),

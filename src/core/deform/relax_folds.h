@@ -27,8 +27,10 @@ struct RelaxParams {
   //! Relax triangles whose normal is more than acos(min_dot) from the reference, not only those
   //! turned over: thin lid and lip triangles stood on edge flip at the next nudge (≈ 80°).
   double min_dot = 0.17;
-  //! Then up to this many sparse Laplacian-editing solves over growing rings (1, 2, ...).
-  int solve_rings = 4;
+  //! Then up to this many sparse Laplacian-editing solves over growing rings (1, 2, ...): since
+  //! the local rounds stop when they stall, the solves take the stubborn folds (measured on
+  //! ict-dev: 4 rings left 2–4 folds on three cases, 12 leave none on any).
+  int solve_rings = 12;
 };
 
 struct RelaxResult {
