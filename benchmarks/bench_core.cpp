@@ -70,6 +70,17 @@ void BM_FormatExpressionObjIct(benchmark::State& state) {
 }
 BENCHMARK(BM_FormatExpressionObjIct)->Unit(benchmark::kMillisecond);
 
+// The same written atomically to disk (temporary file, rename), as the pipeline writes them.
+void BM_WriteExpressionObjIct(benchmark::State& state) {
+  const fx::Mesh m = fx::read_obj(shared(kIct));
+  const fx::ObjFormatter formatter(m, {.significant_digits = 9});
+  const std::string out = (std::filesystem::temp_directory_path() / "facexfer-bench-expression.obj").string();
+  for (auto _ : state) formatter.write(m.V, out);
+  state.SetBytesProcessed(state.iterations() * std::filesystem::file_size(out));
+  std::filesystem::remove(out);
+}
+BENCHMARK(BM_WriteExpressionObjIct)->Unit(benchmark::kMillisecond);
+
 void BM_WriteObjIct(benchmark::State& state) {
   const fx::Mesh m = fx::read_obj(shared(kIct));
   const std::string out = (std::filesystem::temp_directory_path() / "facexfer-bench.obj").string();

@@ -109,6 +109,32 @@ TEST(FaceLandmarks, PointsLieOnTheSurfaceWithConfidence) {
   EXPECT_NEAR(r.interocular * 10, 89.2, 5.0);  // field notes: outer inter-ocular 89.2 mm
 }
 
+// A mesh denser than BackendParams::max_triangles is detected on a clustered stand-in: with the
+// limit set below the template's skin (28k triangles) every point comes back as a point of the
+// mesh itself (its triangle and barycentric weights), and the named points stay within 6 mm of the
+// template's own landmarks, as the direct detection does.
+TEST(FaceLandmarks, DenseMeshIsDetectedOnAStandInAndMappedBackOntoTheMesh) {
+  const Skin* skin = ict_skin();
+  if (!skin) return;
+  ASSERT_GT(skin->mesh.F.rows(), 15000);
+  const LandmarkResult r = detect_landmarks_with(LandmarkBackend::Dlib, skin->mesh.V, skin->mesh.F, &model(), "ict",
+                                                 {.max_triangles = 15000});
+  ASSERT_GE(r.landmarks.points.size(), 40u);
+  for (const Landmark& l : r.landmarks.points) {
+    ASSERT_GE(l.triangle, 0) << l.name;
+    ASSERT_LT(l.triangle, skin->mesh.F.rows()) << l.name;
+    const Eigen::Vector3i f = skin->mesh.F.row(l.triangle);
+    const Eigen::Vector3d p = l.barycentric(0) * skin->mesh.V.row(f(0)) + l.barycentric(1) * skin->mesh.V.row(f(1)) +
+                              l.barycentric(2) * skin->mesh.V.row(f(2));
+    EXPECT_LT((p - l.xyz).norm(), 1e-9) << l.name;
+  }
+  for (const auto& s : kSemanticLandmarks) {
+    const Landmark* l = r.landmarks.find(s.name);
+    ASSERT_NE(l, nullptr) << s.name;
+    EXPECT_LT((l->xyz - skin->truth68.row(s.ibug).transpose()).norm() * 10, 6.0) << s.name;
+  }
+}
+
 }  // namespace
 }  // namespace fx::detect
 
