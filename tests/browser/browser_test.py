@@ -50,7 +50,8 @@ def main():
             f.write('mesh,landmarks,name\n%s,%s,coarse\nbroken.obj,,broken\n' % (
                 os.path.join(case, 'target.obj'), os.path.join(case, 'manual_landmarks.pp')))
         out = os.path.join(tmp, 'out')
-        r = subprocess.run([binary, 'batch', '--targets', os.path.join(tmp, 'list.csv'), '--out', out, '--sweep', '8', '-q'],
+        r = subprocess.run([binary, 'batch', '--targets', os.path.join(tmp, 'list.csv'), '--out', out, '--sweep', '8', '-q',
+                            '--cache-dir', os.path.join(tmp, 'cache')],
                            capture_output=True, text=True)
         check(r.returncode == 6, 'batch exits 6 with one broken target (got %d: %s)' % (r.returncode, r.stderr.strip()))
         for f in ('report.html', 'viewer.html', 'three/three.min.js', 'coarse/coarse.glb', 'coarse/preview.png'):

@@ -24,8 +24,10 @@ struct CommandResult {
   std::string out;  // stdout and stderr
 };
 
+// Every run shares one template-landmark cache inside the build tree (not the user's ~/.cache).
 CommandResult run(const std::string& args) {
-  const std::string cmd = std::string(FACEXFER_BINARY) + " " + args + " 2>&1";
+  const std::string cmd = "FACEXFER_CACHE='" + std::string(FACEXFER_TEST_CACHE) + "' " + std::string(FACEXFER_BINARY) + " " +
+                          args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];
