@@ -17,7 +17,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bench_common import read_obj_vertices  # noqa: E402
 
-STAGES = ['read_clean', 'landmarks', 'similarity', 'rbf_dense', 'projection', 'slide', 'relaxation', 'smoothing', 'transfer',
+STAGES = ['read_clean', 'landmarks', 'similarity', 'rbf_landmarks', 'rbf_dense', 'projection', 'slide', 'relaxation', 'smoothing', 'transfer',
           'write_expressions', 'write_glb_landmarks', 'preview', 'total']
 
 
@@ -95,8 +95,9 @@ def main():
         med_cases = statistics.median(r[0].get(s, 0) for r in per_case.values())
         med_big = statistics.median(r[0].get(s, 0) for r in runs)
         print('| %s | %.3f | %.3f | %s |' % (s, med_cases, med_big, '≤ 2.0 (full pipeline, 50k)' if s == 'total' else ''))
-    fit_transfer = statistics.median(sum(r[0].get(s, 0) for s in ('similarity', 'rbf_landmarks', 'rbf_dense', 'projection', 'slide',
-                                                                   'relaxation', 'smoothing', 'transfer')) for r in runs)
+    # The fit's stages and the transfer: every stage from the similarity to the transfer in STAGES.
+    fit_stages = STAGES[STAGES.index('similarity'):STAGES.index('transfer') + 1]
+    fit_transfer = statistics.median(sum(r[0].get(s, 0) for s in fit_stages) for r in runs)
     print('\nfit + transfer alone (%s): %.2f s (goal ≤ 1.0 s); process wall time %.2f s, peak memory %.0f MiB\n' % (
         big, fit_transfer, statistics.median(r[1] for r in runs), statistics.median(r[2] for r in runs)))
 

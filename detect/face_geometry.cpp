@@ -1,5 +1,7 @@
 #include "detect/face_geometry.h"
 
+#include "core/geometry/vertex_clustering.h"
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -211,6 +213,13 @@ void snap_eye_to_opening(const Render& r, FaceDetection2D& d, std::array<int, 6>
   d.points.row(up2) = lid_point(2.0 / 3, -1).transpose();
   d.points.row(lo1) = lid_point(1.0 / 3, +1).transpose();
   d.points.row(lo2) = lid_point(2.0 / 3, +1).transpose();
+}
+
+std::unique_ptr<render::OffscreenRenderer> search_stand_in(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
+                                                           int max_triangles) {
+  if (F.rows() <= max_triangles) return nullptr;
+  const ClusteredMesh coarse = cluster_vertices(V, F, {.target_triangles = max_triangles});
+  return std::make_unique<render::OffscreenRenderer>(coarse.V, coarse.F);
 }
 
 }  // namespace fx::detect::internal

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <memory>
 #include <vector>
 
 namespace fx::detect::internal {
@@ -20,6 +21,10 @@ Eigen::Vector2d onto_rim(const render::Render& r, const Eigen::Vector2d& p, int 
 //! Directions on the unit sphere: the 6 axes, then (unless `axes_only`) 12 edge and 8 corner
 //! diagonals.
 std::vector<Eigen::Vector3d> search_directions(bool axes_only);
+//! A renderer of a vertex-clustered stand-in when the mesh has more than `max_triangles`
+//! (orientation-search views: colour only, cost per triangle), else null: render the mesh itself.
+std::unique_ptr<render::OffscreenRenderer> search_stand_in(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
+                                                           int max_triangles);
 //! `count` image-up vectors evenly around `dir`.
 std::vector<Eigen::Vector3d> up_vectors(const Eigen::Vector3d& dir, int count);
 

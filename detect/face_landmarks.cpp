@@ -5,7 +5,6 @@
 #include "core/errors.h"
 #include "core/geometry/bounding_box.h"
 #include "core/geometry/triangle_bvh.h"
-#include "core/geometry/vertex_clustering.h"
 
 #include <Eigen/Geometry>
 
@@ -117,11 +116,7 @@ LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
 
   // 1. Orientation: the candidate view the face detector trusts most (on a coarse stand-in of a
   // dense mesh, colour only: nothing is back-projected from these views).
-  std::optional<OffscreenRenderer> proxy;
-  if (F.rows() > params.search_proxy_triangles) {
-    const ClusteredMesh coarse = cluster_vertices(V, F, {.target_triangles = params.search_proxy_triangles});
-    proxy.emplace(coarse.V, coarse.F);
-  }
+  const auto proxy = internal::search_stand_in(V, F, params.search_proxy_triangles);
   const OffscreenRenderer& search_renderer = proxy ? *proxy : renderer;
   auto try_view = [&](const Eigen::Vector3d& dir, const Eigen::Vector3d& up) {
     const Camera cam = render::frame_sphere(box.center(), radius, dir, up,

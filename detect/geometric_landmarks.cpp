@@ -2,7 +2,6 @@
 
 #include "core/errors.h"
 #include "core/geometry/bounding_box.h"
-#include "core/geometry/vertex_clustering.h"
 #include "detect/face_geometry.h"
 
 #include <Eigen/Geometry>
@@ -243,11 +242,7 @@ LandmarkResult detect_landmarks_geometric(const Eigen::MatrixX3d& V, const Eigen
 
   // 1. Orientation: the candidate view the cascade trusts most (axes first, then diagonals), on
   // a coarse stand-in of a dense mesh, colour only.
-  std::optional<OffscreenRenderer> proxy;
-  if (F.rows() > params.search_proxy_triangles) {
-    const ClusteredMesh coarse = cluster_vertices(V, F, {.target_triangles = params.search_proxy_triangles});
-    proxy.emplace(coarse.V, coarse.F);
-  }
+  const auto proxy = internal::search_stand_in(V, F, params.search_proxy_triangles);
   const OffscreenRenderer& search_renderer = proxy ? *proxy : renderer;
   struct Best {
     Eigen::Vector3d dir, up;
