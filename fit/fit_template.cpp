@@ -109,7 +109,12 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
     // Landmarks weigh as much as the dense pairs together.
     from.bottomRows(LA.rows()) = LA, to.bottomRows(LA.rows()) = LB;
     w.tail(LA.rows()).setConstant(static_cast<double>(p.index.size()) / LA.rows());
-    S = refine_similarity(from, to, S, w, {.huber_scale = 0.02 * iod}).similarity;
+    const Similarity next = refine_similarity(from, to, S, w, {.huber_scale = 0.02 * iod}).similarity;
+    double motion = 0;
+    for (int v : icp_sample) motion += (next.apply(Eigen::Vector3d(TV.row(v).transpose())) - X.row(v).transpose()).norm();
+    S = next;
+    r.similarity_icp_rounds = round + 1;
+    if (motion / static_cast<double>(icp_sample.size()) < params.icp_tolerance_iod * iod) break;
   }
   r.similarity = S;
   const double iod = S.scale * template_iod;

@@ -27,8 +27,13 @@ struct FitParams {
   bool ignore_brows = false;
   //! Landmarks below this confidence (when known) are left out.
   double min_landmark_confidence = 0.0;
-  //! Dense closest-point rounds that refine the landmark similarity (ICP with a robust loss).
-  int similarity_icp_rounds = 3;
+  //! Dense closest-point rounds that refine the landmark similarity (ICP with a robust loss), at
+  //! most this many: they end when a round moves the template's samples by less than
+  //! `icp_tolerance_iod` on average. Run to convergence, ICP measured better on ict-dev with
+  //! detected landmarks than 3 fixed rounds (1.57 against 1.63 mm mean fit error, with
+  //! `rbf_levels` {100, 300}), and the same with the 68 true landmarks (0.975 against 0.980).
+  int similarity_icp_rounds = 10;
+  double icp_tolerance_iod = 0.002;
   int icp_samples = 1500;  //!< template skin points used per ICP round
   //! Warp the template by an RBF through the landmark pairs. Off for detected landmarks: their
   //! few millimetres of inconsistent noise bend the template more than they help (measured on
@@ -91,6 +96,7 @@ struct FitResult {
   SimilarityFitResult similarity_fit;
   std::vector<std::pair<std::string, double>> landmark_residuals;  //!< after the fit, target units
   int landmark_pairs = 0;
+  int similarity_icp_rounds = 0;   //!< ICP rounds run (they end on convergence)
   int snapped = 0;                 //!< skin vertices on the target
   int unsnapped = 0;               //!< skin vertices that followed the warp (no trustworthy target)
   //! Dirichlet energy of the skin's displacement from the warped template before and after the

@@ -15,7 +15,7 @@ void add_fit_options(CLI::App* cmd, fx::cli::FitOptions& fit) {
   cmd->add_option("--template", fit.template_dir, "Template folder (neutral.obj, expressions/; default: ICT-FaceKit)");
   cmd->add_option("--template-landmarks", fit.template_landmarks, "Template landmarks (vertex ids, JSON or .pp)");
   cmd->add_option("--projection", fit.projection, "closest (surface point) or vertex (seed paper)")->capture_default_str();
-  cmd->add_option("--rbf-levels", fit.rbf_levels, "Dense RBF centres per level (0 for none)")->delimiter(',');
+  cmd->add_option("--rbf-levels", fit.rbf_levels, "Dense RBF centres per level (0 for none; default 100,300,1000, or 100,300 with detected landmarks)")->delimiter(',');
   cmd->add_option("--icp-rounds", fit.icp_rounds, "Dense ICP rounds refining the similarity");
   cmd->add_option("--landmark-regularization", fit.landmark_regularization, "Landmark RBF regularisation (inter-ocular distances)");
   cmd->add_option("--landmark-kernel", fit.landmark_kernel, "Landmark RBF kernel: linear or gaussian");

@@ -81,7 +81,8 @@ nlohmann::json report_json(const FaceTemplate& tmpl, const TargetJob& job, const
         {"rotation", {vec(f.similarity.R.row(0).transpose()), vec(f.similarity.R.row(1).transpose()), vec(f.similarity.R.row(2).transpose())}},
         {"translation", vec(f.similarity.t)},
         {"refinement", {{"initial_cost", f.similarity_fit.initial_cost}, {"final_cost", f.similarity_fit.final_cost},
-                        {"iterations", f.similarity_fit.iterations}, {"converged", f.similarity_fit.converged}}}}},
+                        {"iterations", f.similarity_fit.iterations}, {"converged", f.similarity_fit.converged}}},
+        {"icp_rounds", f.similarity_icp_rounds}}},
       {"landmark_residuals", residuals},
       {"landmark_residual_median_iod", r.landmark_residual_median_iod},
       {"interocular", f.interocular},
@@ -282,6 +283,7 @@ FitTargetResult fit_target(const FaceTemplate& tmpl, const TargetJob& job, const
     fp.landmark_kernel = params.auto_landmark_kernel;
     fp.landmark_rbf = params.auto_landmark_rbf;
     fp.ignore_brows = params.auto_ignore_brows;
+    if (params.auto_rbf_levels) fp.rbf_levels = *params.auto_rbf_levels;
   }
   result.fit = fit::fit_template(in, fp);
   for (const auto& s : result.fit.timings) result.seconds.emplace_back(s.stage, s.seconds);
