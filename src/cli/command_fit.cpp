@@ -35,7 +35,7 @@ pipeline::FitTargetParams fit_params(const FitOptions& o) {
     params.fit.rbf_levels.clear();
     for (int n : o.rbf_levels)
       if (n > 0) params.fit.rbf_levels.push_back(n);
-    params.auto_rbf_levels.reset();  // as given, for detected landmarks too
+    params.auto_rbf_levels = params.fit.rbf_levels;  // as given, for detected landmarks too
   }
   if (o.icp_rounds >= 0) params.fit.similarity_icp_rounds = o.icp_rounds;
   if (o.landmark_regularization >= 0)

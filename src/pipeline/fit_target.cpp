@@ -283,7 +283,7 @@ FitTargetResult fit_target(const FaceTemplate& tmpl, const TargetJob& job, const
     fp.landmark_kernel = params.auto_landmark_kernel;
     fp.landmark_rbf = params.auto_landmark_rbf;
     fp.ignore_brows = params.auto_ignore_brows;
-    if (params.auto_rbf_levels) fp.rbf_levels = *params.auto_rbf_levels;
+    fp.rbf_levels = params.auto_rbf_levels;
   }
   result.fit = fit::fit_template(in, fp);
   for (const auto& s : result.fit.timings) result.seconds.emplace_back(s.stage, s.seconds);

@@ -6,7 +6,6 @@
 #include "detect/landmark_backend.h"
 #include "pipeline/face_template.h"
 
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,12 +55,12 @@ struct FitTargetParams {
   bool auto_ignore_brows = false;
   double auto_landmark_regularization_iod = 0.5;
   RbfKernel auto_landmark_kernel = RbfKernel::Gaussian;
-  //! Dense RBF levels with detected landmarks (unset: `fit.rbf_levels`). Without a landmark RBF,
+  //! Dense RBF levels with detected landmarks (`fit.rbf_levels` applies to given ones). Without a landmark RBF,
   //! a finest level of 1000 closest-point centres pulls the skin along the closest points'
   //! tangential errors: measured on ict-dev, {100, 300} gives 1.63 mm mean / 4.17 mm p95 fit error
   //! against 1.69 / 4.43 for {100, 300, 1000} (no case worse), and saves the largest solve.
   //! With the 68 true landmarks the finest level still helps (0.98 against 1.01 mm).
-  std::optional<std::vector<int>> auto_rbf_levels = std::vector<int>{100, 300};
+  std::vector<int> auto_rbf_levels = {100, 300};
   //! Automatic landmarks (targets without a landmark file, and the template's) come from this.
   detect::LandmarkBackend backend = detect::LandmarkBackend::Dlib;
   TransferParams transfer;

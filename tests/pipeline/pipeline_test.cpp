@@ -63,7 +63,8 @@ TEST(FitTargetRealData, ManualLandmarksFitLiesOnTheTargetInTemplateTopology) {
   }
   test::write_text(dir.file("gt.json"), lm.dump());
   const TargetJob job{"ict-01", cdir + "/target.obj", dir.file("gt.json"), dir.file("out")};
-  const FitTargetResult r = fit_target(tmpl, job, nullptr);
+  const FitTargetParams params;  // named: GCC 12 warns (falsely) on the temporary's vectors
+  const FitTargetResult r = fit_target(tmpl, job, nullptr, params);
   const Mesh fitted = read_mesh(dir.file("out/neutral.obj"));
   EXPECT_EQ(fitted.vertex_count(), tmpl.neutral.vertex_count());
   EXPECT_EQ(fitted.polygons.vertices, tmpl.neutral.polygons.vertices);
