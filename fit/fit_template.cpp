@@ -137,6 +137,7 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
     X += w.displacement(X);
   }
   timer.lap("rbf_landmarks");
+  const Eigen::MatrixX3d landmark_warped = params.rest_before_dense_warp ? X : Eigen::MatrixX3d();
 
   // 3. Coarse-to-fine dense RBF: skin samples pulled to their closest target points.
   const int levels = static_cast<int>(params.rbf_levels.size());
@@ -158,10 +159,9 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
   timer.lap("rbf_dense");
 
   // 4. Projection of skin vertices; the rest of the skin follows harmonically.
-  // Folds are judged against, and relaxed towards, the warped template: smooth, fold-free at the
-  // scale that matters, and already shaped like the target (measured better than the
-  // similarity-placed template: 107 against 185 folded triangles on ict-dev).
-  const Eigen::MatrixX3d rest = X;
+  // Folds are judged against, and relaxed towards, the rest shape (see `rest_before_dense_warp`):
+  // smooth and fold-free at the scale that matters.
+  const Eigen::MatrixX3d rest = params.rest_before_dense_warp ? landmark_warped : X;
   const Eigen::MatrixX3d reference_normals = face_normals(rest, TF);
   ProjectionParams pp = params.projection;
   pp.max_distance = params.projection_gate_iod * iod;
@@ -181,13 +181,14 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
   r.unsnapped = static_cast<int>(skin_ids.size()) - proj.snapped_count;
   timer.lap("projection");
 
-  // 5. Even spacing on the target: the snapped skin slides along it towards the warped template's
+  // 5. Even spacing on the target: the snapped skin slides along it towards the rest shape's
   // spacing (folds are then judged and relaxed against the same rest shape).
   if (params.slide) {
     const SlideResult slid = slide_on_surface(X, TF, rest, proj.snapped, target, params.slide_params);
     X = slid.V;
     r.slide_energy_before = slid.energy_before;
     r.slide_energy_after = slid.energy_after;
+    r.slide_rounds = slid.rounds;
   }
   timer.lap("slide");
 

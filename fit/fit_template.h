@@ -69,6 +69,14 @@ struct FitParams {
   //! error against 1.97 / 4.86 without.
   bool slide = true;
   SlideParams slide_params;
+  //! The rest shape the slide restores and folds are judged against: the template after the
+  //! landmark warp only (true), or after the dense closest-point warp too (false). The dense
+  //! warp's closest points carry tangential errors wherever the template meets the target at a
+  //! slant; with exact landmarks the landmark warp has already placed the template so that these
+  //! are small and the dense shape is the better rest (ict-dev, 68 true landmarks: 0.98 against
+  //! 1.02 mm mean fit error), with detected landmarks (similarity only) they are not (1.40
+  //! against 1.52 mm). The dense warp still gives the projection its starting points.
+  bool rest_before_dense_warp = false;
   bool relax = true;
   RelaxParams relax_params;
   bool smooth = true;
@@ -102,6 +110,7 @@ struct FitResult {
   //! Dirichlet energy of the skin's displacement from the warped template before and after the
   //! slide (squared target units; 0 when the slide is off).
   double slide_energy_before = 0, slide_energy_after = 0;
+  int slide_rounds = 0;
   int folded_before_relax = 0;
   int folded_after = 0;
   double mean_distance = 0;        //!< skin vertices to the target surface, target units

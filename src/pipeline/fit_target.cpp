@@ -89,6 +89,7 @@ nlohmann::json report_json(const FaceTemplate& tmpl, const TargetJob& job, const
       {"surface_distance", {{"mean", f.mean_distance}, {"max", f.max_distance}}},
       {"skin_vertices", {{"snapped", f.snapped}, {"followed_warp", f.unsnapped}}},
       {"slide_energy", {{"before", f.slide_energy_before}, {"after", f.slide_energy_after}}},
+      {"slide_rounds", f.slide_rounds},
       {"folded_triangles", {{"before_relaxation", f.folded_before_relax}, {"after", f.folded_after}}},
       {"cleaning", {{"welded", cleaning.welded_vertices}, {"removed_pieces", cleaning.removed_piece_count},
                     {"removed_triangles", cleaning.removed_piece_triangles + cleaning.degenerate.dropped()}}},
@@ -284,6 +285,7 @@ FitTargetResult fit_target(const FaceTemplate& tmpl, const TargetJob& job, const
     fp.landmark_rbf = params.auto_landmark_rbf;
     fp.ignore_brows = params.auto_ignore_brows;
     fp.rbf_levels = params.auto_rbf_levels;
+    fp.rest_before_dense_warp = params.auto_rest_before_dense_warp;
   }
   result.fit = fit::fit_template(in, fp);
   for (const auto& s : result.fit.timings) result.seconds.emplace_back(s.stage, s.seconds);

@@ -61,6 +61,9 @@ struct FitTargetParams {
   //! against 1.69 / 4.43 for {100, 300, 1000} (no case worse), and saves the largest solve.
   //! With the 68 true landmarks the finest level still helps (0.98 against 1.01 mm).
   std::vector<int> auto_rbf_levels = {100, 300};
+  //! With detected landmarks the slide restores the similarity-placed template's spacing, not
+  //! the dense warp's (fit::FitParams::rest_before_dense_warp).
+  bool auto_rest_before_dense_warp = true;
   //! Automatic landmarks (targets without a landmark file, and the template's) come from this.
   detect::LandmarkBackend backend = detect::LandmarkBackend::Dlib;
   TransferParams transfer;

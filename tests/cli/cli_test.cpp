@@ -1,4 +1,5 @@
 // Runs the facexfer binary as a user would: exit codes, messages, nothing written on failure.
+#include "core/io/mesh_io.h"
 #include "core/mesh.h"
 #include "test_support.h"
 
@@ -241,6 +242,25 @@ TEST(Cli, InfoOnDefaultTemplate) {
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("vertices 26719"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("kept: 14062 vertices"), std::string::npos) << r.out;
+}
+
+TEST(Cli, FitWithDetectedLandmarksLandsNearTheGroundTruth) {
+  // The whole unattended path on a real case: landmarks detected on target and template, the
+  // similarity refined by ICP to convergence, the slide towards the similarity-placed template.
+  const auto shared = test::shared_dir();
+  if (shared.empty()) return;
+  test::TempDir dir;
+  const fs::path c = shared / "bench/ict-dev/ict-01-scan-cm";
+  const CommandResult r = run("fit --target " + (c / "target.obj").string() + " --out " + dir.file("out") +
+                              " -q --no-expressions --no-glb --no-previews");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const Mesh fitted = read_mesh(dir.file("out/neutral.obj"));
+  const Mesh truth = read_mesh((c / "gt_neutral.obj").string());
+  ASSERT_EQ(fitted.vertex_count(), truth.vertex_count());
+  // ICT's narrow face (vertices 0-6705, as score.py); the case is in cm at scale 1: ×10 is mm.
+  double sum = 0;
+  for (int v = 0; v < 6706; ++v) sum += (fitted.V.row(v) - truth.V.row(v)).norm() * 10;
+  EXPECT_LT(sum / 6706, 1.5);  // measured 1.13 mm (1.68 with 3 ICP rounds and the dense warp as the slide's rest)
 }
 
 }  // namespace

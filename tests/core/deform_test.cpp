@@ -123,6 +123,25 @@ TEST(ClosestPoint, MatchesBruteForce) {
   }
 }
 
+TEST(ClosestPoint, AHintNeverChangesTheAnswer) {
+  // Any hint — the right triangle, a neighbour, one across the sphere, none, out of range —
+  // gives exactly the unhinted closest point (same triangle, same point).
+  const Mesh s = test::sphere_mesh(2.0, 3, Eigen::Vector3d(1, 0, -1));
+  const SurfaceIndex index(s.V, s.F);
+  const Eigen::MatrixX3d Q = random_points(200, 11, 4.0);
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> any(0, s.triangle_count() - 1);
+  for (int i = 0; i < Q.rows(); ++i) {
+    const Eigen::Vector3d q = Q.row(i).transpose();
+    const ClosestPoint exact = index.closest(q);
+    for (const int hint : {exact.triangle, any(rng), any(rng), -1, s.triangle_count()}) {
+      const ClosestPoint c = index.closest(q, hint);
+      EXPECT_EQ(c.triangle, exact.triangle) << "hint " << hint;
+      EXPECT_LT((c.point - exact.point).norm(), 1e-12);
+    }
+  }
+}
+
 TEST(Projection, PointsOnTheSurfaceStayPut) {
   const Mesh s = test::sphere_mesh(1.0, 3);
   const SurfaceIndex index(s.V, s.F);

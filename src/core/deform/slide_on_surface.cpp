@@ -6,6 +6,7 @@
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
+#include <algorithm>
 #include <cmath>
 
 namespace fx {
@@ -58,9 +59,16 @@ SlideResult slide_on_surface(const Eigen::MatrixX3d& V0, const Eigen::MatrixX3i&
     if (on_surface[v] && !vv[v].empty()) index[v] = unknowns++;
   r.energy_before = r.energy_after = dirichlet_energy(r.V, rest, vv, on_surface);
   if (unknowns == 0) return r;
+  double mean_edge = 0;
+  int edges = 0;
+  for (int i = 0; i < n; ++i)
+    if (index[i] >= 0)
+      for (int j : vv[i]) mean_edge += (rest.row(i) - rest.row(j)).norm(), ++edges;
+  mean_edge /= std::max(edges, 1);
   const Eigen::MatrixX3d& TV = target.V();
   const Eigen::MatrixX3i& TF = target.F();
   std::vector<Eigen::Matrix<double, 3, 2>> tangent(unknowns);
+  std::vector<int> on_triangle(unknowns, -1);  // each vertex's last closest triangle: the search's hint
   std::vector<Eigen::Triplet<double>> T;
   Eigen::VectorXd g(2 * unknowns);
   // Preconditioner: the scalar graph Laplacian of the movable vertices (+ damping), factorised
@@ -87,7 +95,8 @@ SlideResult slide_on_surface(const Eigen::MatrixX3d& V0, const Eigen::MatrixX3i&
     // Tangent frames from the target triangle under each vertex.
     for (int v = 0; v < n; ++v) {
       if (index[v] < 0) continue;
-      const ClosestPoint c = target.closest(r.V.row(v).transpose());
+      const ClosestPoint c = target.closest(r.V.row(v).transpose(), on_triangle[index[v]]);
+      on_triangle[index[v]] = c.triangle;
       r.V.row(v) = c.point.transpose();
       Eigen::Vector3d nrm = Eigen::Vector3d::UnitZ();
       if (c.triangle >= 0) {
@@ -129,12 +138,18 @@ SlideResult slide_on_surface(const Eigen::MatrixX3d& V0, const Eigen::MatrixX3i&
       if (direct.info() != Eigen::Success) break;
       u = direct.solve(g);
     }
-    for (int v = 0; v < n; ++v)
-      if (index[v] >= 0) r.V.row(v) += (tangent[index[v]] * u.segment<2>(2 * index[v])).transpose();
+    double step = 0;
+    for (int v = 0; v < n; ++v) {
+      if (index[v] < 0) continue;
+      r.V.row(v) += (tangent[index[v]] * u.segment<2>(2 * index[v])).transpose();
+      step += u.segment<2>(2 * index[v]).norm();
+    }
     r.rounds = round + 1;
+    r.last_step = step / unknowns;
+    if (r.last_step < params.step_tolerance * mean_edge) break;
   }
   for (int v = 0; v < n; ++v)
-    if (index[v] >= 0) r.V.row(v) = target.closest(r.V.row(v).transpose()).point.transpose();
+    if (index[v] >= 0) r.V.row(v) = target.closest(r.V.row(v).transpose(), on_triangle[index[v]]).point.transpose();
   r.energy_after = dirichlet_energy(r.V, rest, vv, on_surface);
   return r;
 }

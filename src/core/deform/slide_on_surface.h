@@ -11,15 +11,22 @@
 namespace fx {
 
 struct SlideParams {
-  int rounds = 6;  //!< linearise–solve–re-project rounds
+  //! Linearise–solve–re-project rounds, at most: they end when a round's mean step is below
+  //! `step_tolerance` × the mean edge length of `rest`. From a rest shape far from the target
+  //! (the similarity-placed template) the steps shrink by about a third per round (ict-01: 1 mm,
+  //! then 0.55, 0.35, …, 0.03 mm after 12 rounds); near it (a landmark-warped one) in half as many.
+  int rounds = 16;
+  double step_tolerance = 0.01;
   //! Tikhonov damping of each round's tangential step, relative to the edge weights (1 per
   //! edge): keeps a round's step inside the region where the tangent plane approximates the
   //! surface. 0 takes the full Gauss–Newton step.
   double damping = 0.05;
   //! Each round's linear system is solved by conjugate gradients (preconditioned with the
   //! scalar graph Laplacian) to this relative residual; a round needing more than
-  //! `cg_iterations` falls back to a direct sparse Cholesky solve.
-  double cg_tolerance = 1e-6;
+  //! `cg_iterations` falls back to a direct sparse Cholesky solve. Loose on purpose (inexact
+  //! Gauss–Newton: the next round re-linearises anyway): 1e-2 fits as well as 1e-6 on ict-dev and
+  //! halves the slide's time.
+  double cg_tolerance = 1e-2;
   int cg_iterations = 60;
 };
 
@@ -29,6 +36,7 @@ struct SlideResult {
   //! the first and after the last round, in squared units of V.
   double energy_before = 0, energy_after = 0;
   int rounds = 0;
+  double last_step = 0;  //!< mean tangential step of the last round, units of V
 };
 
 //! Closest-point projection bunches and stretches a mesh where it meets the target at a slant;

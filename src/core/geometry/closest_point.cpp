@@ -51,6 +51,16 @@ ClosestPoint SurfaceIndex::closest(const Eigen::Vector3d& p) const {
   return c;
 }
 
+ClosestPoint SurfaceIndex::closest(const Eigen::Vector3d& p, int hint) const {
+  const Eigen::MatrixX3i& F = impl_->triangles.F();
+  if (hint < 0 || hint >= F.rows()) return closest(p);
+  const Eigen::MatrixX3d& V = impl_->triangles.V();
+  const ClosestPoint h = closest_point_on_triangle(p, V.row(F(hint, 0)), V.row(F(hint, 1)), V.row(F(hint, 2)));
+  // The hint itself lies inside the bound, so the search sees it and breaks ties as always.
+  const ClosestPoint c = impl_->triangles.closest(p, h.distance * (1 + 1e-9) + 1e-300);
+  return c.triangle >= 0 ? c : closest(p);
+}
+
 ClosestPoint SurfaceIndex::closest(const Eigen::Vector3d& p, double max_distance,
                                    const std::function<bool(int)>& accept) const {
   return impl_->triangles.closest(p, max_distance, accept);

@@ -26,6 +26,10 @@ public:
 
   //! Exact closest point on the surface (triangle −1 on an empty mesh).
   ClosestPoint closest(const Eigen::Vector3d& p) const;
+  //! The same exact closest point, searched within the distance to `hint` (a triangle the point
+  //! was near before, e.g. before a small step): the search only opens boxes that close, which
+  //! makes repeated projection of slowly moving points cheaper. Any hint (or −1) is correct.
+  ClosestPoint closest(const Eigen::Vector3d& p, int hint) const;
   //! Exact closest point among the triangles with accept(t), no farther than max_distance
   //! (e.g. the nearest surface whose normal agrees); triangle −1 when there is none.
   ClosestPoint closest(const Eigen::Vector3d& p, double max_distance, const std::function<bool(int)>& accept) const;
