@@ -183,8 +183,10 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
 
   // 5. Even spacing on the target: the snapped skin slides along it towards the rest shape's
   // spacing (folds are then judged and relaxed against the same rest shape).
+  std::vector<int> on_triangle(nv, -1);  // snapped vertices' last target triangle: hints for re-projection
   if (params.slide) {
-    const SlideResult slid = slide_on_surface(X, TF, rest, proj.snapped, target, params.slide_params);
+    SlideResult slid = slide_on_surface(X, TF, rest, proj.snapped, target, params.slide_params);
+    on_triangle = std::move(slid.triangle);
     X = slid.V;
     r.slide_energy_before = slid.energy_before;
     r.slide_energy_after = slid.energy_after;
@@ -203,7 +205,7 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
   if (params.smooth) {
     X = bilateral_normal_smoothing(X, TF, skin, params.smoothing);
     for (int v = 0; v < nv; ++v)
-      if (proj.snapped[v]) X.row(v) = target.closest(X.row(v).transpose()).point.transpose();
+      if (proj.snapped[v]) X.row(v) = target.closest(X.row(v).transpose(), on_triangle[v]).point.transpose();
     if (params.relax) X = relax_folds(X, TF, rest, reference_normals, checked, skin, proj.snapped, &target, params.relax_params).V;
   }
   r.folded_after = static_cast<int>(folded_triangles(X, TF, reference_normals, checked).size());
@@ -213,7 +215,7 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
   double sum = 0;
   r.distance = Eigen::VectorXd::Constant(nv, std::numeric_limits<double>::quiet_NaN());
   for (int v : skin_ids) {
-    const double d = target.closest(X.row(v).transpose()).distance;
+    const double d = target.closest(X.row(v).transpose(), on_triangle[v]).distance;
     r.distance(v) = d;
     sum += d;
     r.max_distance = std::max(r.max_distance, d);

@@ -52,6 +52,7 @@ RelaxResult relax_folds(const Eigen::MatrixX3d& V0, const Eigen::MatrixX3i& F, c
   };
   std::vector<int> region, front, grown;
   std::vector<Eigen::Vector3d> moved;
+  std::vector<int> on_triangle(n, -1);  // each held vertex's last closest triangle: the search's hint
   int rings = 1;
   // Three phases: (0) every snapped vertex held on the target; (1) the corners of the folds
   // still left let off the surface; (2) also the ring around them. Folds the target surface
@@ -114,7 +115,11 @@ RelaxResult relax_folds(const Eigen::MatrixX3d& V0, const Eigen::MatrixX3i& F, c
       // vertices take the full Laplacian step, which also irons out folds across the normal.
       if (held[v] && nv.squaredNorm() > 0) d -= nv * nv.dot(d);
       moved[i] += d;
-      if (held[v] && target) moved[i] = target->closest(moved[i]).point;
+      if (held[v] && target) {
+        const ClosestPoint hit = target->closest(moved[i], on_triangle[v]);
+        moved[i] = hit.point;
+        on_triangle[v] = hit.triangle;
+      }
     }
     for (std::size_t i = 0; i < region.size(); ++i) r.V.row(region[i]) = moved[i].transpose();
     // Re-test the triangles the moves touched; the others keep their state.

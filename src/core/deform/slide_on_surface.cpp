@@ -58,6 +58,7 @@ SlideResult slide_on_surface(const Eigen::MatrixX3d& V0, const Eigen::MatrixX3i&
   for (int v = 0; v < n; ++v)
     if (on_surface[v] && !vv[v].empty()) index[v] = unknowns++;
   r.energy_before = r.energy_after = dirichlet_energy(r.V, rest, vv, on_surface);
+  r.triangle.assign(n, -1);
   if (unknowns == 0) return r;
   double mean_edge = 0;
   int edges = 0;
@@ -149,7 +150,11 @@ SlideResult slide_on_surface(const Eigen::MatrixX3d& V0, const Eigen::MatrixX3i&
     if (r.last_step < params.step_tolerance * mean_edge) break;
   }
   for (int v = 0; v < n; ++v)
-    if (index[v] >= 0) r.V.row(v) = target.closest(r.V.row(v).transpose(), on_triangle[index[v]]).point.transpose();
+    if (index[v] >= 0) {
+      const ClosestPoint c = target.closest(r.V.row(v).transpose(), on_triangle[index[v]]);
+      r.V.row(v) = c.point.transpose();
+      r.triangle[v] = c.triangle;
+    }
   r.energy_after = dirichlet_energy(r.V, rest, vv, on_surface);
   return r;
 }

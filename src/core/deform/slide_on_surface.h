@@ -37,6 +37,9 @@ struct SlideResult {
   double energy_before = 0, energy_after = 0;
   int rounds = 0;
   double last_step = 0;  //!< mean tangential step of the last round, units of V
+  //! Per vertex: the target triangle it lies on (−1 for vertices that did not slide); a good
+  //! hint for later closest-point queries of the same vertices.
+  std::vector<int> triangle;
 };
 
 //! Closest-point projection bunches and stretches a mesh where it meets the target at a slant;
