@@ -64,9 +64,9 @@ struct FitParams {
   ProjectionParams projection;       //!< max_distance is set from `projection_gate_iod`
   double projection_gate_iod = 0.1;  //!< farthest a skin vertex may be snapped
   //! After projection, slide the snapped skin along the target until its displacement from the
-  //! warped template is smoothest (slide_on_surface): undoes the bunching of closest-point
-  //! projection. Measured on ict-dev with automatic landmarks: 1.69 mm mean / 4.42 mm p95 fit
-  //! error against 1.97 / 4.86 without.
+  //! rest shape is smoothest (slide_on_surface): undoes the bunching of closest-point
+  //! projection. Measured on ict-dev with automatic landmarks: 1.39 mm mean / 3.07 mm p95 fit
+  //! error against 2.05 / 4.46 without.
   bool slide = true;
   SlideParams slide_params;
   //! The rest shape the slide restores and folds are judged against: the template after the
@@ -74,7 +74,7 @@ struct FitParams {
   //! warp's closest points carry tangential errors wherever the template meets the target at a
   //! slant; with exact landmarks the landmark warp has already placed the template so that these
   //! are small and the dense shape is the better rest (ict-dev, 68 true landmarks: 0.98 against
-  //! 1.02 mm mean fit error), with detected landmarks (similarity only) they are not (1.40
+  //! 1.02 mm mean fit error), with detected landmarks (similarity only) they are not (1.39
   //! against 1.52 mm). The dense warp still gives the projection its starting points.
   bool rest_before_dense_warp = false;
   bool relax = true;
