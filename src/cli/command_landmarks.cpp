@@ -3,15 +3,18 @@
 #include "cli/exit_codes.h"
 #include "core/clean/clean_mesh.h"
 #include "core/errors.h"
+#include "core/io/data_paths.h"
 #include "core/io/landmark_io.h"
 #include "core/io/mesh_io.h"
 #include "detect/face_landmarks.h"
 #include "detect/dlib_face_model.h"
 #include "detect/landmark_backend.h"
 #include "detect/overlay.h"
+#include "pipeline/fit_target.h"
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -29,11 +32,33 @@ int run_landmarks(const LandmarksOptions& o) {
   std::unique_ptr<detect::DlibFaceModel> model;
   if (*backend == detect::LandmarkBackend::Dlib)
     model = std::make_unique<detect::DlibFaceModel>(o.shape_predictor.empty() ? detect::kDefaultShapePredictor : o.shape_predictor);
+  if (!o.refine.empty() && o.refine != "fit" && o.refine != "none")
+    throw InvalidInputError("--refine " + o.refine + ": use fit or none");
+  const bool refine = o.refine == "fit" || (o.refine.empty() && (!o.template_dir.empty() || find_default_template()));
   detect::LandmarkResult r = detect::detect_landmarks_with(*backend, cleaned.mesh.V, cleaned.mesh.F, model.get(), path);
   // Triangle ids refer to the input file's triangles.
   if (!o.no_clean)
     for (Landmark& l : r.landmarks.points)
       if (l.triangle >= 0) l.triangle = cleaned.triangle_origin[l.triangle];
+  if (refine) {
+    // The template, fitted with the detected points, carries its own landmarks onto the mesh.
+    FitOptions fo;
+    fo.template_dir = o.template_dir;
+    fo.backend = o.backend;
+    fo.cache_dir = o.cache_dir;
+    fo.no_cache = o.no_cache;
+    const pipeline::FaceTemplate tmpl = prepare_template(fo, false, model.get(), true);
+    pipeline::FitTargetParams params;
+    params.backend = *backend;
+    params.output.expressions = false;
+    pipeline::TargetJob job;
+    job.name = std::filesystem::path(path).stem().string();
+    job.target = path;
+    job.detected = &r.landmarks;  // out_dir empty: compute only
+    LandmarkSet fitted = pipeline::fit_target(tmpl, job, model.get(), params).fitted_landmarks;
+    for (Landmark& l : fitted.points) l.triangle = -1, l.barycentric.setZero();  // they referred to the template
+    r.landmarks = std::move(fitted);
+  }
   write_landmarks_json(r.landmarks, o.out);
   if (!o.overlay.empty()) {
     std::vector<detect::OverlayPoint> pts;
@@ -55,8 +80,9 @@ int run_landmarks(const LandmarksOptions& o) {
   if (!o.quiet) {
     int fused = 0;
     for (const auto& v : r.views) fused += v.fused;
-    std::printf("%s: %zu landmarks (%d rejected), %zu views tried, %d fused, inter-ocular %.4g, %.2f s\n",
-                path.c_str(), r.landmarks.points.size(), r.rejected, r.views.size(), fused, r.interocular, seconds);
+    std::printf("%s: %zu landmarks (%s; %d rejected), %zu views tried, %d fused, inter-ocular %.4g, %.2f s\n",
+                path.c_str(), r.landmarks.points.size(), refine ? "the template's, fitted" : "detected", r.rejected,
+                r.views.size(), fused, r.interocular, seconds);
   }
   return kOk;
 }

@@ -31,6 +31,12 @@ struct LandmarksOptions {
   std::string reference;
   std::string backend = "dlib";
   std::string shape_predictor;
+  //! "fit": fit the template and write its landmarks where the fit put them; "none": the
+  //! detector's points; empty: "fit" when a template is given or found, else "none".
+  std::string refine;
+  std::string template_dir;
+  std::string cache_dir;
+  bool no_cache = false;
   bool no_clean = false;
   bool quiet = false;
 };

@@ -81,6 +81,13 @@ int main(int argc, char** argv) {
   lm_cmd->add_option("--reference", lm.reference, "Landmarks to draw in red on the overlay (JSON, .pp, vertex ids)");
   lm_cmd->add_option("--backend", lm.backend, "Landmark backend: dlib (68 points, default) or geometric (9 points, no learned landmark model)")->capture_default_str();
   lm_cmd->add_option("--shape-predictor", lm.shape_predictor, "dlib 68-point model (.dat)");
+  lm_cmd->add_option("--refine", lm.refine,
+                     "fit: fit the template and write its own landmarks where the fit put them (default when a "
+                     "template is found; more accurate); none: the detector's points")
+      ->check(CLI::IsMember({"fit", "none"}));
+  lm_cmd->add_option("--template", lm.template_dir, "Template folder for --refine fit (default: ICT-FaceKit)");
+  lm_cmd->add_option("--cache-dir", lm.cache_dir, "Where the template's detected landmarks are kept between runs");
+  lm_cmd->add_flag("--no-cache", lm.no_cache, "Detect the template's landmarks again and keep nothing");
   lm_cmd->add_flag("--no-clean", lm.no_clean, "Render the mesh as it is (keep inner pieces)");
   lm_cmd->add_flag("-q,--quiet", lm.quiet, "Print nothing on success");
 

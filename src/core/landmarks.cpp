@@ -29,4 +29,16 @@ const Landmark* LandmarkSet::find(const std::string& name) const {
   return nullptr;
 }
 
+LandmarkSet carry_landmarks(const LandmarkSet& surface_points, const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V) {
+  LandmarkSet out;
+  for (const Landmark& l : surface_points.points) {
+    if (l.triangle < 0 || l.triangle >= F.rows()) continue;
+    Landmark c = l;
+    c.xyz.setZero();
+    for (int k = 0; k < 3; ++k) c.xyz += l.barycentric(k) * V.row(F(l.triangle, k)).transpose();
+    out.points.push_back(std::move(c));
+  }
+  return out;
+}
+
 }  // namespace fx

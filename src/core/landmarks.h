@@ -38,4 +38,10 @@ struct LandmarkSet {
   const Landmark* find(const std::string& name) const;
 };
 
+//! Surface points of one mesh (triangle + barycentric) at the same barycentric coordinates on
+//! another embedding `V` of the same triangles `F` — e.g. the template's landmarks on the fitted
+//! template. Triangle and barycentric are kept (they refer to F); points without a triangle, or
+//! with one outside F, are left out.
+LandmarkSet carry_landmarks(const LandmarkSet& surface_points, const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V);
+
 }  // namespace fx

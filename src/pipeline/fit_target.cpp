@@ -192,7 +192,8 @@ void write_outputs(const FaceTemplate& tmpl, const TargetJob& job, FitTargetResu
       obj.write(out.V, (dir / "frames" / file).string());
     }
   }
-  write_landmarks_json(r.landmarks, (dir / "landmarks.json").string());
+  write_landmarks_json(r.fitted_landmarks, (dir / "landmarks.json").string());
+  write_landmarks_json(r.landmarks, (dir / "target_landmarks.json").string());
   r.seconds.emplace_back("write_glb_landmarks", since(t_glb));
   if (o.preview) {
     const auto t_preview = Clock::now();
@@ -256,6 +257,9 @@ FitTargetResult fit_target(const FaceTemplate& tmpl, const TargetJob& job, const
   if (!job.landmarks.empty()) {
     result.landmarks = read_landmarks(job.landmarks, &target);
     result.landmarks_source = job.landmarks;
+  } else if (job.detected) {
+    result.landmarks = *job.detected;
+    result.landmarks_source = "auto";
   } else {
     if (!model && params.backend == detect::LandmarkBackend::Dlib)
       throw InvalidInputError(job.target + ": no target landmarks given and no detector loaded");
@@ -288,6 +292,7 @@ FitTargetResult fit_target(const FaceTemplate& tmpl, const TargetJob& job, const
     fp.rest_before_dense_warp = params.auto_rest_before_dense_warp;
   }
   result.fit = fit::fit_template(in, fp);
+  result.fitted_landmarks = carry_landmarks(tmpl.landmarks, tmpl.neutral.F, result.fit.V);
   for (const auto& s : result.fit.timings) result.seconds.emplace_back(s.stage, s.seconds);
 
   const auto t_transfer = Clock::now();

@@ -20,6 +20,9 @@ struct TargetJob {
   std::string target;     //!< mesh file
   std::string landmarks;  //!< optional landmark file (JSON, .pp); empty: detect
   std::string out_dir;    //!< the target's output folder; empty: compute only, write nothing
+  //! Or landmarks already detected on this target (target frame; e.g. by the `landmarks`
+  //! command): used as detected ones, without detecting again. Not owned.
+  const LandmarkSet* detected = nullptr;
 };
 
 //! What goes into a target's folder besides neutral.obj, landmarks.json and report.json.
@@ -73,7 +76,11 @@ struct FitTargetParams {
 
 struct FitTargetResult {
   fit::FitResult fit;
-  LandmarkSet landmarks;         //!< the target's, as used (target frame)
+  LandmarkSet landmarks;         //!< the target's, as used by the fit (target frame)
+  //! The template's own landmarks (its vertex ids / surface points) where the fit put them:
+  //! the best estimate of the target's landmarks (ict-dev, detected landmarks: 1.2 mm mean over
+  //! the 9 named points, against 2.6 mm for the detector's own points). Target frame.
+  LandmarkSet fitted_landmarks;
   std::string landmarks_source;  //!< "auto" or the file
   ExpressionTransfer transfer;   //!< template-frame motion → target-frame motion
   std::vector<std::string> review_flags;  //!< quality-gate findings; empty: passed
@@ -84,7 +91,8 @@ struct FitTargetResult {
 
 //! Runs the pipeline for one target. When `job.out_dir` is set, writes `neutral.obj` (template
 //! topology, vertex order, faces, UVs, groups; target frame and units), `expressions/<name>.obj`,
-//! `<name>.glb`, `landmarks.json` and `report.json` as one folder that appears complete or not at
+//! `<name>.glb`, `landmarks.json` (fitted_landmarks), `target_landmarks.json` (the landmarks the
+//! fit used: detected or given) and `report.json` as one folder that appears complete or not at
 //! all (an earlier output there is replaced). `model` is needed only when the job has no landmarks.
 FitTargetResult fit_target(const FaceTemplate& tmpl, const TargetJob& job, const detect::DlibFaceModel* model,
                            const FitTargetParams& params = {});

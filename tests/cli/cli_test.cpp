@@ -5,12 +5,15 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <csignal>
 #include <chrono>
 #include <thread>
+#include <algorithm>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -261,6 +264,51 @@ TEST(Cli, FitWithDetectedLandmarksLandsNearTheGroundTruth) {
   double sum = 0;
   for (int v = 0; v < 6706; ++v) sum += (fitted.V.row(v) - truth.V.row(v)).norm() * 10;
   EXPECT_LT(sum / 6706, 1.5);  // measured 1.13 mm (1.68 with 3 ICP rounds and the dense warp as the slide's rest)
+}
+
+TEST(Cli, LandmarksRefinedByTheFitLieNearTheGroundTruth) {
+  // By default `landmarks` fits the template with the detected points and writes the template's
+  // own 68 landmarks where the fit put them; --refine none writes the detector's points.
+  const auto shared = test::shared_dir();
+  if (shared.empty()) return;
+  test::TempDir dir;
+  const fs::path c = shared / "bench/ict-dev/ict-01-scan-cm";
+  const CommandResult fitted = run("landmarks " + (c / "target.obj").string() + " -o " + dir.file("fit.json") + " -q");
+  ASSERT_EQ(fitted.code, 0) << fitted.out;
+  const CommandResult detected =
+      run("landmarks " + (c / "target.obj").string() + " -o " + dir.file("det.json") + " -q --refine none");
+  ASSERT_EQ(detected.code, 0) << detected.out;
+  EXPECT_EQ(run("landmarks " + (c / "target.obj").string() + " -o " + dir.file("x.json") + " --refine maybe").code, 2);
+  EXPECT_FALSE(fs::exists(dir.file("x.json")));
+  std::ifstream cj((c / "case.json").string());
+  const auto ids = nlohmann::json::parse(cj)["landmarks68_template_vertices"];
+  const Mesh truth = read_mesh((c / "gt_neutral.obj").string());
+  // Error of the 9 named points in mm (the case is in cm at scale 1).
+  auto error9 = [&](const std::string& file, double& worst) {
+    std::ifstream f(file);
+    const auto pts = nlohmann::json::parse(f)["landmarks"];
+    const std::pair<const char*, int> named[] = {{"right_eye_outer", 36}, {"right_eye_inner", 39}, {"left_eye_inner", 42},
+                                                 {"left_eye_outer", 45},  {"nose_tip", 30},        {"subnasale", 33},
+                                                 {"right_mouth_corner", 48}, {"left_mouth_corner", 54}, {"chin", 8}};
+    double sum = 0;
+    int n = 0;
+    worst = 0;
+    for (const auto& [name, k] : named) {
+      if (!pts.contains(name)) continue;
+      const auto& xyz = pts[name]["xyz"];
+      const Eigen::Vector3d p(xyz[0].get<double>(), xyz[1].get<double>(), xyz[2].get<double>());
+      const double e = (p - truth.V.row(ids[k].get<int>()).transpose()).norm() * 10;
+      sum += e, ++n, worst = std::max(worst, e);
+    }
+    EXPECT_EQ(n, 9) << file;
+    return sum / std::max(n, 1);
+  };
+  double worst_fit = 0, worst_detected = 0;
+  const double fit_mean = error9(dir.file("fit.json"), worst_fit);
+  const double detected_mean = error9(dir.file("det.json"), worst_detected);
+  EXPECT_LT(fit_mean, 1.8);   // measured 1.27 mm
+  EXPECT_LT(worst_fit, 3.5);  // measured 2.54 mm
+  EXPECT_GT(detected_mean, fit_mean);  // measured 2.80 mm: the refinement is what makes the difference
 }
 
 }  // namespace
