@@ -129,6 +129,24 @@ def main():
             r['neutral_distance']['mean'] * mm, r['neutral_distance']['max'] * mm,
             r['expression_distance']['mean'] * mm, r['expression_distance']['max'] * mm))
     print('| **mean** | ' + ' | '.join('%.2f' % np.mean(per[n]) if per[n] else '-' for n, _ in NAMED) + ' | | | | |\n')
+    print('The same, for the automatic fit\'s refined points (the template\'s landmarks on the fitted neutral):\n')
+    print('| case | ' + ' | '.join(n for n, _ in NAMED) + ' | 68-pt mean |')
+    print('|---|' + '---|' * (len(NAMED) + 1))
+    per = {n: [] for n, _ in NAMED}
+    for c in cases:
+        p = os.path.join(out, c, 'compare.json')
+        if not os.path.exists(p):
+            continue
+        r = json.load(open(p))
+        mm = 10.0 / info[c]['similarity']['scale']
+        cells = []
+        for n, _ in NAMED:
+            d = r['landmarks'].get(n, {}).get('fitted_distance')
+            cells.append('%.2f' % (d * mm) if d is not None else '-')
+            if d is not None:
+                per[n].append(d * mm)
+        print('| %s | %s | %.2f |' % (c, ' | '.join(cells), r['fitted_landmark_mean'] * mm))
+    print('| **mean** | ' + ' | '.join('%.2f' % np.mean(per[n]) if per[n] else '-' for n, _ in NAMED) + ' | |\n')
 
     # 4. Memory: 6 targets against 60 (the first six cases under ten names each).
     if not a.skip_60:

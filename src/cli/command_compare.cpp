@@ -8,6 +8,7 @@
 #include "pipeline/batch.h"
 #include "pipeline/compare.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -56,10 +57,13 @@ int run_compare(const CompareOptions& o) {
   if (!o.target.empty()) {
     const pipeline::FitComparison c = compare_one(tmpl, {"target", o.target, o.manual}, model.get(), params, o.out, mm);
     if (!o.fit.quiet) {
-      std::printf("%-20s %10s %8s\n", "landmark", unit, "% IOD");
-      for (const auto& d : c.landmarks) std::printf("%-20s %10.3f %8.2f\n", d.name.c_str(), d.distance * scale, d.percent_iod);
-      std::printf("mean %.3f %s (%.2f %% IOD); neutrals apart mean %.3f max %.3f; %d expressions apart mean %.3f max %.3f %s\n",
+      std::printf("%-20s %10s %8s %10s\n", "landmark", unit, "% IOD", "refined");
+      for (const auto& d : c.landmarks)
+        std::printf("%-20s %10.3f %8.2f %10.3f\n", d.name.c_str(), d.distance * scale, d.percent_iod,
+                    d.fitted_distance >= 0 ? d.fitted_distance * scale : std::nan(""));
+      std::printf("mean %.3f %s (%.2f %% IOD; refined by the fit %.3f); neutrals apart mean %.3f max %.3f; %d expressions apart mean %.3f max %.3f %s\n",
                   c.landmark_mean * scale, unit, c.interocular > 0 ? 100 * c.landmark_mean / c.interocular : 0.0,
+                  c.fitted_landmark_mean * scale,
                   c.neutral_mean * scale, c.neutral_max * scale, c.expressions, c.expressions_mean * scale,
                   c.expressions_max * scale, unit);
     }

@@ -17,13 +17,21 @@ FitComparison compare_fits(const FaceTemplate& tmpl, const FitTargetResult& auto
   const Landmark* lo = manual.landmarks.find("left_eye_outer");
   c.interocular = ro && lo ? (ro->xyz - lo->xyz).norm() : manual.interocular;
   const double iod = c.interocular > 0 ? c.interocular : 1;
+  int fitted = 0;
   for (const Landmark& m : manual.landmarks.points)
     if (const Landmark* a = automatic.landmarks.find(m.name)) {
       const double d = (a->xyz - m.xyz).norm();
-      c.landmarks.push_back({m.name, d, 100.0 * d / iod});
+      LandmarkDifference diff{m.name, d, 100.0 * d / iod};
+      if (const Landmark* f = automatic.fitted_landmarks.find(m.name)) {
+        diff.fitted_distance = (f->xyz - m.xyz).norm();
+        c.fitted_landmark_mean += diff.fitted_distance;
+        ++fitted;
+      }
+      c.landmarks.push_back(diff);
       c.landmark_mean += d;
     }
   if (!c.landmarks.empty()) c.landmark_mean /= static_cast<double>(c.landmarks.size());
+  if (fitted > 0) c.fitted_landmark_mean /= fitted;
 
   const Eigen::VectorXd neutral = (automatic.fit.V - manual.fit.V).rowwise().norm();
   c.neutral_mean = neutral.size() ? neutral.mean() : 0;
@@ -76,6 +84,10 @@ void write_comparison(const FitComparison& c, const std::string& path, double mm
   for (const LandmarkDifference& d : c.landmarks) {
     json p = {{"distance", d.distance}, {"percent_iod", d.percent_iod}};
     if (mm_per_unit > 0) p["mm"] = d.distance * mm_per_unit;
+    if (d.fitted_distance >= 0) {
+      p["fitted_distance"] = d.fitted_distance;
+      if (mm_per_unit > 0) p["fitted_mm"] = d.fitted_distance * mm_per_unit;
+    }
     points[d.name] = p;
   }
   auto pair = [&](double mean, double max) {
@@ -86,6 +98,7 @@ void write_comparison(const FitComparison& c, const std::string& path, double mm
   json out = {{"interocular", c.interocular},
               {"landmarks", points},
               {"landmark_mean", c.landmark_mean},
+              {"fitted_landmark_mean", c.fitted_landmark_mean},
               {"landmark_mean_percent_iod", c.interocular > 0 ? 100.0 * c.landmark_mean / c.interocular : 0.0},
               {"neutral_distance", pair(c.neutral_mean, c.neutral_max)},
               {"expression_distance", pair(c.expressions_mean, c.expressions_max)},

@@ -12,11 +12,15 @@ struct LandmarkDifference {
   std::string name;
   double distance = 0;     //!< target units
   double percent_iod = 0;  //!< % of the outer inter-ocular distance
+  //! The automatic fit's refined point (FitTargetResult::fitted_landmarks) to the manual one,
+  //! target units; −1 when the template has no such landmark.
+  double fitted_distance = -1;
 };
 
 struct FitComparison {
   std::vector<LandmarkDifference> landmarks;  //!< names present in both sets, in the manual set's order
   double landmark_mean = 0;                   //!< target units
+  double fitted_landmark_mean = 0;  //!< of the refined points, over the landmarks that have one
   double interocular = 0;  //!< outer inter-ocular distance (manual eye corners, else the fit's), target units
   double neutral_mean = 0, neutral_max = 0;   //!< between the two fitted neutrals, over all vertices
   double expressions_mean = 0, expressions_max = 0;  //!< over all vertices of all expressions

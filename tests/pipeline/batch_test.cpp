@@ -154,13 +154,19 @@ TEST_F(BatchRealData, CompareOfIdenticalLandmarksIsZero) {
   EXPECT_EQ(same.neutral_max, 0.0);
   EXPECT_EQ(same.expressions_max, 0.0);
   EXPECT_EQ(same.expressions, 53);
-  // Moving one landmark by 1 unit shows up in that landmark only.
+  // The template's 68 landmarks, refined by the fit, lie near the given (true) ones.
+  for (const LandmarkDifference& d : same.landmarks) EXPECT_GE(d.fitted_distance, 0.0) << d.name;
+  EXPECT_LT(same.fitted_landmark_mean, 0.1 * same.interocular);
+  // Moving one landmark by 1 unit shows up in that landmark only; the refined points are the
+  // automatic side's fitted landmarks.
   FitTargetResult b = a;
   b.landmarks.points[30].xyz.x() += 1.0;
+  b.fitted_landmarks = a.landmarks;
   b.fit.V.array() += 0.5;
   const FitComparison moved = compare_fits(*tmpl_, b, a);
   EXPECT_NEAR(moved.landmarks[30].distance, 1.0, 1e-12);
   EXPECT_NEAR(moved.landmark_mean, 1.0 / 68, 1e-12);
+  EXPECT_EQ(moved.fitted_landmark_mean, 0.0);
   EXPECT_NEAR(moved.neutral_mean, 0.5 * std::sqrt(3.0), 1e-9);
   EXPECT_NEAR(moved.expressions_max, 0.5 * std::sqrt(3.0), 1e-9);
 }
