@@ -6,7 +6,8 @@ throughput. Prints markdown tables (machine, medians, peak memory, fitted slopes
      all outputs; and the 49k-vertex ict-01 five times (median).
   2. Scaling: ict-04's target midpoint-subdivided by code to 29k ... 1.9M vertices (the same
      surface), fitted with automatic landmarks; time and peak memory per size, and the slope k of
-     time ∝ size^k per stage (least squares in log-log over the sizes ≥ 29k).
+     time ∝ size^k per stage (least squares in log-log over the sizes ≥ 29k); and the 1.9M mesh
+     cropped to its front 1M vertices, fitted three times (the 1M goal measured, not interpolated).
   3. Batch throughput, -j 1 against -j 2, the ict-dev cases twice under other names.
 
 usage: perf_bench.py [--bench DIR] [--out DIR] [--binary PATH] [--max-level N] [--repeats N]
@@ -62,6 +63,30 @@ def fit(binary, target, out, cache, extra=()):
     if code != 0:
         raise RuntimeError('fit %s failed: %s' % (target, err[-500:]))
     return json.load(open(os.path.join(out, 'report.json')))['seconds'], wall, rss
+
+
+def million_target(a, V, F, case, cache, count=1000000, repeats=3):
+    """Crops (V, F) to the `count` vertices farthest along the face's forward direction (from the
+    case's true similarity), writes it, fits it `repeats` times; prints the median."""
+    forward = np.array(case['similarity']['rotation']) @ np.array([0.0, 0.0, 1.0])
+    proj = (V - V.mean(axis=0)) @ forward
+    keep = proj >= np.sort(proj)[len(V) - count]
+    faces = F[keep[F].all(axis=1)]
+    used = np.unique(faces)
+    remap = np.full(len(V), -1, dtype=np.int64)
+    remap[used] = np.arange(len(used))
+    path = os.path.join(a.out, 'million.obj')
+    if not os.path.exists(path):
+        write_obj(path, V[used], remap[faces])
+    runs = [fit(a.binary, path, os.path.join(a.out, 'million-out'), cache) for _ in range(repeats)]
+    print('\n## One-million-vertex target (the densest level cropped to its front %d vertices, %d triangles)\n' % (
+        len(used), len(faces)))
+    print('| stage | median of %d |' % repeats)
+    print('|---|---|')
+    for s in STAGES:
+        print('| %s | %.2f |' % (s, statistics.median(r[0].get(s, 0) for r in runs)))
+    print('\nprocess wall time %.1f s, peak memory %.0f MiB (goal ≤ 15 s, ≤ 2 GB)' % (
+        statistics.median(r[1] for r in runs), statistics.median(r[2] for r in runs)))
 
 
 def main():
@@ -126,6 +151,11 @@ def main():
         t = np.array([max(rows[i].get(s, 0), 1e-4) for i in use]); n = np.array([sizes[i] for i in use], float)
         k = np.polyfit(np.log(n), np.log(t), 1)[0] if len(use) >= 2 else float('nan')
         print('| %s | %.2f |' % (s, k))
+
+    # 2b. A one-million-vertex target: the densest level cropped to its front 1M vertices (a frontal
+    # scan of that density), fitted a few times.
+    if len(V) > 1000000:
+        million_target(a, V, F, info['ict-04-coarse-zup'], cache)
 
     # 3. Batch throughput.
     lst = os.path.join(a.out, 'batch.csv')
