@@ -109,44 +109,33 @@ def main():
     out = os.path.join(a.out, 'compare')
     subprocess.run([a.binary, 'compare', '--targets', os.path.join(a.out, 'gt.csv'), '--out', out, '-q'])
     print('## Automatic against manual (ground-truth) landmarks: `facexfer compare`\n')
-    print('| case | ' + ' | '.join(n for n, _ in NAMED) + ' | 68-pt mean | % IOD | neutrals mean/max | expressions mean/max |')
-    print('|---|' + '---|' * (len(NAMED) + 4))
-    per = {n: [] for n, _ in NAMED}
-    for c in cases:
-        p = os.path.join(out, c, 'compare.json')
-        if not os.path.exists(p):
-            print('| %s | failed |' % c); continue
-        r = json.load(open(p))
-        mm = 10.0 / info[c]['similarity']['scale']  # target units -> template cm -> mm
-        cells = []
-        for n, _ in NAMED:
-            d = r['landmarks'].get(n, {}).get('distance')
-            cells.append('%.2f' % (d * mm) if d is not None else '-')
-            if d is not None:
-                per[n].append(d * mm)
-        print('| %s | %s | %.2f | %.1f | %.2f / %.2f | %.2f / %.2f |' % (
-            c, ' | '.join(cells), r['landmark_mean'] * mm, r['landmark_mean_percent_iod'],
-            r['neutral_distance']['mean'] * mm, r['neutral_distance']['max'] * mm,
-            r['expression_distance']['mean'] * mm, r['expression_distance']['max'] * mm))
-    print('| **mean** | ' + ' | '.join('%.2f' % np.mean(per[n]) if per[n] else '-' for n, _ in NAMED) + ' | | | | |\n')
+    def compare_table(field, mean_field, tail_header, tail_cells):
+        """One row per case: `field` of each named landmark (template-frame mm), then the extras."""
+        print('| case | ' + ' | '.join(n for n, _ in NAMED) + ' | ' + ' | '.join(tail_header) + ' |')
+        print('|---|' + '---|' * (len(NAMED) + len(tail_header)))
+        per = {n: [] for n, _ in NAMED}
+        for c in cases:
+            p = os.path.join(out, c, 'compare.json')
+            if not os.path.exists(p):
+                print('| %s | failed |' % c); continue
+            r = json.load(open(p))
+            mm = 10.0 / info[c]['similarity']['scale']  # target units -> template cm -> mm
+            cells = []
+            for n, _ in NAMED:
+                d = r['landmarks'].get(n, {}).get(field)
+                cells.append('%.2f' % (d * mm) if d is not None else '-')
+                if d is not None:
+                    per[n].append(d * mm)
+            print('| %s | %s | %.2f | %s' % (c, ' | '.join(cells), r[mean_field] * mm, tail_cells(r, mm)))
+        print('| **mean** | ' + ' | '.join('%.2f' % np.mean(per[n]) if per[n] else '-' for n, _ in NAMED) +
+              ' |' * len(tail_header) + ' |\n')
+
+    compare_table('distance', 'landmark_mean', ['68-pt mean', '% IOD', 'neutrals mean/max', 'expressions mean/max'],
+                  lambda r, mm: '%.1f | %.2f / %.2f | %.2f / %.2f |' % (
+                      r['landmark_mean_percent_iod'], r['neutral_distance']['mean'] * mm, r['neutral_distance']['max'] * mm,
+                      r['expression_distance']['mean'] * mm, r['expression_distance']['max'] * mm))
     print('The same, for the automatic fit\'s refined points (the template\'s landmarks on the fitted neutral):\n')
-    print('| case | ' + ' | '.join(n for n, _ in NAMED) + ' | 68-pt mean |')
-    print('|---|' + '---|' * (len(NAMED) + 1))
-    per = {n: [] for n, _ in NAMED}
-    for c in cases:
-        p = os.path.join(out, c, 'compare.json')
-        if not os.path.exists(p):
-            continue
-        r = json.load(open(p))
-        mm = 10.0 / info[c]['similarity']['scale']
-        cells = []
-        for n, _ in NAMED:
-            d = r['landmarks'].get(n, {}).get('fitted_distance')
-            cells.append('%.2f' % (d * mm) if d is not None else '-')
-            if d is not None:
-                per[n].append(d * mm)
-        print('| %s | %s | %.2f |' % (c, ' | '.join(cells), r['fitted_landmark_mean'] * mm))
-    print('| **mean** | ' + ' | '.join('%.2f' % np.mean(per[n]) if per[n] else '-' for n, _ in NAMED) + ' | |\n')
+    compare_table('fitted_distance', 'fitted_landmark_mean', ['68-pt mean'], lambda r, mm: '')
 
     # 4. Memory: 6 targets against 60 (the first six cases under ten names each).
     if not a.skip_60:
