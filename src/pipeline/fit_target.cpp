@@ -292,7 +292,18 @@ FitTargetResult fit_target(const FaceTemplate& tmpl, const TargetJob& job, const
     fp.rest_before_dense_warp = params.auto_rest_before_dense_warp;
   }
   result.fit = fit::fit_template(in, fp);
-  result.fitted_landmarks = carry_landmarks(tmpl.landmarks, tmpl.neutral.F, result.fit.V);
+  // The template's landmarks where the fit put them — only those on the target: a landmark whose
+  // triangle the warp carried off it (beyond a crop, over a large hole) would be a guess, not a
+  // point found. Beside an eye or mouth opening the skin follows the warp but stays on the surface.
+  const double landmark_gate = params.fitted_landmark_gate_iod * result.fit.interocular;
+  for (Landmark& l : carry_landmarks(tmpl.landmarks, tmpl.neutral.F, result.fit.V).points) {
+    bool on_surface = true;
+    for (int k = 0; k < 3; ++k) {
+      const double d = result.fit.distance(tmpl.neutral.F(l.triangle, k));
+      on_surface = on_surface && d <= landmark_gate;  // NaN (not skin) fails
+    }
+    if (on_surface) result.fitted_landmarks.points.push_back(std::move(l));
+  }
   for (const auto& s : result.fit.timings) result.seconds.emplace_back(s.stage, s.seconds);
 
   const auto t_transfer = Clock::now();

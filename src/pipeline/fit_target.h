@@ -67,6 +67,9 @@ struct FitTargetParams {
   //! With detected landmarks the slide restores the similarity-placed template's spacing, not
   //! the dense warp's (fit::FitParams::rest_before_dense_warp).
   bool auto_rest_before_dense_warp = true;
+  //! Fitted landmarks (FitTargetResult::fitted_landmarks) farther than this from the target
+  //! surface (in outer inter-ocular distances; any corner of their triangle) are left out.
+  double fitted_landmark_gate_iod = 0.05;
   //! Automatic landmarks (targets without a landmark file, and the template's) come from this.
   detect::LandmarkBackend backend = detect::LandmarkBackend::Dlib;
   TransferParams transfer;
@@ -79,7 +82,8 @@ struct FitTargetResult {
   LandmarkSet landmarks;         //!< the target's, as used by the fit (target frame)
   //! The template's own landmarks (its vertex ids / surface points) where the fit put them:
   //! the best estimate of the target's landmarks (ict-dev, detected landmarks: 1.2 mm mean over
-  //! the 9 named points, against 2.6 mm for the detector's own points). Target frame.
+  //! the 9 named points, against 2.6 mm for the detector's own points). Target frame. Only those
+  //! on the target surface (see FitTargetParams::fitted_landmark_gate_iod).
   LandmarkSet fitted_landmarks;
   std::string landmarks_source;  //!< "auto" or the file
   ExpressionTransfer transfer;   //!< template-frame motion → target-frame motion

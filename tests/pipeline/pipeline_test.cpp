@@ -1,6 +1,7 @@
 #include "core/errors.h"
 #include "core/io/landmark_io.h"
 #include "core/io/mesh_io.h"
+#include "core/landmarks.h"
 #include "pipeline/face_template.h"
 #include "pipeline/fit_target.h"
 #include "test_support.h"
@@ -78,6 +79,54 @@ TEST(FitTargetRealData, ManualLandmarksFitLiesOnTheTargetInTemplateTopology) {
   EXPECT_LT(sum / 6706, 1.2);  // measured 0.85
   EXPECT_LT(r.fit.mean_distance * 10, 0.05);  // skin on the target surface
   EXPECT_NEAR(r.fit.similarity.scale, 1.0, 0.05);  // a new person: head size differs by a few %
+  // Every template landmark lands on this whole target.
+  EXPECT_EQ(r.fitted_landmarks.points.size(), 68u);
+}
+
+TEST(FitTargetRealData, FittedLandmarksBeyondACropAreLeftOut) {
+  // ict-01 cut 1 cm below the mouth: the template's chin and lower jaw points have no target to
+  // land on (they follow the warp) and must not be reported; eyes and nose must.
+  const auto shared = test::shared_dir();
+  if (shared.empty()) return;
+  const FaceTemplate tmpl = load_template((shared / "data/ict-facekit/template").string(), {.load_expressions = false});
+  const std::string cdir = (shared / "bench/ict-dev/ict-01-scan-cm").string();
+  const Mesh gt = read_mesh(cdir + "/gt_neutral.obj");
+  std::ifstream cj(cdir + "/case.json");
+  const auto c = nlohmann::json::parse(cj);
+  const auto ids = c["landmarks68_template_vertices"];
+  Eigen::Matrix3d R;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) R(i, j) = c["similarity"]["rotation"][i][j].get<double>();
+  const Eigen::Vector3d up = R.col(1);  // the template's +Y in the target frame
+  const Eigen::Vector3d mouth = gt.V.row(ids[48].get<int>()).transpose();
+  test::TempDir dir;
+  nlohmann::json lm;
+  for (const char* name : {"right_eye_outer", "right_eye_inner", "left_eye_inner", "left_eye_outer", "nose_tip", "subnasale"}) {
+    const int v = ids[*ibug_index(name)].get<int>();
+    lm["landmarks"][name] = {gt.V(v, 0), gt.V(v, 1), gt.V(v, 2)};
+  }
+  test::write_text(dir.file("upper.json"), lm.dump());
+  const Mesh target = read_mesh(cdir + "/target.obj");
+  std::vector<Eigen::Vector3i> kept;
+  for (int t = 0; t < target.triangle_count(); ++t) {
+    bool above = true;
+    for (int k = 0; k < 3; ++k) above = above && (target.V.row(target.F(t, k)).transpose() - mouth).dot(up) > -1.0;
+    if (above) kept.push_back(target.F.row(t).transpose());
+  }
+  Mesh cropped;
+  cropped.V = target.V;
+  cropped.F.resize(static_cast<Eigen::Index>(kept.size()), 3);
+  for (std::size_t t = 0; t < kept.size(); ++t) cropped.F.row(static_cast<Eigen::Index>(t)) = kept[t].transpose();
+  write_mesh(cropped, dir.file("cropped.obj"));
+  FitTargetParams params;
+  params.output.expressions = false;
+  const FitTargetResult r = fit_target(tmpl, {"cropped", dir.file("cropped.obj"), dir.file("upper.json"), ""}, nullptr, params);
+  EXPECT_EQ(r.fitted_landmarks.find("chin"), nullptr);
+  EXPECT_EQ(r.fitted_landmarks.find("ibug68_07"), nullptr);
+  for (const char* name : {"right_eye_outer", "left_eye_outer", "nose_tip", "subnasale"}) EXPECT_NE(r.fitted_landmarks.find(name), nullptr) << name;
+  // What is reported lies on what is left of the target (above the cut, up to the 0.05 IOD gate).
+  for (const Landmark& l : r.fitted_landmarks.points) EXPECT_GT((l.xyz - mouth).dot(up), -1.0 - 0.05 * r.interocular) << l.name;
+  EXPECT_LT(r.fitted_landmarks.points.size(), 68u);
 }
 
 }  // namespace
