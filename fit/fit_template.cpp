@@ -137,7 +137,9 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
     X += w.displacement(X);
   }
   timer.lap("rbf_landmarks");
-  const Eigen::MatrixX3d landmark_warped = params.rest_before_dense_warp ? X : Eigen::MatrixX3d();
+  // The rest shape (see `rest_before_dense_warp`): taken here, or after the dense warp.
+  Eigen::MatrixX3d rest;
+  if (params.rest_before_dense_warp) rest = X;
 
   // 3. Coarse-to-fine dense RBF: skin samples pulled to their closest target points.
   const int levels = static_cast<int>(params.rbf_levels.size());
@@ -161,7 +163,7 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
   // 4. Projection of skin vertices; the rest of the skin follows harmonically.
   // Folds are judged against, and relaxed towards, the rest shape (see `rest_before_dense_warp`):
   // smooth and fold-free at the scale that matters.
-  const Eigen::MatrixX3d rest = params.rest_before_dense_warp ? landmark_warped : X;
+  if (!params.rest_before_dense_warp) rest = X;
   const Eigen::MatrixX3d reference_normals = face_normals(rest, TF);
   ProjectionParams pp = params.projection;
   pp.max_distance = params.projection_gate_iod * iod;
@@ -221,14 +223,11 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
     r.max_distance = std::max(r.max_distance, d);
   }
   r.mean_distance = skin_ids.empty() ? 0 : sum / skin_ids.size();
+  // Where each template landmark's surface point ended up (a point without one: moved rigidly).
+  const LandmarkSet carried = carry_landmarks(*in.template_landmarks, TF, X);
   for (std::size_t i = 0; i < names.size(); ++i) {
-    const Landmark* s = in.template_landmarks->find(names[i]);
-    // Where the template landmark's vertex (or surface point) ended up.
-    Eigen::Vector3d fitted = S.apply(s->xyz);
-    if (s->triangle >= 0) {
-      fitted = Eigen::Vector3d::Zero();
-      for (int k = 0; k < 3; ++k) fitted += s->barycentric(k) * X.row(TF(s->triangle, k)).transpose();
-    }
+    const Landmark* c = carried.find(names[i]);
+    const Eigen::Vector3d fitted = c ? c->xyz : S.apply(in.template_landmarks->find(names[i])->xyz);
     r.landmark_residuals.emplace_back(names[i], (fitted - b[i]).norm());
   }
   r.V = std::move(X);

@@ -32,8 +32,6 @@ int run_landmarks(const LandmarksOptions& o) {
   std::unique_ptr<detect::DlibFaceModel> model;
   if (*backend == detect::LandmarkBackend::Dlib)
     model = std::make_unique<detect::DlibFaceModel>(o.shape_predictor.empty() ? detect::kDefaultShapePredictor : o.shape_predictor);
-  if (!o.refine.empty() && o.refine != "fit" && o.refine != "none")
-    throw InvalidInputError("--refine " + o.refine + ": use fit or none");
   const bool refine = o.refine == "fit" || (o.refine.empty() && (!o.template_dir.empty() || find_default_template()));
   detect::LandmarkResult r = detect::detect_landmarks_with(*backend, cleaned.mesh.V, cleaned.mesh.F, model.get(), path);
   // Triangle ids refer to the input file's triangles.

@@ -225,12 +225,9 @@ FaceView face_view(const FaceTemplate& tmpl, const FitTargetResult& r) {
   view.direction = -(r.fit.similarity.R * out);
   view.up = r.fit.similarity.R * up;
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  int count = 0;
-  for (const Landmark& l : tmpl.landmarks.points)
-    if (l.triangle >= 0) {
-      for (int k = 0; k < 3; ++k) centre += l.barycentric(k) * r.fit.V.row(tmpl.neutral.F(l.triangle, k)).transpose();
-      ++count;
-    }
+  const LandmarkSet carried = carry_landmarks(tmpl.landmarks, tmpl.neutral.F, r.fit.V);
+  for (const Landmark& l : carried.points) centre += l.xyz;
+  const auto count = static_cast<double>(carried.points.size());
   if (count > 0 && r.interocular > 0) view.center = centre / count, view.radius = 1.05 * r.interocular;
   return view;
 }
