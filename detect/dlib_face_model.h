@@ -1,6 +1,8 @@
 // facexfer — dlib's HOG face detector + 68-point shape predictor on rendered images.
 #pragma once
 
+#include "core/config.h"
+
 #include <Eigen/Core>
 
 #include <cstdint>
@@ -10,8 +12,9 @@
 
 namespace fx::detect {
 
-//! Debian libdlib-data's model (trained on iBUG 300-W, whose licence excludes commercial use).
-inline constexpr const char* kDefaultShapePredictor = "/usr/share/dlib/shape_predictor_68_face_landmarks.dat";
+//! Debian libdlib-data's model by default (the FACEXFER_DLIB_MODEL cache variable). It was
+//! trained on iBUG 300-W, whose licence excludes commercial use.
+inline constexpr const char* kDefaultShapePredictor = config::kDlibShapePredictor;
 
 //! A face found in an image: box (x, y, width, height in pixels), detector confidence (HOG SVM
 //! margin; > 0 is a detection at dlib's default threshold) and the 68 iBUG points (x right, y down).

@@ -4,6 +4,7 @@
 // No iBUG 300-W data is involved, so there is no restriction on commercial use.
 #pragma once
 
+#include "core/config.h"
 #include "detect/face_landmarks.h"
 
 #include <Eigen/Core>
@@ -12,8 +13,9 @@
 
 namespace fx::detect {
 
-//! OpenCV's Haar frontal-face cascade (Debian opencv-data; Intel's BSD-licensed training).
-inline constexpr const char* kDefaultFaceCascade = "/usr/share/opencv4/haarcascades/haarcascade_frontalface_default.xml";
+//! OpenCV's Haar frontal-face cascade (Debian opencv-data; Intel's BSD-licensed training) by
+//! default (the FACEXFER_FACE_CASCADE cache variable).
+inline constexpr const char* kDefaultFaceCascade = config::kFaceCascade;
 
 struct GeometricParams {
   std::string cascade = kDefaultFaceCascade;

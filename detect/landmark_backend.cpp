@@ -7,11 +7,15 @@
 
 namespace fx::detect {
 
-const char* to_string(LandmarkBackend b) { return b == LandmarkBackend::Geometric ? "geometric" : "dlib"; }
+const char* to_string(LandmarkBackend b) {
+  for (const auto& n : kLandmarkBackendNames)
+    if (n.backend == b) return n.name;
+  return "unknown";
+}
 
 std::optional<LandmarkBackend> parse_landmark_backend(const std::string& name) {
-  if (name == "dlib") return LandmarkBackend::Dlib;
-  if (name == "geometric") return LandmarkBackend::Geometric;
+  for (const auto& n : kLandmarkBackendNames)
+    if (name == n.name) return n.backend;
   return std::nullopt;
 }
 

@@ -15,8 +15,16 @@ enum class LandmarkBackend {
   Geometric,  //!< no learned landmark model: 9 named points from the renders' depth
 };
 
+//! The backends' names on the command line and in cache keys.
+struct LandmarkBackendName {
+  const char* name;
+  LandmarkBackend backend;
+};
+inline constexpr LandmarkBackendName kLandmarkBackendNames[] = {{"dlib", LandmarkBackend::Dlib},
+                                                                {"geometric", LandmarkBackend::Geometric}};
+
 const char* to_string(LandmarkBackend b);
-//! "dlib" or "geometric"; nullopt otherwise.
+//! A name of kLandmarkBackendNames; nullopt otherwise.
 std::optional<LandmarkBackend> parse_landmark_backend(const std::string& name);
 
 struct BackendParams {

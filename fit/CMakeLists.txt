@@ -2,5 +2,5 @@
 find_package(Ceres REQUIRED)
 
 add_library(facexfer_fit STATIC refine_similarity.cpp fit_template.cpp)
-target_include_directories(facexfer_fit PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(facexfer_fit PUBLIC facexfer_core PRIVATE Ceres::ceres facexfer_warnings)
+facexfer_module(fit ${PROJECT_SOURCE_DIR})
+target_link_libraries(facexfer_fit PUBLIC facexfer_core PRIVATE Ceres::ceres $<BUILD_INTERFACE:facexfer_warnings>)

@@ -3,5 +3,5 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 add_library(facexfer_render STATIC camera.cpp offscreen_renderer.cpp)
-target_include_directories(facexfer_render PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(facexfer_render PUBLIC facexfer_core PRIVATE PkgConfig::OSMESA facexfer_warnings)
+facexfer_module(render ${PROJECT_SOURCE_DIR})
+target_link_libraries(facexfer_render PUBLIC facexfer_core PRIVATE PkgConfig::OSMESA $<BUILD_INTERFACE:facexfer_warnings>)

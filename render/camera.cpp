@@ -119,4 +119,9 @@ Camera frame_points(const Eigen::MatrixX3d& V, const Eigen::Vector3d& view_direc
   return frame_sphere(b.center(), r, view_direction, up, params);
 }
 
+Camera frame_view(const FaceView& view, const Eigen::MatrixX3d& fallback, const FramingParams& params) {
+  if (view.radius > 0) return frame_sphere(view.center, view.radius, view.direction, view.up, params);
+  return frame_points(fallback, view.direction, view.up, params);
+}
+
 }  // namespace fx::render

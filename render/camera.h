@@ -51,4 +51,16 @@ Camera frame_sphere(const Eigen::Vector3d& center, double radius,
 Camera frame_points(const Eigen::MatrixX3d& V, const Eigen::Vector3d& view_direction,
                     const Eigen::Vector3d& up, const FramingParams& params = {});
 
+//! How to look at a face: from where, which way up, and the sphere around it (radius 0 when
+//! unknown: then whatever points are given are framed instead).
+struct FaceView {
+  Eigen::Vector3d direction = -Eigen::Vector3d::UnitZ();  //!< camera → face
+  Eigen::Vector3d up = Eigen::Vector3d::UnitY();
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  double radius = 0;
+};
+
+//! frame_sphere around the view's sphere when its radius is known, else frame_points(fallback).
+Camera frame_view(const FaceView& view, const Eigen::MatrixX3d& fallback, const FramingParams& params = {});
+
 }  // namespace fx::render

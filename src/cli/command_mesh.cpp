@@ -1,24 +1,16 @@
 // facexfer CLI — `info` and `clean`.
 #include "cli/commands.h"
+#include "cli/environment.h"
 #include "cli/exit_codes.h"
 #include "cli/mesh_summary.h"
 #include "core/clean/clean_mesh.h"
 #include "core/errors.h"
-#include "core/io/data_paths.h"
 #include "core/io/file_bytes.h"
 #include "core/io/mesh_io.h"
 
 #include <iostream>
 
 namespace fx::cli {
-
-std::string mesh_or_default(const std::string& mesh) {
-  if (!mesh.empty()) return mesh;
-  if (auto t = find_default_template()) return (*t / "neutral.obj").string();
-  throw IoError("../shared/data/ict-facekit/template/neutral.obj",
-                "no MESH given and the default ICT-FaceKit template was not found (set "
-                "FACEXFER_DATA or pass a mesh)");
-}
 
 int run_info(const InfoOptions& o) {
   const std::string path = mesh_or_default(o.mesh);

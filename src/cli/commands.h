@@ -1,9 +1,26 @@
-// facexfer CLI — one function per subcommand; main.cpp only parses arguments into these options.
+// facexfer CLI — one function per subcommand; main.cpp only parses arguments into these options
+// (CLI11 checks every choice and range there). Each command resolves paths and the environment,
+// calls one library function and prints.
 #pragma once
 
+#include "core/deform/expression_transfer.h"
+#include "core/deform/project_to_surface.h"
+#include "core/deform/rbf_warp.h"
+#include "detect/landmark_backend.h"
+
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
+
+namespace fx::detect {
+class DlibFaceModel;
+}
+namespace fx::pipeline {
+struct FaceTemplate;
+struct OutputParams;
+struct TargetParams;
+}  // namespace fx::pipeline
 
 namespace fx::cli {
 
@@ -23,34 +40,23 @@ struct CleanOptions {
   bool quiet = false;
 };
 
+enum class Refine { Default, Fit, None };  //!< Default: Fit when a template is given or found
+
 struct LandmarksOptions {
   std::string mesh;
   std::string out;
   std::string overlay;
   std::string depth_png;
   std::string reference;
-  std::string backend = "dlib";
+  detect::LandmarkBackend backend = detect::LandmarkBackend::Dlib;
   std::string shape_predictor;
-  //! "fit": fit the template and write its landmarks where the fit put them; "none": the
-  //! detector's points; empty: "fit" when a template is given or found, else "none".
-  std::string refine;
+  Refine refine = Refine::Default;
   std::string template_dir;
   std::string cache_dir;
   bool no_cache = false;
   bool no_clean = false;
   bool quiet = false;
 };
-
-int run_info(const InfoOptions& o);
-int run_clean(const CleanOptions& o);
-int run_landmarks(const LandmarksOptions& o);
-
-//! MESH, or the default template's neutral when MESH is empty (IoError when not found).
-std::string mesh_or_default(const std::string& mesh);
-
-}  // namespace fx::cli
-
-namespace fx::cli {
 
 //! What fit and batch write per target (see pipeline::OutputParams).
 struct OutputOptions {
@@ -62,77 +68,74 @@ struct OutputOptions {
   double fps = 30;
   bool frames = false;
   bool no_preview = false;
-  std::string transfer = "similarity";
+  TransferMode transfer = TransferMode::Similarity;
 };
 
+//! Fit and output options shared by fit, batch and compare. Unset optionals keep the library's
+//! defaults (which differ between given and detected landmarks).
 struct FitOptions {
   std::string template_dir;
   std::string target;
   std::string out;
   std::string target_landmarks;
   std::string template_landmarks;
-  std::string projection = "closest";
-  std::vector<int> rbf_levels{-1};  //!< -1: the library default
-  int icp_rounds = -1;
-  double landmark_regularization = -1;
-  std::string landmark_kernel;
+  ProjectionMode projection = ProjectionMode::ClosestPoint;
+  std::optional<std::vector<int>> rbf_levels;
+  std::optional<int> icp_rounds;
+  std::optional<double> landmark_regularization;
+  std::optional<RbfKernel> landmark_kernel;
   bool no_brows = false;
   bool no_slide = false;
   bool no_relax = false;
   bool no_smooth = false;
   bool quiet = false;
   OutputOptions output;
-  std::string cache_dir;  //!< empty: pipeline::default_cache_dir()
+  std::string cache_dir;  //!< empty: cache_dir_or_default
   bool no_cache = false;
-  std::string backend = "dlib";  //!< automatic landmarks: dlib or geometric
+  detect::LandmarkBackend backend = detect::LandmarkBackend::Dlib;
 };
-
-int run_fit(const FitOptions& o);
 
 struct BatchOptions {
   FitOptions fit;  //!< template, fit and output options (target/out/landmarks unused)
   std::string targets;
   std::string out;
   int threads = 1;
-  std::string shard;
+  std::string shard;  //!< "K/N", checked by main.cpp
   bool no_resume = false;
 };
-
-int run_batch(const BatchOptions& o);
 
 struct CompareOptions {
   FitOptions fit;
   std::string target, manual;  //!< one target
   std::string targets;         //!< or a CSV list mesh,manual[,name]
   std::string out;
-  std::string units;           //!< mm, cm or m: also report mm
+  double mm_per_unit = 0;      //!< from --units mm|cm|m: also report mm
 };
 
+struct ReportOptions {
+  std::string out;
+  bool quiet = false;
+};
+
+int run_info(const InfoOptions& o);
+int run_clean(const CleanOptions& o);
+int run_landmarks(const LandmarksOptions& o);
+int run_fit(const FitOptions& o);
+int run_batch(const BatchOptions& o);
 int run_compare(const CompareOptions& o);
+int run_report(const ReportOptions& o);
 
-}  // namespace fx::cli
+// Shared by the commands that fit.
 
-namespace fx::pipeline {
-struct FitTargetParams;
-struct FaceTemplate;
-}  // namespace fx::pipeline
-namespace fx::detect {
-class DlibFaceModel;
-}
-
-namespace fx::cli {
-
-//! Pipeline parameters from fit's options (InvalidInputError on a bad value).
-pipeline::FitTargetParams fit_params(const FitOptions& o);
-//! Loads the template (or the default) and, with a model, detects its landmarks once.
-//! `o.template_dir`/`o.template_landmarks`; the detected template landmarks are cached on disk
-//! unless `o.no_cache`.
+//! The pipeline's parameters from the fit options.
+pipeline::TargetParams target_params(const FitOptions& o);
+pipeline::OutputParams output_params(const FitOptions& o);
+//! The dlib model when `backend` needs it and `needed` (some target has no landmark file).
+std::unique_ptr<detect::DlibFaceModel> load_model_if_needed(detect::LandmarkBackend backend, bool needed,
+                                                            const std::string& shape_predictor = "");
+//! Loads the template (--template or the default) and, when `detect_landmarks`, its automatic
+//! landmarks (cached on disk unless `o.no_cache`).
 pipeline::FaceTemplate prepare_template(const FitOptions& o, bool expressions, const detect::DlibFaceModel* model,
                                         bool detect_landmarks);
-//! The dlib model when `o.backend` needs it and `needed` (some target has no landmark file).
-std::unique_ptr<detect::DlibFaceModel> load_model_if_needed(const FitOptions& o, bool needed);
-
-//! --template DIR, or the default ICT-FaceKit template (IoError when not found).
-std::string template_or_default(const std::string& dir);
 
 }  // namespace fx::cli

@@ -1,42 +1,68 @@
-// facexfer — command-line entry point: parse, run one library call, map errors to exit codes.
-#include "cli/exit_codes.h"
+// facexfer — command-line entry point: parse, run one command, map errors to exit codes.
 #include "cli/commands.h"
+#include "cli/exit_codes.h"
+#include "core/config.h"
 #include "core/errors.h"
 
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <iostream>
+#include <map>
 
 namespace {
 
-// Options shared by fit, batch and compare: how the fit runs and what it writes.
-void add_fit_options(CLI::App* cmd, fx::cli::FitOptions& fit) {
+using fx::detect::LandmarkBackend;
+
+CLI::Option* add_backend(CLI::App* cmd, LandmarkBackend& backend) {
+  std::map<std::string, LandmarkBackend> backends;
+  for (const auto& n : fx::detect::kLandmarkBackendNames) backends.emplace(n.name, n.backend);
+  return cmd
+      ->add_option("--backend", backend,
+                   "Automatic landmarks: dlib (68 points, default) or geometric (9 points, no learned landmark model)")
+      ->transform(CLI::CheckedTransformer(backends))
+      ->default_str("dlib");
+}
+
+// K/N with 1 <= K <= N.
+const CLI::Validator kShard(
+    [](std::string& s) {
+      int k = 0, n = 0;
+      char slash = 0, extra = 0;
+      if (std::sscanf(s.c_str(), "%d%c%d%c", &k, &slash, &n, &extra) != 3 || slash != '/' || n < 1 || k < 1 || k > n)
+        return std::string("use K/N with 1 <= K <= N, e.g. 2/8");
+      return std::string();
+    },
+    "K/N");
+
+// How the fit runs: options of fit, batch and compare.
+void add_fit_stage_options(CLI::App* cmd, fx::cli::FitOptions& fit) {
   cmd->add_option("--template", fit.template_dir, "Template folder (neutral.obj, expressions/; default: ICT-FaceKit)");
   cmd->add_option("--template-landmarks", fit.template_landmarks, "Template landmarks (vertex ids, JSON or .pp)");
-  cmd->add_option("--projection", fit.projection, "closest (surface point) or vertex (seed paper)")->capture_default_str();
-  cmd->add_option("--rbf-levels", fit.rbf_levels, "Dense RBF centres per level (0 for none; default 100,300,1000, or 100,300 with detected landmarks)")->delimiter(',');
-  cmd->add_option("--icp-rounds", fit.icp_rounds, "Dense ICP rounds refining the similarity");
-  cmd->add_option("--landmark-regularization", fit.landmark_regularization, "Landmark RBF regularisation (inter-ocular distances)");
-  cmd->add_option("--landmark-kernel", fit.landmark_kernel, "Landmark RBF kernel: linear or gaussian");
+  cmd->add_option("--projection", fit.projection, "closest (surface point) or vertex (seed paper)")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, fx::ProjectionMode>{
+          {"closest", fx::ProjectionMode::ClosestPoint}, {"vertex", fx::ProjectionMode::NearestVertex}}))
+      ->default_str("closest");
+  cmd->add_option_function<std::vector<int>>(
+         "--rbf-levels", [&fit](const std::vector<int>& v) { fit.rbf_levels = v; },
+         "Dense RBF centres per level (0 for none; default 100,300,1000, or 100,300 with detected landmarks)")
+      ->delimiter(',');
+  cmd->add_option_function<int>("--icp-rounds", [&fit](int n) { fit.icp_rounds = n; }, "Dense ICP rounds refining the similarity (at most)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option_function<double>(
+         "--landmark-regularization", [&fit](double r) { fit.landmark_regularization = r; },
+         "Landmark RBF regularisation (inter-ocular distances; switches the landmark RBF on for detected landmarks)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option_function<fx::RbfKernel>(
+         "--landmark-kernel", [&fit](fx::RbfKernel k) { fit.landmark_kernel = k; },
+         "Landmark RBF kernel: linear or gaussian (switches the landmark RBF on for detected landmarks)")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, fx::RbfKernel>{{"linear", fx::RbfKernel::Linear}, {"gaussian", fx::RbfKernel::Gaussian}}));
   cmd->add_flag("--no-brows", fit.no_brows, "Leave the brow landmarks (iBUG 17-26) out of the fit");
   cmd->add_flag("--no-slide", fit.no_slide, "Skip sliding the projected skin along the target (even spacing)");
   cmd->add_flag("--no-relax", fit.no_relax, "Skip fold relaxation");
   cmd->add_flag("--no-smooth", fit.no_smooth, "Skip bilateral-normal smoothing");
-  fx::cli::OutputOptions& out = fit.output;
-  cmd->add_flag("--no-expressions", out.no_expressions, "Fit the neutral only (no expressions, no .glb morph targets)");
-  cmd->add_flag("--ply", out.ply, "Also write neutral.ply and expressions/<name>.ply");
-  cmd->add_flag("--no-glb", out.no_glb, "Do not write <target>.glb");
-  cmd->add_option("--transfer", out.transfer, "Expression transfer: similarity (global) or local (per-vertex frames)")
-      ->capture_default_str();
-  cmd->add_option("--animation", out.animation, "Weights CSV (frame,name,weight) animated in the .glb");
-  cmd->add_option("--sweep", out.sweep_frames, "Animate each expression 0->1->0 over N frames (no CSV)");
-  cmd->add_option("--fps", out.fps, "Animation frames per second")->capture_default_str();
-  cmd->add_flag("--frames", out.frames, "Also write frames/frame_NNNNN.obj for every animation frame");
-  cmd->add_flag("--no-previews", out.no_preview, "Do not render preview.png");
-  cmd->add_option("--backend", fit.backend,
-                  "Automatic landmarks: dlib (68 points, default) or geometric (9 points, no learned landmark model)")
-      ->capture_default_str();
+  add_backend(cmd, fit.backend);
   cmd->add_option("--cache-dir", fit.cache_dir,
                   "Where the template's detected landmarks are kept between runs (default: $FACEXFER_CACHE, "
                   "$XDG_CACHE_HOME/facexfer or ~/.cache/facexfer)");
@@ -44,52 +70,81 @@ void add_fit_options(CLI::App* cmd, fx::cli::FitOptions& fit) {
   cmd->add_flag("-q,--quiet", fit.quiet, "Print nothing on success");
 }
 
+// What the fit writes.
+void add_output_options(CLI::App* cmd, fx::cli::OutputOptions& out) {
+  cmd->add_flag("--no-expressions", out.no_expressions, "Fit the neutral only (no expressions, no .glb morph targets)");
+  cmd->add_flag("--ply", out.ply, "Also write neutral.ply and expressions/<name>.ply");
+  cmd->add_flag("--no-glb", out.no_glb, "Do not write <target>.glb");
+  cmd->add_option("--transfer", out.transfer, "Expression transfer: similarity (global) or local (per-vertex frames)")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, fx::TransferMode>{
+          {"similarity", fx::TransferMode::Similarity}, {"local", fx::TransferMode::LocalFrames}}))
+      ->default_str("similarity");
+  cmd->add_option("--animation", out.animation, "Weights CSV (frame,name,weight) animated in the .glb");
+  cmd->add_option("--sweep", out.sweep_frames, "Animate each expression 0->1->0 over N frames (no CSV; N >= 2)")
+      ->check(CLI::Range(2, 100000));
+  cmd->add_option("--fps", out.fps, "Animation frames per second")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_flag("--frames", out.frames, "Also write frames/frame_NNNNN.obj for every animation frame");
+  cmd->add_flag("--no-previews", out.no_preview, "Do not render preview.png");
+}
+
+void add_fit_options(CLI::App* cmd, fx::cli::FitOptions& fit) {
+  add_fit_stage_options(cmd, fit);
+  add_output_options(cmd, fit.output);
+}
+
+int run_command(CLI::App& app, const std::map<CLI::App*, std::function<int()>>& commands) {
+  for (const auto& [cmd, run] : commands)
+    if (*cmd) return run();
+  return fx::cli::kUsage;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"facexfer — retarget facial expressions between face meshes of any topology"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "facexfer 0.1.0");
+  app.set_version_flag("--version", std::string("facexfer ") + fx::config::kVersion);
+  std::map<CLI::App*, std::function<int()>> commands;
 
   fx::cli::InfoOptions info;
-  auto* info_cmd = app.add_subcommand(
-      "info", "Counts, bounding box, components and what cleaning would remove from MESH");
+  auto* info_cmd = app.add_subcommand("info", "Counts, bounding box, components and what cleaning would remove from MESH");
   info_cmd->add_option("MESH", info.mesh, "OBJ or PLY file (default: the ICT-FaceKit neutral)");
   info_cmd->add_flag("--json", info.json, "Print JSON instead of text");
   info_cmd->add_flag("--allow-nonfinite", info.allow_non_finite,
                      "Accept NaN/Inf coordinates (their faces are dropped) instead of rejecting");
+  commands[info_cmd] = [&] { return fx::cli::run_info(info); };
 
   fx::cli::CleanOptions clean;
-  auto* clean_cmd = app.add_subcommand(
-      "clean", "Weld, drop degenerate faces and inner pieces; write the surface to fit");
+  auto* clean_cmd = app.add_subcommand("clean", "Weld, drop degenerate faces and inner pieces; write the surface to fit");
   clean_cmd->add_option("MESH", clean.mesh, "OBJ or PLY file (default: the ICT-FaceKit neutral)");
   clean_cmd->add_option("-o,--out", clean.out, "Output mesh (.obj or .ply)")->required();
   clean_cmd->add_option("--report", clean.report, "Also write the cleaning report as JSON");
   clean_cmd->add_flag("--no-weld", clean.no_weld, "Do not merge coincident vertices");
   clean_cmd->add_flag("--keep-pieces", clean.keep_pieces, "Do not remove inner/dangling pieces");
-  clean_cmd->add_flag("--allow-nonfinite", clean.allow_non_finite,
-                      "Accept NaN/Inf coordinates (their faces are dropped)");
+  clean_cmd->add_flag("--allow-nonfinite", clean.allow_non_finite, "Accept NaN/Inf coordinates (their faces are dropped)");
   clean_cmd->add_flag("-q,--quiet", clean.quiet, "Print nothing on success");
+  commands[clean_cmd] = [&] { return fx::cli::run_clean(clean); };
 
   fx::cli::LandmarksOptions lm;
-  auto* lm_cmd = app.add_subcommand(
-      "landmarks", "Find 3D facial landmarks automatically (render, detect, back-project, fuse)");
+  auto* lm_cmd = app.add_subcommand("landmarks", "Find 3D facial landmarks automatically (render, detect, back-project, fuse)");
   lm_cmd->add_option("MESH", lm.mesh, "OBJ or PLY file (default: the ICT-FaceKit neutral)");
   lm_cmd->add_option("-o,--out", lm.out, "Landmarks JSON to write")->required();
   lm_cmd->add_option("--overlay", lm.overlay, "Also write the frontal render with the points (PNG)");
   lm_cmd->add_option("--depth-png", lm.depth_png, "Also write the frontal depth image (PNG)");
   lm_cmd->add_option("--reference", lm.reference, "Landmarks to draw in red on the overlay (JSON, .pp, vertex ids)");
-  lm_cmd->add_option("--backend", lm.backend, "Landmark backend: dlib (68 points, default) or geometric (9 points, no learned landmark model)")->capture_default_str();
+  add_backend(lm_cmd, lm.backend);
   lm_cmd->add_option("--shape-predictor", lm.shape_predictor, "dlib 68-point model (.dat)");
   lm_cmd->add_option("--refine", lm.refine,
                      "fit: fit the template and write its own landmarks where the fit put them (default when a "
                      "template is found; more accurate); none: the detector's points")
-      ->check(CLI::IsMember({"fit", "none"}));
+      ->transform(CLI::CheckedTransformer(std::map<std::string, fx::cli::Refine>{{"fit", fx::cli::Refine::Fit},
+                                                                                {"none", fx::cli::Refine::None}}));
   lm_cmd->add_option("--template", lm.template_dir, "Template folder for --refine fit (default: ICT-FaceKit)");
   lm_cmd->add_option("--cache-dir", lm.cache_dir, "Where the template's detected landmarks are kept between runs");
   lm_cmd->add_flag("--no-cache", lm.no_cache, "Detect the template's landmarks again and keep nothing");
-  lm_cmd->add_flag("--no-clean", lm.no_clean, "Render the mesh as it is (keep inner pieces)");
+  lm_cmd->add_flag("--no-clean", lm.no_clean, "Detect on the mesh as it is (keep inner pieces)");
   lm_cmd->add_flag("-q,--quiet", lm.quiet, "Print nothing on success");
+  commands[lm_cmd] = [&] { return fx::cli::run_landmarks(lm); };
 
   fx::cli::FitOptions fit;
   auto* fit_cmd = app.add_subcommand("fit", "Fit the template onto one target: template topology on the target's surface");
@@ -97,16 +152,17 @@ int main(int argc, char** argv) {
   fit_cmd->add_option("--out", fit.out, "Output folder (replaced if it holds an earlier output)")->required();
   fit_cmd->add_option("--target-landmarks", fit.target_landmarks, "Target landmarks (JSON or .pp); default: detect");
   add_fit_options(fit_cmd, fit);
+  commands[fit_cmd] = [&] { return fx::cli::run_fit(fit); };
 
   fx::cli::BatchOptions batch;
-  auto* batch_cmd = app.add_subcommand(
-      "batch", "Fit and transfer every target of a folder or CSV list; resumable, in parallel, shardable");
+  auto* batch_cmd = app.add_subcommand("batch", "Fit and transfer every target of a folder or CSV list; resumable, in parallel, shardable");
   batch_cmd->add_option("--targets", batch.targets, "Folder of OBJ/PLY targets, or CSV: mesh[,landmarks[,name]]")->required();
   batch_cmd->add_option("--out", batch.out, "Output folder: OUT/<name>/..., OUT/summary.json, OUT/summary.csv")->required();
-  batch_cmd->add_option("-j,--jobs", batch.threads, "Targets processed in parallel")->capture_default_str();
-  batch_cmd->add_option("--shard", batch.shard, "K/N: process only shard K of N (stable split by target name)");
+  batch_cmd->add_option("-j,--jobs", batch.threads, "Targets processed in parallel")->capture_default_str()->check(CLI::Range(1, 1024));
+  batch_cmd->add_option("--shard", batch.shard, "K/N: process only shard K of N (stable split by target name)")->check(kShard);
   batch_cmd->add_flag("--no-resume", batch.no_resume, "Redo targets whose output is already complete");
   add_fit_options(batch_cmd, batch.fit);
+  commands[batch_cmd] = [&] { return fx::cli::run_batch(batch); };
 
   fx::cli::CompareOptions compare;
   auto* compare_cmd = app.add_subcommand(
@@ -115,8 +171,17 @@ int main(int argc, char** argv) {
   compare_cmd->add_option("--manual", compare.manual, "Manual landmarks of the target (JSON or MeshLab .pp)");
   compare_cmd->add_option("--targets", compare.targets, "Or a CSV list: mesh,manual_landmarks[,name]");
   compare_cmd->add_option("--out", compare.out, "Output folder: auto/, manual/, compare.json (per target)")->required();
-  compare_cmd->add_option("--units", compare.units, "Target units (mm, cm, m): also report millimetres");
+  compare_cmd->add_option("--units", compare.mm_per_unit, "Target units (mm, cm, m): also report millimetres")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, double>{{"mm", 1.0}, {"cm", 10.0}, {"m", 1000.0}}));
   add_fit_options(compare_cmd, compare.fit);
+  commands[compare_cmd] = [&] { return fx::cli::run_compare(compare); };
+
+  fx::cli::ReportOptions report;
+  auto* report_cmd = app.add_subcommand(
+      "report", "Merge the shard summaries in OUT (batch --shard K/N) into OUT/summary.json, summary.csv and report.html");
+  report_cmd->add_option("OUT", report.out, "Batch output folder the shards wrote into")->required();
+  report_cmd->add_flag("-q,--quiet", report.quiet, "Print nothing on success");
+  commands[report_cmd] = [&] { return fx::cli::run_report(report); };
 
   try {
     app.parse(argc, argv);
@@ -126,12 +191,7 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*info_cmd) return fx::cli::run_info(info);
-    if (*clean_cmd) return fx::cli::run_clean(clean);
-    if (*lm_cmd) return fx::cli::run_landmarks(lm);
-    if (*fit_cmd) return fx::cli::run_fit(fit);
-    if (*batch_cmd) return fx::cli::run_batch(batch);
-    if (*compare_cmd) return fx::cli::run_compare(compare);
+    return run_command(app, commands);
   } catch (const fx::ParseError& e) {
     std::cerr << "facexfer: error: " << e.what() << "\n";
     return fx::cli::kInvalidInput;
@@ -151,5 +211,4 @@ int main(int argc, char** argv) {
     std::cerr << "facexfer: internal error: " << e.what() << "\n";
     return fx::cli::kInternalError;
   }
-  return fx::cli::kUsage;
 }

@@ -8,7 +8,6 @@ add_library(facexfer_core STATIC
   io/obj_io.cpp
   io/ply_io.cpp
   io/mesh_io.cpp
-  io/data_paths.cpp
   io/landmark_io.cpp
   io/gltf_io.cpp
   io/csv_rows.cpp
@@ -35,8 +34,10 @@ add_library(facexfer_core STATIC
   deform/bilateral_smoothing.cpp
   deform/expression_transfer.cpp
 )
-target_include_directories(facexfer_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
+facexfer_module(core ${PROJECT_SOURCE_DIR}/src)
+# The generated core/config.h (version, system data paths).
+target_include_directories(facexfer_core PUBLIC $<BUILD_INTERFACE:${FACEXFER_GENERATED_INCLUDE}>)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(TinyGLTF REQUIRED)
-target_link_libraries(facexfer_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json nanoflann::nanoflann TinyGLTF::TinyGLTF facexfer_warnings)
+target_link_libraries(facexfer_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json nanoflann::nanoflann TinyGLTF::TinyGLTF $<BUILD_INTERFACE:facexfer_warnings>)

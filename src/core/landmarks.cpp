@@ -23,6 +23,19 @@ std::optional<int> ibug_index(const std::string& name) {
   return std::nullopt;
 }
 
+bool is_named_landmark(const std::string& name) { return name.rfind("ibug68_", 0) != 0; }
+
+double mean_named_confidence(const LandmarkSet& set) {
+  double sum = 0;
+  int n = 0;
+  for (const Landmark& l : set.points)
+    if (l.confidence >= 0 && is_named_landmark(l.name)) sum += l.confidence, ++n;
+  if (n == 0)
+    for (const Landmark& l : set.points)
+      if (l.confidence >= 0) sum += l.confidence, ++n;
+  return n ? sum / n : -1;
+}
+
 const Landmark* LandmarkSet::find(const std::string& name) const {
   for (const auto& p : points)
     if (p.name == name) return &p;

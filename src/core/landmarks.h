@@ -24,6 +24,9 @@ inline constexpr SemanticLandmark kSemanticLandmarks[] = {
 std::string ibug_name(int k);
 //! iBUG index of a name (semantic or "ibug68_NN"), or nullopt.
 std::optional<int> ibug_index(const std::string& name);
+//! A name other than the numbered "ibug68_NN" ones: the 9 semantic points, or a name a user
+//! gave (what overlays label and summaries average over).
+bool is_named_landmark(const std::string& name);
 
 struct Landmark {
   std::string name;
@@ -37,6 +40,10 @@ struct LandmarkSet {
   std::vector<Landmark> points;
   const Landmark* find(const std::string& name) const;
 };
+
+//! Mean confidence over the named points (is_named_landmark) whose confidence is known; over all
+//! points with a known confidence when no named one has it; -1 when none has.
+double mean_named_confidence(const LandmarkSet& set);
 
 //! Surface points of one mesh (triangle + barycentric) at the same barycentric coordinates on
 //! another embedding `V` of the same triangles `F` — e.g. the template's landmarks on the fitted

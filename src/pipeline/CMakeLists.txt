@@ -1,7 +1,9 @@
-# facexfer_pipeline: template loading and the per-target pipeline over core, detect and fit.
+# facexfer_pipeline: template loading, one target's compute and write, batch, comparison,
+# landmarks, shard merge and the report page, over core, detect, preview and fit.
 find_package(nlohmann_json 3 REQUIRED)
-add_library(facexfer_pipeline STATIC face_template.cpp fit_target.cpp batch.cpp compare.cpp batch_report.cpp viewer_page.cpp)
 find_package(Threads REQUIRED)
-target_include_directories(facexfer_pipeline PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR})
-target_link_libraries(facexfer_pipeline PUBLIC facexfer_core facexfer_fit facexfer_detect
-                      PRIVATE nlohmann_json::nlohmann_json Threads::Threads facexfer_warnings)
+add_library(facexfer_pipeline STATIC face_template.cpp target.cpp target_outputs.cpp target_landmarks.cpp batch.cpp
+            compare.cpp batch_report.cpp viewer_page.cpp)
+facexfer_module(pipeline ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(facexfer_pipeline PUBLIC facexfer_core facexfer_fit facexfer_detect facexfer_preview
+                      PRIVATE nlohmann_json::nlohmann_json Threads::Threads $<BUILD_INTERFACE:facexfer_warnings>)

@@ -1,6 +1,7 @@
 #include "pipeline/batch.h"
 
 #include "core/errors.h"
+#include "core/hash.h"
 #include "core/io/csv_rows.h"
 #include "core/io/file_bytes.h"
 #include "core/io/mesh_io.h"
@@ -10,11 +11,11 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <mutex>
 #include <new>
+#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -27,6 +28,9 @@ namespace fx::pipeline {
 namespace fs = std::filesystem;
 
 namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // Names from file stems; a stem shared by several files gets its extension appended.
 void name_targets(std::vector<BatchTarget>& targets) {
@@ -71,18 +75,7 @@ std::vector<BatchTarget> read_target_csv(const std::string& path) {
   return out;
 }
 
-double mean_named_confidence(const LandmarkSet& set) {
-  double sum = 0;
-  int n = 0;
-  for (const Landmark& l : set.points)
-    if (l.confidence >= 0 && !ibug_index(l.name).has_value()) sum += l.confidence, ++n;
-  if (n == 0)
-    for (const Landmark& l : set.points)
-      if (l.confidence >= 0) sum += l.confidence, ++n;
-  return n ? sum / n : -1;
-}
-
-TargetOutcome outcome_of(const BatchTarget& t, const FitTargetResult& r, int skin_count) {
+TargetOutcome outcome_of(const BatchTarget& t, const TargetResult& r) {
   TargetOutcome o;
   o.target = t;
   o.status = r.review_flags.empty() ? TargetStatus::Done : TargetStatus::Flagged;
@@ -93,8 +86,7 @@ TargetOutcome outcome_of(const BatchTarget& t, const FitTargetResult& r, int ski
   o.surface_distance_mean_iod = r.fit.mean_distance / iod;
   o.landmark_residual_median_iod = r.landmark_residual_median_iod;
   o.folded_triangles = r.fit.folded_after;
-  o.snapped_fraction = skin_count ? static_cast<double>(r.fit.snapped) / skin_count : 0;
-  o.seconds = r.seconds.empty() ? 0 : r.seconds.back().second;
+  o.snapped_fraction = r.snapped_fraction;
   return o;
 }
 
@@ -122,6 +114,69 @@ TargetOutcome outcome_from_report(const BatchTarget& t, const fs::path& dir, int
   return o;
 }
 
+TargetOutcome process_target(const FaceTemplate& tmpl, const BatchTarget& t, const detect::DlibFaceModel* model,
+                             const fs::path& dir, const BatchParams& params, int skin_count) {
+  if (params.resume && is_target_output(dir.string())) return outcome_from_report(t, dir, skin_count);
+  const auto start = Clock::now();
+  TargetOutcome o;
+  try {
+    check_output_folder(dir.string());  // a foreign folder is refused before the work
+    TargetResult r = compute_target(tmpl, {t.name, t.mesh, t.landmarks}, model, params.target);
+    write_target(tmpl, r, dir.string(), params.output);
+    o = outcome_of(t, r);
+  } catch (const std::bad_alloc&) {
+    o.target = t, o.status = TargetStatus::Failed, o.reason = "out of memory";
+  } catch (const std::exception& e) {
+    o.target = t, o.status = TargetStatus::Failed, o.reason = e.what();
+  }
+  o.seconds = since(start);
+  return o;
+}
+
+TargetStatus status_named(const std::string& s, const std::string& path) {
+  for (TargetStatus t : {TargetStatus::Done, TargetStatus::Flagged, TargetStatus::Skipped, TargetStatus::Failed})
+    if (s == to_string(t)) return t;
+  throw ParseError(path, "unknown target status '" + s + "'", std::nullopt, std::nullopt);
+}
+
+std::string summary_csv(const BatchResult& result) {
+  std::ostringstream csv;
+  csv << "name,status,reason,mesh,landmarks_source,landmark_confidence,surface_distance_mean_iod,"
+         "landmark_residual_median_iod,folded_triangles,snapped_fraction,seconds\n";
+  for (const TargetOutcome& o : result.outcomes)
+    csv << csv_quoted(o.target.name) << ',' << to_string(o.status) << ',' << csv_quoted(o.reason) << ','
+        << csv_quoted(o.target.mesh) << ',' << o.landmarks_source << ',' << o.landmark_confidence << ','
+        << o.surface_distance_mean_iod << ',' << o.landmark_residual_median_iod << ',' << o.folded_triangles << ','
+        << o.snapped_fraction << ',' << o.seconds << '\n';
+  return csv.str();
+}
+
+nlohmann::json summary_json(const BatchResult& result) {
+  using nlohmann::json;
+  json rows = json::array();
+  for (const TargetOutcome& o : result.outcomes)
+    rows.push_back({{"name", o.target.name},
+                    {"index", o.target.index},
+                    {"mesh", o.target.mesh},
+                    {"status", to_string(o.status)},
+                    {"reason", o.reason},
+                    {"landmarks_source", o.landmarks_source},
+                    {"landmark_confidence", o.landmark_confidence},
+                    {"surface_distance_mean_iod", o.surface_distance_mean_iod},
+                    {"landmark_residual_median_iod", o.landmark_residual_median_iod},
+                    {"folded_triangles", o.folded_triangles},
+                    {"snapped_fraction", o.snapped_fraction},
+                    {"seconds", o.seconds}});
+  return {{"targets", result.outcomes.size()},
+          {"done", result.count(TargetStatus::Done)},
+          {"flagged", result.count(TargetStatus::Flagged)},
+          {"skipped", result.count(TargetStatus::Skipped)},
+          {"failed", result.count(TargetStatus::Failed)},
+          {"seconds", result.seconds},
+          {"shard", {{"index", result.shard.index}, {"count", result.shard.count}}},
+          {"rows", rows}};
+}
+
 }  // namespace
 
 std::vector<BatchTarget> list_targets(const std::string& folder_or_csv) {
@@ -141,14 +196,27 @@ std::vector<BatchTarget> list_targets(const std::string& folder_or_csv) {
     if (out.empty()) throw InvalidInputError(folder_or_csv + ": the target list is empty");
   }
   name_targets(out);
+  for (std::size_t i = 0; i < out.size(); ++i) out[i].index = static_cast<int>(i);
   return out;
 }
 
-bool in_shard(const std::string& name, int index, int count) {
-  if (count <= 1) return true;
-  std::uint64_t h = 1469598103934665603ull;  // FNV-1a, 64 bit
-  for (unsigned char c : name) h = (h ^ c) * 1099511628211ull;
-  return static_cast<int>(h % static_cast<std::uint64_t>(count)) == index - 1;
+bool in_shard(const std::string& name, const Shard& shard) {
+  if (shard.count <= 1) return true;
+  const std::uint64_t h = Fnv1a().add(name).value();
+  return static_cast<int>(h % static_cast<std::uint64_t>(shard.count)) == shard.index - 1;
+}
+
+std::vector<BatchTarget> shard_targets(std::vector<BatchTarget> targets, const Shard& shard) {
+  std::erase_if(targets, [&](const BatchTarget& t) { return !in_shard(t.name, shard); });
+  return targets;
+}
+
+std::string summary_stem(const Shard& s) {
+  return s.count > 1 ? "summary-shard-" + std::to_string(s.index) + "-of-" + std::to_string(s.count) : "summary";
+}
+
+std::string report_stem(const Shard& s) {
+  return s.count > 1 ? "report-shard-" + std::to_string(s.index) + "-of-" + std::to_string(s.count) : "report";
 }
 
 const char* to_string(TargetStatus s) {
@@ -166,8 +234,9 @@ int BatchResult::count(TargetStatus s) const {
 }
 
 BatchResult run_batch(const FaceTemplate& tmpl, const std::vector<BatchTarget>& targets,
-                      const detect::DlibFaceModel* model, const std::string& out_dir, const BatchParams& params) {
-  const auto start = std::chrono::steady_clock::now();
+                      const detect::DlibFaceModel* model, const std::string& out_dir, const BatchParams& params,
+                      BatchFiles* files) {
+  const auto start = Clock::now();
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) throw IoError(out_dir, "cannot create the output folder: " + ec.message());
@@ -175,31 +244,15 @@ BatchResult run_batch(const FaceTemplate& tmpl, const std::vector<BatchTarget>& 
   const int skin_count = static_cast<int>(std::count(tmpl.skin.begin(), tmpl.skin.end(), 1));
 
   BatchResult result;
+  result.shard = params.shard;
   result.outcomes.resize(targets.size());
   std::atomic<std::size_t> next{0};
   std::mutex report_mutex;
   BatchProgress progress;
   progress.remaining = static_cast<int>(targets.size());
-
   auto work = [&] {
     for (std::size_t i = next++; i < targets.size(); i = next++) {
-      const BatchTarget& t = targets[i];
-      const fs::path dir = fs::path(out_dir) / t.name;
-      TargetOutcome o;
-      const auto t0 = std::chrono::steady_clock::now();
-      if (params.resume && is_target_output(dir.string())) {
-        o = outcome_from_report(t, dir, skin_count);
-      } else {
-        try {
-          const TargetJob job{t.name, t.mesh, t.landmarks, dir.string()};
-          o = outcome_of(t, fit_target(tmpl, job, model, params.fit), skin_count);
-        } catch (const std::bad_alloc&) {
-          o.target = t, o.status = TargetStatus::Failed, o.reason = "out of memory";
-        } catch (const std::exception& e) {
-          o.target = t, o.status = TargetStatus::Failed, o.reason = e.what();
-        }
-        o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      }
+      const TargetOutcome o = process_target(tmpl, targets[i], model, fs::path(out_dir) / targets[i].name, params, skin_count);
 #ifdef __GLIBC__
       // Hand the target's freed memory back: without this glibc keeps the per-thread arenas'
       // high-water marks and a long batch creeps upwards.
@@ -211,7 +264,7 @@ BatchResult run_batch(const FaceTemplate& tmpl, const std::vector<BatchTarget>& 
       if (o.status == TargetStatus::Failed) ++progress.failed;
       else if (o.status == TargetStatus::Skipped) ++progress.skipped;
       else ++progress.done;
-      progress.elapsed_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      progress.elapsed_seconds = since(start);
       if (params.progress) params.progress(progress, o);
     }
   };
@@ -220,47 +273,86 @@ BatchResult run_batch(const FaceTemplate& tmpl, const std::vector<BatchTarget>& 
   for (int k = 1; k < threads; ++k) pool.emplace_back(work);
   work();
   for (std::thread& th : pool) th.join();
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.seconds = since(start);
+  const BatchFiles written = write_batch_files(result, out_dir, params.report);
+  if (files) *files = written;
   return result;
 }
 
-void write_batch_summary(const BatchResult& result, const std::string& out_dir, const std::string& stem) {
-  using nlohmann::json;
-  json rows = json::array();
-  std::ostringstream csv;
-  csv << "name,status,reason,mesh,landmarks_source,landmark_confidence,surface_distance_mean_iod,"
-         "landmark_residual_median_iod,folded_triangles,snapped_fraction,seconds\n";
-  auto quoted = [](std::string s) {
-    std::string q = "\"";
-    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
-    return q + "\"";
-  };
-  for (const TargetOutcome& o : result.outcomes) {
-    rows.push_back({{"name", o.target.name},
-                    {"mesh", o.target.mesh},
-                    {"status", to_string(o.status)},
-                    {"reason", o.reason},
-                    {"landmarks_source", o.landmarks_source},
-                    {"landmark_confidence", o.landmark_confidence},
-                    {"surface_distance_mean_iod", o.surface_distance_mean_iod},
-                    {"landmark_residual_median_iod", o.landmark_residual_median_iod},
-                    {"folded_triangles", o.folded_triangles},
-                    {"snapped_fraction", o.snapped_fraction},
-                    {"seconds", o.seconds}});
-    csv << quoted(o.target.name) << ',' << to_string(o.status) << ',' << quoted(o.reason) << ',' << quoted(o.target.mesh)
-        << ',' << o.landmarks_source << ',' << o.landmark_confidence << ',' << o.surface_distance_mean_iod << ','
-        << o.landmark_residual_median_iod << ',' << o.folded_triangles << ',' << o.snapped_fraction << ',' << o.seconds
-        << '\n';
+BatchFiles write_batch_files(const BatchResult& result, const std::string& out_dir, const ReportParams& report) {
+  BatchFiles f;
+  const std::string stem = summary_stem(result.shard);
+  f.summary_json = (fs::path(out_dir) / (stem + ".json")).string();
+  f.summary_csv = (fs::path(out_dir) / (stem + ".csv")).string();
+  write_file_atomic(f.summary_json, summary_json(result).dump(1) + "\n");
+  write_file_atomic(f.summary_csv, summary_csv(result));
+  const std::string report_name = report_stem(result.shard);
+  f.report = write_batch_report(result, out_dir, report, report_name);
+  f.report_html = (fs::path(out_dir) / (report_name + ".html")).string();
+  return f;
+}
+
+BatchResult read_batch_summary(const std::string& path) {
+  BatchResult r;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(read_file_bytes(path));
+    r.seconds = j.at("seconds").get<double>();
+    if (j.contains("shard")) r.shard = {j["shard"].at("index").get<int>(), j["shard"].at("count").get<int>()};
+    for (const auto& row : j.at("rows")) {
+      TargetOutcome o;
+      o.target.name = row.at("name").get<std::string>();
+      o.target.index = row.value("index", static_cast<int>(r.outcomes.size()));
+      o.target.mesh = row.at("mesh").get<std::string>();
+      o.status = status_named(row.at("status").get<std::string>(), path);
+      o.reason = row.at("reason").get<std::string>();
+      o.landmarks_source = row.at("landmarks_source").get<std::string>();
+      o.landmark_confidence = row.at("landmark_confidence").get<double>();
+      o.surface_distance_mean_iod = row.at("surface_distance_mean_iod").get<double>();
+      o.landmark_residual_median_iod = row.at("landmark_residual_median_iod").get<double>();
+      o.folded_triangles = row.at("folded_triangles").get<int>();
+      o.snapped_fraction = row.at("snapped_fraction").get<double>();
+      o.seconds = row.at("seconds").get<double>();
+      r.outcomes.push_back(std::move(o));
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw ParseError(path, std::string("not a facexfer batch summary: ") + e.what(), std::nullopt, std::nullopt);
   }
-  const json summary = {{"targets", result.outcomes.size()},
-                        {"done", result.count(TargetStatus::Done)},
-                        {"flagged", result.count(TargetStatus::Flagged)},
-                        {"skipped", result.count(TargetStatus::Skipped)},
-                        {"failed", result.count(TargetStatus::Failed)},
-                        {"seconds", result.seconds},
-                        {"rows", rows}};
-  write_file_atomic((fs::path(out_dir) / (stem + ".json")).string(), summary.dump(1) + "\n");
-  write_file_atomic((fs::path(out_dir) / (stem + ".csv")).string(), csv.str());
+  return r;
+}
+
+BatchResult merge_shards(const std::string& out_dir, const ReportParams& report, BatchFiles* files) {
+  static const std::regex shard_file(R"(summary-shard-(\d+)-of-(\d+)\.json)");
+  std::map<int, std::string> parts;  // shard index → its summary
+  int count = 0;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(out_dir, ec)) {
+    std::smatch m;
+    const std::string file = e.path().filename().string();
+    if (!std::regex_match(file, m, shard_file)) continue;
+    const int k = std::stoi(m[1]), n = std::stoi(m[2]);
+    if (count != 0 && n != count)
+      throw InvalidInputError(out_dir + ": shard summaries of different splits (of " + std::to_string(count) + " and of " +
+                              std::to_string(n) + "); remove the stale ones");
+    count = n;
+    parts[k] = e.path().string();
+  }
+  if (ec) throw IoError(out_dir, "cannot list the folder: " + ec.message());
+  if (parts.empty()) throw InvalidInputError(out_dir + ": no shard summaries (summary-shard-K-of-N.json) to merge");
+  for (int k = 1; k <= count; ++k)
+    if (!parts.count(k))
+      throw InvalidInputError(out_dir + ": shard " + std::to_string(k) + " of " + std::to_string(count) +
+                              " has no summary (not run, or not finished)");
+  BatchResult merged;
+  for (const auto& [k, path] : parts) {
+    BatchResult part = read_batch_summary(path);
+    merged.seconds += part.seconds;
+    for (TargetOutcome& o : part.outcomes) merged.outcomes.push_back(std::move(o));
+  }
+  std::stable_sort(merged.outcomes.begin(), merged.outcomes.end(),
+                   [](const TargetOutcome& a, const TargetOutcome& b) { return a.target.index < b.target.index; });
+  const BatchFiles written = write_batch_files(merged, out_dir, report);
+  if (files) *files = written;
+  return merged;
 }
 
 }  // namespace fx::pipeline

@@ -1,5 +1,7 @@
 #include "pipeline/batch_report.h"
 
+#include "pipeline/batch.h"
+
 #include "core/errors.h"
 #include "core/io/file_bytes.h"
 

@@ -1,16 +1,18 @@
 // facexfer — one page for the person who runs a batch: report.html and a 3D viewer.
 #pragma once
 
-#include "pipeline/batch.h"
+#include "core/config.h"
 
 #include <string>
 
 namespace fx::pipeline {
 
+struct BatchResult;
+
 struct ReportParams {
-  //! Debian's libjs-three: three.min.js and the classic-script GLTFLoader/OrbitControls are
+  //! Debian's libjs-three by default (FACEXFER_THREE_JS_DIR): three.min.js and the classic-script GLTFLoader/OrbitControls are
   //! copied from here next to the report, so the pages need no network.
-  std::string three_js_dir = "/usr/share/javascript/three";
+  std::string three_js_dir = config::kThreeJsDir;
 };
 
 struct ReportResult {

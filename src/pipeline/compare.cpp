@@ -1,17 +1,19 @@
 #include "pipeline/compare.h"
 
-#include "core/clean/clean_mesh.h"
+#include "core/errors.h"
+#include "core/io/csv_rows.h"
 #include "core/io/file_bytes.h"
-#include "detect/overlay.h"
-#include "render/offscreen_renderer.h"
+#include "preview/comparison.h"
 
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <filesystem>
+#include <sstream>
 
 namespace fx::pipeline {
 
-FitComparison compare_fits(const FaceTemplate& tmpl, const FitTargetResult& automatic, const FitTargetResult& manual) {
+FitComparison compare_fits(const FaceTemplate& tmpl, const TargetResult& automatic, const TargetResult& manual) {
   FitComparison c;
   const Landmark* ro = manual.landmarks.find("right_eye_outer");
   const Landmark* lo = manual.landmarks.find("left_eye_outer");
@@ -50,20 +52,9 @@ FitComparison compare_fits(const FaceTemplate& tmpl, const FitTargetResult& auto
   return c;
 }
 
-void write_comparison_png(const FaceTemplate& tmpl, const Mesh& target, const FitTargetResult& automatic,
-                          const FitTargetResult& manual, const FitComparison& c, const std::string& path,
-                          double mm_per_unit) {
-  const FaceView view = face_view(tmpl, manual);
-  const CleanResult cleaned = clean_mesh(target, {}, path);
-  render::FramingParams framing;
-  framing.width = framing.height = 768;
-  framing.fill = 0.95;
-  const render::Camera camera = view.radius > 0
-                                    ? render::frame_sphere(view.center, view.radius, view.direction, view.up, framing)
-                                    : render::frame_points(cleaned.mesh.V, view.direction, view.up, framing);
-  const render::OffscreenRenderer renderer(cleaned.mesh.V, cleaned.mesh.F);
-  const render::Render image = renderer.render(camera);
-  std::vector<detect::OverlayPoint> points;
+void write_comparison_png(const FaceTemplate& tmpl, const TargetResult& automatic, const TargetResult& manual,
+                          const FitComparison& c, const std::string& path, double mm_per_unit) {
+  std::vector<preview::LandmarkPair> pairs;
   for (const LandmarkDifference& d : c.landmarks) {
     const Landmark* a = automatic.landmarks.find(d.name);
     const Landmark* m = manual.landmarks.find(d.name);
@@ -71,11 +62,9 @@ void write_comparison_png(const FaceTemplate& tmpl, const Mesh& target, const Fi
     char text[96];
     if (mm_per_unit > 0) std::snprintf(text, sizeof text, "%s %.1f mm", d.name.c_str(), d.distance * mm_per_unit);
     else std::snprintf(text, sizeof text, "%s %.1f%%", d.name.c_str(), d.percent_iod);
-    const bool named = d.name.rfind("ibug68_", 0) != 0;
-    points.push_back({camera.project(m->xyz).head<2>(), "", {255, 60, 60}});
-    points.push_back({camera.project(a->xyz).head<2>(), named ? text : "", {255, 220, 0}});
+    pairs.push_back({is_named_landmark(d.name) ? text : "", a->xyz, m->xyz});
   }
-  detect::write_overlay_png(image, points, path);
+  preview::write_landmark_pairs_png(manual.cleaned.mesh.V, manual.cleaned.mesh.F, face_view(tmpl, manual), pairs, path);
 }
 
 void write_comparison(const FitComparison& c, const std::string& path, double mm_per_unit) {
@@ -105,6 +94,53 @@ void write_comparison(const FitComparison& c, const std::string& path, double mm
               {"expressions", c.expressions}};
   if (mm_per_unit > 0) out["mm_per_unit"] = mm_per_unit;
   write_file_atomic(path, out.dump(1) + "\n");
+}
+
+FitComparison compare_target(const FaceTemplate& tmpl, const BatchTarget& t, const detect::DlibFaceModel* model,
+                             const std::string& out_dir, const CompareParams& params) {
+  if (t.landmarks.empty()) throw InvalidInputError(t.mesh + ": no manual landmark file given");
+  const std::filesystem::path dir(out_dir);
+  TargetResult automatic = compute_target(tmpl, {t.name, t.mesh, ""}, model, params.target);
+  write_target(tmpl, automatic, (dir / "auto").string(), params.output);
+  TargetResult manual = compute_target(tmpl, {t.name, t.mesh, t.landmarks}, nullptr, params.target);
+  write_target(tmpl, manual, (dir / "manual").string(), params.output);
+  const FitComparison c = compare_fits(tmpl, automatic, manual);
+  write_comparison(c, (dir / "compare.json").string(), params.mm_per_unit);
+  if (params.output.preview) write_comparison_png(tmpl, automatic, manual, c, (dir / "compare.png").string(), params.mm_per_unit);
+  return c;
+}
+
+std::vector<CompareRow> compare_batch(const FaceTemplate& tmpl, const std::vector<BatchTarget>& targets,
+                                      const detect::DlibFaceModel* model, const std::string& out_dir,
+                                      const CompareParams& params) {
+  const double mm = params.mm_per_unit;
+  const double scale = mm > 0 ? mm : 1;
+  std::ostringstream csv;
+  csv << "name,status,reason,landmark_mean,landmark_mean_percent_iod,neutral_mean,neutral_max,expressions_mean,"
+         "expressions_max,units\n";
+  std::vector<CompareRow> rows;
+  for (const BatchTarget& t : targets) {
+    CompareRow row{t};
+    try {
+      row.comparison = compare_target(tmpl, t, model, (std::filesystem::path(out_dir) / t.name).string(), params);
+    } catch (const std::exception& e) {
+      row.failed = true;
+      row.reason = e.what();
+    }
+    const FitComparison& c = row.comparison;
+    csv << csv_quoted(t.name) << ',' << (row.failed ? "failed" : "done") << ',' << csv_quoted(row.reason) << ',';
+    if (!row.failed)
+      csv << c.landmark_mean * scale << ',' << (c.interocular > 0 ? 100 * c.landmark_mean / c.interocular : 0.0) << ','
+          << c.neutral_mean * scale << ',' << c.neutral_max * scale << ',' << c.expressions_mean * scale << ','
+          << c.expressions_max * scale;
+    else
+      csv << ",,,,,";
+    csv << ',' << (mm > 0 ? "mm" : "units") << '\n';
+    rows.push_back(std::move(row));
+  }
+  std::filesystem::create_directories(out_dir);
+  write_file_atomic((std::filesystem::path(out_dir) / "compare.csv").string(), csv.str());
+  return rows;
 }
 
 }  // namespace fx::pipeline

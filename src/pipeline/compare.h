@@ -1,7 +1,9 @@
 // facexfer — automatic against manual landmarks: how far apart, and what it costs downstream.
 #pragma once
 
-#include "pipeline/fit_target.h"
+#include "pipeline/batch.h"
+#include "pipeline/target.h"
+#include "pipeline/target_outputs.h"
 
 #include <string>
 #include <vector>
@@ -12,7 +14,7 @@ struct LandmarkDifference {
   std::string name;
   double distance = 0;     //!< target units
   double percent_iod = 0;  //!< % of the outer inter-ocular distance
-  //! The automatic fit's refined point (FitTargetResult::fitted_landmarks) to the manual one,
+  //! The automatic fit's refined point (TargetResult::fitted_landmarks) to the manual one,
   //! target units; −1 when the template has no such landmark.
   double fitted_distance = -1;
 };
@@ -29,15 +31,40 @@ struct FitComparison {
 
 //! Compares the fit with automatic landmarks against the fit with manual ones (same target and
 //! template; expressions transferred by each fit's own transfer).
-FitComparison compare_fits(const FaceTemplate& tmpl, const FitTargetResult& automatic, const FitTargetResult& manual);
+FitComparison compare_fits(const FaceTemplate& tmpl, const TargetResult& automatic, const TargetResult& manual);
 
-//! A picture of both landmark sets on one render of the cleaned `target` (automatic yellow,
-//! manual red, each pair joined, labelled with its distance), written atomically as PNG.
-void write_comparison_png(const FaceTemplate& tmpl, const Mesh& target, const FitTargetResult& automatic,
-                          const FitTargetResult& manual, const FitComparison& c, const std::string& path,
-                          double mm_per_unit = 0);
+//! A picture of both landmark sets on one render of the cleaned target (automatic yellow,
+//! labelled with its distance; manual red), written atomically as PNG.
+void write_comparison_png(const FaceTemplate& tmpl, const TargetResult& automatic, const TargetResult& manual,
+                          const FitComparison& c, const std::string& path, double mm_per_unit = 0);
 
-//! `dir/compare.json`: the comparison, with distances also in mm when `mm_per_unit` > 0.
+//! The comparison as JSON (compare.json), with distances also in mm when `mm_per_unit` > 0.
 void write_comparison(const FitComparison& c, const std::string& path, double mm_per_unit = 0);
+
+struct CompareParams {
+  TargetParams target;
+  OutputParams output;    //!< of both fits' folders; `output.preview` also draws compare.png
+  double mm_per_unit = 0;  //!< > 0: distances also in millimetres
+};
+
+//! Fits `t` twice — automatic landmarks into `out_dir/auto/`, `t.landmarks` (the manual ones)
+//! into `out_dir/manual/` — and writes `out_dir/compare.json` (and compare.png). Throws
+//! InvalidInputError when `t` has no manual landmark file, and what the fits throw.
+FitComparison compare_target(const FaceTemplate& tmpl, const BatchTarget& t, const detect::DlibFaceModel* model,
+                             const std::string& out_dir, const CompareParams& params = {});
+
+struct CompareRow {
+  BatchTarget target;
+  bool failed = false;
+  std::string reason;  //!< why it failed
+  FitComparison comparison;
+};
+
+//! compare_target for every target into `out_dir/<name>/`; a target that fails is recorded with
+//! its reason and the rest go on. Writes `out_dir/compare.csv` (one row per target, in mm when
+//! known). Throws IoError when `out_dir` cannot be written.
+std::vector<CompareRow> compare_batch(const FaceTemplate& tmpl, const std::vector<BatchTarget>& targets,
+                                      const detect::DlibFaceModel* model, const std::string& out_dir,
+                                      const CompareParams& params = {});
 
 }  // namespace fx::pipeline

@@ -6,6 +6,7 @@
 #include "core/io/mesh_io.h"
 #include "detect/face_landmarks.h"
 
+#include "core/hash.h"
 #include "core/io/file_bytes.h"
 
 #include <nlohmann/json.hpp>
@@ -13,7 +14,6 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <optional>
 
@@ -76,20 +76,15 @@ FaceTemplate load_template(const std::string& dir, const TemplateParams& params)
 
 namespace {
 
-// FNV-1a over the template's geometry (positions to the bit, faces) and the skin mask.
+// A hash of the template's geometry (positions to the bit, faces) and skin mask.
 std::string template_key(const FaceTemplate& tmpl, detect::LandmarkBackend backend) {
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&](const void* data, std::size_t size) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < size; ++i) h = (h ^ p[i]) * 1099511628211ull;
-  };
-  const std::string version = kTemplateLandmarksVersion;
-  mix(version.data(), version.size());
-  const std::string name = detect::to_string(backend);
-  mix(name.data(), name.size());
-  mix(tmpl.neutral.V.data(), sizeof(double) * tmpl.neutral.V.size());
-  mix(tmpl.neutral.F.data(), sizeof(int) * tmpl.neutral.F.size());
-  mix(tmpl.skin.data(), tmpl.skin.size());
+  const std::uint64_t h = Fnv1a()
+                              .add(kTemplateLandmarksVersion)
+                              .add(detect::to_string(backend))
+                              .add(tmpl.neutral.V.data(), sizeof(double) * tmpl.neutral.V.size())
+                              .add(tmpl.neutral.F.data(), sizeof(int) * tmpl.neutral.F.size())
+                              .add(tmpl.skin.data(), tmpl.skin.size())
+                              .value();
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
   return hex;
@@ -134,13 +129,6 @@ void write_cached(const fs::path& file, const LandmarkSet& set) {
 }
 
 }  // namespace
-
-std::string default_cache_dir() {
-  if (const char* c = std::getenv("FACEXFER_CACHE"); c && *c) return c;
-  if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return (fs::path(x) / "facexfer").string();
-  if (const char* home = std::getenv("HOME"); home && *home) return (fs::path(home) / ".cache" / "facexfer").string();
-  return {};
-}
 
 bool detect_template_landmarks(FaceTemplate& tmpl, detect::LandmarkBackend backend, const detect::DlibFaceModel* model,
                                const std::string& cache_dir) {

@@ -44,16 +44,12 @@ namespace fx::pipeline {
 //! Bump when the detector's results change, so cached template landmarks are recomputed.
 inline constexpr const char* kTemplateLandmarksVersion = "facexfer-template-landmarks-1";
 
-//! Fills `tmpl.auto_landmarks` by running the automatic detector on the template's skin. With a
-//! `cache_dir`, the result is kept there (`template-<hash>.json`, keyed by the neutral's bytes,
+//! Fills `tmpl.auto_landmarks` by running the automatic detector on the template's skin (`model`
+//! is needed for dlib). With a `cache_dir`, the result is kept there (`template-<hash>.json`, keyed by the neutral's bytes,
 //! the skin, the backend and kTemplateLandmarksVersion) and read back on the next run instead of detecting
 //! again (2–3 s saved per run). Returns true when it came from the cache. A cache that cannot be
 //! written is not an error (the result is simply not kept).
 bool detect_template_landmarks(FaceTemplate& tmpl, detect::LandmarkBackend backend, const detect::DlibFaceModel* model,
                                const std::string& cache_dir = "");
-
-//! The default cache folder: $FACEXFER_CACHE, else $XDG_CACHE_HOME/facexfer, else
-//! $HOME/.cache/facexfer; empty when none can be determined.
-std::string default_cache_dir();
 
 }  // namespace fx::pipeline

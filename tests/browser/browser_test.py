@@ -19,6 +19,7 @@ CHROMIUM_FLAGS = ['--headless', '--no-sandbox', '--disable-gpu', '--use-angle=sw
                   '--proxy-server=127.0.0.1:9', '--window-size=1000,700', '--virtual-time-budget=30000',
                   '--enable-logging=stderr', '--v=0']
 BACKGROUND = np.array([0x30, 0x30, 0x30])
+SKIPPED = 77  # ctest's SKIP_RETURN_CODE for this test
 
 
 def chromium(extra, url, profile):
@@ -41,7 +42,7 @@ def main():
         missing = 'chromium' if shutil.which('chromium') is None else shared
         if os.environ.get('CI'):
             print('FAIL: %s missing (install with scripts/setup-debian.sh)' % missing); return 1
-        print('skipped: %s missing' % missing); return 0
+        print('skipped: %s missing' % missing); return SKIPPED
     case = os.path.join(shared, 'bench', 'ict-dev', 'ict-04-coarse-zup')
     with tempfile.TemporaryDirectory() as tmp:
         with open(os.path.join(tmp, 'broken.obj'), 'w') as f:
@@ -50,9 +51,10 @@ def main():
             f.write('mesh,landmarks,name\n%s,%s,coarse\nbroken.obj,,broken\n' % (
                 os.path.join(case, 'target.obj'), os.path.join(case, 'manual_landmarks.pp')))
         out = os.path.join(tmp, 'out')
+        env = dict(os.environ, FACEXFER_DATA=os.path.join(shared, 'data'))  # the template, wherever the build is
         r = subprocess.run([binary, 'batch', '--targets', os.path.join(tmp, 'list.csv'), '--out', out, '--sweep', '8', '-q',
                             '--cache-dir', os.path.join(tmp, 'cache')],
-                           capture_output=True, text=True)
+                           capture_output=True, text=True, env=env)
         check(r.returncode == 6, 'batch exits 6 with one broken target (got %d: %s)' % (r.returncode, r.stderr.strip()))
         for f in ('report.html', 'viewer.html', 'three/three.min.js', 'coarse/coarse.glb', 'coarse/preview.png'):
             check(os.path.exists(os.path.join(out, f)), f + ' written')

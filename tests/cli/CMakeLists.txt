@@ -1,5 +1,6 @@
 find_package(nlohmann_json 3 REQUIRED)
 facexfer_add_test(cli_tests LABELS "cli;io" SOURCES cli_test.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE FACEXFER_BINARY="$<TARGET_FILE:facexfer>"
-                                            FACEXFER_TEST_CACHE="${CMAKE_CURRENT_BINARY_DIR}/template-cache")
+                                            FACEXFER_TEST_CACHE="${CMAKE_CURRENT_BINARY_DIR}/template-cache"
+                                            FACEXFER_TEST_DATA="${FACEXFER_SHARED_DIR}/data")
 add_dependencies(cli_tests facexfer)

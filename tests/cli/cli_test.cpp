@@ -28,10 +28,16 @@ struct CommandResult {
   std::string out;  // stdout and stderr
 };
 
-// Every run shares one template-landmark cache inside the build tree (not the user's ~/.cache).
+// Every run shares one template-landmark cache inside the build tree (not the user's ~/.cache)
+// and finds the default template in the data folder CMake was given, wherever the build is.
+void set_test_environment() {
+  ::setenv("FACEXFER_CACHE", FACEXFER_TEST_CACHE, 1);
+  ::setenv("FACEXFER_DATA", FACEXFER_TEST_DATA, 1);
+}
+
 CommandResult run(const std::string& args) {
-  const std::string cmd = "FACEXFER_CACHE='" + std::string(FACEXFER_TEST_CACHE) + "' " + std::string(FACEXFER_BINARY) + " " +
-                          args + " 2>&1";
+  set_test_environment();
+  const std::string cmd = std::string(FACEXFER_BINARY) + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];
@@ -126,8 +132,7 @@ TEST(Cli, LandmarksOnAFacelessMeshSayNoFaceAndWriteNothing) {
 }
 
 TEST(Cli, FitRejectsABrokenTargetAndWritesNothing) {
-  const auto shared = test::shared_dir();
-  if (shared.empty()) return;
+  FX_REQUIRE_SHARED(shared);
   test::TempDir dir;
   test::write_text(dir.file("broken.ply"), "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n");
   const CommandResult r = run("fit --target " + dir.file("broken.ply") + " --out " + dir.file("out") + " --target-landmarks " +
@@ -156,11 +161,11 @@ std::vector<std::string> entries(const fs::path& dir) {
 }
 
 TEST(Cli, BatchKilledMidwayResumesAndLeavesNoHalfWrittenOutput) {
-  const auto shared = test::shared_dir();
-  if (shared.empty()) return;
+  FX_REQUIRE_SHARED(shared);
   test::TempDir dir;
   const std::string list = coarse_list(shared, dir, 4);
   const fs::path out = dir.path() / "out";
+  set_test_environment();
   const pid_t child = ::fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
@@ -168,14 +173,23 @@ TEST(Cli, BatchKilledMidwayResumesAndLeavesNoHalfWrittenOutput) {
             static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  // Kill -9 as soon as the first target is complete (the second is then being written).
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(180);
-  while (!fs::exists(out / "head0" / "report.json") && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  ::kill(child, SIGKILL);
+  // Kill -9 as soon as the first target is complete (the second is then being written). A child
+  // that ends by itself first (an error, or a machine fast enough to finish) ends the wait.
   int status = 0;
-  ::waitpid(child, &status, 0);
-  ASSERT_TRUE(WIFSIGNALED(status));
+  bool exited = false;
+  while (!fs::exists(out / "head0" / "report.json"))
+    if (::waitpid(child, &status, WNOHANG) == child) {
+      exited = true;
+      break;
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  if (!exited) {
+    ::kill(child, SIGKILL);
+    ::waitpid(child, &status, 0);
+  }
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the batch ended by itself before it could be killed (exit "
+                                   << (WIFEXITED(status) ? WEXITSTATUS(status) : -1) << ")";
   for (const std::string& e : entries(out))
     if (e[0] != '.') {
       EXPECT_TRUE(fs::exists(out / e / "report.json")) << e << " is visible but incomplete";
@@ -196,8 +210,7 @@ TEST(Cli, BatchKilledMidwayResumesAndLeavesNoHalfWrittenOutput) {
 }
 
 TEST(Cli, BatchShardsSplitTheListAndBrokenTargetsGiveExitCode6) {
-  const auto shared = test::shared_dir();
-  if (shared.empty()) return;
+  FX_REQUIRE_SHARED(shared);
   test::TempDir dir;
   test::write_text(dir.file("broken.obj"), "v 1 2\n");
   const std::string list = coarse_list(shared, dir, 3, "broken.obj,,broken\n");
@@ -224,8 +237,7 @@ TEST(Cli, BatchShardsSplitTheListAndBrokenTargetsGiveExitCode6) {
 }
 
 TEST(Cli, FitRefusesToReplaceAFolderThatIsNotItsOutput) {
-  const auto shared = test::shared_dir();
-  if (shared.empty()) return;
+  FX_REQUIRE_SHARED(shared);
   test::TempDir dir;
   fs::create_directories(dir.path() / "photos");
   test::write_text(dir.file("photos/cat.jpg"), "meow");
@@ -239,8 +251,7 @@ TEST(Cli, FitRefusesToReplaceAFolderThatIsNotItsOutput) {
 }
 
 TEST(Cli, InfoOnDefaultTemplate) {
-  const auto shared = test::shared_dir();
-  if (shared.empty()) return;
+  FX_REQUIRE_SHARED(shared);
   const CommandResult r = run("info");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("vertices 26719"), std::string::npos) << r.out;
@@ -250,8 +261,7 @@ TEST(Cli, InfoOnDefaultTemplate) {
 TEST(Cli, FitWithDetectedLandmarksLandsNearTheGroundTruth) {
   // The whole unattended path on a real case: landmarks detected on target and template, the
   // similarity refined by ICP to convergence, the slide towards the similarity-placed template.
-  const auto shared = test::shared_dir();
-  if (shared.empty()) return;
+  FX_REQUIRE_SHARED(shared);
   test::TempDir dir;
   const fs::path c = shared / "bench/ict-dev/ict-01-scan-cm";
   const CommandResult r = run("fit --target " + (c / "target.obj").string() + " --out " + dir.file("out") +
@@ -269,8 +279,7 @@ TEST(Cli, FitWithDetectedLandmarksLandsNearTheGroundTruth) {
 TEST(Cli, LandmarksRefinedByTheFitLieNearTheGroundTruth) {
   // By default `landmarks` fits the template with the detected points and writes the template's
   // own 68 landmarks where the fit put them; --refine none writes the detector's points.
-  const auto shared = test::shared_dir();
-  if (shared.empty()) return;
+  FX_REQUIRE_SHARED(shared);
   test::TempDir dir;
   const fs::path c = shared / "bench/ict-dev/ict-01-scan-cm";
   const CommandResult fitted = run("landmarks " + (c / "target.obj").string() + " -o " + dir.file("fit.json") + " -q");

@@ -171,8 +171,7 @@ void expect_exact_skin(const std::string& path, int skin_vertices, int skin_tria
 }
 
 TEST(CleanRealData, Ict02PiecesKeepsExactlyTheSkin) {
-  const auto shared = test::shared_dir();
-  if (shared.empty()) return;
+  FX_REQUIRE_SHARED(shared);
   const std::string path = (shared / "bench/ict-dev/ict-02-pieces-mm/target.ply").string();
   // The same file unwelded: its largest vertex component is the skin, ground truth for this test.
   const Mesh raw = read_mesh(path);
@@ -188,16 +187,14 @@ TEST(CleanRealData, Ict02PiecesKeepsExactlyTheSkin) {
 }
 
 TEST(CleanRealData, Ict05SoupWeldsToExactlyTheSkin) {
-  const auto shared = test::shared_dir();
-  if (shared.empty()) return;
+  FX_REQUIRE_SHARED(shared);
   const std::string path = (shared / "bench/ict-dev/ict-05-soup/target.obj").string();
   // 43,160 welded vertices of which 12,657 are inner pieces; 84,896 triangles, 24,152 inner.
   expect_exact_skin(path, 43160 - 12657, 84896 - 24152);
 }
 
 TEST(CleanRealData, IctTemplateSkinIsVertices0To14061) {
-  const auto shared = test::shared_dir();
-  if (shared.empty()) return;
+  FX_REQUIRE_SHARED(shared);
   const Mesh t = read_mesh((shared / "data/ict-facekit/template/neutral.obj").string());
   const CleanResult c = clean_mesh(t, {.weld = false});
   ASSERT_EQ(c.mesh.vertex_count(), 14062);

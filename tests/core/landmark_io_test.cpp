@@ -82,8 +82,7 @@ TEST(CarryLandmarks, SurfacePointsFollowTheMeshAndOthersAreLeftOut) {
 }
 
 TEST(LandmarkRealData, PickedPointsAndIctVertexIndices) {
-  const auto shared = test::shared_dir();
-  if (shared.empty()) return;
+  FX_REQUIRE_SHARED(shared);
   const LandmarkSet pp = read_landmarks((shared / "bench/ict-dev/ict-01-scan-cm/manual_landmarks.pp").string());
   ASSERT_EQ(pp.points.size(), 9u);
   EXPECT_NEAR(pp.find("nose_tip")->xyz.z(), 13.46636, 1e-9);

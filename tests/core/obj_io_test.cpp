@@ -197,8 +197,7 @@ TEST(ObjWrite, UnwritableFolderIsIoErrorAndWritesNothing) {
 }
 
 TEST(ObjRealData, IctTemplateReadsExactlyAndRoundTrips) {
-  const auto shared = test::shared_dir();
-  if (shared.empty()) return;
+  FX_REQUIRE_SHARED(shared);
   const std::string path = (shared / "data/ict-facekit/template/neutral.obj").string();
   const Mesh m = read_obj(path);
   EXPECT_EQ(m.vertex_count(), 26719);

@@ -210,8 +210,7 @@ TEST(MeshIo, SniffsPlyMagicWhateverTheExtension) {
 }
 
 TEST(PlyRealData, BinaryTargetsRead) {
-  const auto shared = test::shared_dir();
-  if (shared.empty()) return;
+  FX_REQUIRE_SHARED(shared);
   const Mesh m = read_ply((shared / "bench/ict-dev/ict-02-pieces-mm/target.ply").string());
   EXPECT_EQ(m.vertex_count(), 33767);
   EXPECT_EQ(m.triangle_count(), 66180);

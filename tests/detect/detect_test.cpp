@@ -43,7 +43,7 @@ struct Skin {
 const Skin* ict_skin() {
   static const Skin* skin = [] () -> const Skin* {
     const auto shared = test::shared_dir();
-    if (shared.empty()) return nullptr;
+    if (shared.empty()) return nullptr;  // the tests say why (FX_REQUIRE_SHARED)
     const Mesh t = read_mesh((shared / "data/ict-facekit/template/neutral.obj").string());
     const LandmarkSet lm = read_vertex_landmarks((shared / "data/ict-facekit/FaceXModel/vertex_indices.json").string(), t);
     auto* s = new Skin{clean_mesh(t, {.weld = false}).mesh, Eigen::MatrixX3d(68, 3)};
@@ -62,8 +62,9 @@ double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 class OrientationRecovery : public ::testing::TestWithParam<std::tuple<const char*, Eigen::Vector3d, double>> {};
 
 TEST_P(OrientationRecovery, FrameAndNoseTip) {
+  FX_REQUIRE_SHARED(shared);
   const Skin* skin = ict_skin();
-  if (!skin) return;
+  ASSERT_NE(skin, nullptr);
   const auto [name, axis, degrees] = GetParam();
   const Eigen::Matrix3d R = Eigen::AngleAxisd(degrees * std::numbers::pi / 180, axis.normalized()).toRotationMatrix();
   const double scale = 0.01;  // cm -> m
@@ -88,8 +89,9 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& param_info) { return std::string(std::get<0>(param_info.param)); });
 
 TEST(FaceLandmarks, PointsLieOnTheSurfaceWithConfidence) {
+  FX_REQUIRE_SHARED(shared);
   const Skin* skin = ict_skin();
-  if (!skin) return;
+  ASSERT_NE(skin, nullptr);
   const LandmarkResult r = detect_landmarks(skin->mesh.V, skin->mesh.F, model());
   for (const Landmark& l : r.landmarks.points) {
     ASSERT_GE(l.triangle, 0) << l.name;
@@ -114,8 +116,9 @@ TEST(FaceLandmarks, PointsLieOnTheSurfaceWithConfidence) {
 // mesh itself (its triangle and barycentric weights), and the named points stay within 6 mm of the
 // template's own landmarks, as the direct detection does.
 TEST(FaceLandmarks, DenseMeshIsDetectedOnAStandInAndMappedBackOntoTheMesh) {
+  FX_REQUIRE_SHARED(shared);
   const Skin* skin = ict_skin();
-  if (!skin) return;
+  ASSERT_NE(skin, nullptr);
   ASSERT_GT(skin->mesh.F.rows(), 15000);
   const LandmarkResult r = detect_landmarks_with(LandmarkBackend::Dlib, skin->mesh.V, skin->mesh.F, &model(), "ict",
                                                  {.max_triangles = 15000});
@@ -146,8 +149,9 @@ namespace {
 class GeometricRecovery : public ::testing::TestWithParam<std::tuple<const char*, Eigen::Vector3d, double>> {};
 
 TEST_P(GeometricRecovery, FrameAndNamedPoints) {
+  FX_REQUIRE_SHARED(shared);
   const Skin* skin = ict_skin();
-  if (!skin) return;
+  ASSERT_NE(skin, nullptr);
   const auto [name, axis, degrees] = GetParam();
   const Eigen::Matrix3d R = Eigen::AngleAxisd(degrees * std::numbers::pi / 180, axis.normalized()).toRotationMatrix();
   const double scale = 10;  // cm -> mm

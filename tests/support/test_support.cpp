@@ -16,16 +16,15 @@ namespace fs = std::filesystem;
 fs::path shared_dir() {
   fs::path dir = FACEXFER_SHARED_DIR;
   if (const char* env = std::getenv("FACEXFER_SHARED"); env && *env) dir = env;
-  if (fs::exists(dir / "data" / "ict-facekit" / "template" / "neutral.obj") &&
-      fs::exists(dir / "bench" / "ict-dev")) {
+  std::error_code ec;
+  if (fs::exists(dir / "data" / "ict-facekit" / "template" / "neutral.obj", ec) && fs::exists(dir / "bench" / "ict-dev", ec))
     return dir;
-  }
-  if (const char* ci = std::getenv("CI"); ci && *ci) {
-    ADD_FAILURE() << "CI is set but the shared data is missing at " << dir;
-  } else {
-    GTEST_LOG_(WARNING) << "shared data missing at " << dir << ": real-data checks skipped";
-  }
   return {};
+}
+
+bool in_ci() {
+  const char* ci = std::getenv("CI");
+  return ci && *ci;
 }
 
 TempDir::TempDir() {

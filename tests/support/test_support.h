@@ -8,10 +8,21 @@
 
 namespace fx::test {
 
-//! `../shared` (FACEXFER_SHARED_DIR at configure time, or $FACEXFER_SHARED). When it is missing
-//! the calling test is skipped locally but FAILS when the CI environment variable is set.
-//! Use as: `const auto shared = shared_dir(); if (shared.empty()) return;`
+//! `../shared` (FACEXFER_SHARED_DIR at configure time, or $FACEXFER_SHARED), or empty when it
+//! lacks the ICT template or ict-dev. Tests use FX_REQUIRE_SHARED instead of calling it.
 std::filesystem::path shared_dir();
+
+//! True when the environment variable CI is set (and not empty).
+bool in_ci();
+
+//! In a test body (or a fixture's SetUp): declares `var` as the ../shared folder, or ends the test
+//! when the data is missing: skipped locally (GTEST_SKIP), failed under CI.
+#define FX_REQUIRE_SHARED(var)                                                                    \
+  [[maybe_unused]] const std::filesystem::path var = ::fx::test::shared_dir();                                   \
+  if (var.empty()) {                                                                              \
+    if (::fx::test::in_ci()) FAIL() << "CI is set but the shared data folder is missing";         \
+    GTEST_SKIP() << "shared data missing (set FACEXFER_SHARED or FACEXFER_SHARED_DIR): skipped"; \
+  }
 
 //! A fresh empty temporary directory, removed with all contents when the object dies.
 class TempDir {

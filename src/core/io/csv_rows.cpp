@@ -30,4 +30,13 @@ std::vector<CsvRow> read_csv_rows(const std::string& path) {
   return rows;
 }
 
+std::string csv_quoted(const std::string& text) {
+  std::string q = "\"";
+  for (char c : text) {
+    if (c == '"') q += "\"\"";
+    else q += (c == '\n' || c == '\r') ? ' ' : c;
+  }
+  return q + "\"";
+}
+
 }  // namespace fx

@@ -1,4 +1,5 @@
-// facexfer — the small CSV files facexfer reads (target lists, animation weights).
+// facexfer — the small CSV files facexfer reads (target lists, animation weights) and writes
+// (batch summaries, comparison tables).
 #pragma once
 
 #include <string>
@@ -14,5 +15,9 @@ struct CsvRow {
 //! Rows of a simple CSV file: `#` starts a comment, blank lines are skipped, cells are split at
 //! commas and trimmed. Throws IoError when the file cannot be read.
 std::vector<CsvRow> read_csv_rows(const std::string& path);
+
+//! One text cell of a CSV file facexfer writes (RFC 4180): in double quotes, inner quotes
+//! doubled, line breaks turned into spaces (one row stays one line).
+std::string csv_quoted(const std::string& text);
 
 }  // namespace fx

@@ -3,13 +3,14 @@
 #pragma once
 
 #include "core/landmarks.h"
+#include "render/camera.h"
 
 #include <Eigen/Core>
 
 #include <string>
 #include <vector>
 
-namespace fx::detect {
+namespace fx::preview {
 
 struct PreviewInput {
   std::string title;                      //!< first line of the sheet (target name, key metrics)
@@ -23,11 +24,8 @@ struct PreviewInput {
   double distance_scale = 1;  //!< distance shown as the top of the colour scale (target units)
   std::vector<std::string> expression_names;
   std::vector<const Eigen::MatrixX3d*> expressions;  //!< fitted topology, one per name
-  Eigen::Vector3d view_direction = -Eigen::Vector3d::UnitZ();  //!< camera → face, target frame
-  Eigen::Vector3d up = Eigen::Vector3d::UnitY();
-  //! The face to frame (target frame); radius ≤ 0 frames the whole fitted skin instead.
-  Eigen::Vector3d face_center = Eigen::Vector3d::Zero();
-  double face_radius = 0;
+  //! The face to frame (target frame); without a radius the whole fitted skin is framed.
+  render::FaceView view;
 };
 
 struct PreviewParams {
@@ -44,4 +42,4 @@ struct PreviewParams {
 //! Throws InvalidInputError for missing inputs, IoError when writing fails.
 void write_preview_png(const PreviewInput& in, const std::string& path, const PreviewParams& params = {});
 
-}  // namespace fx::detect
+}  // namespace fx::preview

@@ -1,40 +1,32 @@
-#include "detect/overlay.h"
+#include "preview/overlay.h"
 
 #include "core/errors.h"
-#include "core/io/file_bytes.h"
+#include "preview/drawing.h"
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-namespace fx::detect {
+namespace fx::preview {
 
 void write_overlay_png(const render::Render& r, const std::vector<OverlayPoint>& points, const std::string& path) {
   if (r.rgb.empty()) throw InvalidInputError(path + ": the render has no colour image to draw on");
-  cv::Mat rgb(r.height, r.width, CV_8UC3, const_cast<std::uint8_t*>(r.rgb.data()));
-  cv::Mat bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  const double scale = r.width / 512.0;
+  cv::Mat bgr = internal::to_bgr(r);
+  const double scale = r.width / 512.0;  // marks and labels grow with the image
   for (const auto& p : points) {
-    const cv::Point c(static_cast<int>(std::lround(p.pixel.x() - 0.5)), static_cast<int>(std::lround(p.pixel.y() - 0.5)));
+    const cv::Point c = internal::pixel_of(p.pixel);
     const cv::Scalar colour(p.colour.z(), p.colour.y(), p.colour.x());
     cv::circle(bgr, c, std::max(2, static_cast<int>(3 * scale)), colour, cv::FILLED, cv::LINE_AA);
     if (!p.label.empty())
       cv::putText(bgr, p.label, c + cv::Point(5, -4), cv::FONT_HERSHEY_SIMPLEX, 0.35 * scale, colour, 1, cv::LINE_AA);
   }
-  std::vector<unsigned char> png;
-  if (!cv::imencode(".png", bgr, png)) throw IoError(path, "PNG encoding failed");
-  write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+  internal::write_png(bgr, path);
 }
 
-}  // namespace fx::detect
-
-namespace fx::detect {
 void write_depth_png(const render::Render& r, const std::string& path) {
+  if (r.depth.empty()) throw InvalidInputError(path + ": the render has no depth image");
   float lo = std::numeric_limits<float>::infinity(), hi = -lo;
   for (int y = r.height / 4; y < 3 * r.height / 4; ++y)
     for (int x = r.width / 4; x < 3 * r.width / 4; ++x)
@@ -47,8 +39,7 @@ void write_depth_png(const render::Render& r, const std::string& path) {
       const float t = hi > lo ? (d - lo) / (hi - lo) : 0.f;
       img.at<unsigned char>(y, x) = static_cast<unsigned char>(255 - std::clamp(t, 0.f, 1.f) * 230);
     }
-  std::vector<unsigned char> png;
-  if (!cv::imencode(".png", img, png)) throw IoError(path, "PNG encoding failed");
-  write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+  internal::write_png(img, path);
 }
-}  // namespace fx::detect
+
+}  // namespace fx::preview

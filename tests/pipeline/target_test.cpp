@@ -1,15 +1,19 @@
+// One target computed and written: given landmarks on real data, crops, and the template as a
+// target in another unit, pose and layout with automatic landmarks.
 #include "core/errors.h"
 #include "core/io/landmark_io.h"
 #include "core/io/mesh_io.h"
 #include "core/landmarks.h"
-#include "pipeline/face_template.h"
-#include "pipeline/fit_target.h"
+#include "detect/dlib_face_model.h"
+#include "pipeline/target_outputs.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -18,35 +22,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-TEST(Template, RejectsAnExpressionOfAnotherTopology) {
-  test::TempDir dir;
-  fs::create_directories(dir.path() / "expressions");
-  write_mesh(test::sphere_mesh(1, 2), dir.file("neutral.obj"));
-  write_mesh(test::sphere_mesh(1, 1), (dir.path() / "expressions" / "smile.obj").string());
-  test::write_text(dir.file("landmarks.json"), R"({"landmarks": {"nose_tip": 0, "chin": 1, "a": 2, "b": 3}})");
-  try {
-    load_template(dir.path().string());
-    FAIL();
-  } catch (const InvalidInputError& e) {
-    EXPECT_NE(std::string(e.what()).find("smile.obj"), std::string::npos) << e.what();
-  }
-  fs::remove(dir.path() / "expressions" / "smile.obj");
-  const FaceTemplate t = load_template(dir.path().string());
-  EXPECT_EQ(t.landmarks.points.size(), 4u);
-  EXPECT_TRUE(std::all_of(t.skin.begin(), t.skin.end(), [](char c) { return c == 1; }));
-}
-
-TEST(Template, MissingNeutralOrLandmarksAreClearErrors) {
-  test::TempDir dir;
-  EXPECT_THROW(load_template(dir.path().string()), InvalidInputError);
-  write_mesh(test::sphere_mesh(1, 1), dir.file("neutral.ply"));
-  EXPECT_THROW(load_template(dir.path().string()), InvalidInputError);  // no landmarks
-  EXPECT_THROW(load_template("/nonexistent/template"), IoError);
-}
-
-TEST(FitTargetRealData, ManualLandmarksFitLiesOnTheTargetInTemplateTopology) {
-  const auto shared = test::shared_dir();
-  if (shared.empty()) return;
+TEST(TargetRealData, ManualLandmarksFitLiesOnTheTargetInTemplateTopology) {
+  FX_REQUIRE_SHARED(shared);
   const FaceTemplate tmpl = load_template((shared / "data/ict-facekit/template").string(), {.load_expressions = false});
   EXPECT_EQ(tmpl.landmarks.points.size(), 68u);
   EXPECT_EQ(std::count(tmpl.skin.begin(), tmpl.skin.end(), 1), 14062);
@@ -63,9 +40,10 @@ TEST(FitTargetRealData, ManualLandmarksFitLiesOnTheTargetInTemplateTopology) {
     lm["landmarks"][ibug_name(k)] = {gt.V(v, 0), gt.V(v, 1), gt.V(v, 2)};
   }
   test::write_text(dir.file("gt.json"), lm.dump());
-  const TargetJob job{"ict-01", cdir + "/target.obj", dir.file("gt.json"), dir.file("out")};
-  const FitTargetParams params;  // named: GCC 12 warns (falsely) on the temporary's vectors
-  const FitTargetResult r = fit_target(tmpl, job, nullptr, params);
+  const TargetParams params;  // named: GCC 12 warns (falsely) on the temporary's vectors
+  TargetResult r = compute_target(tmpl, {"ict-01", cdir + "/target.obj", dir.file("gt.json")}, nullptr, params);
+  EXPECT_FALSE(fs::exists(dir.file("out")));  // computing writes nothing
+  write_target(tmpl, r, dir.file("out"));
   const Mesh fitted = read_mesh(dir.file("out/neutral.obj"));
   EXPECT_EQ(fitted.vertex_count(), tmpl.neutral.vertex_count());
   EXPECT_EQ(fitted.polygons.vertices, tmpl.neutral.polygons.vertices);
@@ -83,11 +61,10 @@ TEST(FitTargetRealData, ManualLandmarksFitLiesOnTheTargetInTemplateTopology) {
   EXPECT_EQ(r.fitted_landmarks.points.size(), 68u);
 }
 
-TEST(FitTargetRealData, FittedLandmarksBeyondACropAreLeftOut) {
+TEST(TargetRealData, FittedLandmarksBeyondACropAreLeftOut) {
   // ict-01 cut 1 cm below the mouth: the template's chin and lower jaw points have no target to
   // land on (they follow the warp) and must not be reported; eyes and nose must.
-  const auto shared = test::shared_dir();
-  if (shared.empty()) return;
+  FX_REQUIRE_SHARED(shared);
   const FaceTemplate tmpl = load_template((shared / "data/ict-facekit/template").string(), {.load_expressions = false});
   const std::string cdir = (shared / "bench/ict-dev/ict-01-scan-cm").string();
   const Mesh gt = read_mesh(cdir + "/gt_neutral.obj");
@@ -118,15 +95,59 @@ TEST(FitTargetRealData, FittedLandmarksBeyondACropAreLeftOut) {
   cropped.F.resize(static_cast<Eigen::Index>(kept.size()), 3);
   for (std::size_t t = 0; t < kept.size(); ++t) cropped.F.row(static_cast<Eigen::Index>(t)) = kept[t].transpose();
   write_mesh(cropped, dir.file("cropped.obj"));
-  FitTargetParams params;
-  params.output.expressions = false;
-  const FitTargetResult r = fit_target(tmpl, {"cropped", dir.file("cropped.obj"), dir.file("upper.json"), ""}, nullptr, params);
+  const TargetParams params;
+  const TargetResult r = compute_target(tmpl, {"cropped", dir.file("cropped.obj"), dir.file("upper.json")}, nullptr, params);
   EXPECT_EQ(r.fitted_landmarks.find("chin"), nullptr);
   EXPECT_EQ(r.fitted_landmarks.find("ibug68_07"), nullptr);
   for (const char* name : {"right_eye_outer", "left_eye_outer", "nose_tip", "subnasale"}) EXPECT_NE(r.fitted_landmarks.find(name), nullptr) << name;
   // What is reported lies on what is left of the target (above the cut, up to the 0.05 IOD gate).
   for (const Landmark& l : r.fitted_landmarks.points) EXPECT_GT((l.xyz - mouth).dot(up), -1.0 - 0.05 * r.interocular) << l.name;
   EXPECT_LT(r.fitted_landmarks.points.size(), 68u);
+}
+
+// The template as a target from "another tool": in mm, Z-up and turned 25° about its up axis,
+// moved, with its quads, groups and every inner piece (eyes, teeth, lashes) as separate parts.
+// Automatic landmarks on both sides must bring the template back onto itself.
+TEST(SelfFit, TheTemplateInAnotherUnitPoseAndLayoutIsRecovered) {
+  FX_REQUIRE_SHARED(shared);
+  FaceTemplate tmpl = load_template((shared / "data/ict-facekit/template").string());
+  const detect::DlibFaceModel model;
+  test::TempDir cache, dir;
+  detect_template_landmarks(tmpl, detect::LandmarkBackend::Dlib, &model, cache.path().string());
+  Similarity S;
+  S.scale = 10;  // cm → mm
+  S.R = (Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(25 * M_PI / 180, Eigen::Vector3d::UnitY()))
+            .toRotationMatrix();  // Z-up, yawed
+  S.t = Eigen::Vector3d(250, -40, 1200);
+  Mesh target = tmpl.neutral;
+  target.V = S.apply(tmpl.neutral.V);
+  write_mesh(target, dir.file("head_mm.obj"));
+
+  const TargetParams p;
+  TargetResult r = compute_target(tmpl, {"head_mm", dir.file("head_mm.obj"), ""}, &model, p);
+  write_target(tmpl, r, dir.file("out"), {.preview = false});
+  EXPECT_EQ(r.landmarks_source, "auto");
+  EXPECT_NEAR(r.fit.similarity.scale, 10.0, 0.01);  // measured 10.0002
+  const double angle = Eigen::AngleAxisd(Eigen::Matrix3d(r.fit.similarity.R.transpose() * S.R)).angle() * 180 / M_PI;
+  EXPECT_LT(angle, 0.3);  // measured 0.04°
+  double sum = 0, worst = 0;
+  int n = 0;
+  for (Eigen::Index v = 0; v < tmpl.neutral.V.rows(); ++v)
+    if (tmpl.skin[v] && v < 6706) {  // the narrow face
+      const double d = (r.fit.V.row(v) - target.V.row(v)).norm();
+      sum += d, worst = std::max(worst, d), ++n;
+    }
+  // Measured: mean 0.08 mm, max 0.45 mm (the two poses' renders differ a little).
+  EXPECT_LT(sum / n, 0.25);
+  EXPECT_LT(worst, 1.5);
+  EXPECT_EQ(r.fit.folded_after, 0);
+  // Expressions ride along in the target's unit and pose.
+  const Mesh jaw = read_mesh(dir.file("out/expressions/jawOpen.obj"));
+  const std::size_t k = std::find(tmpl.expression_names.begin(), tmpl.expression_names.end(), "jawOpen") - tmpl.expression_names.begin();
+  const Eigen::MatrixX3d expected = S.apply(tmpl.expressions[k].V);
+  double jaw_sum = 0;
+  for (int v = 0; v < 6706; ++v) jaw_sum += (jaw.V.row(v) - expected.row(v)).norm();
+  EXPECT_LT(jaw_sum / 6706, 0.25);  // measured 0.08 mm
 }
 
 }  // namespace

@@ -1,0 +1,171 @@
+#include "preview/preview_sheet.h"
+
+#include "core/errors.h"
+#include "core/geometry/vertex_clustering.h"
+#include "preview/drawing.h"
+#include "render/offscreen_renderer.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+
+namespace fx::preview {
+
+namespace {
+
+using internal::outlined_text;
+using internal::to_bgr;
+
+constexpr int kHeaderHeight = 28;   // px: the title line
+constexpr int kThumbLabelHeight = 16;  // px below each expression thumbnail
+
+// OpenCV's Turbo colour map (blue → green → yellow → red) as a 256-entry BGR table.
+struct HeatColours {
+  cv::Mat lut;
+  HeatColours() {
+    cv::Mat ramp(1, 256, CV_8UC1);
+    for (int i = 0; i < 256; ++i) ramp.at<unsigned char>(0, i) = static_cast<unsigned char>(i);
+    cv::applyColorMap(ramp, lut, cv::COLORMAP_TURBO);
+  }
+  cv::Vec3b operator()(double t) const {
+    return lut.at<cv::Vec3b>(0, static_cast<int>(std::lround(std::clamp(t, 0.0, 1.0) * 255)));
+  }
+};
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+// Only the skin is drawn, like the cleaned target: the template's inner shells (eye occlusion,
+// lacrimal fluid) would cover the eyes.
+Eigen::MatrixX3i skin_triangles(const Eigen::MatrixX3i& F, const std::vector<char>& skin) {
+  std::vector<int> kept;
+  for (Eigen::Index t = 0; t < F.rows(); ++t)
+    if (skin[F(t, 0)] && skin[F(t, 1)] && skin[F(t, 2)]) kept.push_back(static_cast<int>(t));
+  Eigen::MatrixX3i out(kept.size(), 3);
+  for (std::size_t i = 0; i < kept.size(); ++i) out.row(i) = F.row(kept[i]);
+  return out;
+}
+
+// One camera for every panel: the face sphere when given, else the fitted skin.
+render::Camera panel_camera(const PreviewInput& in, int size) {
+  render::FramingParams framing;
+  framing.width = framing.height = size;
+  framing.fill = 0.95;
+  if (in.view.radius > 0) return render::frame_view(in.view, {}, framing);
+  const Eigen::MatrixX3d& X = *in.fitted_V;
+  std::vector<int> skin_ids;
+  for (Eigen::Index v = 0; v < X.rows(); ++v)
+    if ((*in.skin)[v]) skin_ids.push_back(static_cast<int>(v));
+  Eigen::MatrixX3d framed(skin_ids.size(), 3);
+  for (std::size_t i = 0; i < skin_ids.size(); ++i) framed.row(i) = X.row(skin_ids[i]);
+  return render::frame_view(in.view, framed.rows() ? framed : X, framing);
+}
+
+// The target and its landmarks (named ones labelled). A dense target is drawn from a clustered
+// stand-in: the picture is for a person.
+cv::Mat target_panel(const PreviewInput& in, const render::Camera& camera, const PreviewParams& p) {
+  std::optional<ClusteredMesh> coarse;
+  if (in.target_F->rows() > p.target_triangles)
+    coarse = cluster_vertices(*in.target_V, *in.target_F, {.target_triangles = p.target_triangles});
+  const render::OffscreenRenderer renderer(coarse ? coarse->V : *in.target_V, coarse ? coarse->F : *in.target_F);
+  cv::Mat img = to_bgr(renderer.render(camera, {.ids = false}));
+  if (in.target_landmarks)
+    for (const Landmark& l : in.target_landmarks->points) {
+      const cv::Point c = internal::pixel_of(camera.project(l.xyz).head<2>());
+      const bool named = is_named_landmark(l.name);
+      cv::circle(img, c, named ? 3 : 2, named ? cv::Scalar(0, 230, 255) : cv::Scalar(80, 220, 80), cv::FILLED, cv::LINE_AA);
+      if (named) outlined_text(img, l.name, c + cv::Point(4, -3), 0.3, {0, 230, 255});
+    }
+  outlined_text(img, "target + landmarks", {6, p.panel - 8}, 0.45);
+  return img;
+}
+
+// The fitted neutral's render recoloured by each pixel's triangle's mean distance to the target
+// (grey where no corner has one), shaded by the render's own brightness.
+cv::Mat heat_map(const PreviewInput& in, const render::Render& r, const cv::Mat& shaded, const Eigen::MatrixX3i& F,
+                 const HeatColours& heat_colour, double scale) {
+  cv::Mat heat = shaded.clone();
+  for (int y = 0; y < r.height; ++y)
+    for (int x = 0; x < r.width; ++x) {
+      const int t = r.triangle_at(x, y);
+      if (t < 0) continue;
+      double d = 0;
+      int known = 0;
+      for (int k = 0; k < 3; ++k) {
+        const int v = F(t, k);
+        if ((*in.skin)[v] && v < in.distance.size() && std::isfinite(in.distance(v))) d += in.distance(v), ++known;
+      }
+      cv::Vec3b& px = heat.at<cv::Vec3b>(y, x);
+      const double shade = 0.35 + 0.65 * (0.114 * px[0] + 0.587 * px[1] + 0.299 * px[2]) / 200.0;
+      if (known == 0) {
+        const int g = static_cast<int>(std::clamp(110 * shade, 0.0, 255.0));
+        px = cv::Vec3b(g, g, g);
+        continue;
+      }
+      const cv::Vec3b c = heat_colour(d / known / scale);
+      for (int k = 0; k < 3; ++k) px[k] = static_cast<unsigned char>(std::clamp(c[k] * shade, 0.0, 255.0));
+    }
+  return heat;
+}
+
+// The fitted neutral and, on the same render, its distance to the target with a colour scale.
+void fitted_panels(const PreviewInput& in, const Eigen::MatrixX3i& F, const render::Camera& camera,
+                   const PreviewParams& p, cv::Mat& sheet) {
+  const render::OffscreenRenderer renderer(*in.fitted_V, F);
+  const render::Render r = renderer.render(camera);
+  cv::Mat img = to_bgr(r);
+  const HeatColours heat_colour;
+  const double scale = in.distance_scale > 0 ? in.distance_scale : 1;
+  cv::Mat heat = heat_map(in, r, img, F, heat_colour, scale);
+  outlined_text(img, "fitted neutral", {6, p.panel - 8}, 0.45);
+  img.copyTo(sheet(cv::Rect(p.panel, kHeaderHeight, p.panel, p.panel)));
+  const int bar_y = p.panel - 44, bar_x = 10, bar_w = p.panel - 20;
+  for (int i = 0; i < bar_w; ++i)
+    cv::line(heat, {bar_x + i, bar_y}, {bar_x + i, bar_y + 10}, cv::Scalar(heat_colour(static_cast<double>(i) / (bar_w - 1))));
+  outlined_text(heat, "0", {bar_x, bar_y - 4}, 0.4);
+  outlined_text(heat, ">= " + number(scale), {bar_x + bar_w - 70, bar_y - 4}, 0.4);
+  outlined_text(heat, "distance to target (target units; grey: not fitted)", {6, p.panel - 8}, 0.4);
+  heat.copyTo(sheet(cv::Rect(2 * p.panel, kHeaderHeight, p.panel, p.panel)));
+}
+
+// A contact sheet of the expressions under the panels, with the panels' framing so they compare
+// (fresh normals per expression).
+void expression_thumbnails(const PreviewInput& in, const Eigen::MatrixX3i& F, render::Camera small,
+                           const PreviewParams& p, cv::Mat& sheet) {
+  small.width = small.height = p.thumb;
+  for (std::size_t k = 0; k < in.expressions.size(); ++k) {
+    const render::OffscreenRenderer renderer(*in.expressions[k], F);
+    const cv::Mat img = to_bgr(renderer.render(small, {.ids = false}));
+    const int col = static_cast<int>(k) % p.columns, row = static_cast<int>(k) / p.columns;
+    const cv::Rect cell(col * p.thumb, kHeaderHeight + p.panel + row * (p.thumb + kThumbLabelHeight), p.thumb, p.thumb);
+    img.copyTo(sheet(cell));
+    const std::string name = k < in.expression_names.size() ? in.expression_names[k] : std::to_string(k);
+    outlined_text(sheet, name, {cell.x + 3, cell.y + p.thumb + 12}, 0.33);
+  }
+}
+
+}  // namespace
+
+void write_preview_png(const PreviewInput& in, const std::string& path, const PreviewParams& p) {
+  if (!in.target_V || !in.target_F || !in.fitted_V || !in.fitted_F || !in.skin)
+    throw InvalidInputError(path + ": preview needs the target and the fitted mesh");
+  const Eigen::MatrixX3i F = skin_triangles(*in.fitted_F, *in.skin);
+  const render::Camera camera = panel_camera(in, p.panel);
+  const int count = static_cast<int>(in.expressions.size());
+  const int thumb_rows = (count + p.columns - 1) / p.columns;
+  const int width = std::max(3 * p.panel, p.columns * p.thumb);
+  cv::Mat sheet(kHeaderHeight + p.panel + thumb_rows * (p.thumb + kThumbLabelHeight), width, CV_8UC3, cv::Scalar(40, 40, 40));
+  outlined_text(sheet, in.title, {8, 19}, 0.5);
+  target_panel(in, camera, p).copyTo(sheet(cv::Rect(0, kHeaderHeight, p.panel, p.panel)));
+  fitted_panels(in, F, camera, p, sheet);
+  expression_thumbnails(in, F, camera, p, sheet);
+  internal::write_png(sheet, path);
+}
+
+}  // namespace fx::preview

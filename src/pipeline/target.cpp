@@ -1,0 +1,176 @@
+#include "pipeline/target.h"
+
+#include "core/errors.h"
+#include "core/io/landmark_io.h"
+#include "core/io/mesh_io.h"
+#include "detect/face_landmarks.h"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <chrono>
+#include <string>
+
+namespace fx::pipeline {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+double median_residual_iod(const fit::FitResult& f) {
+  std::vector<double> residuals;
+  for (const auto& [name, d] : f.landmark_residuals) residuals.push_back(d);
+  if (residuals.empty()) return 0;
+  std::nth_element(residuals.begin(), residuals.begin() + residuals.size() / 2, residuals.end());
+  return residuals[residuals.size() / 2] / (f.interocular > 0 ? f.interocular : 1);
+}
+
+std::vector<std::string> quality_flags(const TargetResult& r, const QualityGate& q) {
+  const fit::FitResult& f = r.fit;
+  std::vector<std::string> flags;
+  const double iod = f.interocular > 0 ? f.interocular : 1;
+  if (r.landmark_residual_median_iod > q.max_landmark_median_residual_iod)
+    flags.push_back("landmark residual median " + std::to_string(r.landmark_residual_median_iod) + " IOD > " +
+                    std::to_string(q.max_landmark_median_residual_iod));
+  if (f.mean_distance / iod > q.max_mean_surface_distance_iod)
+    flags.push_back("mean surface distance " + std::to_string(f.mean_distance / iod) + " IOD > " +
+                    std::to_string(q.max_mean_surface_distance_iod));
+  if (r.snapped_fraction < q.min_snapped_fraction)
+    flags.push_back("only " + std::to_string(r.snapped_fraction) + " of the skin on the target < " +
+                    std::to_string(q.min_snapped_fraction));
+  if (f.folded_after > q.max_folded_triangles) flags.push_back(std::to_string(f.folded_after) + " folded triangles left");
+  return flags;
+}
+
+// The template's landmarks where the fit put them — only those on the target: a landmark whose
+// triangle the warp carried off it (beyond a crop, over a large hole) would be a guess, not a
+// point found. Beside an eye or mouth opening the skin follows the warp but stays on the surface.
+LandmarkSet landmarks_on_target(const FaceTemplate& tmpl, const fit::FitResult& fit, double gate_iod) {
+  const double gate = gate_iod * fit.interocular;
+  LandmarkSet out;
+  for (Landmark& l : carry_landmarks(tmpl.landmarks, tmpl.neutral.F, fit.V).points) {
+    bool on_surface = true;
+    for (int k = 0; k < 3; ++k) on_surface = on_surface && fit.distance(tmpl.neutral.F(l.triangle, k)) <= gate;  // NaN fails
+    if (on_surface) out.points.push_back(std::move(l));
+  }
+  return out;
+}
+
+LandmarkSet detected_landmarks(const CleanResult& cleaned, const detect::DlibFaceModel* model, const TargetParams& params,
+                               const std::string& what) {
+  if (!model && params.backend == detect::LandmarkBackend::Dlib)
+    throw InvalidInputError(what + ": no target landmarks given and no detector loaded");
+  detect::LandmarkResult lr = detect::detect_landmarks_with(params.backend, cleaned.mesh.V, cleaned.mesh.F, model, what);
+  for (Landmark& l : lr.landmarks.points)  // triangle ids of the file, not of the cleaned surface
+    if (l.triangle >= 0) l.triangle = cleaned.triangle_origin[l.triangle];
+  return std::move(lr.landmarks);
+}
+
+}  // namespace
+
+fit::FitParams detected_landmark_fit_params(fit::FitParams given) {
+  given.ignore_jaw_contour = true;
+  given.landmark_rbf = false;
+  given.landmark_regularization_iod = 0.5;  // if switched back on: guide, do not interpolate
+  given.landmark_kernel = RbfKernel::Gaussian;
+  given.rbf_levels = {100, 300};
+  given.rest_before_dense_warp = true;
+  return given;
+}
+
+double TargetResult::total_seconds() const {
+  double total = 0;
+  for (const auto& [stage, s] : seconds) total += s;
+  return total;
+}
+
+PreparedTarget prepare_target(const TargetInput& input, const detect::DlibFaceModel* model, const TargetParams& params) {
+  PreparedTarget t;
+  t.name = input.name;
+  t.mesh_path = input.mesh;
+  const auto start = Clock::now();
+  const Mesh mesh = read_mesh(input.mesh);
+  t.cleaned = clean_mesh(mesh, {}, input.mesh);
+  t.seconds_read_clean = since(start);
+  const auto t_landmarks = Clock::now();
+  if (!input.landmarks.empty()) {
+    t.landmarks = read_landmarks(input.landmarks, &mesh);
+    t.landmarks_source = input.landmarks;
+  } else {
+    t.landmarks = detected_landmarks(t.cleaned, model, params, input.mesh);
+    t.landmarks_source = "auto";
+  }
+  t.seconds_landmarks = since(t_landmarks);
+  return t;
+}
+
+TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target, const TargetParams& params) {
+  TargetResult r;
+  r.name = std::move(target.name);
+  r.mesh_path = std::move(target.mesh_path);
+  r.cleaned = std::move(target.cleaned);
+  r.landmarks = std::move(target.landmarks);
+  r.landmarks_source = std::move(target.landmarks_source);
+  r.seconds = {{"read_clean", target.seconds_read_clean}, {"landmarks", target.seconds_landmarks}};
+
+  // Pair like with like: detected target landmarks with the template's detected ones, so the
+  // detector's systematic offsets on untextured renders cancel out.
+  const bool automatic = r.landmarks_source == "auto" && !tmpl.auto_landmarks.points.empty();
+  fit::FitInput in;
+  in.template_V = &tmpl.neutral.V;
+  in.template_F = &tmpl.neutral.F;
+  in.skin = &tmpl.skin;
+  in.template_landmarks = automatic ? &tmpl.auto_landmarks : &tmpl.landmarks;
+  in.target_V = &r.cleaned.mesh.V;
+  in.target_F = &r.cleaned.mesh.F;
+  in.target_landmarks = &r.landmarks;
+  r.fit = fit::fit_template(in, automatic ? params.fit_detected : params.fit_given);
+  r.fitted_landmarks = landmarks_on_target(tmpl, r.fit, params.fitted_landmark_gate_iod);
+  for (const auto& s : r.fit.timings) r.seconds.emplace_back(s.stage, s.seconds);
+
+  const auto t_transfer = Clock::now();
+  r.transfer = prepare_expression_transfer(tmpl.neutral.V, tmpl.neutral.F, r.fit.V, r.fit.similarity, params.transfer);
+  r.transfer_mode = params.transfer.mode;
+  r.seconds.emplace_back("transfer", since(t_transfer));
+  r.interocular = r.fit.interocular;
+  const auto skin_count = std::count(tmpl.skin.begin(), tmpl.skin.end(), 1);
+  r.snapped_fraction = skin_count > 0 ? static_cast<double>(r.fit.snapped) / static_cast<double>(skin_count) : 0;
+  r.landmark_residual_median_iod = median_residual_iod(r.fit);
+  r.review_flags = quality_flags(r, params.quality);
+  return r;
+}
+
+TargetResult compute_target(const FaceTemplate& tmpl, const TargetInput& input, const detect::DlibFaceModel* model,
+                            const TargetParams& params) {
+  return fit_prepared_target(tmpl, prepare_target(input, model, params), params);
+}
+
+render::FaceView face_view(const FaceTemplate& tmpl, const TargetResult& r) {
+  render::FaceView view;
+  const Landmark* ro = tmpl.landmarks.find("right_eye_outer");
+  const Landmark* lo = tmpl.landmarks.find("left_eye_outer");
+  const Landmark* rm = tmpl.landmarks.find("right_mouth_corner");
+  const Landmark* lm = tmpl.landmarks.find("left_mouth_corner");
+  Eigen::Vector3d up = Eigen::Vector3d::UnitY(), out = Eigen::Vector3d::UnitZ();
+  if (ro && lo && rm && lm) {
+    const Eigen::Vector3d left = (lo->xyz - ro->xyz).normalized();
+    up = (0.5 * (ro->xyz + lo->xyz) - 0.5 * (rm->xyz + lm->xyz));
+    up = (up - left * left.dot(up)).normalized();
+    out = left.cross(up);
+  }
+  view.direction = -(r.fit.similarity.R * out);
+  view.up = r.fit.similarity.R * up;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  const LandmarkSet carried = carry_landmarks(tmpl.landmarks, tmpl.neutral.F, r.fit.V);
+  for (const Landmark& l : carried.points) centre += l.xyz;
+  const auto count = static_cast<double>(carried.points.size());
+  if (count > 0 && r.interocular > 0) view.center = centre / count, view.radius = 1.05 * r.interocular;
+  return view;
+}
+
+Eigen::MatrixX3d transferred_expression(const FaceTemplate& tmpl, const TargetResult& r, std::size_t k) {
+  return r.fit.V + transfer_motion(r.transfer, tmpl.expressions.at(k).V - tmpl.neutral.V);
+}
+
+}  // namespace fx::pipeline

@@ -1,0 +1,112 @@
+// facexfer — one target through the pipeline, computed: read, clean, landmarks, fit, transfer,
+// metrics and the quality gate. Writing the result is a separate step (target_outputs.h).
+#pragma once
+
+#include "core/clean/clean_mesh.h"
+#include "core/deform/expression_transfer.h"
+#include "detect/landmark_backend.h"
+#include "fit/fit_template.h"
+#include "pipeline/face_template.h"
+#include "render/camera.h"
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace fx::detect {
+class DlibFaceModel;
+}
+
+namespace fx::pipeline {
+
+//! Which target, and where its landmarks come from.
+struct TargetInput {
+  std::string name;       //!< names the target in its outputs (`<name>.glb`, the preview's title)
+  std::string mesh;       //!< mesh file (OBJ, PLY, glTF/GLB)
+  std::string landmarks;  //!< landmark file (JSON, .pp, vertex ids); empty: detect them
+};
+
+//! A fit whose metrics pass one of these is flagged for review (in report.json and the batch
+//! summary), not failed: the outputs are written. Distances are fractions of the target's outer
+//! inter-ocular distance (IOD), so the gate does not depend on units. The defaults sit about
+//! twice above the worst values measured on ict-dev with automatic landmarks (docs/accuracy.md).
+struct QualityGate {
+  double max_landmark_median_residual_iod = 0.05;  //!< landmarks the fit could not follow
+  double max_mean_surface_distance_iod = 0.05;     //!< skin left off the target (crops, holes)
+  double min_snapped_fraction = 0.5;               //!< skin vertices placed on the target
+  int max_folded_triangles = 0;                    //!< left after relaxation
+};
+
+//! The fit for landmarks found by the detector rather than picked by a person: they carry a few
+//! millimetres of noise, so they place the template (similarity) and leave the shape to the
+//! dense stages — no landmark RBF, no jaw line (it follows the 2D silhouette), the dense RBF's
+//! two coarse levels only, and the slide restores the similarity-placed template's spacing.
+//! Everything else as in `given`. The reasons, measured, are in docs/algorithms.md.
+fit::FitParams detected_landmark_fit_params(fit::FitParams given = {});
+
+struct TargetParams {
+  fit::FitParams fit_given;                                       //!< landmarks from a file
+  fit::FitParams fit_detected = detected_landmark_fit_params();   //!< landmarks detected here
+  //! Automatic landmarks (targets without a landmark file, and the template's) come from this.
+  detect::LandmarkBackend backend = detect::LandmarkBackend::Dlib;
+  //! Fitted landmarks (TargetResult::fitted_landmarks) farther than this from the target surface
+  //! (in IODs; any corner of their triangle) are left out: the warp carried them off the target.
+  double fitted_landmark_gate_iod = 0.05;
+  TransferParams transfer;
+  QualityGate quality;
+};
+
+//! A target read from its file and cleaned, with the landmarks the fit will use.
+struct PreparedTarget {
+  std::string name;
+  std::string mesh_path;
+  CleanResult cleaned;           //!< the surface to fit (cleaned.mesh) and what cleaning removed
+  LandmarkSet landmarks;         //!< target frame; triangle ids refer to the file's triangles
+  std::string landmarks_source;  //!< "auto" (detected) or the landmark file
+  double seconds_read_clean = 0, seconds_landmarks = 0;
+  bool detected() const { return landmarks_source == "auto"; }
+};
+
+//! Everything known about one fitted target: what the outputs are written from.
+struct TargetResult {
+  std::string name;
+  std::string mesh_path;
+  CleanResult cleaned;           //!< the target surface the template was fitted to
+  fit::FitResult fit;
+  LandmarkSet landmarks;         //!< the target's, as used by the fit (target frame)
+  //! The template's own landmarks where the fit put them (target frame): the best estimate of
+  //! the target's landmarks. Only those on the target surface (TargetParams::fitted_landmark_gate_iod).
+  LandmarkSet fitted_landmarks;
+  std::string landmarks_source;  //!< "auto" or the landmark file
+  ExpressionTransfer transfer;   //!< template-frame motion → target-frame motion
+  TransferMode transfer_mode = TransferMode::Similarity;
+  std::vector<std::string> review_flags;  //!< quality-gate findings; empty: passed
+  double interocular = 0;                  //!< target's outer inter-ocular distance (target units)
+  double landmark_residual_median_iod = 0;  //!< median landmark residual after the fit, in IODs
+  double snapped_fraction = 0;             //!< of the template's skin vertices, on the target
+  std::vector<std::pair<std::string, double>> seconds;  //!< per stage (writing appends its own)
+  double total_seconds() const;
+};
+
+//! Reads and cleans `input.mesh` and takes its landmarks: from `input.landmarks`, else detected
+//! with `params.backend` (`model` is needed for dlib). Throws ParseError/IoError naming the
+//! file, InvalidInputError (no landmarks and no detector), NoFaceError.
+PreparedTarget prepare_target(const TargetInput& input, const detect::DlibFaceModel* model, const TargetParams& params = {});
+
+//! Fits the template onto a prepared target and transfers, measures and gates the result.
+//! Throws InvalidInputError (fewer than 4 landmark pairs) and what the fit throws.
+TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target, const TargetParams& params = {});
+
+//! prepare_target, then fit_prepared_target: one target's whole computation. Writes nothing.
+TargetResult compute_target(const FaceTemplate& tmpl, const TargetInput& input, const detect::DlibFaceModel* model,
+                            const TargetParams& params = {});
+
+//! How to look at the fitted face (target frame): the template's frame from its landmarks (eyes
+//! above mouth, subject's left to the viewer's right) carried by the fitted similarity, and the
+//! fitted landmarks' centre with about one eye distance around it (radius 0 when unknown).
+render::FaceView face_view(const FaceTemplate& tmpl, const TargetResult& r);
+
+//! Template expression k carried onto the fitted neutral (target frame).
+Eigen::MatrixX3d transferred_expression(const FaceTemplate& tmpl, const TargetResult& r, std::size_t k);
+
+}  // namespace fx::pipeline

@@ -1,0 +1,205 @@
+#include "pipeline/target_outputs.h"
+
+#include "core/errors.h"
+#include "core/geometry/vertex_clustering.h"
+#include "core/io/file_bytes.h"
+#include "core/io/gltf_io.h"
+#include "core/io/landmark_io.h"
+#include "core/io/mesh_io.h"
+#include "core/io/obj_io.h"
+#include "core/io/weights_csv.h"
+#include "preview/preview_sheet.h"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+namespace fx::pipeline {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+nlohmann::json similarity_json(const fit::FitResult& f) {
+  const Eigen::Matrix3d& R = f.similarity.R;
+  return {{"scale", f.similarity.scale},
+          {"rotation", {vec(R.row(0).transpose()), vec(R.row(1).transpose()), vec(R.row(2).transpose())}},
+          {"translation", vec(f.similarity.t)},
+          {"refinement", {{"initial_cost", f.similarity_fit.initial_cost}, {"final_cost", f.similarity_fit.final_cost},
+                          {"iterations", f.similarity_fit.iterations}, {"converged", f.similarity_fit.converged}}},
+          {"icp_rounds", f.similarity_icp_rounds}};
+}
+
+// report.json (docs/formats.md has the schema).
+nlohmann::json report_json(const FaceTemplate& tmpl, const TargetResult& r, int expressions, const render::FaceView& view) {
+  using nlohmann::json;
+  const fit::FitResult& f = r.fit;
+  const CleanReport& cleaning = r.cleaned.report;
+  json residuals = json::object();
+  for (const auto& [name, d] : f.landmark_residuals) residuals[name] = d;
+  json timings = json::object();
+  for (const auto& [stage, s] : r.seconds) timings[stage] = s;
+  return {{"target", r.mesh_path},
+          {"template", tmpl.dir},
+          {"status", r.review_flags.empty() ? "done" : "flagged"},
+          {"review", r.review_flags},
+          {"landmarks_source", r.landmarks_source},
+          {"landmark_pairs", f.landmark_pairs},
+          {"similarity", similarity_json(f)},
+          {"landmark_residuals", residuals},
+          {"landmark_residual_median_iod", r.landmark_residual_median_iod},
+          {"interocular", f.interocular},
+          {"surface_distance", {{"mean", f.mean_distance}, {"max", f.max_distance}}},
+          {"skin_vertices", {{"snapped", f.snapped}, {"followed_warp", f.unsnapped}}},
+          {"slide_energy", {{"before", f.slide_energy_before}, {"after", f.slide_energy_after}}},
+          {"slide_rounds", f.slide_rounds},
+          {"folded_triangles", {{"before_relaxation", f.folded_before_relax}, {"after", f.folded_after}}},
+          {"cleaning", {{"welded", cleaning.welded_vertices}, {"removed_pieces", cleaning.removed_piece_count},
+                        {"removed_triangles", cleaning.removed_piece_triangles + cleaning.degenerate.dropped()}}},
+          {"expressions", expressions},
+          {"transfer", r.transfer_mode == TransferMode::Similarity ? "similarity" : "local-frames"},
+          {"view", {{"direction", vec(view.direction)}, {"up", vec(view.up)}, {"center", vec(view.center)}, {"radius", view.radius}}},
+          {"seconds", timings}};
+}
+
+// The fitted template as a mesh: template faces, UVs and groups; its normals no longer apply.
+Mesh fitted_mesh(const FaceTemplate& tmpl, const Eigen::MatrixX3d& V) {
+  Mesh out = tmpl.neutral;
+  out.V = V;
+  out.N.resize(0, 3);
+  out.polygons.normals.clear();
+  return out;
+}
+
+void write_preview(const FaceTemplate& tmpl, const TargetResult& r, const std::vector<Eigen::MatrixX3d>& motions,
+                   const render::FaceView& view, const std::string& path) {
+  preview::PreviewInput in;
+  in.distance = r.fit.distance;              // the fit's own skin-to-target distances
+  in.distance_scale = 0.02 * r.interocular;  // 2 % of the eye distance: about 2 mm on a person
+  char title[256];
+  std::snprintf(title, sizeof title, "%s   landmarks: %s   surface distance mean %.3g max %.3g   folds %d   %s",
+                r.name.c_str(), r.landmarks_source == "auto" ? "automatic" : "given", r.fit.mean_distance,
+                r.fit.max_distance, r.fit.folded_after, r.review_flags.empty() ? "" : "FLAGGED FOR REVIEW");
+  in.title = title;
+  in.target_V = &r.cleaned.mesh.V;
+  in.target_F = &r.cleaned.mesh.F;
+  in.target_landmarks = &r.landmarks;
+  in.fitted_V = &r.fit.V;
+  in.fitted_F = &tmpl.neutral.F;
+  in.skin = &tmpl.skin;
+  std::vector<Eigen::MatrixX3d> shapes;
+  shapes.reserve(motions.size());
+  for (const Eigen::MatrixX3d& m : motions) shapes.push_back(r.fit.V + m);
+  for (std::size_t k = 0; k < shapes.size(); ++k) {
+    in.expression_names.push_back(tmpl.expression_names[k]);
+    in.expressions.push_back(&shapes[k]);
+  }
+  in.view = view;
+  preview::write_preview_png(in, path);
+}
+
+// neutral.obj and expressions/<name>.obj (and .ply); returns the expressions' target-frame motions.
+std::vector<Eigen::MatrixX3d> write_meshes(const FaceTemplate& tmpl, const TargetResult& r, const fs::path& dir,
+                                           const OutputParams& o, Mesh& out) {
+  const ObjFormatter obj(out, {.significant_digits = o.significant_digits});  // faces, UVs, groups formatted once
+  obj.write(r.fit.V, (dir / "neutral.obj").string());
+  if (o.ply) write_mesh(out, (dir / "neutral.ply").string());
+  const std::size_t count = o.expressions ? tmpl.expressions.size() : 0;
+  std::vector<Eigen::MatrixX3d> motions;
+  if (count > 0) fs::create_directory(dir / "expressions");
+  for (std::size_t k = 0; k < count; ++k) {
+    motions.push_back(transfer_motion(r.transfer, tmpl.expressions[k].V - tmpl.neutral.V));
+    out.V = r.fit.V + motions.back();
+    const fs::path stem = dir / "expressions" / tmpl.expression_names[k];
+    obj.write(out.V, stem.string() + ".obj");
+    if (o.ply) write_mesh(out, stem.string() + ".ply");
+  }
+  return motions;
+}
+
+MorphAnimation animation_of(const FaceTemplate& tmpl, const OutputParams& o, std::size_t count) {
+  if (count > 0 && !o.animation_csv.empty()) return read_weights_csv(o.animation_csv, tmpl.expression_names, o.fps);
+  if (count > 0 && o.sweep_frames > 0) return expression_sweep(tmpl.expression_names, o.sweep_frames, o.fps);
+  return {};
+}
+
+// <name>.glb, and the cleaned target beside it for the viewer's translucent overlay: a dense scan
+// as a clustered stand-in (a browser draws it at once; the overlay is for looking, not measuring).
+void write_glbs(const FaceTemplate& tmpl, const TargetResult& r, const fs::path& dir, const OutputParams& o, Mesh& out,
+                const std::vector<Eigen::MatrixX3d>& motions, const MorphAnimation& animation) {
+  const std::vector<std::string> names(tmpl.expression_names.begin(), tmpl.expression_names.begin() + motions.size());
+  out.V = r.fit.V;
+  write_glb((dir / (r.name + ".glb")).string(), out, names, motions, animation.times.empty() ? nullptr : &animation);
+  const Mesh& target = r.cleaned.mesh;
+  if (target.F.rows() > o.overlay_triangles) {
+    const ClusteredMesh coarse = cluster_vertices(target.V, target.F, {.target_triangles = o.overlay_triangles});
+    write_glb((dir / "target.glb").string(), make_mesh(coarse.V, coarse.F), {}, {});
+  } else {
+    write_glb((dir / "target.glb").string(), make_mesh(target.V, target.F), {}, {});
+  }
+}
+
+void write_frames(const TargetResult& r, const fs::path& dir, const OutputParams& o, Mesh& out,
+                  const std::vector<Eigen::MatrixX3d>& motions, const MorphAnimation& animation) {
+  const ObjFormatter obj(out, {.significant_digits = o.significant_digits});
+  fs::create_directory(dir / "frames");
+  for (Eigen::Index f = 0; f < animation.weights.rows(); ++f) {
+    const Eigen::RowVectorXd w = animation.weights.row(f);
+    char file[32];
+    std::snprintf(file, sizeof file, "frame_%05d.obj", static_cast<int>(f));
+    obj.write(blend_motions(r.fit.V, motions, std::vector<double>(w.data(), w.data() + w.size())), (dir / "frames" / file).string());
+  }
+}
+
+}  // namespace
+
+bool is_target_output(const std::string& dir) { return fs::is_regular_file(fs::path(dir) / "report.json"); }
+
+bool replaceable_output(const std::string& dir) {
+  std::error_code ec;
+  return is_target_output(dir) || (fs::is_directory(dir, ec) && fs::is_empty(dir, ec));
+}
+
+void check_output_folder(const std::string& out_dir) {
+  if (fs::exists(out_dir) && !replaceable_output(out_dir))
+    throw IoError(out_dir, "exists and is not an earlier output of this tool; not replacing it");
+}
+
+void write_target(const FaceTemplate& tmpl, TargetResult& r, const std::string& out_dir, const OutputParams& o) {
+  check_output_folder(out_dir);
+  const double compute_seconds = r.total_seconds();
+  const auto start = Clock::now();
+  const render::FaceView view = face_view(tmpl, r);
+  StagedFolder folder(out_dir);
+  const fs::path dir = folder.path();
+  Mesh out = fitted_mesh(tmpl, r.fit.V);
+  const std::vector<Eigen::MatrixX3d> motions = write_meshes(tmpl, r, dir, o, out);
+  r.seconds.emplace_back("write_expressions", since(start));
+
+  const auto t_glb = Clock::now();
+  const MorphAnimation animation = animation_of(tmpl, o, motions.size());
+  if (o.glb) write_glbs(tmpl, r, dir, o, out, motions, animation);
+  if (o.frames && !animation.times.empty()) write_frames(r, dir, o, out, motions, animation);
+  write_landmarks_json(r.fitted_landmarks, (dir / "landmarks.json").string());
+  write_landmarks_json(r.landmarks, (dir / "target_landmarks.json").string());
+  r.seconds.emplace_back("write_glb_landmarks", since(t_glb));
+  if (o.preview) {
+    const auto t_preview = Clock::now();
+    write_preview(tmpl, r, motions, view, (dir / "preview.png").string());
+    r.seconds.emplace_back("preview", since(t_preview));
+  }
+  r.seconds.emplace_back("total", compute_seconds + since(start));  // all but the report itself
+  // report.json last: its presence marks a complete folder (see is_target_output).
+  write_file_atomic((dir / "report.json").string(),
+                    report_json(tmpl, r, static_cast<int>(motions.size()), view).dump(1) + "\n");
+  folder.publish(&replaceable_output);
+}
+
+}  // namespace fx::pipeline
