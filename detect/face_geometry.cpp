@@ -61,6 +61,41 @@ std::vector<Eigen::Vector3d> up_vectors(const Eigen::Vector3d& dir, int count) {
   return ups;
 }
 
+namespace {
+
+const ViewRecord* best_of(const std::vector<ViewRecord>& views) {
+  const ViewRecord* best = nullptr;
+  for (const auto& v : views)
+    if (!std::isnan(v.score) && (!best || v.score > best->score)) best = &v;
+  return best;
+}
+
+}  // namespace
+
+std::optional<ViewRecord> search_orientation(const render::OffscreenRenderer& renderer, const Eigen::Vector3d& center,
+                                             double radius, int size, const ViewScore& score, std::vector<ViewRecord>& views) {
+  auto try_view = [&](const Eigen::Vector3d& dir, const Eigen::Vector3d& up) {
+    const render::Camera cam = render::frame_sphere(center, radius, dir, up, {.width = size, .height = size});
+    const auto s = score(renderer.render(cam, {.ids = false}));
+    views.push_back({dir, up, s ? *s : std::nan(""), false});
+  };
+  const std::size_t first = views.size();
+  for (const auto& d : search_directions(true))
+    for (const auto& u : up_vectors(d, 4)) try_view(d, u);
+  if (!best_of(views)) {
+    const std::size_t first_stage_end = views.size();
+    for (const auto& d : search_directions(false))
+      for (const auto& u : up_vectors(d, 8)) {
+        bool seen = false;
+        for (std::size_t i = first; i < first_stage_end; ++i)
+          seen = seen || ((views[i].view_direction - d).norm() < 1e-9 && (views[i].up - u).norm() < 1e-9);
+        if (!seen) try_view(d, u);
+      }
+  }
+  const ViewRecord* best = best_of(views);
+  return best ? std::optional<ViewRecord>(*best) : std::nullopt;
+}
+
 // Geometric median (Weiszfeld), started from the component-wise median.
 Eigen::Vector3d geometric_median(const std::vector<Eigen::Vector3d>& pts) {
   Eigen::Vector3d m;
@@ -91,6 +126,160 @@ double median(std::vector<double> v) {
 }
 
 
+namespace {
+
+// The eye's region of interest in the image: a box around the centre `c` of dlib's six points,
+// `half_u` along the eye's axis `u` and `half_v` across it (v points down in the image), with a
+// mask of the pixels deeper than the lids by more than a step (the opening).
+class EyeWindow {
+public:
+  EyeWindow(const Render& r, const Eigen::Vector2d& c, const Eigen::Vector2d& u, double half_u, double half_v)
+      : r_(r), c_(c), u_(u), v_(-u.y(), u.x()), half_u_(half_u), half_v_(half_v) {
+    x0 = std::max(0, static_cast<int>(c.x() - half_u - half_v));
+    x1 = std::min(r.width - 1, static_cast<int>(c.x() + half_u + half_v));
+    y0 = std::max(0, static_cast<int>(c.y() - half_u - half_v));
+    y1 = std::min(r.height - 1, static_cast<int>(c.y() + half_u + half_v));
+    width_ = x1 - x0 + 1;
+    deep_.assign(static_cast<std::size_t>(width_) * (y1 - y0 + 1), 0);
+  }
+
+  bool inside(int x, int y) const {
+    const Eigen::Vector2d q(x + 0.5, y + 0.5);
+    return std::abs((q - c_).dot(u_)) <= half_u_ && std::abs((q - c_).dot(v_)) <= half_v_;
+  }
+  bool in_box(int x, int y) const { return x >= x0 && y >= y0 && x <= x1 && y <= y1; }
+  // The front of the window (lids, brow and cheek): the first quartile of its depths; NaN with
+  // too few surface pixels to tell.
+  double front_depth() const {
+    std::vector<double> depths;
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x)
+        if (inside(x, y) && std::isfinite(r_.depth_at(x, y))) depths.push_back(r_.depth_at(x, y));
+    if (depths.size() < kMinWindowPixels) return std::nan("");
+    std::nth_element(depths.begin(), depths.begin() + depths.size() / 4, depths.end());
+    return depths[depths.size() / 4];
+  }
+  void mark_deep(double threshold) {
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) deep(x, y) = inside(x, y) && r_.depth_at(x, y) > threshold;
+  }
+  char& deep(int x, int y) { return deep_[static_cast<std::size_t>(y - y0) * width_ + (x - x0)]; }
+  bool is_deep(int x, int y) const { return in_box(x, y) && deep_[static_cast<std::size_t>(y - y0) * width_ + (x - x0)]; }
+
+  // The pocket: grown from the deepest pixel near the eye centre (within `reach`) over deep
+  // pixels whose depth changes by at most `smooth` (the socket floor); the lids rise by a jump,
+  // which stops the growth. Empty when no deep pixel is near.
+  std::vector<std::pair<int, int>> pocket(double reach, double smooth) {
+    int sx = -1, sy = -1;
+    double deepest = -std::numeric_limits<double>::infinity();
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x)
+        if (deep(x, y) && (Eigen::Vector2d(x + 0.5, y + 0.5) - c_).norm() < reach && r_.depth_at(x, y) > deepest)
+          deepest = r_.depth_at(x, y), sx = x, sy = y;
+    std::vector<std::pair<int, int>> region;
+    if (sx < 0) return region;
+    std::vector<char> mark(deep_.size(), 0);
+    auto marked = [&](int x, int y) -> char& { return mark[static_cast<std::size_t>(y - y0) * width_ + (x - x0)]; };
+    std::vector<std::pair<int, int>> stack{{sx, sy}};
+    marked(sx, sy) = 1;
+    while (!stack.empty()) {
+      const auto [x, y] = stack.back();
+      stack.pop_back();
+      region.emplace_back(x, y);
+      for (const auto& [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+        const int nx = x + dx, ny = y + dy;
+        if (!in_box(nx, ny) || marked(nx, ny) || !deep(nx, ny)) continue;
+        if (std::abs(r_.depth_at(nx, ny) - r_.depth_at(x, y)) > smooth) continue;
+        marked(nx, ny) = 1, stack.emplace_back(nx, ny);
+      }
+    }
+    return region;
+  }
+
+  const Eigen::Vector2d& centre() const { return c_; }
+  const Eigen::Vector2d& axis() const { return u_; }
+  const Eigen::Vector2d& across() const { return v_; }
+  int x0, x1, y0, y1;
+
+private:
+  static constexpr std::size_t kMinWindowPixels = 32;
+  const Render& r_;
+  Eigen::Vector2d c_, u_, v_;
+  double half_u_, half_v_;
+  int width_ = 0;
+  std::vector<char> deep_;
+};
+
+// The pocket's outline: its extent along the eye's axis, its ends and lid points on the rim.
+class PocketOutline {
+public:
+  PocketOutline(const EyeWindow& w, const std::vector<std::pair<int, int>>& region) : w_(w), region_(region) {
+    tmin = std::numeric_limits<double>::infinity(), tmax = -tmin;
+    for (const auto& [x, y] : region) {
+      const double t = along(x, y);
+      tmin = std::min(tmin, t), tmax = std::max(tmax, t);
+    }
+  }
+  double width() const { return tmax - tmin; }
+
+  // The pocket tapers into a slit at each end; the lids meet where it is still `fraction` of
+  // its full height (the slit's tail would put the corner a few pixels too far out). Returns the
+  // two ends' positions along the axis.
+  std::pair<double, double> corners(double fraction) const {
+    const int bins = static_cast<int>(std::ceil(width())) + 1;
+    std::vector<double> lo(bins, std::numeric_limits<double>::infinity()), hi(bins, -std::numeric_limits<double>::infinity());
+    for (const auto& [x, y] : region_) {
+      const int bin = std::clamp(static_cast<int>(along(x, y) - tmin), 0, bins - 1);
+      lo[bin] = std::min(lo[bin], across(x, y));
+      hi[bin] = std::max(hi[bin], across(x, y));
+    }
+    double tallest = 0;
+    for (int i = 0; i < bins; ++i) tallest = std::max(tallest, hi[i] - lo[i]);
+    int first = 0, last = bins - 1;
+    while (first < last && hi[first] - lo[first] < fraction * tallest) ++first;
+    while (last > first && hi[last] - lo[last] < fraction * tallest) --last;
+    return {tmin + first, tmin + last};
+  }
+  // A corner: the mean of the pocket pixels within a pixel of `t_end`, then out to the rim.
+  Eigen::Vector2d end_point(double t_end, double sign) const {
+    Eigen::Vector2d s = Eigen::Vector2d::Zero();
+    int n = 0;
+    for (const auto& [x, y] : region_)
+      if (std::abs(along(x, y) - t_end) <= 1.0) s += Eigen::Vector2d(x + 0.5, y + 0.5), ++n;
+    return rim(s / n, sign * w_.axis());
+  }
+  // A lid point: the pocket's extreme along ±v in the column at fraction f from the first end.
+  Eigen::Vector2d lid_point(double f, double sign) const {
+    const double t = tmin + f * width();
+    std::optional<Eigen::Vector2d> e;
+    double ext = -std::numeric_limits<double>::infinity();
+    for (const auto& [x, y] : region_) {
+      if (std::abs(along(x, y) - t) > 0.75) continue;
+      const double h = sign * across(x, y);
+      if (h > ext) ext = h, e = Eigen::Vector2d(x + 0.5, y + 0.5);
+    }
+    return e ? rim(*e, sign * w_.across()) : Eigen::Vector2d(w_.centre() + w_.axis() * t);
+  }
+  double tmin = 0, tmax = 0;
+
+private:
+  double along(int x, int y) const { return (Eigen::Vector2d(x + 0.5, y + 0.5) - w_.centre()).dot(w_.axis()); }
+  double across(int x, int y) const { return (Eigen::Vector2d(x + 0.5, y + 0.5) - w_.centre()).dot(w_.across()); }
+  // From a pocket pixel, step along `dir` until the deep mask ends.
+  Eigen::Vector2d rim(Eigen::Vector2d q, const Eigen::Vector2d& dir) const {
+    for (int step = 0; step < 6; ++step) {
+      const Eigen::Vector2d n = q + dir;
+      if (!w_.is_deep(static_cast<int>(std::floor(n.x())), static_cast<int>(std::floor(n.y())))) return n;
+      q = n;
+    }
+    return q;
+  }
+  const EyeWindow& w_;
+  const std::vector<std::pair<int, int>>& region_;
+};
+
+}  // namespace
+
 // Where the eye is an opening into a socket (eyeballs removed, or never modelled), the eye's
 // outline is the rim of a pocket that the depth image shows far behind the lids. On untextured
 // renders dlib draws the eye a few millimetres high, on the upper-lid fold; the pocket's rim is
@@ -103,116 +292,25 @@ void snap_eye_to_opening(const Render& r, FaceDetection2D& d, std::array<int, 6>
   const auto [a, up1, up2, b, lo2, lo1] = ids;
   const Eigen::Vector2d pa = d.points.row(a).transpose(), pb = d.points.row(b).transpose();
   const double w = (pb - pa).norm();
-  if (w < 6) return;
-  const Eigen::Vector2d u = (pb - pa) / w, v(-u.y(), u.x());  // v points down in the image
+  if (w < 6) return;  // px: too small an eye to read
   Eigen::Vector2d c = Eigen::Vector2d::Zero();
   for (int k : ids) c += d.points.row(k).transpose();
   c /= 6;
-  const double half_u = (0.5 + params.corner_search) * w, half_v = 0.7 * w;
-  const int x0 = std::max(0, static_cast<int>(c.x() - half_u - half_v)), x1 = std::min(r.width - 1, static_cast<int>(c.x() + half_u + half_v));
-  const int y0 = std::max(0, static_cast<int>(c.y() - half_u - half_v)), y1 = std::min(r.height - 1, static_cast<int>(c.y() + half_u + half_v));
-  const int W = x1 - x0 + 1, H = y1 - y0 + 1;
-  auto in_roi = [&](int x, int y) {
-    const Eigen::Vector2d q(x + 0.5, y + 0.5);
-    return std::abs((q - c).dot(u)) <= half_u && std::abs((q - c).dot(v)) <= half_v;
-  };
-  std::vector<double> depths;
-  for (int y = y0; y <= y1; ++y)
-    for (int x = x0; x <= x1; ++x)
-      if (in_roi(x, y) && std::isfinite(r.depth_at(x, y))) depths.push_back(r.depth_at(x, y));
-  if (depths.size() < 32) return;
-  std::nth_element(depths.begin(), depths.begin() + depths.size() / 4, depths.end());
-  const double reference = depths[depths.size() / 4];  // lids, brow and cheek: the front of the ROI
-  std::vector<char> deep(static_cast<std::size_t>(W) * H, 0);
-  auto at = [&](std::vector<char>& m, int x, int y) -> char& { return m[static_cast<std::size_t>(y - y0) * W + (x - x0)]; };
-  for (int y = y0; y <= y1; ++y)
-    for (int x = x0; x <= x1; ++x) at(deep, x, y) = in_roi(x, y) && r.depth_at(x, y) > reference + depth_step;
-  // The pocket: grown from the deepest pixel near dlib's eye centre over deep pixels whose depth
-  // changes smoothly (the socket floor); the lids rise by a jump, which stops the growth.
-  int sx = -1, sy = -1;
-  double deepest = -std::numeric_limits<double>::infinity();
-  for (int y = y0; y <= y1; ++y)
-    for (int x = x0; x <= x1; ++x)
-      if (at(deep, x, y) && (Eigen::Vector2d(x + 0.5, y + 0.5) - c).norm() < 0.4 * w && r.depth_at(x, y) > deepest)
-        deepest = r.depth_at(x, y), sx = x, sy = y;
-  if (sx < 0) return;
-  const double smooth = params.pocket_smoothness * depth_step;
-  std::vector<char> mark(deep.size(), 0);
-  std::vector<std::pair<int, int>> stack{{sx, sy}}, region;
-  at(mark, sx, sy) = 1;
-  while (!stack.empty()) {
-    const auto [x, y] = stack.back();
-    stack.pop_back();
-    region.emplace_back(x, y);
-    for (const auto& [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
-      const int nx = x + dx, ny = y + dy;
-      if (nx < x0 || ny < y0 || nx > x1 || ny > y1 || at(mark, nx, ny) || !at(deep, nx, ny)) continue;
-      if (std::abs(r.depth_at(nx, ny) - r.depth_at(x, y)) > smooth) continue;
-      at(mark, nx, ny) = 1, stack.emplace_back(nx, ny);
-    }
-  }
-  double tmin = std::numeric_limits<double>::infinity(), tmax = -tmin;
-  for (const auto& [x, y] : region) {
-    const double t = (Eigen::Vector2d(x + 0.5, y + 0.5) - c).dot(u);
-    tmin = std::min(tmin, t), tmax = std::max(tmax, t);
-  }
-  const double width = tmax - tmin;
-  if (region.size() < 12 || width < 0.5 * w || width > 1.8 * w) return;
-  // Rim point: from a pocket pixel, step along `dir` until the raw deep mask ends.
-  auto rim = [&](Eigen::Vector2d q, const Eigen::Vector2d& dir) {
-    for (int step = 0; step < 6; ++step) {
-      const Eigen::Vector2d n = q + dir;
-      const int nx = static_cast<int>(std::floor(n.x())), ny = static_cast<int>(std::floor(n.y()));
-      if (nx < x0 || ny < y0 || nx > x1 || ny > y1 || !at(deep, nx, ny)) return n;
-      q = n;
-    }
-    return q;
-  };
-  // Corners: mean of the pocket pixels within a pixel of each end, then out to the rim.
-  auto end_point = [&](double t_end, double sign) {
-    Eigen::Vector2d s = Eigen::Vector2d::Zero();
-    int n = 0;
-    for (const auto& [x, y] : region) {
-      const Eigen::Vector2d q(x + 0.5, y + 0.5);
-      if (std::abs((q - c).dot(u) - t_end) <= 1.0) s += q, ++n;
-    }
-    return rim(s / n, sign * u);
-  };
-  // Lid points: the pocket's extreme along ±v in the column at fraction f from corner a.
-  auto lid_point = [&](double f, double sign) {
-    const double t = tmin + f * width;
-    std::optional<Eigen::Vector2d> e;
-    double ext = -std::numeric_limits<double>::infinity();
-    for (const auto& [x, y] : region) {
-      const Eigen::Vector2d q(x + 0.5, y + 0.5);
-      if (std::abs((q - c).dot(u) - t) > 0.75) continue;
-      const double h = sign * (q - c).dot(v);
-      if (h > ext) ext = h, e = q;
-    }
-    return e ? rim(*e, sign * v) : Eigen::Vector2d(c + u * t);
-  };
-
-  // The pocket tapers into a slit at each end; the lids meet where it is still a fraction of its
-  // full height (the slit's tail would put the corner a few pixels too far out).
-  const int bins = static_cast<int>(std::ceil(width)) + 1;
-  std::vector<double> lo(bins, std::numeric_limits<double>::infinity()), hi(bins, -std::numeric_limits<double>::infinity());
-  for (const auto& [x, y] : region) {
-    const Eigen::Vector2d q(x + 0.5, y + 0.5);
-    const int bin = std::clamp(static_cast<int>((q - c).dot(u) - tmin), 0, bins - 1);
-    lo[bin] = std::min(lo[bin], (q - c).dot(v));
-    hi[bin] = std::max(hi[bin], (q - c).dot(v));
-  }
-  double tallest = 0;
-  for (int i = 0; i < bins; ++i) tallest = std::max(tallest, hi[i] - lo[i]);
-  int first = 0, last = bins - 1;
-  while (first < last && hi[first] - lo[first] < params.corner_height_fraction * tallest) ++first;
-  while (last > first && hi[last] - lo[last] < params.corner_height_fraction * tallest) --last;
-  d.points.row(a) = end_point(tmin + first, -1).transpose();
-  d.points.row(b) = end_point(tmin + last, +1).transpose();
-  d.points.row(up1) = lid_point(1.0 / 3, -1).transpose();
-  d.points.row(up2) = lid_point(2.0 / 3, -1).transpose();
-  d.points.row(lo1) = lid_point(1.0 / 3, +1).transpose();
-  d.points.row(lo2) = lid_point(2.0 / 3, +1).transpose();
+  EyeWindow window(r, c, (pb - pa) / w, (0.5 + params.corner_search) * w, 0.7 * w);
+  const double front = window.front_depth();
+  if (std::isnan(front)) return;
+  window.mark_deep(front + depth_step);
+  const std::vector<std::pair<int, int>> region = window.pocket(0.4 * w, params.pocket_smoothness * depth_step);
+  if (region.empty()) return;
+  const PocketOutline outline(window, region);
+  if (region.size() < 12 || outline.width() < 0.5 * w || outline.width() > 1.8 * w) return;  // not an eye's opening
+  const auto [first, last] = outline.corners(params.corner_height_fraction);
+  d.points.row(a) = outline.end_point(first, -1).transpose();
+  d.points.row(b) = outline.end_point(last, +1).transpose();
+  d.points.row(up1) = outline.lid_point(1.0 / 3, -1).transpose();
+  d.points.row(up2) = outline.lid_point(2.0 / 3, -1).transpose();
+  d.points.row(lo1) = outline.lid_point(1.0 / 3, +1).transpose();
+  d.points.row(lo2) = outline.lid_point(2.0 / 3, +1).transpose();
 }
 
 std::unique_ptr<render::OffscreenRenderer> search_stand_in(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,

@@ -8,10 +8,15 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <functional>
+#include <optional>
 #include <memory>
 #include <vector>
 
 namespace fx::detect::internal {
+
+//! Outer eye corners lie about this many times as far apart as the eye (or socket) centres.
+inline constexpr double kOuterPerCentreEyeDistance = 1.45;
 
 //! A point at the edge of an opening (eye corner, lip) may land a pixel inside it and
 //! back-project into the socket behind: moves it to the nearest pixel within `radius` px whose
@@ -27,6 +32,16 @@ std::unique_ptr<render::OffscreenRenderer> search_stand_in(const Eigen::MatrixX3
                                                            int max_triangles);
 //! `count` image-up vectors evenly around `dir`.
 std::vector<Eigen::Vector3d> up_vectors(const Eigen::Vector3d& dir, int count);
+
+//! How sure a 2D face detector is that a render shows a face (higher is surer); nullopt: no face.
+using ViewScore = std::function<std::optional<double>(const render::Render&)>;
+
+//! The orientation search: renders the mesh (colour only, `size` px, framing the sphere
+//! `center`, `radius`) from the 6 axis directions with 4 image-up vectors each and, when no view
+//! scores, from all 26 directions with 8 (those not tried yet); appends every view to `views`
+//! and returns the best-scoring one (the first of equals), nullopt when none scores.
+std::optional<ViewRecord> search_orientation(const render::OffscreenRenderer& renderer, const Eigen::Vector3d& center,
+                                             double radius, int size, const ViewScore& score, std::vector<ViewRecord>& views);
 
 //! Geometric median (Weiszfeld), started from the component-wise median.
 Eigen::Vector3d geometric_median(const std::vector<Eigen::Vector3d>& pts);

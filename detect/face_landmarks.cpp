@@ -23,14 +23,19 @@ namespace {
 using internal::geometric_median;
 using internal::median;
 using internal::onto_rim;
-using internal::search_directions;
 using internal::snap_eye_to_opening;
-using internal::up_vectors;
 using render::Camera;
 using render::OffscreenRenderer;
 using render::Render;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
+// Views after the search accept a weaker detection than the search's threshold: the face is known
+// to be there.
+constexpr double kWeakDetection = 0.5;
+// Confidence falls to 1/e when the views spread by this many inter-ocular distances.
+constexpr double kConfidenceSpreadIod = 0.02;
+// The six iBUG points of each eye: corners a, b, upper lid, lower lid (see snap_eye_to_opening).
+constexpr std::array<int, 6> kRightEye = {36, 37, 38, 39, 40, 41}, kLeftEye = {42, 43, 44, 45, 46, 47};
 
 struct FaceFrame {
   Eigen::Matrix3d axes;  // left, up, out
@@ -86,8 +91,8 @@ std::optional<FaceFrame> frame_from_points(const ViewPoints& p) {
   f.axes.col(2) = left.cross(up);
   f.center = *inner;
   // Outer corners when both are on the surface; else the eye-centre distance scaled by the
-  // typical outer/centre ratio of human eyes (≈ 1.45).
-  f.iod = (p.valid[36] && p.valid[45]) ? (p.xyz.row(45) - p.xyz.row(36)).norm() : 1.45 * eye_distance;
+  // typical outer/centre ratio of human eyes.
+  f.iod = (p.valid[36] && p.valid[45]) ? (p.xyz.row(45) - p.xyz.row(36)).norm() : internal::kOuterPerCentreEyeDistance * eye_distance;
   return f;
 }
 
@@ -107,53 +112,19 @@ Eigen::MatrixX2d project_landmarks(const LandmarkSet& set, const Camera& camera)
   return P;
 }
 
-LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const DlibFaceModel& model,
-                                const LandmarkParams& params, const std::string& what) {
-  LandmarkResult result;
-  const OffscreenRenderer renderer(V, F);
-  const BoundingBox box = bounding_box(V);
-  const double radius = std::max(box.diagonal() / 2, 1e-12);
+namespace {
 
-  // 1. Orientation: the candidate view the face detector trusts most (on a coarse stand-in of a
-  // dense mesh, colour only: nothing is back-projected from these views).
-  const auto proxy = internal::search_stand_in(V, F, params.search_proxy_triangles);
-  const OffscreenRenderer& search_renderer = proxy ? *proxy : renderer;
-  auto try_view = [&](const Eigen::Vector3d& dir, const Eigen::Vector3d& up) {
-    const Camera cam = render::frame_sphere(box.center(), radius, dir, up,
-                                            {.width = params.search_size, .height = params.search_size});
-    const Render r = search_renderer.render(cam, {.ids = false});
-    const auto score = model.face_score(r.rgb.data(), r.width, r.height, params.min_score);
-    result.views.push_back({dir, up, score ? *score : std::nan(""), false});
-  };
-  for (const auto& d : search_directions(true))
-    for (const auto& u : up_vectors(d, 4)) try_view(d, u);
-  auto best_view = [&]() {
-    const ViewRecord* best = nullptr;
-    for (const auto& v : result.views)
-      if (!std::isnan(v.score) && (!best || v.score > best->score)) best = &v;
-    return best;
-  };
-  if (!best_view()) {
-    const std::size_t first_stage = result.views.size();
-    for (const auto& d : search_directions(false))
-      for (const auto& u : up_vectors(d, 8)) {
-        bool seen = false;
-        for (std::size_t i = 0; i < first_stage; ++i)
-          seen = seen || ((result.views[i].view_direction - d).norm() < 1e-9 && (result.views[i].up - u).norm() < 1e-9);
-        if (!seen) try_view(d, u);
-      }
-  }
-  const ViewRecord* best = best_view();
-  if (!best)
-    throw NoFaceError("no face found in " + what + " after " + std::to_string(result.views.size()) + " views");
-
-  // 2. Face frame from the best view, then settled by frontal re-renders.
+// 2. The face frame from the best search view, settled by frontal re-renders (each framed by the
+// points of the one before).
+FaceFrame settle_frame(const OffscreenRenderer& renderer, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
+                       const DlibFaceModel& model, const ViewRecord& best, const BoundingBox& box, double radius,
+                       const LandmarkParams& params, const std::string& what, LandmarkResult& result) {
   std::optional<FaceFrame> frame;
   {
-    const Camera cam = render::frame_sphere(box.center(), radius, best->view_direction, best->up,
+    const Camera cam = render::frame_sphere(box.center(), radius, best.view_direction, best.up,
                                             {.width = params.final_size, .height = params.final_size});
     const Render r = renderer.render(cam);
-    if (const auto det = model.detect(r.rgb.data(), r.width, r.height, params.min_score - 0.5))
+    if (const auto det = model.detect(r.rgb.data(), r.width, r.height, params.min_score - kWeakDetection))
       frame = frame_from_points(back_project_points(r, V, F, *det));
   }
   if (!frame)
@@ -163,61 +134,65 @@ LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
     const Camera cam = face_camera(*frame, 0, 0, params.final_size, params);
     const Render r = renderer.render(cam);
     result.views.push_back({cam.axes().col(2), cam.axes().col(1), std::nan(""), false});
-    const auto det = model.detect(r.rgb.data(), r.width, r.height, params.min_score - 0.5);
+    const auto det = model.detect(r.rgb.data(), r.width, r.height, params.min_score - kWeakDetection);
     if (!det) break;
     result.views.back().score = det->score;
     if (const auto next = frame_from_points(back_project_points(r, V, F, *det))) frame = next;
   }
+  return *frame;
+}
 
-  // 3. Views around the frontal one; per-point geometric median of their back-projections.
+// 3. Views around the frontal one (±yaw, ±pitch): every point's back-projections, eyes redrawn on
+// the rims of their sockets first. The frontal render is kept in `result.frontal`.
+std::array<std::vector<Eigen::Vector3d>, 68> sample_views(const OffscreenRenderer& renderer, const Eigen::MatrixX3d& V,
+                                                          const Eigen::MatrixX3i& F, const DlibFaceModel& model,
+                                                          const FaceFrame& frame, const LandmarkParams& params,
+                                                          LandmarkResult& result) {
   const std::array<std::pair<double, double>, 5> offsets = {
       std::pair{0.0, 0.0}, {params.yaw_offset_deg, 0.0}, {-params.yaw_offset_deg, 0.0},
       {0.0, params.pitch_offset_deg}, {0.0, -params.pitch_offset_deg}};
+  const double step = params.opening_depth_iod * frame.iod;
   std::array<std::vector<Eigen::Vector3d>, 68> samples;
   for (const auto& [yaw, pitch] : offsets) {
-    const Camera cam = face_camera(*frame, yaw, pitch, params.final_size, params);
+    const Camera cam = face_camera(frame, yaw, pitch, params.final_size, params);
     Render r = renderer.render(cam);
     result.views.push_back({cam.axes().col(2), cam.axes().col(1), std::nan(""), false});
-    auto det = model.detect(r.rgb.data(), r.width, r.height, params.min_score - 0.5);
+    auto det = model.detect(r.rgb.data(), r.width, r.height, params.min_score - kWeakDetection);
     if (det && params.snap_eyes) {
-      const double step = params.opening_depth_iod * frame->iod;
-      snap_eye_to_opening(r, *det, {36, 37, 38, 39, 40, 41}, step, params);
-      snap_eye_to_opening(r, *det, {42, 43, 44, 45, 46, 47}, step, params);
+      snap_eye_to_opening(r, *det, kRightEye, step, params);
+      snap_eye_to_opening(r, *det, kLeftEye, step, params);
     }
-    if (yaw == 0 && pitch == 0) result.frontal = std::move(r);
+    const bool frontal = yaw == 0 && pitch == 0;
+    if (frontal) result.frontal = std::move(r);
     if (!det) continue;
-    const Render& used = (yaw == 0 && pitch == 0) ? result.frontal : r;
+    const Render& used = frontal ? result.frontal : r;
     result.views.back().score = det->score;
     result.views.back().fused = true;
-    const ViewPoints vp = back_project_points(used, V, F, *det, params.rim_radius_px, params.opening_depth_iod * frame->iod);
+    const ViewPoints vp = back_project_points(used, V, F, *det, params.rim_radius_px, step);
     for (int k = 0; k < 68; ++k)
       if (vp.valid[k]) samples[k].push_back(vp.xyz.row(k).transpose());
   }
-  int fused_views = 0;
-  for (const auto& v : result.views) fused_views += v.fused;
-  if (fused_views == 0)
-    throw NoFaceError("no face found in " + what + " after " + std::to_string(result.views.size()) +
-                      " views (lost in the frontal views)");
+  return samples;
+}
 
-  // Report the head's frame: the eye–mouth frame leans back with the face.
-  const Eigen::Matrix3d lean = Eigen::AngleAxisd(params.frame_pitch_deg * kDeg, frame->axes.col(0)).toRotationMatrix();
-  result.face_frame = lean * frame->axes;
-  result.face_center = frame->center;
-  result.interocular = frame->iod;
-  const Eigen::Vector3d out = frame->axes.col(2);
-  const TriangleBvh bvh(V, F);
+// Puts `l` on the surface where a ray from a quarter inter-ocular distance above `p` down `axis`
+// first meets it; false (l unchanged) when it meets nothing within half that distance.
+bool drop_onto_surface(const TriangleBvh& bvh, double iod, Landmark& l, const Eigen::Vector3d& p, const Eigen::Vector3d& axis) {
+  const Eigen::Vector3d origin = p + axis * (0.25 * iod);
+  const auto hit = bvh.intersect(origin, -axis, 0, 0.5 * iod);
+  if (!hit) return false;
+  l.xyz = origin - axis * hit->t;
+  l.triangle = hit->triangle;
+  l.barycentric = hit->barycentric;
+  return true;
+}
+
+// The fused points: each the geometric median of its samples, if enough views saw it and they
+// agree, put back onto the surface along the face axis (the median of surface points is a hair
+// off it); confidence from the agreement.
+void fuse_samples(const std::array<std::vector<Eigen::Vector3d>, 68>& samples, int fused_views, const FaceFrame& frame,
+                  const TriangleBvh& bvh, const LandmarkParams& params, LandmarkResult& result) {
   const int min_views = fused_views >= 3 ? 2 : 1;
-  // Puts `l` on the surface where a ray from a quarter inter-ocular distance above `p` down
-  // `axis` first meets it; false (l unchanged) when it meets nothing within half that distance.
-  auto drop_onto_surface = [&](Landmark& l, const Eigen::Vector3d& p, const Eigen::Vector3d& axis) {
-    const Eigen::Vector3d origin = p + axis * (0.25 * frame->iod);
-    const auto hit = bvh.intersect(origin, -axis, 0, 0.5 * frame->iod);
-    if (!hit) return false;
-    l.xyz = origin - axis * hit->t;
-    l.triangle = hit->triangle;
-    l.barycentric = hit->barycentric;
-    return true;
-  };
   for (int k = 0; k < 68; ++k) {
     if (static_cast<int>(samples[k].size()) < min_views) {
       ++result.rejected;
@@ -227,53 +202,79 @@ LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
     std::vector<double> d;
     for (const auto& p : samples[k]) d.push_back((p - m).norm());
     const double spread = median(d);
-    if (spread > params.max_spread_iod * frame->iod) {
+    if (spread > params.max_spread_iod * frame.iod) {
       ++result.rejected;
       continue;
     }
     Landmark l;
     l.name = ibug_name(k);
-    l.confidence = std::exp(-spread / (0.02 * frame->iod));
-    // Back onto the surface along the face axis (the median of surface points is a hair off it).
-    if (!drop_onto_surface(l, m, out)) {
+    l.confidence = std::exp(-spread / (kConfidenceSpreadIod * frame.iod));
+    if (!drop_onto_surface(bvh, frame.iod, l, m, frame.axes.col(2))) {
       // Silhouette points (jaw line) seen edge-on: keep the nearest view sample, on the surface.
-      l.xyz = *std::min_element(samples[k].begin(), samples[k].end(), [&](const auto& a, const auto& b) {
-        return (a - m).norm() < (b - m).norm();
-      });
+      l.xyz = *std::min_element(samples[k].begin(), samples[k].end(),
+                                [&](const auto& a, const auto& b) { return (a - m).norm() < (b - m).norm(); });
     }
     result.landmarks.points.push_back(std::move(l));
   }
+}
 
-  // 4. Points that are extrema of the surface: the centroid of the cap of vertices within
-  //    `nose_cap_iod` of the top along `axis`, near the detected point (and, with a band, near
-  //    the face's mid-plane), put back on the surface. Robust to scan noise. (The chin as the
-  //    mid-line extremum 45° between down and forward was tried: 4.0 mm mean against dlib's 3.6 —
-  //    the head frame is not known well enough for so steep a surface.)
-  auto snap_to_extremum = [&](Landmark& l, const Eigen::Vector3d& axis, double search_iod, double band_iod) {
-    const double r2 = std::pow(search_iod * frame->iod, 2);
-    const Eigen::Vector3d left = frame->axes.col(0);
-    std::vector<int> near;
-    double top = -std::numeric_limits<double>::infinity();
-    for (int v = 0; v < V.rows(); ++v) {
-      const Eigen::Vector3d p = V.row(v).transpose();
-      if ((p - l.xyz).squaredNorm() > r2) continue;
-      if (band_iod > 0 && std::abs((p - l.xyz).dot(left)) > band_iod * frame->iod) continue;
-      near.push_back(v);
-      top = std::max(top, p.dot(axis));
-    }
-    Eigen::Vector3d cap = Eigen::Vector3d::Zero();
-    int n = 0;
-    for (int v : near)
-      if (V.row(v).dot(axis) >= top - params.nose_cap_iod * frame->iod) cap += V.row(v).transpose(), ++n;
-    if (n == 0) return;
-    cap /= n;
-    drop_onto_surface(l, cap, axis);
-  };
-  for (Landmark& l : result.landmarks.points) {
-    if (l.name == "nose_tip" && params.refine_nose_tip)
-      snap_to_extremum(l, Eigen::AngleAxisd(params.nose_axis_tilt_deg * kDeg, frame->axes.col(0)) * out,
-                       params.nose_search_iod, 0.0);
+// 4. The nose tip is an extremum of the surface: the centroid of the cap of vertices within
+// `nose_cap_iod` of the top along the tilted face axis, near dlib's tip, put back on the surface.
+// Robust to scan noise. (The chin as the mid-line extremum 45° between down and forward was
+// tried and measured worse than dlib's: the head frame is not known well enough for so steep a
+// surface; docs/algorithms.md.)
+void refine_nose_tip(Landmark& l, const Eigen::MatrixX3d& V, const FaceFrame& frame, const TriangleBvh& bvh,
+                     const LandmarkParams& params) {
+  const Eigen::Vector3d axis = Eigen::AngleAxisd(params.nose_axis_tilt_deg * kDeg, frame.axes.col(0)) * frame.axes.col(2);
+  const double r2 = std::pow(params.nose_search_iod * frame.iod, 2);
+  std::vector<int> near;
+  double top = -std::numeric_limits<double>::infinity();
+  for (int v = 0; v < V.rows(); ++v) {
+    const Eigen::Vector3d p = V.row(v).transpose();
+    if ((p - l.xyz).squaredNorm() > r2) continue;
+    near.push_back(v);
+    top = std::max(top, p.dot(axis));
   }
+  Eigen::Vector3d cap = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (int v : near)
+    if (V.row(v).dot(axis) >= top - params.nose_cap_iod * frame.iod) cap += V.row(v).transpose(), ++n;
+  if (n == 0) return;
+  drop_onto_surface(bvh, frame.iod, l, cap / n, axis);
+}
+
+}  // namespace
+
+LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const DlibFaceModel& model,
+                                const LandmarkParams& params, const std::string& what) {
+  LandmarkResult result;
+  const OffscreenRenderer renderer(V, F);
+  const BoundingBox box = bounding_box(V);
+  const double radius = std::max(box.diagonal() / 2, 1e-12);
+  // 1. Orientation: the candidate view dlib's face detector trusts most (on a coarse stand-in of
+  // a dense mesh: nothing is back-projected from these views).
+  const auto proxy = internal::search_stand_in(V, F, params.search_proxy_triangles);
+  const auto best = internal::search_orientation(
+      proxy ? *proxy : renderer, box.center(), radius, params.search_size,
+      [&](const Render& r) { return model.face_score(r.rgb.data(), r.width, r.height, params.min_score); }, result.views);
+  if (!best) throw NoFaceError("no face found in " + what + " after " + std::to_string(result.views.size()) + " views");
+  const FaceFrame frame = settle_frame(renderer, V, F, model, *best, box, radius, params, what, result);
+  const auto samples = sample_views(renderer, V, F, model, frame, params, result);
+  int fused_views = 0;
+  for (const auto& v : result.views) fused_views += v.fused;
+  if (fused_views == 0)
+    throw NoFaceError("no face found in " + what + " after " + std::to_string(result.views.size()) +
+                      " views (lost in the frontal views)");
+  // Report the head's frame: the eye–mouth frame leans back with the face.
+  const Eigen::Matrix3d lean = Eigen::AngleAxisd(params.frame_pitch_deg * kDeg, frame.axes.col(0)).toRotationMatrix();
+  result.face_frame = lean * frame.axes;
+  result.face_center = frame.center;
+  result.interocular = frame.iod;
+  const TriangleBvh bvh(V, F);
+  fuse_samples(samples, fused_views, frame, bvh, params, result);
+  if (params.refine_nose_tip)
+    for (Landmark& l : result.landmarks.points)
+      if (l.name == "nose_tip") refine_nose_tip(l, V, frame, bvh, params);
   return result;
 }
 

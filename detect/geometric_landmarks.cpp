@@ -52,9 +52,10 @@ double depth(const Render& r, int x, int y) {
 
 // The face read off one frontal render, in pixels.
 struct Points2D {
-  Eigen::Vector2d right_eye, left_eye;  // socket centres (image left = subject's right)
-  Eigen::Vector2d right_outer, right_inner, left_inner, left_outer;
-  Eigen::Vector2d nose, subnasale, stomion, right_mouth, left_mouth, chin;
+  using P = Eigen::Vector2d;
+  P right_eye = P::Zero(), left_eye = P::Zero();  // socket centres (image left = subject's right)
+  P right_outer = P::Zero(), right_inner = P::Zero(), left_inner = P::Zero(), left_outer = P::Zero();
+  P nose = P::Zero(), subnasale = P::Zero(), stomion = P::Zero(), right_mouth = P::Zero(), left_mouth = P::Zero(), chin = P::Zero();
 };
 
 // The deepest pixel of `score` in a box (over the surface only): an eye socket.
@@ -104,31 +105,39 @@ cv::Mat pocket_depth(const Render& r, double sigma) {
   return pockets;
 }
 
-// Reads the points from a render where the face is upright and frontal, given rough pixel
-// positions of the two eye sockets and the nose tip and the eye distance in pixels `iod`.
-std::optional<Points2D> read_face(const Render& r, Eigen::Vector2d right_eye, Eigen::Vector2d left_eye,
-                                  Eigen::Vector2d nose, double iod, double iod_world, const LandmarkParams& lp) {
-  Points2D p;
-  const cv::Mat smooth = smoothed_depth(r, iod / 40);
-  const cv::Mat pockets = pocket_depth(r, iod / 30);
-  // Sockets: deepest spots near the rough eyes.
-  const int e = static_cast<int>(0.18 * iod);
-  p.right_eye = deepest(pockets, r, cv::Rect(static_cast<int>(right_eye.x()) - e, static_cast<int>(right_eye.y()) - e, 2 * e, 2 * e));
-  p.left_eye = deepest(pockets, r, cv::Rect(static_cast<int>(left_eye.x()) - e, static_cast<int>(left_eye.y()) - e, 2 * e, 2 * e));
-  // Nose tip: the nearest pixel near the rough tip.
-  {
-    const int n = static_cast<int>(0.15 * iod);
-    double best = std::numeric_limits<double>::infinity();
-    for (int y = static_cast<int>(nose.y()) - n; y <= static_cast<int>(nose.y()) + n; ++y)
-      for (int x = static_cast<int>(nose.x()) - n; x <= static_cast<int>(nose.x()) + n; ++x)
-        if (depth(r, x, y) < best) best = depth(r, x, y), p.nose = {x + 0.5, y + 0.5};
-    if (!std::isfinite(best)) return std::nullopt;
+// The depth images the points are read from, and the eye distance in pixels and world units.
+struct FaceImage {
+  const Render& r;
+  double iod;        // px
+  double iod_world;  // mesh units
+  cv::Mat smooth;    // depth smoothed at iod/40: the midline profile
+  cv::Mat sharp;     // lightly smoothed: the narrow slit between the lips
+  FaceImage(const Render& render, double iod_px, double iod_w)
+      : r(render), iod(iod_px), iod_world(iod_w), smooth(smoothed_depth(render, iod_px / 40)), sharp(smoothed_depth(render, 1.0)) {}
+  static double at(const cv::Mat& m, int x, int y) {
+    return static_cast<double>(m.at<float>(std::clamp(y, 0, m.rows - 1), std::clamp(x, 0, m.cols - 1)));
   }
-  // Eye corners: the socket's pocket, found by the shared eye-opening redraw from a small
-  // eye guessed around the socket centre (0.22 inter-ocular distances wide).
+  // Concavity (depth minus the mean of the depth h above and h below: blind to the view's tilt).
+  double concavity(const cv::Mat& m, int x, int y, int h) const { return at(m, x, y) - 0.5 * (at(m, x, y - h) + at(m, x, y + h)); }
+};
+
+// The nearest pixel to the camera within `half` px of `c`; nullopt over background only.
+std::optional<Eigen::Vector2d> nearest_pixel(const Render& r, const Eigen::Vector2d& c, int half) {
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::Vector2d at = c;
+  for (int y = static_cast<int>(c.y()) - half; y <= static_cast<int>(c.y()) + half; ++y)
+    for (int x = static_cast<int>(c.x()) - half; x <= static_cast<int>(c.x()) + half; ++x)
+      if (depth(r, x, y) < best) best = depth(r, x, y), at = {x + 0.5, y + 0.5};
+  if (!std::isfinite(best)) return std::nullopt;
+  return at;
+}
+
+// Eye corners: the socket's pocket, found by the shared eye-opening redraw from a small eye
+// guessed around each socket centre (0.22 inter-ocular distances wide).
+void read_eye_corners(const FaceImage& f, const LandmarkParams& lp, Points2D& p) {
   FaceDetection2D eyes;
   auto guess_eye = [&](const Eigen::Vector2d& c, int a, int up1, int up2, int b, int lo2, int lo1) {
-    const double w = 0.11 * iod;
+    const double w = 0.11 * f.iod;
     eyes.points.row(a) = (c + Eigen::Vector2d(-w, 0)).transpose();
     eyes.points.row(b) = (c + Eigen::Vector2d(w, 0)).transpose();
     eyes.points.row(up1) = (c + Eigen::Vector2d(-w / 3, -w / 3)).transpose();
@@ -140,76 +149,71 @@ std::optional<Points2D> read_face(const Render& r, Eigen::Vector2d right_eye, Ei
   guess_eye(p.left_eye, 42, 43, 44, 45, 46, 47);
   LandmarkParams wide = lp;
   wide.corner_search = 0.8;  // the guess is rough: look further for the pocket's ends
-  const double step = lp.opening_depth_iod * iod_world;
-  internal::snap_eye_to_opening(r, eyes, {36, 37, 38, 39, 40, 41}, step, wide);
-  internal::snap_eye_to_opening(r, eyes, {42, 43, 44, 45, 46, 47}, step, wide);
+  const double step = lp.opening_depth_iod * f.iod_world;
+  internal::snap_eye_to_opening(f.r, eyes, {36, 37, 38, 39, 40, 41}, step, wide);
+  internal::snap_eye_to_opening(f.r, eyes, {42, 43, 44, 45, 46, 47}, step, wide);
   p.right_outer = eyes.points.row(36).transpose();
   p.right_inner = eyes.points.row(39).transpose();
   p.left_inner = eyes.points.row(42).transpose();
   p.left_outer = eyes.points.row(45).transpose();
+}
 
-  // The midline below the nose, a profile of the smoothed depth down the tip's column. Its
-  // concavity (depth minus the mean of the depth h above and h below: blind to the view's tilt)
-  // peaks where the surface folds in: the subnasale (nose meets lip) and the stomion (the lips
-  // meet). Below the lips the chin (menton) is where the midline turns away from the camera:
-  // the surface runs along the view ray (slope over 70°), or a step to the neck, or background.
+// The midline below the nose, a profile of the smoothed depth down the tip's column. Its
+// concavity peaks where the surface folds in: the subnasale (nose meets lip) and the stomion
+// (the lips meet; where they part onto an opening, the step in depth). Below the lips the chin
+// (menton) is where the midline turns away from the camera: the surface runs along the view ray
+// (slope over 70°), or a step to the neck, or background.
+void read_midline(const FaceImage& f, Points2D& p) {
+  const Render& r = f.r;
+  const double iod = f.iod;
   const int x_mid = static_cast<int>(p.nose.x());
   const int y_tip = static_cast<int>(p.nose.y());
-  auto d_at = [&](int y) { return static_cast<double>(smooth.at<float>(std::clamp(y, 0, r.height - 1), x_mid)); };
   const int h = std::max(2, static_cast<int>(0.04 * iod));
-  auto concavity_scaled = [&](int x, int y, int hh) {
-    x = std::clamp(x, 0, r.width - 1);
-    const auto at = [&](int yy) { return static_cast<double>(smooth.at<float>(std::clamp(yy, 0, r.height - 1), x)); };
-    return at(y) - 0.5 * (at(y - hh) + at(y + hh));
-  };
-  auto concavity_at = [&](int x, int y) { return concavity_scaled(x, y, h); };
-  // The slit between the lips is narrow: at a small scale it stands out from the wider folds of
-  // the cheeks, which continue past the mouth corners.
-  const int h_slit = std::max(2, static_cast<int>(0.015 * iod));
-  const cv::Mat sharp = smoothed_depth(r, 1.0);
-  auto slit_at = [&](int x, int y) {
-    x = std::clamp(x, 0, r.width - 1);
-    const auto at = [&](int yy) { return static_cast<double>(sharp.at<float>(std::clamp(yy, 0, r.height - 1), x)); };
-    return at(y) - 0.5 * (at(y - h_slit) + at(y + h_slit));
-  };
   auto most_concave = [&](int from, int to) {
     int at = from;
     double best = -std::numeric_limits<double>::infinity();
     for (int y = std::max(0, from); y <= to && y < r.height; ++y)
-      if (concavity_at(x_mid, y) > best) best = concavity_at(x_mid, y), at = y;
+      if (f.concavity(f.smooth, x_mid, y, h) > best) best = f.concavity(f.smooth, x_mid, y, h), at = y;
     return at;
   };
   const int y_sub = most_concave(y_tip + static_cast<int>(0.04 * iod), y_tip + static_cast<int>(0.3 * iod));
-  // Where the lips part onto an opening (the mouth socket) the slit is a step in depth; else
-  // it is the most concave row.
   int y_sto = -1;
   for (int y = y_sub + static_cast<int>(0.08 * iod); y <= y_sub + static_cast<int>(0.45 * iod) && y < r.height - 1; ++y)
-    if (depth(r, x_mid, y + 1) - depth(r, x_mid, y) > 0.03 * iod_world) {
+    if (depth(r, x_mid, y + 1) - depth(r, x_mid, y) > 0.03 * f.iod_world) {
       y_sto = y;
       break;
     }
   if (y_sto < 0) y_sto = most_concave(y_sub + static_cast<int>(0.1 * iod), y_sub + static_cast<int>(0.3 * iod));
-  const double world_per_px = iod_world / iod;
+  const double world_per_px = f.iod_world / iod;
   int y_chin = y_sto;
   for (int y = y_sto + static_cast<int>(0.2 * iod); y < r.height - 1 && y < y_sto + static_cast<int>(1.0 * iod); ++y) {
     const double a = depth(r, x_mid, y), b = depth(r, x_mid, y + 1);
     y_chin = y;
-    if (!std::isfinite(b) || b - a > 0.1 * iod_world) break;          // background or a step to the neck
-    if (d_at(y + 1) - d_at(y) > 2.75 * world_per_px) break;           // running along the view ray
+    if (!std::isfinite(b) || b - a > 0.1 * f.iod_world) break;                                  // background or a step to the neck
+    if (FaceImage::at(f.smooth, x_mid, y + 1) - FaceImage::at(f.smooth, x_mid, y) > 2.75 * world_per_px) break;  // along the view ray
   }
   p.subnasale = {x_mid + 0.5, y_sub + 0.5};
   p.stomion = {x_mid + 0.5, y_sto + 0.5};
   p.chin = {x_mid + 0.5, y_chin + 0.5};
-  // Mouth corners: follow the lips' fold sideways (the most concave pixel near the previous
-  // row) until it fades below a quarter of its strength at the stomion for more than a few
-  // pixels (small gaps are bridged).
+}
+
+// Mouth corners: follow the lips' fold sideways from the stomion (the most concave pixel near
+// the previous row, at the slit's small scale, which stands out from the wider folds of the
+// cheeks) until it fades below a quarter of its strength at the stomion for more than a few
+// pixels (small gaps are bridged).
+void read_mouth_corners(const FaceImage& f, Points2D& p) {
+  const double iod = f.iod;
+  const int x_mid = static_cast<int>(p.nose.x());
+  const int y_sto = static_cast<int>(p.stomion.y());
+  const int h_slit = std::max(2, static_cast<int>(0.015 * iod));
+  auto slit_at = [&](int x, int y) { return f.concavity(f.sharp, x, y, h_slit); };
   const double strength = slit_at(x_mid, y_sto);
   const int max_gap = std::max(2, static_cast<int>(0.02 * iod));
   for (int side : {-1, +1}) {
     int y = y_sto, last_x = x_mid, last_y = y_sto, gap = 0;
     for (int k = 1; k <= static_cast<int>(0.45 * iod); ++k) {
       const int x = x_mid + side * k;
-      if (x < 0 || x >= r.width) break;
+      if (x < 0 || x >= f.r.width) break;
       int best_y = y;
       double best = -std::numeric_limits<double>::infinity();
       for (int dy = -2; dy <= 2; ++dy)
@@ -227,117 +231,129 @@ std::optional<Points2D> read_face(const Render& r, Eigen::Vector2d right_eye, Ei
     last_x = x_mid + side * reach;
     (side < 0 ? p.right_mouth : p.left_mouth) = Eigen::Vector2d(last_x + 0.5, last_y + 0.5);
   }
+}
+
+// Reads the points from a render where the face is upright and frontal, given rough pixel
+// positions of the two eye sockets and the nose tip and the eye distance in pixels `iod`.
+std::optional<Points2D> read_face(const Render& r, Eigen::Vector2d right_eye, Eigen::Vector2d left_eye,
+                                  Eigen::Vector2d nose, double iod, double iod_world, const LandmarkParams& lp) {
+  Points2D p;
+  const cv::Mat pockets = pocket_depth(r, iod / 30);
+  const int e = static_cast<int>(0.18 * iod);  // sockets: the deepest spots near the rough eyes
+  p.right_eye = deepest(pockets, r, cv::Rect(static_cast<int>(right_eye.x()) - e, static_cast<int>(right_eye.y()) - e, 2 * e, 2 * e));
+  p.left_eye = deepest(pockets, r, cv::Rect(static_cast<int>(left_eye.x()) - e, static_cast<int>(left_eye.y()) - e, 2 * e, 2 * e));
+  const auto tip = nearest_pixel(r, nose, static_cast<int>(0.15 * iod));
+  if (!tip) return std::nullopt;
+  p.nose = *tip;
+  const FaceImage face(r, iod, iod_world);
+  read_eye_corners(face, lp, p);
+  read_midline(face, p);
+  read_mouth_corners(face, p);
   return p;
 }
 
 }  // namespace
 
-LandmarkResult detect_landmarks_geometric(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
-                                          const GeometricParams& params, const std::string& what) {
-  LandmarkResult result;
-  Detector detector(params.cascade);
-  const OffscreenRenderer renderer(V, F);
-  const BoundingBox box = bounding_box(V);
-  const double radius = std::max(box.diagonal() / 2, 1e-12);
+namespace {
 
-  // 1. Orientation: the candidate view the cascade trusts most (axes first, then diagonals), on
-  // a coarse stand-in of a dense mesh, colour only.
-  const auto proxy = internal::search_stand_in(V, F, params.search_proxy_triangles);
-  const OffscreenRenderer& search_renderer = proxy ? *proxy : renderer;
-  struct Best {
-    Eigen::Vector3d dir, up;
-    double weight = -std::numeric_limits<double>::infinity();
-  } best;
-  for (bool axes_only : {true, false}) {
-    for (const auto& d : internal::search_directions(axes_only))
-      for (const auto& u : internal::up_vectors(d, axes_only ? 4 : 8)) {
-        const Camera cam = render::frame_sphere(box.center(), radius, d, u, {.width = params.search_size, .height = params.search_size});
-        const auto face = detector.detect(search_renderer.render(cam, {.ids = false}));
-        result.views.push_back({d, u, face ? face->second : std::nan(""), false});
-        if (face && face->second > best.weight) best = {d, u, face->second};
-      }
-    if (std::isfinite(best.weight)) break;
-  }
-  if (!std::isfinite(best.weight))
-    throw NoFaceError("no face found in " + what + " after " + std::to_string(result.views.size()) + " views");
+// 2. Rough eyes and nose in the face box of the best view at full size: the nose tip first (the
+// nearest point in the box's middle), then a socket on each side of it (the box of a turned face
+// is not centred on the nose).
+struct RoughFace {
+  Eigen::Vector2d right_eye, left_eye, nose;
+};
 
-  // 2. Rough eyes and nose inside the face box of the best view at full size.
-  Camera cam = render::frame_sphere(box.center(), radius, best.dir, best.up, {.width = params.final_size, .height = params.final_size});
-  Render r = renderer.render(cam);
+RoughFace rough_face(Detector& detector, const Render& r, const std::string& what, std::size_t views) {
   const auto face = detector.detect(r);
-  if (!face) throw NoFaceError("no face found in " + what + " after " + std::to_string(result.views.size() + 1) + " views");
+  if (!face) throw NoFaceError("no face found in " + what + " after " + std::to_string(views + 1) + " views");
   const cv::Rect fb = face->first;
-  // The nose tip first (the nearest point in the box's middle), then a socket on each side of
-  // it: the box of a turned face is not centred on the nose.
-  Eigen::Vector2d nose(fb.x + fb.width / 2.0, fb.y + 0.6 * fb.height);
-  {
-    double nearest = std::numeric_limits<double>::infinity();
-    for (int y = fb.y + fb.height * 35 / 100; y < fb.y + fb.height * 80 / 100; ++y)
-      for (int x = fb.x + fb.width * 3 / 10; x < fb.x + fb.width * 7 / 10; ++x)
-        if (depth(r, x, y) < nearest) nearest = depth(r, x, y), nose = {x + 0.5, y + 0.5};
-  }
+  RoughFace f;
+  f.nose = Eigen::Vector2d(fb.x + fb.width / 2.0, fb.y + 0.6 * fb.height);
+  double nearest = std::numeric_limits<double>::infinity();
+  for (int y = fb.y + fb.height * 35 / 100; y < fb.y + fb.height * 80 / 100; ++y)
+    for (int x = fb.x + fb.width * 3 / 10; x < fb.x + fb.width * 7 / 10; ++x)
+      if (depth(r, x, y) < nearest) nearest = depth(r, x, y), f.nose = {x + 0.5, y + 0.5};
   const cv::Mat pockets = pocket_depth(r, fb.width / 40.0);
-  const int nx = static_cast<int>(nose.x()), band_y = fb.y + fb.height * 3 / 10, band_h = fb.height * 3 / 10;
-  const Eigen::Vector2d right_eye = deepest(pockets, r, cv::Rect(nx - fb.width * 45 / 100, band_y, fb.width * 4 / 10, band_h));
-  const Eigen::Vector2d left_eye = deepest(pockets, r, cv::Rect(nx + fb.width * 5 / 100, band_y, fb.width * 4 / 10, band_h));
-  if ((left_eye - right_eye).norm() < 0.2 * fb.width)
+  const int nx = static_cast<int>(f.nose.x()), band_y = fb.y + fb.height * 3 / 10, band_h = fb.height * 3 / 10;
+  f.right_eye = deepest(pockets, r, cv::Rect(nx - fb.width * 45 / 100, band_y, fb.width * 4 / 10, band_h));
+  f.left_eye = deepest(pockets, r, cv::Rect(nx + fb.width * 5 / 100, band_y, fb.width * 4 / 10, band_h));
+  if ((f.left_eye - f.right_eye).norm() < 0.2 * fb.width)
     throw NoFaceError("no face found in " + what + ": no eye sockets on both sides of the nose");
+  return f;
+}
 
-  // 3. Frontal views in the face's frame (eyes level, nose below), each read and reframed.
-  const LandmarkParams lp;
+// The face's frame from one view's eyes: left along the eyes; out of the face the camera's
+// forward axis with its component along the eyes' axis removed (that is the yaw between view and
+// face); up completes it. The nose tip and the mouth stand too far out of the eye plane to help.
+struct FaceAxes {
+  Eigen::Vector3d left = Eigen::Vector3d::UnitX(), up = Eigen::Vector3d::UnitY(), out = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  double iod = 0;
+};
+
+// 3. Frontal views in the face's frame (eyes level, nose below), each read and reframed by the
+// points of the one before.
+struct Frontal {
+  Render render;
+  Camera camera;
+  Points2D points;
+  FaceAxes axes;
+};
+
+Frontal read_frontal_views(const OffscreenRenderer& renderer, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, Render r,
+                           Camera cam, const RoughFace& rough, const GeometricParams& params, const LandmarkParams& lp,
+                           const std::string& what, LandmarkResult& result) {
   std::optional<Points2D> points;
-  Eigen::Vector3d left_axis = Eigen::Vector3d::UnitX(), up_axis = Eigen::Vector3d::UnitY(), out_axis = Eigen::Vector3d::UnitZ(),
-                  centre = Eigen::Vector3d::Zero();
-  double iod_world = 0;
+  FaceAxes a;
   for (int pass = 0; pass <= params.refinements; ++pass) {
     auto to3d = [&](const Eigen::Vector2d& q) { return render::back_project(r, V, F, q.x(), q.y()); };
-    std::optional<render::SurfacePoint> re, le, no;
-    if (pass == 0) re = to3d(right_eye), le = to3d(left_eye), no = to3d(nose);
-    else re = to3d(points->right_eye), le = to3d(points->left_eye), no = to3d(points->nose);
+    const auto re = to3d(pass == 0 ? rough.right_eye : points->right_eye);
+    const auto le = to3d(pass == 0 ? rough.left_eye : points->left_eye);
+    const auto no = to3d(pass == 0 ? rough.nose : points->nose);
     if (!re || !le || !no) throw NoFaceError("no face found in " + what + ": the eyes or the nose miss the surface");
-    left_axis = (le->position - re->position);
-    const double eye_distance = left_axis.norm();
+    a.left = (le->position - re->position);
+    const double eye_distance = a.left.norm();
     if (eye_distance <= 0) throw NoFaceError("no face found in " + what + ": degenerate eyes");
-    left_axis /= eye_distance;
+    a.left /= eye_distance;
     const Eigen::Vector3d eyes_mid = 0.5 * (re->position + le->position);
-    // Out of the face: the camera's forward axis with its component along the eyes' axis
-    // removed (that is the yaw between view and face); up completes the frame. The nose tip and
-    // the mouth are not used for the frame: they stand too far out of the eye plane.
-    out_axis = -cam.axes().col(2);
-    out_axis -= left_axis * left_axis.dot(out_axis);
-    out_axis.normalize();
-    up_axis = out_axis.cross(left_axis);
+    a.out = -cam.axes().col(2);
+    a.out -= a.left * a.left.dot(a.out);
+    a.out.normalize();
+    a.up = a.out.cross(a.left);
     // Sockets sit about 0.69 of the outer corner distance apart; once the corners are read (and
     // plausible), they give the distance.
-    iod_world = 1.45 * eye_distance;
+    a.iod = internal::kOuterPerCentreEyeDistance * eye_distance;
     if (pass > 0)
       if (auto ro = to3d(points->right_outer), lo = to3d(points->left_outer); ro && lo) {
         const double corners = (lo->position - ro->position).norm();
-        if (corners > 1.2 * eye_distance && corners < 1.8 * eye_distance) iod_world = corners;
+        if (corners > 1.2 * eye_distance && corners < 1.8 * eye_distance) a.iod = corners;
       }
-    centre = 0.5 * (eyes_mid + no->position);
-    cam = render::frame_sphere(centre, 1.2 * iod_world, -out_axis, up_axis, {.width = params.final_size, .height = params.final_size});
+    a.centre = 0.5 * (eyes_mid + no->position);
+    cam = render::frame_sphere(a.centre, 1.2 * a.iod, -a.out, a.up, {.width = params.final_size, .height = params.final_size});
     r = renderer.render(cam);
     result.views.push_back({cam.axes().col(2), cam.axes().col(1), std::nan(""), true});
     const Eigen::Vector3d pr = cam.project(re->position), pl = cam.project(le->position), pn = cam.project(no->position);
-    const double iod_px = 1.45 * (pl - pr).head<2>().norm();
-    points = read_face(r, pr.head<2>(), pl.head<2>(), pn.head<2>(), iod_px, iod_world, lp);
+    const double iod_px = internal::kOuterPerCentreEyeDistance * (pl - pr).head<2>().norm();
+    points = read_face(r, pr.head<2>(), pl.head<2>(), pn.head<2>(), iod_px, a.iod, lp);
     if (!points) throw NoFaceError("no face found in " + what + ": the nose misses the surface");
   }
+  return {std::move(r), cam, *points, a};
+}
 
-  // 4. Back onto the surface; eye and mouth corners from the rim, not the socket behind.
-  const double step = lp.opening_depth_iod * iod_world;
+// 4. Back onto the surface; eye and mouth corners from the rim, not the socket behind.
+void back_project_named(const Frontal& f, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const LandmarkParams& lp,
+                        LandmarkResult& result) {
+  const double step = lp.opening_depth_iod * f.axes.iod;
+  const Points2D& p = f.points;
   const std::pair<const char*, Eigen::Vector2d> named[] = {
-      {"right_eye_outer", points->right_outer}, {"right_eye_inner", points->right_inner},
-      {"left_eye_inner", points->left_inner},   {"left_eye_outer", points->left_outer},
-      {"nose_tip", points->nose},               {"subnasale", points->subnasale},
-      {"right_mouth_corner", points->right_mouth}, {"left_mouth_corner", points->left_mouth},
-      {"chin", points->chin}};
+      {"right_eye_outer", p.right_outer}, {"right_eye_inner", p.right_inner},   {"left_eye_inner", p.left_inner},
+      {"left_eye_outer", p.left_outer},   {"nose_tip", p.nose},                 {"subnasale", p.subnasale},
+      {"right_mouth_corner", p.right_mouth}, {"left_mouth_corner", p.left_mouth}, {"chin", p.chin}};
   for (const auto& [name, q] : named) {
     const std::string n = name;
     const bool rim = n.find("eye") != std::string::npos || n.find("mouth") != std::string::npos;
-    const Eigen::Vector2d at = rim ? internal::onto_rim(r, q, lp.rim_radius_px, step) : q;
-    const auto sp = render::back_project(r, V, F, at.x(), at.y());
+    const Eigen::Vector2d at = rim ? internal::onto_rim(f.render, q, lp.rim_radius_px, step) : q;
+    const auto sp = render::back_project(f.render, V, F, at.x(), at.y());
     if (!sp) {
       ++result.rejected;
       continue;
@@ -349,12 +365,40 @@ LandmarkResult detect_landmarks_geometric(const Eigen::MatrixX3d& V, const Eigen
     l.barycentric = sp->barycentric;
     result.landmarks.points.push_back(std::move(l));
   }
-  result.face_frame.col(0) = left_axis;
-  result.face_frame.col(1) = up_axis;
-  result.face_frame.col(2) = out_axis;
-  result.face_center = centre;
-  result.interocular = iod_world;
-  result.frontal = std::move(r);
+}
+
+}  // namespace
+
+LandmarkResult detect_landmarks_geometric(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
+                                          const GeometricParams& params, const std::string& what) {
+  LandmarkResult result;
+  Detector detector(params.cascade);
+  const OffscreenRenderer renderer(V, F);
+  const BoundingBox box = bounding_box(V);
+  const double radius = std::max(box.diagonal() / 2, 1e-12);
+  // 1. Orientation: the candidate view the cascade trusts most, on a coarse stand-in of a dense mesh.
+  const auto proxy = internal::search_stand_in(V, F, params.search_proxy_triangles);
+  const auto best = internal::search_orientation(
+      proxy ? *proxy : renderer, box.center(), radius, params.search_size,
+      [&](const Render& r) -> std::optional<double> {
+        const auto face = detector.detect(r);
+        return face ? std::optional<double>(face->second) : std::nullopt;
+      },
+      result.views);
+  if (!best) throw NoFaceError("no face found in " + what + " after " + std::to_string(result.views.size()) + " views");
+  const Camera cam = render::frame_sphere(box.center(), radius, best->view_direction, best->up,
+                                          {.width = params.final_size, .height = params.final_size});
+  Render r = renderer.render(cam);
+  const RoughFace rough = rough_face(detector, r, what, result.views.size());
+  const LandmarkParams lp;
+  Frontal frontal = read_frontal_views(renderer, V, F, std::move(r), cam, rough, params, lp, what, result);
+  back_project_named(frontal, V, F, lp, result);
+  result.face_frame.col(0) = frontal.axes.left;
+  result.face_frame.col(1) = frontal.axes.up;
+  result.face_frame.col(2) = frontal.axes.out;
+  result.face_center = frontal.axes.centre;
+  result.interocular = frontal.axes.iod;
+  result.frontal = std::move(frontal.render);
   return result;
 }
 

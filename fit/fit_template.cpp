@@ -15,6 +15,15 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// iBUG-68 ranges: the jaw line 0–16, the brows 17–26.
+constexpr int kLastJawPoint = 16, kFirstBrowPoint = 17, kLastBrowPoint = 26;
+constexpr std::size_t kMinLandmarkPairs = 4;  // a similarity needs them (3 could be collinear)
+// Robust loss scales (Huber) in inter-ocular distances: the landmark fit tolerates a detector's
+// millimetres; ICP rounds, with many dense pairs, trust them less.
+constexpr double kLandmarkHuberIod = 0.05, kIcpHuberIod = 0.02;
+constexpr double kIcpGateIod = 0.15;   // farthest accepted closest point in an ICP round
+constexpr std::size_t kMinIcpPairs = 10, kMinRbfPairs = 8;  // fewer: the round or level stops
+
 struct Timer {
   std::vector<StageTime>& out;
   Clock::time_point start = Clock::now();
@@ -51,6 +60,185 @@ Pairs dense_pairs(const Eigen::MatrixX3d& X, const Eigen::MatrixX3d& N, const st
   return out;
 }
 
+// The fit's view of the target: the surface with what the dense stages test against it.
+struct TargetSurface {
+  SurfaceIndex index;
+  Eigen::MatrixX3d normals;   // per triangle
+  std::vector<char> border;   // triangles on the target's open border
+  TargetSurface(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F)
+      : index(V, F), normals(face_normals(V, F)), border(border_triangles(F)) {}
+};
+
+// Landmark pairs by name: the template's point, the target's point.
+struct LandmarkPairs {
+  std::vector<std::string> names;
+  Eigen::MatrixX3d from, to;
+};
+
+LandmarkPairs pair_landmarks(const FitInput& in, const FitParams& params) {
+  std::vector<std::string> names;
+  std::vector<Eigen::Vector3d> a, b;
+  for (const Landmark& t : in.target_landmarks->points) {
+    const auto k = ibug_index(t.name);
+    if (params.ignore_jaw_contour && k && *k <= kLastJawPoint) continue;
+    if (params.ignore_brows && k && *k >= kFirstBrowPoint && *k <= kLastBrowPoint) continue;
+    if (t.confidence >= 0 && t.confidence < params.min_landmark_confidence) continue;
+    if (const Landmark* s = in.template_landmarks->find(t.name)) names.push_back(t.name), a.push_back(s->xyz), b.push_back(t.xyz);
+  }
+  if (names.size() < kMinLandmarkPairs)
+    throw InvalidInputError("fit: only " + std::to_string(names.size()) + " landmark pairs shared by template and target (need 4)");
+  LandmarkPairs p{std::move(names), Eigen::MatrixX3d(a.size(), 3), Eigen::MatrixX3d(b.size(), 3)};
+  for (std::size_t i = 0; i < a.size(); ++i) p.from.row(i) = a[i].transpose(), p.to.row(i) = b[i].transpose();
+  return p;
+}
+
+// The template's outer eye-corner distance, or a stand-in from the landmarks' spread.
+double template_interocular(const LandmarkSet& landmarks, const Eigen::MatrixX3d& from) {
+  if (const Landmark *ro = landmarks.find("right_eye_outer"), *lo = landmarks.find("left_eye_outer"); ro && lo)
+    return (ro->xyz - lo->xyz).norm();
+  return 0.5 * std::sqrt((from.rowwise() - from.colwise().mean()).rowwise().squaredNorm().mean());
+}
+
+// Rows `ids` of X.
+Eigen::MatrixX3d rows_of(const Eigen::MatrixX3d& X, const std::vector<int>& ids) {
+  Eigen::MatrixX3d out(ids.size(), 3);
+  for (std::size_t i = 0; i < ids.size(); ++i) out.row(i) = X.row(ids[i]);
+  return out;
+}
+
+// 1. Similarity: Umeyama on the landmarks, a robust refinement, then ICP rounds on dense pairs
+// plus the landmarks (weighing as much as the dense pairs together) until they converge.
+void fit_similarity(const FitInput& in, const LandmarkPairs& lm, const TargetSurface& target, const std::vector<int>& skin_ids,
+                    double template_iod, const FitParams& params, FitResult& r) {
+  const Eigen::MatrixX3d& TV = *in.template_V;
+  const Similarity initial = umeyama_similarity(lm.from, lm.to);
+  r.similarity_fit = refine_similarity(lm.from, lm.to, initial, Eigen::VectorXd(),
+                                       {.huber_scale = kLandmarkHuberIod * initial.scale * template_iod});
+  Similarity S = r.similarity_fit.similarity;
+  std::vector<int> sample;
+  for (int i : farthest_point_sample(rows_of(TV, skin_ids), params.icp_samples)) sample.push_back(skin_ids[i]);
+  const Eigen::MatrixX3d template_normals = vertex_normals(TV, *in.template_F);
+  const Eigen::Index nl = lm.from.rows();
+  for (int round = 0; round < params.similarity_icp_rounds; ++round) {
+    const double iod = S.scale * template_iod;
+    const Eigen::MatrixX3d X = S.apply(TV), N = S.apply_linear(template_normals) / S.scale;
+    const Pairs p = dense_pairs(X, N, sample, target.index, target.normals, target.border, kIcpGateIod * iod);
+    if (p.index.size() < kMinIcpPairs) break;
+    Eigen::MatrixX3d from(p.index.size() + nl, 3), to(p.index.size() + nl, 3);
+    Eigen::VectorXd w(p.index.size() + nl);
+    for (std::size_t i = 0; i < p.index.size(); ++i) from.row(i) = TV.row(p.index[i]), to.row(i) = p.to.row(i), w(i) = 1.0;
+    from.bottomRows(nl) = lm.from, to.bottomRows(nl) = lm.to;
+    w.tail(nl).setConstant(static_cast<double>(p.index.size()) / nl);
+    const Similarity next = refine_similarity(from, to, S, w, {.huber_scale = kIcpHuberIod * iod}).similarity;
+    double motion = 0;
+    for (int v : sample) motion += (next.apply(Eigen::Vector3d(TV.row(v).transpose())) - X.row(v).transpose()).norm();
+    S = next;
+    r.similarity_icp_rounds = round + 1;
+    if (motion / static_cast<double>(sample.size()) < params.icp_tolerance_iod * iod) break;
+  }
+  r.similarity = S;
+  r.interocular = S.scale * template_iod;
+}
+
+// 2. The landmark RBF on the similarity-placed template X (local Gaussian for few landmarks).
+void warp_by_landmarks(Eigen::MatrixX3d& X, const LandmarkPairs& lm, const Similarity& S, double iod, const FitParams& params) {
+  const Eigen::MatrixX3d c = S.apply(lm.from);
+  const bool sparse = static_cast<int>(lm.names.size()) < params.sparse_landmark_count;
+  const RbfKernel kernel = sparse ? RbfKernel::Gaussian : params.landmark_kernel;
+  const bool gaussian = kernel == RbfKernel::Gaussian;
+  const double lambda = sparse ? params.sparse_landmark_regularization_iod : params.landmark_regularization_iod;
+  const RbfWarp w = fit_rbf(c, lm.to - c,
+                            {.kernel = kernel,
+                             .regularization = lambda * (gaussian ? 1.0 : iod),
+                             .gaussian_width = params.landmark_gaussian_width_iod * iod,
+                             .affine = !gaussian});
+  X += w.displacement(X);
+}
+
+// 3. Coarse-to-fine dense RBF: skin samples pulled to their closest target points, the gate
+// shrinking from the first level to the last.
+void warp_densely(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, const std::vector<int>& skin_ids, const TargetSurface& target,
+                  double iod, const FitParams& params) {
+  const int levels = static_cast<int>(params.rbf_levels.size());
+  for (int level = 0; level < levels; ++level) {
+    const double f = levels > 1 ? static_cast<double>(level) / (levels - 1) : 1.0;
+    const double gate = iod * (params.gate_first_iod * (1 - f) + params.gate_last_iod * f);
+    std::vector<int> centres;
+    for (int i : farthest_point_sample(rows_of(X, skin_ids), params.rbf_levels[level])) centres.push_back(skin_ids[i]);
+    for (int it = 0; it < params.iterations_per_level; ++it) {
+      const Eigen::MatrixX3d N = vertex_normals(X, TF);
+      const Pairs p = dense_pairs(X, N, centres, target.index, target.normals, target.border, gate);
+      if (p.index.size() < kMinRbfPairs) break;
+      const RbfWarp w = fit_rbf(p.from, p.to - p.from, {.regularization = params.dense_regularization_iod * iod});
+      X += w.displacement(X);
+    }
+  }
+}
+
+// 4. Skin vertices onto the target where a trustworthy closest point exists; the rest of the
+// skin follows their displacement harmonically.
+ProjectionResult project_skin(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, const std::vector<char>& skin,
+                              const TargetSurface& target, double iod, const FitParams& params) {
+  ProjectionParams pp = params.projection;
+  pp.max_distance = params.projection_gate_iod * iod;
+  ProjectionResult proj = project_to_surface(X, vertex_normals(X, TF), skin, target.index, target.normals, target.border, pp);
+  const Eigen::Index nv = X.rows();
+  Eigen::MatrixX3d delta = Eigen::MatrixX3d::Zero(nv, 3);
+  std::vector<char> known(nv, 1);
+  for (Eigen::Index v = 0; v < nv; ++v) {
+    if (proj.snapped[v]) delta.row(v) = proj.V.row(v) - X.row(v);
+    else if (skin[v]) known[v] = 0;
+  }
+  const Eigen::MatrixX3d filled = harmonic_fill(TF, delta, known);
+  for (Eigen::Index v = 0; v < nv; ++v)
+    if (skin[v]) X.row(v) += filled.row(v);
+  return proj;
+}
+
+// 6. Fold relaxation, 7. bilateral-normal smoothing, both keeping snapped vertices on the target
+// (re-projected from their last triangle) and judging folds against the rest shape.
+void relax_and_smooth(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, const Eigen::MatrixX3d& rest, const std::vector<char>& skin,
+                      const std::vector<char>& snapped, const std::vector<int>& on_triangle, const TargetSurface& target,
+                      const FitParams& params, FitResult& r, Timer& timer) {
+  const Eigen::MatrixX3d reference_normals = face_normals(rest, TF);
+  std::vector<char> checked(TF.rows(), 0);
+  for (Eigen::Index t = 0; t < TF.rows(); ++t) checked[t] = skin[TF(t, 0)] && skin[TF(t, 1)] && skin[TF(t, 2)];
+  r.folded_before_relax = static_cast<int>(folded_triangles(X, TF, reference_normals, checked).size());
+  auto relax = [&] { X = relax_folds(X, TF, rest, reference_normals, checked, skin, snapped, &target.index, params.relax_params).V; };
+  if (params.relax && r.folded_before_relax > 0) relax();
+  timer.lap("relaxation");
+  if (params.smooth) {
+    X = bilateral_normal_smoothing(X, TF, skin, params.smoothing);
+    for (Eigen::Index v = 0; v < X.rows(); ++v)
+      if (snapped[v]) X.row(v) = target.index.closest(X.row(v).transpose(), on_triangle[v]).point.transpose();
+    if (params.relax) relax();
+  }
+  r.folded_after = static_cast<int>(folded_triangles(X, TF, reference_normals, checked).size());
+  timer.lap("smoothing");
+}
+
+// The skin's distances to the target, and each landmark's residual: where the template
+// landmark's surface point ended up (a point without one: moved rigidly) to the target's.
+void measure(const Eigen::MatrixX3d& X, const FitInput& in, const LandmarkPairs& lm, const std::vector<int>& skin_ids,
+             const std::vector<int>& on_triangle, const TargetSurface& target, FitResult& r) {
+  double sum = 0;
+  r.distance = Eigen::VectorXd::Constant(X.rows(), std::numeric_limits<double>::quiet_NaN());
+  for (int v : skin_ids) {
+    const double d = target.index.closest(X.row(v).transpose(), on_triangle[v]).distance;
+    r.distance(v) = d;
+    sum += d;
+    r.max_distance = std::max(r.max_distance, d);
+  }
+  r.mean_distance = skin_ids.empty() ? 0 : sum / skin_ids.size();
+  const LandmarkSet carried = carry_landmarks(*in.template_landmarks, *in.template_F, X);
+  for (std::size_t i = 0; i < lm.names.size(); ++i) {
+    const Landmark* c = carried.find(lm.names[i]);
+    const Eigen::Vector3d fitted = c ? c->xyz : r.similarity.apply(in.template_landmarks->find(lm.names[i])->xyz);
+    const Eigen::Vector3d target_point = lm.to.row(i).transpose();
+    r.landmark_residuals.emplace_back(lm.names[i], (fitted - target_point).norm());
+  }
+}
+
 }  // namespace
 
 FitResult fit_template(const FitInput& in, const FitParams& params) {
@@ -59,177 +247,43 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
   const Eigen::MatrixX3d& TV = *in.template_V;
   const Eigen::MatrixX3i& TF = *in.template_F;
   const std::vector<char>& skin = *in.skin;
-  const int nv = static_cast<int>(TV.rows());
-
-  // Landmark pairs by name.
-  std::vector<std::string> names;
-  std::vector<Eigen::Vector3d> a, b;
-  for (const Landmark& t : in.target_landmarks->points) {
-    const auto k = ibug_index(t.name);
-    if (params.ignore_jaw_contour && k && *k <= 16) continue;
-    if (params.ignore_brows && k && *k >= 17 && *k <= 26) continue;
-    if (t.confidence >= 0 && t.confidence < params.min_landmark_confidence) continue;
-    if (const Landmark* s = in.template_landmarks->find(t.name)) names.push_back(t.name), a.push_back(s->xyz), b.push_back(t.xyz);
-  }
-  r.landmark_pairs = static_cast<int>(names.size());
-  if (names.size() < 4)
-    throw InvalidInputError("fit: only " + std::to_string(names.size()) + " landmark pairs shared by template and target (need 4)");
-  Eigen::MatrixX3d LA(a.size(), 3), LB(b.size(), 3);
-  for (std::size_t i = 0; i < a.size(); ++i) LA.row(i) = a[i].transpose(), LB.row(i) = b[i].transpose();
-
-  // 1. Similarity: Umeyama, then robust refinement, then ICP rounds on dense pairs + landmarks.
-  const Similarity initial = umeyama_similarity(LA, LB);
-  double template_iod = 0;
-  if (const Landmark *ro = in.template_landmarks->find("right_eye_outer"), *lo = in.template_landmarks->find("left_eye_outer"); ro && lo)
-    template_iod = (ro->xyz - lo->xyz).norm();
-  else
-    template_iod = 0.5 * std::sqrt((LA.rowwise() - LA.colwise().mean()).rowwise().squaredNorm().mean());
-  r.similarity_fit = refine_similarity(LA, LB, initial, Eigen::VectorXd(),
-                                       {.huber_scale = 0.05 * initial.scale * template_iod});
-  Similarity S = r.similarity_fit.similarity;
-  const SurfaceIndex target(*in.target_V, *in.target_F);
-  const Eigen::MatrixX3d target_normals = face_normals(*in.target_V, *in.target_F);
-  const std::vector<char> border = border_triangles(*in.target_F);
+  const LandmarkPairs lm = pair_landmarks(in, params);
+  r.landmark_pairs = static_cast<int>(lm.names.size());
+  const TargetSurface target(*in.target_V, *in.target_F);
   std::vector<int> skin_ids;
-  for (int v = 0; v < nv; ++v)
+  for (int v = 0; v < static_cast<int>(TV.rows()); ++v)
     if (skin[v]) skin_ids.push_back(v);
-  Eigen::MatrixX3d skin_points(skin_ids.size(), 3);
-  for (std::size_t i = 0; i < skin_ids.size(); ++i) skin_points.row(i) = TV.row(skin_ids[i]);
-  std::vector<int> icp_sample;
-  for (int i : farthest_point_sample(skin_points, params.icp_samples)) icp_sample.push_back(skin_ids[i]);
-  const Eigen::MatrixX3d template_normals = vertex_normals(TV, TF);
-  for (int round = 0; round < params.similarity_icp_rounds; ++round) {
-    const double iod = S.scale * template_iod;
-    const Eigen::MatrixX3d X = S.apply(TV), N = S.apply_linear(template_normals) / S.scale;
-    const Pairs p = dense_pairs(X, N, icp_sample, target, target_normals, border, 0.15 * iod);
-    if (p.index.size() < 10) break;
-    Eigen::MatrixX3d from(p.index.size() + LA.rows(), 3), to(p.index.size() + LA.rows(), 3);
-    Eigen::VectorXd w(p.index.size() + LA.rows());
-    for (std::size_t i = 0; i < p.index.size(); ++i) from.row(i) = TV.row(p.index[i]), to.row(i) = p.to.row(i), w(i) = 1.0;
-    // Landmarks weigh as much as the dense pairs together.
-    from.bottomRows(LA.rows()) = LA, to.bottomRows(LA.rows()) = LB;
-    w.tail(LA.rows()).setConstant(static_cast<double>(p.index.size()) / LA.rows());
-    const Similarity next = refine_similarity(from, to, S, w, {.huber_scale = 0.02 * iod}).similarity;
-    double motion = 0;
-    for (int v : icp_sample) motion += (next.apply(Eigen::Vector3d(TV.row(v).transpose())) - X.row(v).transpose()).norm();
-    S = next;
-    r.similarity_icp_rounds = round + 1;
-    if (motion / static_cast<double>(icp_sample.size()) < params.icp_tolerance_iod * iod) break;
-  }
-  r.similarity = S;
-  const double iod = S.scale * template_iod;
-  r.interocular = iod;
-  timer.lap("similarity");
 
-  // 2. Landmark RBF on the similarity-placed template.
-  Eigen::MatrixX3d X = S.apply(TV);
-  if (params.landmark_rbf) {
-    const Eigen::MatrixX3d c = S.apply(LA);
-    const bool sparse = static_cast<int>(names.size()) < params.sparse_landmark_count;
-    const RbfKernel kernel = sparse ? RbfKernel::Gaussian : params.landmark_kernel;
-    const bool gaussian = kernel == RbfKernel::Gaussian;
-    const double lambda = sparse ? params.sparse_landmark_regularization_iod : params.landmark_regularization_iod;
-    const RbfWarp w = fit_rbf(c, LB - c,
-                              {.kernel = kernel,
-                               .regularization = lambda * (gaussian ? 1.0 : iod),
-                               .gaussian_width = params.landmark_gaussian_width_iod * iod,
-                               .affine = !gaussian});
-    X += w.displacement(X);
-  }
+  fit_similarity(in, lm, target, skin_ids, template_interocular(*in.template_landmarks, lm.from), params, r);
+  const double iod = r.interocular;
+  timer.lap("similarity");
+  Eigen::MatrixX3d X = r.similarity.apply(TV);
+  if (params.landmark_rbf) warp_by_landmarks(X, lm, r.similarity, iod, params);
   timer.lap("rbf_landmarks");
-  // The rest shape (see `rest_before_dense_warp`): taken here, or after the dense warp.
+  // The rest shape the slide restores and folds are judged against (see rest_before_dense_warp).
   Eigen::MatrixX3d rest;
   if (params.rest_before_dense_warp) rest = X;
-
-  // 3. Coarse-to-fine dense RBF: skin samples pulled to their closest target points.
-  const int levels = static_cast<int>(params.rbf_levels.size());
-  for (int level = 0; level < levels; ++level) {
-    const double f = levels > 1 ? static_cast<double>(level) / (levels - 1) : 1.0;
-    const double gate = iod * (params.gate_first_iod * (1 - f) + params.gate_last_iod * f);
-    Eigen::MatrixX3d current_skin(skin_ids.size(), 3);
-    for (std::size_t i = 0; i < skin_ids.size(); ++i) current_skin.row(i) = X.row(skin_ids[i]);
-    std::vector<int> centres;
-    for (int i : farthest_point_sample(current_skin, params.rbf_levels[level])) centres.push_back(skin_ids[i]);
-    for (int it = 0; it < params.iterations_per_level; ++it) {
-      const Eigen::MatrixX3d N = vertex_normals(X, TF);
-      const Pairs p = dense_pairs(X, N, centres, target, target_normals, border, gate);
-      if (p.index.size() < 8) break;
-      const RbfWarp w = fit_rbf(p.from, p.to - p.from, {.regularization = params.dense_regularization_iod * iod});
-      X += w.displacement(X);
-    }
-  }
+  warp_densely(X, TF, skin_ids, target, iod, params);
   timer.lap("rbf_dense");
-
-  // 4. Projection of skin vertices; the rest of the skin follows harmonically.
-  // Folds are judged against, and relaxed towards, the rest shape (see `rest_before_dense_warp`):
-  // smooth and fold-free at the scale that matters.
   if (!params.rest_before_dense_warp) rest = X;
-  const Eigen::MatrixX3d reference_normals = face_normals(rest, TF);
-  ProjectionParams pp = params.projection;
-  pp.max_distance = params.projection_gate_iod * iod;
-  ProjectionResult proj = project_to_surface(X, vertex_normals(X, TF), skin, target, target_normals, border, pp);
-  {
-    Eigen::MatrixX3d delta = Eigen::MatrixX3d::Zero(nv, 3);
-    std::vector<char> known(nv, 1);
-    for (int v = 0; v < nv; ++v) {
-      if (proj.snapped[v]) delta.row(v) = proj.V.row(v) - X.row(v);
-      else if (skin[v]) known[v] = 0;
-    }
-    const Eigen::MatrixX3d filled = harmonic_fill(TF, delta, known);
-    for (int v = 0; v < nv; ++v)
-      if (skin[v]) X.row(v) += filled.row(v);
-  }
+  const ProjectionResult proj = project_skin(X, TF, skin, target, iod, params);
   r.snapped = proj.snapped_count;
   r.unsnapped = static_cast<int>(skin_ids.size()) - proj.snapped_count;
   timer.lap("projection");
 
-  // 5. Even spacing on the target: the snapped skin slides along it towards the rest shape's
-  // spacing (folds are then judged and relaxed against the same rest shape).
-  std::vector<int> on_triangle(nv, -1);  // snapped vertices' last target triangle: hints for re-projection
+  // 5. Even spacing: the snapped skin slides along the target towards the rest shape's spacing.
+  std::vector<int> on_triangle(TV.rows(), -1);  // snapped vertices' last target triangle: hints
   if (params.slide) {
-    SlideResult slid = slide_on_surface(X, TF, rest, proj.snapped, target, params.slide_params);
+    SlideResult slid = slide_on_surface(X, TF, rest, proj.snapped, target.index, params.slide_params);
     on_triangle = std::move(slid.triangle);
-    X = slid.V;
+    X = std::move(slid.V);
     r.slide_energy_before = slid.energy_before;
     r.slide_energy_after = slid.energy_after;
     r.slide_rounds = slid.rounds;
   }
   timer.lap("slide");
-
-  // 6. Relaxation of folds, 7. bilateral-normal smoothing, both keeping snapped vertices on the target.
-  std::vector<char> checked(TF.rows(), 0);
-  for (Eigen::Index t = 0; t < TF.rows(); ++t) checked[t] = skin[TF(t, 0)] && skin[TF(t, 1)] && skin[TF(t, 2)];
-  r.folded_before_relax = static_cast<int>(folded_triangles(X, TF, reference_normals, checked).size());
-  if (params.relax && r.folded_before_relax > 0) {
-    X = relax_folds(X, TF, rest, reference_normals, checked, skin, proj.snapped, &target, params.relax_params).V;
-  }
-  timer.lap("relaxation");
-  if (params.smooth) {
-    X = bilateral_normal_smoothing(X, TF, skin, params.smoothing);
-    for (int v = 0; v < nv; ++v)
-      if (proj.snapped[v]) X.row(v) = target.closest(X.row(v).transpose(), on_triangle[v]).point.transpose();
-    if (params.relax) X = relax_folds(X, TF, rest, reference_normals, checked, skin, proj.snapped, &target, params.relax_params).V;
-  }
-  r.folded_after = static_cast<int>(folded_triangles(X, TF, reference_normals, checked).size());
-  timer.lap("smoothing");
-
-  // Report.
-  double sum = 0;
-  r.distance = Eigen::VectorXd::Constant(nv, std::numeric_limits<double>::quiet_NaN());
-  for (int v : skin_ids) {
-    const double d = target.closest(X.row(v).transpose(), on_triangle[v]).distance;
-    r.distance(v) = d;
-    sum += d;
-    r.max_distance = std::max(r.max_distance, d);
-  }
-  r.mean_distance = skin_ids.empty() ? 0 : sum / skin_ids.size();
-  // Where each template landmark's surface point ended up (a point without one: moved rigidly).
-  const LandmarkSet carried = carry_landmarks(*in.template_landmarks, TF, X);
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    const Landmark* c = carried.find(names[i]);
-    const Eigen::Vector3d fitted = c ? c->xyz : S.apply(in.template_landmarks->find(names[i])->xyz);
-    r.landmark_residuals.emplace_back(names[i], (fitted - b[i]).norm());
-  }
+  relax_and_smooth(X, TF, rest, skin, proj.snapped, on_triangle, target, params, r, timer);
+  measure(X, in, lm, skin_ids, on_triangle, target, r);
   r.V = std::move(X);
   timer.lap("report");
   return r;

@@ -233,7 +233,8 @@ TEST(Cli, BatchShardsSplitTheListAndBrokenTargetsGiveExitCode6) {
   std::sort(seen.begin(), seen.end());
   EXPECT_EQ(seen, (std::vector<std::string>{"head0", "head1", "head2"}));
   EXPECT_EQ(broken_code, 6);
-  EXPECT_EQ(run("batch --targets " + list + " --out " + dir.file("x") + " --shard 3/2").code, 3);
+  EXPECT_EQ(run("batch --targets " + list + " --out " + dir.file("x") + " --shard 3/2").code, 2);  // a bad command line
+  EXPECT_FALSE(fs::exists(dir.file("x")));
 }
 
 TEST(Cli, FitRefusesToReplaceAFolderThatIsNotItsOutput) {

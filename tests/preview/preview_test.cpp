@@ -98,8 +98,9 @@ TEST(PreviewSheet, LayoutFollowsTheParametersAndMissingInputsAreRefused) {
   const cv::Mat img = cv::imread(dir.file("p.png"), cv::IMREAD_COLOR);
   EXPECT_EQ(img.cols, 300);                          // three panels
   EXPECT_EQ(img.rows, 28 + 100 + 3 * (40 + 16));     // title, panels, three rows of four thumbnails
-  // The heat map of a zero distance is the colour map's low end (blue-ish), not grey.
-  const cv::Vec3b heat = img.at<cv::Vec3b>(28 + 50, 250);
+  // The heat map of a zero distance is the colour map's low end (blue-ish), not grey (above the
+  // colour scale and its labels in the panel's lower half).
+  const cv::Vec3b heat = img.at<cv::Vec3b>(28 + 30, 250);
   EXPECT_GT(heat[0], heat[2]);
   in.skin = nullptr;
   EXPECT_THROW(write_preview_png(in, dir.file("q.png"), p), InvalidInputError);

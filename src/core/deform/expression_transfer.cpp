@@ -50,21 +50,17 @@ ExpressionTransfer prepare_expression_transfer(const Eigen::MatrixX3d& template_
   if (params.mode == TransferMode::Similarity) return out;
 
   const Adjacency ring = vertex_vertex_adjacency(F, nv);
-  std::vector<int> stamp(nv, -1), star;
+  std::vector<int> stamp(nv, -1), star;  // stamp[u] == v: u is in v's star already
   for (int v = 0; v < nv; ++v) {
-    // Breadth-first star of `rings` rings around v.
+    // The star of `rings` rings around v (the vertex itself contributes no edge).
     star.clear();
     stamp[v] = v;
-    std::size_t begin = 0;
-    star.push_back(v);
-    for (int r = 0; r < params.rings; ++r) {
-      const std::size_t end = star.size();
-      for (std::size_t i = begin; i < end; ++i)
-        for (int u : ring[star[i]])
-          if (stamp[u] != v) stamp[u] = v, star.push_back(u);
-      begin = end;
-    }
-    star.erase(star.begin());  // the vertex itself contributes no edge
+    grow_rings(ring, {v}, params.rings, [&](int u) {
+      if (stamp[u] == v) return false;
+      stamp[u] = v;
+      star.push_back(u);
+      return true;
+    });
     out.map[v] = local_map(template_V, fitted_V, v, star, S, params.max_scale_ratio);
   }
   return out;

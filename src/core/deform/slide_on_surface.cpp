@@ -45,6 +45,124 @@ Eigen::VectorXd preconditioned_cg(const Eigen::SparseMatrix<double>& H, const Ei
   return {};
 }
 
+using Frame = Eigen::Matrix<double, 3, 2>;  // a tangent plane's two unit axes
+
+// The sliding vertices (on the surface, with neighbours) numbered 0..count-1, their tangent
+// frames and their last closest target triangles (hints for the next query).
+struct Sliders {
+  std::vector<int> index;  // per mesh vertex: its slider number, or -1
+  int count = 0;
+  std::vector<Frame> tangent;
+  std::vector<int> on_triangle;
+  Sliders(const std::vector<char>& on_surface, const Adjacency& vv) : index(on_surface.size(), -1) {
+    for (std::size_t v = 0; v < on_surface.size(); ++v)
+      if (on_surface[v] && !vv[static_cast<int>(v)].empty()) index[v] = count++;
+    tangent.resize(count);
+    on_triangle.assign(count, -1);
+  }
+};
+
+double mean_rest_edge(const Eigen::MatrixX3d& rest, const Adjacency& vv, const Sliders& s) {
+  double sum = 0;
+  int edges = 0;
+  for (int i = 0; i < vv.size(); ++i)
+    if (s.index[i] >= 0)
+      for (int j : vv[i]) sum += (rest.row(i) - rest.row(j)).norm(), ++edges;
+  return sum / std::max(edges, 1);
+}
+
+// Preconditioner: the scalar graph Laplacian of the sliders (+ damping), factorised once. A
+// tangent-plane residual is lifted to 3D through the frames, solved per coordinate and brought
+// back: exact when the frames agree, close on a smooth surface.
+class LaplacianPreconditioner {
+public:
+  LaplacianPreconditioner(const Adjacency& vv, const Sliders& s, double damping) : s_(s), lifted_(s.count, 3) {
+    std::vector<Eigen::Triplet<double>> T;
+    for (int i = 0; i < vv.size(); ++i) {
+      if (s.index[i] < 0) continue;
+      T.emplace_back(s.index[i], s.index[i], static_cast<double>(vv[i].size()) + damping);
+      for (int j : vv[i])
+        if (s.index[j] >= 0) T.emplace_back(s.index[i], s.index[j], -1.0);
+    }
+    Eigen::SparseMatrix<double> L(s.count, s.count);
+    L.setFromTriplets(T.begin(), T.end());
+    scalar_.compute(L);
+  }
+  Eigen::VectorXd operator()(const Eigen::VectorXd& residual) const {
+    for (int a = 0; a < s_.count; ++a) lifted_.row(a) = (s_.tangent[a] * residual.segment<2>(2 * a)).transpose();
+    const Eigen::MatrixX3d x = scalar_.solve(lifted_);
+    Eigen::VectorXd z(residual.size());
+    for (int a = 0; a < s_.count; ++a) z.segment<2>(2 * a) = s_.tangent[a].transpose() * x.row(a).transpose();
+    return z;
+  }
+
+private:
+  const Sliders& s_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> scalar_;
+  mutable Eigen::MatrixX3d lifted_;
+};
+
+// Every slider back onto the target, with the tangent frame of the triangle under it.
+void project_and_frame(Eigen::MatrixX3d& V, const SurfaceIndex& target, Sliders& s) {
+  const Eigen::MatrixX3d& TV = target.V();
+  const Eigen::MatrixX3i& TF = target.F();
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    const int a = s.index[v];
+    if (a < 0) continue;
+    const ClosestPoint c = target.closest(V.row(v).transpose(), s.on_triangle[a]);
+    s.on_triangle[a] = c.triangle;
+    V.row(v) = c.point.transpose();
+    Eigen::Vector3d nrm = Eigen::Vector3d::UnitZ();
+    if (c.triangle >= 0) {
+      const Eigen::Vector3d p = TV.row(TF(c.triangle, 0)), q = TV.row(TF(c.triangle, 1)), r = TV.row(TF(c.triangle, 2));
+      const Eigen::Vector3d m = (q - p).cross(r - p);
+      if (m.norm() > 0) nrm = m.normalized();
+    }
+    const Eigen::Vector3d t1 = nrm.unitOrthogonal(), t2 = nrm.cross(t1);
+    s.tangent[a].col(0) = t1;
+    s.tangent[a].col(1) = t2;
+  }
+}
+
+// Normal equations H u = g of Σ_edges |e_ij + T_i u_i − T_j u_j|² + damping Σ |u_i|², with
+// e_ij = d_i − d_j the current displacement difference.
+void assemble(const Eigen::MatrixX3d& V, const Eigen::MatrixX3d& rest, const Adjacency& vv, const Sliders& s, double damping,
+              Eigen::SparseMatrix<double>& H, Eigen::VectorXd& g) {
+  std::vector<Eigen::Triplet<double>> T;
+  g.setZero(2 * s.count);
+  std::vector<double> degree(s.count, 0.0);
+  for (int i = 0; i < vv.size(); ++i) {
+    const int a = s.index[i];
+    if (a < 0) continue;
+    const Frame& Ti = s.tangent[a];
+    for (int j : vv[i]) {
+      const Eigen::Vector3d e = ((V.row(i) - rest.row(i)) - (V.row(j) - rest.row(j))).transpose();
+      degree[a] += 1.0;
+      g.segment<2>(2 * a) -= Ti.transpose() * e;
+      if (s.index[j] >= 0) {
+        const Eigen::Matrix2d off = -Ti.transpose() * s.tangent[s.index[j]];
+        for (int p = 0; p < 2; ++p)
+          for (int q = 0; q < 2; ++q) T.emplace_back(2 * a + p, 2 * s.index[j] + q, off(p, q));
+      }
+    }
+  }
+  for (int a = 0; a < s.count; ++a)
+    for (int p = 0; p < 2; ++p) T.emplace_back(2 * a + p, 2 * a + p, degree[a] + damping);
+  H.resize(2 * s.count, 2 * s.count);
+  H.setFromTriplets(T.begin(), T.end());
+}
+
+// The round's step: conjugate gradients, or a direct solve when they do not converge; empty
+// when that fails too.
+Eigen::VectorXd solve_step(const Eigen::SparseMatrix<double>& H, const Eigen::VectorXd& g,
+                           const LaplacianPreconditioner& precondition, const SlideParams& params) {
+  Eigen::VectorXd u = preconditioned_cg(H, g, precondition, params.cg_iterations, params.cg_tolerance);
+  if (u.size() > 0) return u;
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> direct(H);
+  if (direct.info() != Eigen::Success) return {};
+  return direct.solve(g);
+}
+
 }  // namespace
 
 SlideResult slide_on_surface(const Eigen::MatrixX3d& V0, const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& rest,
@@ -53,105 +171,32 @@ SlideResult slide_on_surface(const Eigen::MatrixX3d& V0, const Eigen::MatrixX3i&
   r.V = V0;
   const int n = static_cast<int>(V0.rows());
   const Adjacency vv = vertex_vertex_adjacency(F, n);
-  std::vector<int> index(n, -1);
-  int unknowns = 0;
-  for (int v = 0; v < n; ++v)
-    if (on_surface[v] && !vv[v].empty()) index[v] = unknowns++;
+  Sliders s(on_surface, vv);
   r.energy_before = r.energy_after = dirichlet_energy(r.V, rest, vv, on_surface);
   r.triangle.assign(n, -1);
-  if (unknowns == 0) return r;
-  double mean_edge = 0;
-  int edges = 0;
-  for (int i = 0; i < n; ++i)
-    if (index[i] >= 0)
-      for (int j : vv[i]) mean_edge += (rest.row(i) - rest.row(j)).norm(), ++edges;
-  mean_edge /= std::max(edges, 1);
-  const Eigen::MatrixX3d& TV = target.V();
-  const Eigen::MatrixX3i& TF = target.F();
-  std::vector<Eigen::Matrix<double, 3, 2>> tangent(unknowns);
-  std::vector<int> on_triangle(unknowns, -1);  // each vertex's last closest triangle: the search's hint
-  std::vector<Eigen::Triplet<double>> T;
-  Eigen::VectorXd g(2 * unknowns);
-  // Preconditioner: the scalar graph Laplacian of the movable vertices (+ damping), factorised
-  // once. A tangent-plane residual is lifted to 3D through the frames, solved per coordinate and
-  // brought back: exact when the frames agree, close on a smooth surface.
-  for (int i = 0; i < n; ++i) {
-    if (index[i] < 0) continue;
-    T.emplace_back(index[i], index[i], static_cast<double>(vv[i].size()) + params.damping);
-    for (int j : vv[i])
-      if (index[j] >= 0) T.emplace_back(index[i], index[j], -1.0);
-  }
-  Eigen::SparseMatrix<double> L(unknowns, unknowns);
-  L.setFromTriplets(T.begin(), T.end());
-  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> scalar(L);
-  Eigen::MatrixX3d lifted(unknowns, 3);
-  auto precondition = [&](const Eigen::VectorXd& residual) {
-    for (int a = 0; a < unknowns; ++a) lifted.row(a) = (tangent[a] * residual.segment<2>(2 * a)).transpose();
-    const Eigen::MatrixX3d x = scalar.solve(lifted);
-    Eigen::VectorXd z(residual.size());
-    for (int a = 0; a < unknowns; ++a) z.segment<2>(2 * a) = tangent[a].transpose() * x.row(a).transpose();
-    return z;
-  };
+  if (s.count == 0) return r;
+  const double mean_edge = mean_rest_edge(rest, vv, s);
+  const LaplacianPreconditioner precondition(vv, s, params.damping);
+  Eigen::SparseMatrix<double> H;
+  Eigen::VectorXd g;
   for (int round = 0; round < params.rounds; ++round) {
-    // Tangent frames from the target triangle under each vertex.
-    for (int v = 0; v < n; ++v) {
-      if (index[v] < 0) continue;
-      const ClosestPoint c = target.closest(r.V.row(v).transpose(), on_triangle[index[v]]);
-      on_triangle[index[v]] = c.triangle;
-      r.V.row(v) = c.point.transpose();
-      Eigen::Vector3d nrm = Eigen::Vector3d::UnitZ();
-      if (c.triangle >= 0) {
-        const Eigen::Vector3d a = TV.row(TF(c.triangle, 0)), b = TV.row(TF(c.triangle, 1)), cc = TV.row(TF(c.triangle, 2));
-        const Eigen::Vector3d m = (b - a).cross(cc - a);
-        if (m.norm() > 0) nrm = m.normalized();
-      }
-      const Eigen::Vector3d t1 = nrm.unitOrthogonal(), t2 = nrm.cross(t1);
-      tangent[index[v]].col(0) = t1;
-      tangent[index[v]].col(1) = t2;
-    }
-    // Normal equations of Σ_edges |e_ij + T_i u_i − T_j u_j|² + damping Σ |u_i|², with
-    // e_ij = d_i − d_j the current displacement difference.
-    T.clear();
-    g.setZero();
-    std::vector<double> degree(unknowns, 0.0);
-    for (int i = 0; i < n; ++i) {
-      if (index[i] < 0) continue;
-      const int a = index[i];
-      const Eigen::Matrix<double, 3, 2>& Ti = tangent[a];
-      for (int j : vv[i]) {
-        const Eigen::Vector3d e = ((r.V.row(i) - rest.row(i)) - (r.V.row(j) - rest.row(j))).transpose();
-        degree[a] += 1.0;
-        g.segment<2>(2 * a) -= Ti.transpose() * e;
-        if (index[j] >= 0) {
-          const Eigen::Matrix2d off = -Ti.transpose() * tangent[index[j]];
-          for (int p = 0; p < 2; ++p)
-            for (int q = 0; q < 2; ++q) T.emplace_back(2 * a + p, 2 * index[j] + q, off(p, q));
-        }
-      }
-    }
-    for (int a = 0; a < unknowns; ++a)
-      for (int p = 0; p < 2; ++p) T.emplace_back(2 * a + p, 2 * a + p, degree[a] + params.damping);
-    Eigen::SparseMatrix<double> H(2 * unknowns, 2 * unknowns);
-    H.setFromTriplets(T.begin(), T.end());
-    Eigen::VectorXd u = preconditioned_cg(H, g, precondition, params.cg_iterations, params.cg_tolerance);
-    if (u.size() == 0) {  // not converged: solve directly
-      const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> direct(H);
-      if (direct.info() != Eigen::Success) break;
-      u = direct.solve(g);
-    }
+    project_and_frame(r.V, target, s);
+    assemble(r.V, rest, vv, s, params.damping, H, g);
+    const Eigen::VectorXd u = solve_step(H, g, precondition, params);
+    if (u.size() == 0) break;
     double step = 0;
     for (int v = 0; v < n; ++v) {
-      if (index[v] < 0) continue;
-      r.V.row(v) += (tangent[index[v]] * u.segment<2>(2 * index[v])).transpose();
-      step += u.segment<2>(2 * index[v]).norm();
+      if (s.index[v] < 0) continue;
+      r.V.row(v) += (s.tangent[s.index[v]] * u.segment<2>(2 * s.index[v])).transpose();
+      step += u.segment<2>(2 * s.index[v]).norm();
     }
     r.rounds = round + 1;
-    r.last_step = step / unknowns;
+    r.last_step = step / s.count;
     if (r.last_step < params.step_tolerance * mean_edge) break;
   }
   for (int v = 0; v < n; ++v)
-    if (index[v] >= 0) {
-      const ClosestPoint c = target.closest(r.V.row(v).transpose(), on_triangle[index[v]]);
+    if (s.index[v] >= 0) {
+      const ClosestPoint c = target.closest(r.V.row(v).transpose(), s.on_triangle[s.index[v]]);
       r.V.row(v) = c.point.transpose();
       r.triangle[v] = c.triangle;
     }

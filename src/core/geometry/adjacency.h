@@ -24,4 +24,19 @@ Adjacency vertex_face_adjacency(const Eigen::MatrixX3i& F, int vertex_count);
 //! For each vertex, its distinct edge neighbours (ascending).
 Adjacency vertex_vertex_adjacency(const Eigen::MatrixX3i& F, int vertex_count);
 
+//! Breadth-first growth by `rings` rings around `front` (the k-ring of a vertex set): every
+//! neighbour w of the current front for which `join(w)` returns true — it records and marks w,
+//! and refuses vertices already marked or not wanted — forms the next front, in order.
+template <class Join>
+void grow_rings(const Adjacency& adjacency, std::vector<int> front, int rings, Join&& join) {
+  std::vector<int> next;
+  for (int ring = 0; ring < rings && !front.empty(); ++ring) {
+    next.clear();
+    for (int v : front)
+      for (int w : adjacency[v])
+        if (join(w)) next.push_back(w);
+    std::swap(front, next);
+  }
+}
+
 }  // namespace fx

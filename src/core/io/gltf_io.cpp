@@ -113,11 +113,8 @@ int add_morph_accessor(tinygltf::Model& m, const std::vector<float>& offsets, in
   return static_cast<int>(m.accessors.size()) - 1;
 }
 
-}  // namespace
-
-void write_glb(const std::string& path, const Mesh& base, const std::vector<std::string>& names,
-               const std::vector<Eigen::MatrixX3d>& deltas, const MorphAnimation* animation) {
-  const int nv = base.vertex_count();
+void check_morphs(const std::string& path, int nv, const std::vector<std::string>& names,
+                  const std::vector<Eigen::MatrixX3d>& deltas, const MorphAnimation* animation) {
   if (names.size() != deltas.size())
     throw InvalidInputError(path + ": " + std::to_string(names.size()) + " morph target names for " +
                             std::to_string(deltas.size()) + " targets");
@@ -128,62 +125,117 @@ void write_glb(const std::string& path, const Mesh& base, const std::vector<std:
   if (animation && (animation->weights.cols() != static_cast<Eigen::Index>(deltas.size()) ||
                     animation->weights.rows() != static_cast<Eigen::Index>(animation->times.size())))
     throw InvalidInputError(path + ": animation weights do not match its frames and morph targets");
+}
 
-  // glTF vertices: the mesh's own first, then one copy per further (vertex, UV) pair on seams.
+// glTF vertices: the mesh's own first, then one copy per further (vertex, UV) pair on UV seams.
+struct GlbVertices {
+  std::vector<int> source;   // per glTF vertex: the mesh vertex it copies
+  std::vector<int> uv_of;    // per glTF vertex: its UV id (-1 without UVs)
+  std::vector<std::uint32_t> indices;  // triangle corners, glTF vertex ids
+  bool has_uv = false;
+};
+
+GlbVertices split_uv_seams(const Mesh& base) {
+  const int nv = base.vertex_count();
   const Eigen::MatrixX3i uv_corner = triangle_uv_corners(base);
-  const bool has_uv = uv_corner.size() > 0 && uv_corner.minCoeff() >= 0;
-  std::vector<int> source(nv), uv_of(nv, -1);
-  for (int v = 0; v < nv; ++v) source[v] = v;
+  GlbVertices g;
+  g.has_uv = uv_corner.size() > 0 && uv_corner.minCoeff() >= 0;
+  g.source.resize(nv);
+  g.uv_of.assign(nv, -1);
+  for (int v = 0; v < nv; ++v) g.source[v] = v;
   std::map<std::pair<int, int>, int> seam_copy;
-  std::vector<std::uint32_t> indices(static_cast<std::size_t>(base.F.rows()) * 3);
+  g.indices.resize(static_cast<std::size_t>(base.F.rows()) * 3);
   for (Eigen::Index t = 0; t < base.F.rows(); ++t)
     for (int j = 0; j < 3; ++j) {
       int v = base.F(t, j);
-      if (has_uv) {
+      if (g.has_uv) {
         const int uv = uv_corner(t, j);
-        if (uv_of[v] < 0) uv_of[v] = uv;
-        else if (uv_of[v] != uv) {
-          auto [it, fresh] = seam_copy.try_emplace({v, uv}, static_cast<int>(source.size()));
-          if (fresh) source.push_back(v), uv_of.push_back(uv);
+        if (g.uv_of[v] < 0) g.uv_of[v] = uv;
+        else if (g.uv_of[v] != uv) {
+          auto [it, fresh] = seam_copy.try_emplace({v, uv}, static_cast<int>(g.source.size()));
+          if (fresh) g.source.push_back(v), g.uv_of.push_back(uv);
           v = it->second;
         }
       }
-      indices[static_cast<std::size_t>(t) * 3 + j] = static_cast<std::uint32_t>(v);
+      g.indices[static_cast<std::size_t>(t) * 3 + j] = static_cast<std::uint32_t>(v);
     }
-  const int count = static_cast<int>(source.size());
+  return g;
+}
 
-  tinygltf::Model m;
-  m.asset.version = "2.0";
-  m.asset.generator = "facexfer";
-  m.buffers.emplace_back();
+// POSITION, NORMAL, TEXCOORD_0, the indices and one POSITION morph target per delta.
+tinygltf::Primitive face_primitive(tinygltf::Model& m, const Mesh& base, const GlbVertices& g,
+                                   const std::vector<Eigen::MatrixX3d>& deltas) {
+  const int count = static_cast<int>(g.source.size());
   tinygltf::Primitive prim;
   prim.mode = TINYGLTF_MODE_TRIANGLES;
-  prim.attributes["POSITION"] = add_accessor(m, rows_as_floats(base.V, source), TINYGLTF_COMPONENT_TYPE_FLOAT,
+  prim.attributes["POSITION"] = add_accessor(m, rows_as_floats(base.V, g.source), TINYGLTF_COMPONENT_TYPE_FLOAT,
                                              TINYGLTF_TYPE_VEC3, count, kArrayBuffer, true, 3);
-  prim.attributes["NORMAL"] = add_accessor(m, rows_as_floats(vertex_normals(base.V, base.F), source),
+  prim.attributes["NORMAL"] = add_accessor(m, rows_as_floats(vertex_normals(base.V, base.F), g.source),
                                            TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, count, kArrayBuffer, false, 3);
-  if (has_uv) {
+  if (g.has_uv) {
     std::vector<float> uv(static_cast<std::size_t>(count) * 2, 0.f);
     for (int i = 0; i < count; ++i)
-      if (uv_of[i] >= 0) {
-        uv[2 * i] = static_cast<float>(base.UV(uv_of[i], 0));
-        uv[2 * i + 1] = static_cast<float>(1.0 - base.UV(uv_of[i], 1));  // glTF's v runs downwards
+      if (g.uv_of[i] >= 0) {
+        uv[2 * i] = static_cast<float>(base.UV(g.uv_of[i], 0));
+        uv[2 * i + 1] = static_cast<float>(1.0 - base.UV(g.uv_of[i], 1));  // glTF's v runs downwards
       }
     prim.attributes["TEXCOORD_0"] =
         add_accessor(m, uv, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, count, kArrayBuffer, false, 2);
   }
-  prim.indices = add_accessor(m, indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
-                              static_cast<int>(indices.size()), kElementArrayBuffer, false, 1);
+  prim.indices = add_accessor(m, g.indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
+                              static_cast<int>(g.indices.size()), kElementArrayBuffer, false, 1);
   for (const Eigen::MatrixX3d& d : deltas)
-    prim.targets.push_back({{"POSITION", add_morph_accessor(m, rows_as_floats(d, source), count)}});
-  // A plain skin-like, non-metallic material (glTF's default is fully metallic: dark in viewers).
+    prim.targets.push_back({{"POSITION", add_morph_accessor(m, rows_as_floats(d, g.source), count)}});
+  return prim;
+}
+
+// A plain skin-like, non-metallic material (glTF's default is fully metallic: dark in viewers).
+tinygltf::Material skin_material() {
   tinygltf::Material material;
   material.name = "skin";
   material.pbrMetallicRoughness.baseColorFactor = {0.89, 0.74, 0.65, 1.0};
   material.pbrMetallicRoughness.metallicFactor = 0.0;
   material.pbrMetallicRoughness.roughnessFactor = 0.65;
   material.doubleSided = true;
-  m.materials.push_back(material);
+  return material;
+}
+
+// The morph weights over time as one LINEAR weights channel of node 0.
+void add_animation(tinygltf::Model& m, const MorphAnimation& animation) {
+  std::vector<float> times(animation.times.begin(), animation.times.end());
+  std::vector<float> weights(animation.weights.size());
+  for (Eigen::Index f = 0; f < animation.weights.rows(); ++f)
+    for (Eigen::Index k = 0; k < animation.weights.cols(); ++k)
+      weights[f * animation.weights.cols() + k] = static_cast<float>(animation.weights(f, k));
+  tinygltf::AnimationSampler sampler;
+  sampler.input = add_accessor(m, times, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, static_cast<int>(times.size()),
+                               0, true, 1);
+  sampler.output = add_accessor(m, weights, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR,
+                                static_cast<int>(weights.size()), 0, false, 1);
+  sampler.interpolation = "LINEAR";
+  tinygltf::AnimationChannel channel;
+  channel.sampler = 0;
+  channel.target_node = 0;
+  channel.target_path = "weights";
+  tinygltf::Animation anim;
+  anim.name = animation.name;
+  anim.samplers.push_back(sampler);
+  anim.channels.push_back(channel);
+  m.animations.push_back(anim);
+}
+
+}  // namespace
+
+void write_glb(const std::string& path, const Mesh& base, const std::vector<std::string>& names,
+               const std::vector<Eigen::MatrixX3d>& deltas, const MorphAnimation* animation) {
+  const int nv = base.vertex_count();
+  check_morphs(path, nv, names, deltas, animation);
+  tinygltf::Model m;
+  m.asset.version = "2.0";
+  m.asset.generator = "facexfer";
+  m.buffers.emplace_back();
+  tinygltf::Primitive prim = face_primitive(m, base, split_uv_seams(base), deltas);
+  m.materials.push_back(skin_material());
   prim.material = 0;
   tinygltf::Mesh mesh;
   mesh.name = "face";
@@ -202,30 +254,7 @@ void write_glb(const std::string& path, const Mesh& base, const std::vector<std:
   scene.nodes.push_back(0);
   m.scenes.push_back(scene);
   m.defaultScene = 0;
-
-  if (animation && !animation->times.empty()) {
-    std::vector<float> times(animation->times.begin(), animation->times.end());
-    std::vector<float> weights(animation->weights.size());
-    for (Eigen::Index f = 0; f < animation->weights.rows(); ++f)
-      for (Eigen::Index k = 0; k < animation->weights.cols(); ++k)
-        weights[f * animation->weights.cols() + k] = static_cast<float>(animation->weights(f, k));
-    tinygltf::AnimationSampler sampler;
-    sampler.input = add_accessor(m, times, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR,
-                                 static_cast<int>(times.size()), 0, true, 1);
-    sampler.output = add_accessor(m, weights, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR,
-                                  static_cast<int>(weights.size()), 0, false, 1);
-    sampler.interpolation = "LINEAR";
-    tinygltf::AnimationChannel channel;
-    channel.sampler = 0;
-    channel.target_node = 0;
-    channel.target_path = "weights";
-    tinygltf::Animation anim;
-    anim.name = animation->name;
-    anim.samplers.push_back(sampler);
-    anim.channels.push_back(channel);
-    m.animations.push_back(anim);
-  }
-
+  if (animation && !animation->times.empty()) add_animation(m, *animation);
   std::ostringstream bytes;
   tinygltf::TinyGLTF writer;
   if (!writer.WriteGltfSceneToStream(&m, bytes, false, true)) throw IoError(path, "glTF serialisation failed");

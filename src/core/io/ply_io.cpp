@@ -288,133 +288,156 @@ VertexSlots vertex_slots(const Element& e) {
   return s;
 }
 
-template <class Body>
-Mesh read_body(Body& body, const Header& h, const std::string& name, const ReadParams& params) {
-  Mesh m;
+// What the elements of a body hold, gathered before the mesh is built.
+struct BodyData {
   std::vector<double> positions, vertex_uv, corner_uv;
+  Polygons polygons;
   bool have_vertices = false;
-  const std::int64_t max_corners = params.max_elements;
-  for (const Element& e : h.elements) {
-    if (e.name == "vertex") {
-      if (have_vertices) body.fail("more than one vertex element");
-      have_vertices = true;
-      const VertexSlots s = vertex_slots(e);
-      if (s.x < 0 || s.y < 0 || s.z < 0) body.fail("vertex element lacks x, y or z");
-      const bool uv = s.u >= 0 && s.v >= 0;
-      positions.resize(static_cast<std::size_t>(e.count) * 3);
-      if (uv) vertex_uv.resize(static_cast<std::size_t>(e.count) * 2);
-      for (std::int64_t i = 0; i < e.count; ++i) {
-        for (int k = 0; k < static_cast<int>(e.properties.size()); ++k) {
-          const Property& p = e.properties[k];
-          if (p.is_list) {
-            const std::int64_t n = body.integer(p.count_type);
-            if (n < 0 || n > body.remaining()) body.fail("invalid list length");
-            body.skip(p.type, n);
-            continue;
-          }
-          const double value = body.real(p.type);
-          if (k == s.x || k == s.y || k == s.z) {
-            if (!std::isfinite(value) && !params.allow_non_finite)
-              body.fail("non-finite coordinate (NaN or Inf) in vertex " + std::to_string(i));
-            positions[i * 3 + (k == s.x ? 0 : k == s.y ? 1 : 2)] = value;
-          } else if (uv && (k == s.u || k == s.v)) {
-            vertex_uv[i * 2 + (k == s.u ? 0 : 1)] = value;
-          }
-        }
-      }
-    } else if (e.name == "face") {
-      int indices = -1, texcoord = -1;
-      for (int k = 0; k < static_cast<int>(e.properties.size()); ++k) {
-        const Property& p = e.properties[k];
-        if (p.is_list && (p.name == "vertex_indices" || p.name == "vertex_index")) indices = k;
-        if (p.is_list && p.name == "texcoord") texcoord = k;
-      }
-      if (indices < 0 && e.count > 0) body.fail("face element has no vertex_indices list");
-      Polygons& P = m.polygons;
-      if (texcoord >= 0) P.uvs.reserve(std::min<std::int64_t>(e.count * 3, max_corners));
-      P.vertices.reserve(std::min<std::int64_t>(e.count * 3, max_corners));
-      P.offsets.reserve(e.count + 1);
-      for (std::int64_t f = 0; f < e.count; ++f) {
-        std::int64_t corners = -1, uv_values = -1;
-        std::size_t uv_base = 0;
-        for (int k = 0; k < static_cast<int>(e.properties.size()); ++k) {
-          const Property& p = e.properties[k];
-          if (!p.is_list) {
-            body.real(p.type);
-            continue;
-          }
-          const std::int64_t n = body.integer(p.count_type);
-          if (n < 0 || n > body.remaining()) body.fail("invalid list length " + std::to_string(n));
-          if (k == indices) {
-            if (n < 3)
-              body.fail("face " + std::to_string(f) + " has " + std::to_string(n) +
-                        " vertices (needs at least 3)");
-            corners = n;
-            for (std::int64_t c = 0; c < n; ++c) {
-              const std::int64_t v = body.integer(p.type);
-              if (v < 0 || v > std::numeric_limits<int>::max())
-                body.fail("face " + std::to_string(f) + " has vertex index " + std::to_string(v));
-              P.vertices.push_back(static_cast<int>(v));
-            }
-            if (static_cast<std::int64_t>(P.vertices.size()) > max_corners)
-              body.fail("more face corners than the limit");
-          } else if (k == texcoord) {
-            uv_values = n;
-            uv_base = corner_uv.size() / 2;
-            for (std::int64_t c = 0; c < n; ++c) corner_uv.push_back(body.real(p.type));
-          } else {
-            body.skip(p.type, n);
-          }
-        }
-        if (texcoord >= 0) {
-          if (uv_values != 2 * corners)
-            body.fail("face " + std::to_string(f) + " texcoord list has " +
-                      std::to_string(uv_values) + " values for " + std::to_string(corners) +
-                      " corners");
-          for (std::int64_t c = 0; c < corners; ++c)
-            P.uvs.push_back(static_cast<int>(uv_base + c));
-        }
-        P.offsets.push_back(static_cast<int>(P.vertices.size()));
-      }
-    } else {
-      for (std::int64_t i = 0; i < e.count; ++i)
-        for (const Property& p : e.properties) {
-          if (!p.is_list) {
-            body.real(p.type);
-            continue;
-          }
-          const std::int64_t n = body.integer(p.count_type);
-          if (n < 0 || n > body.remaining()) body.fail("invalid list length");
-          body.skip(p.type, n);
-        }
+};
+
+// A list property not wanted: its count, then its items skipped.
+template <class Body>
+void skip_list(Body& body, const Property& p) {
+  const std::int64_t n = body.integer(p.count_type);
+  if (n < 0 || n > body.remaining()) body.fail("invalid list length");
+  body.skip(p.type, n);
+}
+
+template <class Body>
+void skip_element(Body& body, const Element& e) {
+  for (std::int64_t i = 0; i < e.count; ++i)
+    for (const Property& p : e.properties) {
+      if (p.is_list) skip_list(body, p);
+      else body.real(p.type);
     }
+}
+
+template <class Body>
+void read_vertices(Body& body, const Element& e, const ReadParams& params, BodyData& d) {
+  if (d.have_vertices) body.fail("more than one vertex element");
+  d.have_vertices = true;
+  const VertexSlots s = vertex_slots(e);
+  if (s.x < 0 || s.y < 0 || s.z < 0) body.fail("vertex element lacks x, y or z");
+  const bool uv = s.u >= 0 && s.v >= 0;
+  d.positions.resize(static_cast<std::size_t>(e.count) * 3);
+  if (uv) d.vertex_uv.resize(static_cast<std::size_t>(e.count) * 2);
+  for (std::int64_t i = 0; i < e.count; ++i)
+    for (int k = 0; k < static_cast<int>(e.properties.size()); ++k) {
+      const Property& p = e.properties[k];
+      if (p.is_list) {
+        skip_list(body, p);
+        continue;
+      }
+      const double value = body.real(p.type);
+      if (k == s.x || k == s.y || k == s.z) {
+        if (!std::isfinite(value) && !params.allow_non_finite)
+          body.fail("non-finite coordinate (NaN or Inf) in vertex " + std::to_string(i));
+        d.positions[i * 3 + (k == s.x ? 0 : k == s.y ? 1 : 2)] = value;
+      } else if (uv && (k == s.u || k == s.v)) {
+        d.vertex_uv[i * 2 + (k == s.u ? 0 : 1)] = value;
+      }
+    }
+}
+
+// One face's vertex index list; returns its corner count.
+template <class Body>
+std::int64_t read_face_corners(Body& body, const Property& p, std::int64_t n, std::int64_t f, std::int64_t max_corners,
+                               Polygons& P) {
+  if (n < 3) body.fail("face " + std::to_string(f) + " has " + std::to_string(n) + " vertices (needs at least 3)");
+  for (std::int64_t c = 0; c < n; ++c) {
+    const std::int64_t v = body.integer(p.type);
+    if (v < 0 || v > std::numeric_limits<int>::max())
+      body.fail("face " + std::to_string(f) + " has vertex index " + std::to_string(v));
+    P.vertices.push_back(static_cast<int>(v));
   }
-  body.finish();
-  if (!have_vertices || positions.empty())
+  if (static_cast<std::int64_t>(P.vertices.size()) > max_corners) body.fail("more face corners than the limit");
+  return n;
+}
+
+template <class Body>
+void read_faces(Body& body, const Element& e, const ReadParams& params, BodyData& d) {
+  int indices = -1, texcoord = -1;
+  for (int k = 0; k < static_cast<int>(e.properties.size()); ++k) {
+    const Property& p = e.properties[k];
+    if (p.is_list && (p.name == "vertex_indices" || p.name == "vertex_index")) indices = k;
+    if (p.is_list && p.name == "texcoord") texcoord = k;
+  }
+  if (indices < 0 && e.count > 0) body.fail("face element has no vertex_indices list");
+  const std::int64_t max_corners = params.max_elements;
+  Polygons& P = d.polygons;
+  if (texcoord >= 0) P.uvs.reserve(std::min<std::int64_t>(e.count * 3, max_corners));
+  P.vertices.reserve(std::min<std::int64_t>(e.count * 3, max_corners));
+  P.offsets.reserve(e.count + 1);
+  for (std::int64_t f = 0; f < e.count; ++f) {
+    std::int64_t corners = -1, uv_values = -1;
+    std::size_t uv_base = 0;
+    for (int k = 0; k < static_cast<int>(e.properties.size()); ++k) {
+      const Property& p = e.properties[k];
+      if (!p.is_list) {
+        body.real(p.type);
+        continue;
+      }
+      const std::int64_t n = body.integer(p.count_type);
+      if (n < 0 || n > body.remaining()) body.fail("invalid list length " + std::to_string(n));
+      if (k == indices) {
+        corners = read_face_corners(body, p, n, f, max_corners, P);
+      } else if (k == texcoord) {
+        uv_values = n;
+        uv_base = d.corner_uv.size() / 2;
+        for (std::int64_t c = 0; c < n; ++c) d.corner_uv.push_back(body.real(p.type));
+      } else {
+        body.skip(p.type, n);
+      }
+    }
+    if (texcoord >= 0) {
+      if (uv_values != 2 * corners)
+        body.fail("face " + std::to_string(f) + " texcoord list has " + std::to_string(uv_values) + " values for " +
+                  std::to_string(corners) + " corners");
+      for (std::int64_t c = 0; c < corners; ++c) P.uvs.push_back(static_cast<int>(uv_base + c));
+    }
+    P.offsets.push_back(static_cast<int>(P.vertices.size()));
+  }
+}
+
+// The mesh from what was read: positions, faces checked against the vertex count, UVs per
+// corner (texcoord lists) or per vertex.
+Mesh assemble_mesh(BodyData& d, const std::string& name) {
+  if (!d.have_vertices || d.positions.empty())
     throw ParseError(name, "no vertices (vertex element missing or empty)", std::nullopt);
-  const Eigen::Index nv = static_cast<Eigen::Index>(positions.size() / 3);
-  m.V = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(positions.data(),
-                                                                                    nv, 3);
+  Mesh m;
+  m.polygons = std::move(d.polygons);
+  const Eigen::Index nv = static_cast<Eigen::Index>(d.positions.size() / 3);
+  m.V = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(d.positions.data(), nv, 3);
   for (std::size_t c = 0; c < m.polygons.vertices.size(); ++c)
     if (m.polygons.vertices[c] >= nv) {
       std::size_t f = 0;
       while (static_cast<std::size_t>(m.polygons.offsets[f + 1]) <= c) ++f;
       throw ParseError(name,
-                       "face " + std::to_string(f) + " uses vertex " +
-                           std::to_string(m.polygons.vertices[c]) + " but there are only " +
-                           std::to_string(nv) + " vertices",
+                       "face " + std::to_string(f) + " uses vertex " + std::to_string(m.polygons.vertices[c]) +
+                           " but there are only " + std::to_string(nv) + " vertices",
                        std::nullopt);
     }
-  if (!corner_uv.empty()) {
+  if (!d.corner_uv.empty()) {
     m.UV = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>>(
-        corner_uv.data(), static_cast<Eigen::Index>(corner_uv.size() / 2), 2);
-  } else if (!vertex_uv.empty()) {
-    m.UV = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>>(
-        vertex_uv.data(), nv, 2);
+        d.corner_uv.data(), static_cast<Eigen::Index>(d.corner_uv.size() / 2), 2);
+  } else if (!d.vertex_uv.empty()) {
+    m.UV = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>>(d.vertex_uv.data(), nv, 2);
     m.polygons.uvs = m.polygons.vertices;
   }
   triangulate_polygons(m);
   return m;
+}
+
+template <class Body>
+Mesh read_body(Body& body, const Header& h, const std::string& name, const ReadParams& params) {
+  BodyData d;
+  for (const Element& e : h.elements) {
+    if (e.name == "vertex") read_vertices(body, e, params, d);
+    else if (e.name == "face") read_faces(body, e, params, d);
+    else skip_element(body, e);
+  }
+  body.finish();
+  return assemble_mesh(d, name);
 }
 
 template <class T>
