@@ -24,19 +24,24 @@ struct FaceDetection2D {
   Eigen::Matrix<double, 68, 2> points = Eigen::Matrix<double, 68, 2>::Zero();
 };
 
-//! Loads the shape predictor once (0.7 s); detection is thread-safe (one HOG scanner per thread).
+//! Loads the shape predictor once (the slow part: load one model per process, see
+//! docs/algorithms.md#measured-reasons-for-the-defaults); detection is thread-safe (one HOG
+//! scanner per thread).
 class DlibFaceModel {
 public:
-  //! Throws IoError when the model file is missing or unreadable.
+  //! Throws IoError when the model file is missing or unreadable, InvalidInputError when it is
+  //! not a 68-point shape predictor.
   explicit DlibFaceModel(const std::string& shape_predictor_path = kDefaultShapePredictor);
   ~DlibFaceModel();
 
-  //! The most confident face in a 3-channel RGB image (rows top-down), or nullopt. Faces scoring
-  //! below `min_score` are ignored (negative values accept weaker detections).
+  //! The most confident face in a 3-channel RGB image (`width` × `height` px, rows top-down,
+  //! 3 bytes per pixel), with its 68 points in pixels (pixel centres at .5), or nullopt. Faces
+  //! scoring below `min_score` are ignored (negative values accept weaker detections).
   std::optional<FaceDetection2D> detect(const std::uint8_t* rgb, int width, int height,
                                         double min_score = 0.0) const;
 
-  //! HOG detection score only (no landmarks): used to rank candidate views.
+  //! HOG detection score of the most confident face only (no landmarks; same image layout as
+  //! detect), or nullopt below `min_score`: used to rank candidate views.
   std::optional<double> face_score(const std::uint8_t* rgb, int width, int height,
                                    double min_score = -0.5) const;
 

@@ -23,22 +23,28 @@ struct LandmarkParams {
   //! the photos dlib's detector was trained on).
   double face_radius_iod = 1.6;
   double face_fill = 0.95;
+  //! In degrees.
   double yaw_offset_deg = 12;   //!< extra views at ±yaw and ±pitch around the frontal one
+  //! Pitch of the extra views, degrees.
   double pitch_offset_deg = 8;
   int frame_iterations = 2;     //!< frontal re-renders to settle the face frame
   double min_score = 0.0;       //!< HOG score a view needs to count as a face
   //! Points whose views disagree by more than this (in inter-ocular distances, median absolute
   //! deviation) are rejected instead of guessed.
   double max_spread_iod = 0.08;
-  //! The frame built from eyes and mouth leans back with the face: on the ICT mean face its
-  //! forward axis points 16° above the head's. `face_frame` is reported turned back by this.
+  //! Degrees the frame built from eyes and mouth leans back with the face (its forward axis
+  //! points above the head's; the default is the ICT mean face's lean, see
+  //! docs/algorithms.md#measured-reasons-for-the-defaults). `face_frame` is reported turned back
+  //! by this.
   double frame_pitch_deg = 16;
   bool refine_nose_tip = true;  //!< move the nose tip to the surface extremum along the face axis
-  //! The eye–mouth frame leans back with the face (16° on the ICT mean face); the tip is the
-  //! extremum along its forward axis tilted down by this much (the ICT tip sits 4–18° from the
-  //! template's forward axis; 6° lands mid-range).
+  //! Degrees: the eye–mouth frame leans back with the face; the tip is the extremum along its
+  //! forward axis tilted down by this much, chosen to point into the range where the template's
+  //! tip lies (docs/algorithms.md#measured-reasons-for-the-defaults).
   double nose_axis_tilt_deg = 10;
+  //! In IOD.
   double nose_search_iod = 0.15;  //!< search radius around dlib's tip
+  //! In IOD.
   double nose_cap_iod = 0.01;     //!< height of the cap averaged at the top (all extrema)
   //! Redraw each eye on the rim of the opening into its socket — a depth pocket at least
   //! `opening_depth_iod` inter-ocular distances behind the lids — when one of plausible size lies
@@ -47,16 +53,19 @@ struct LandmarkParams {
   //! A point that back-projects into an opening (deeper than `opening_depth_iod` behind the
   //! nearest surface within this many pixels) moves to that rim instead. 0 turns it off.
   int rim_radius_px = 4;
+  //! IOD behind the nearest surface at which a depth pocket counts as an opening.
   double opening_depth_iod = 0.06;
   //! Neighbouring pocket pixels differ in depth by less than this fraction of the pocket depth.
   double pocket_smoothness = 0.25;
   //! An eye corner is where the pocket is still this fraction of its tallest height.
   double corner_height_fraction = 0.25;
+  //! How far beyond dlib's eye the pocket is searched, in eye widths.
   double corner_search = 0.35;
 };
 
 struct ViewRecord {
   Eigen::Vector3d view_direction = Eigen::Vector3d::Zero();  //!< camera → face
+  //! Image up of the view.
   Eigen::Vector3d up = Eigen::Vector3d::Zero();
   double score = 0;      //!< HOG score, NaN when no face
   bool fused = false;    //!< contributed points to the fused landmarks
@@ -67,6 +76,7 @@ struct LandmarkResult {
   //! Head frame in mesh coordinates: columns subject's left, up, out of the face (unit); for the
   //! ICT template it is close to its own X, Y, Z.
   Eigen::Matrix3d face_frame = Eigen::Matrix3d::Identity();
+  //! Centre of the face sphere, mesh coordinates.
   Eigen::Vector3d face_center = Eigen::Vector3d::Zero();
   double interocular = 0;  //!< outer eye-corner distance, mesh units
   std::vector<ViewRecord> views;  //!< every view tried, in order
@@ -78,13 +88,16 @@ struct LandmarkResult {
 //! candidate views for the one dlib's face detector trusts most, settles the face frame from the
 //! back-projected points, then fuses several views around the frontal one (per-point median;
 //! confidence from their agreement). Render only the surface to fit (cleaned skin): hits on
-//! inner pieces cannot happen and hits into holes are rejected.
-//! Throws NoFaceError ("no face found in <what> after N views").
+//! inner pieces cannot happen and hits into holes are rejected. Points seen by too few views or
+//! whose views disagree (max_spread_iod) are left out. Precondition: F indexes rows of V. `what`
+//! names the mesh in errors. Throws NoFaceError ("no face found in <what> after N views"),
+//! RenderError when rendering fails.
 LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
                                 const DlibFaceModel& model, const LandmarkParams& params = {},
                                 const std::string& what = "mesh");
 
-//! Pixel positions of landmarks in a render (projection of their 3D points).
+//! Pixel positions (x right, y down) of the landmarks' 3D points through `camera`, one row per
+//! point in set order.
 Eigen::MatrixX2d project_landmarks(const LandmarkSet& set, const render::Camera& camera);
 
 }  // namespace fx::detect

@@ -18,6 +18,7 @@ namespace fx::detect {
 inline constexpr const char* kDefaultFaceCascade = config::kFaceCascade;
 
 struct GeometricParams {
+  //! Path of the Haar cascade XML file.
   std::string cascade = kDefaultFaceCascade;
   int search_size = 256;  //!< px: candidate views of the orientation search
   //! Meshes with more triangles are searched on a vertex-clustered stand-in of about this many.
@@ -27,9 +28,11 @@ struct GeometricParams {
 };
 
 //! The 9 named points (right/left eye outer/inner, nose tip, subnasale, right/left mouth corner,
-//! chin) on any mesh without a hint of its orientation or unit, from renders of it alone.
-//! Throws NoFaceError ("no face found in <what> after N views"), IoError when the cascade file
-//! is missing.
+//! chin) on any mesh without a hint of its orientation or unit, from renders of it alone; the
+//! result is in the mesh's frame and units (no confidences; a point that misses the surface is
+//! left out and counted in `rejected`). Precondition: F indexes rows of V.
+//! Throws NoFaceError ("no face found in <what> …": no view scores, no eye sockets, points
+//! missing the surface), IoError when the cascade file is missing or unreadable, RenderError.
 LandmarkResult detect_landmarks_geometric(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
                                           const GeometricParams& params = {}, const std::string& what = "mesh");
 

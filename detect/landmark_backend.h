@@ -11,7 +11,7 @@ namespace fx::detect {
 class DlibFaceModel;
 
 enum class LandmarkBackend {
-  Dlib,       //!< dlib's 68-point model on renders (default: measured more accurate on ict-dev)
+  Dlib,       //!< dlib's 68-point model on renders (default: the more accurate; docs/accuracy.md)
   Geometric,  //!< no learned landmark model: 9 named points from the renders' depth
 };
 
@@ -23,6 +23,7 @@ struct LandmarkBackendName {
 inline constexpr LandmarkBackendName kLandmarkBackendNames[] = {{"dlib", LandmarkBackend::Dlib},
                                                                 {"geometric", LandmarkBackend::Geometric}};
 
+//! The backend's name in kLandmarkBackendNames ("unknown" for a value not listed).
 const char* to_string(LandmarkBackend b);
 //! A name of kLandmarkBackendNames; nullopt otherwise.
 std::optional<LandmarkBackend> parse_landmark_backend(const std::string& name);
@@ -34,7 +35,10 @@ struct BackendParams {
   int max_triangles = 400000;
 };
 
-//! Runs the chosen backend. `model` is needed for Dlib (InvalidInputError without it).
+//! Runs the chosen backend (default parameters) on the mesh (V, F; F indexes rows of V) and
+//! returns its result in the mesh's frame and units. `model` is needed for Dlib
+//! (InvalidInputError without it); `what` names the mesh in errors. Throws what the backend
+//! throws (NoFaceError, RenderError, IoError for a missing cascade).
 LandmarkResult detect_landmarks_with(LandmarkBackend backend, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
                                      const DlibFaceModel* model, const std::string& what, const BackendParams& params = {});
 

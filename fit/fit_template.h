@@ -25,106 +25,138 @@ struct FitParams {
   //! Also leave out the brows (iBUG 17–26): on untextured renders the detector has little to
   //! see there and their place varies with the brow ridge.
   bool ignore_brows = false;
-  //! Landmarks below this confidence (when known) are left out.
+  //! Landmarks below this confidence (0..1, when known) are left out.
   double min_landmark_confidence = 0.0;
   //! Dense closest-point rounds that refine the landmark similarity (ICP with a robust loss), at
   //! most this many: they end when a round moves the template's samples by less than
-  //! `icp_tolerance_iod` on average. Run to convergence, ICP measured better on ict-dev with
-  //! detected landmarks than 3 fixed rounds (1.57 against 1.63 mm mean fit error, with
-  //! `rbf_levels` {100, 300}), and the same with the 68 true landmarks (0.975 against 0.980).
+  //! `icp_tolerance_iod` on average (or a round finds fewer than 10 pairs). Run to convergence
+  //! rather than for a fixed few rounds: the placement keeps improving with detected landmarks
+  //! and loses nothing with exact ones (docs/algorithms.md#measured-reasons-for-the-defaults).
   int similarity_icp_rounds = 10;
+  //! IOD: the mean sample motion that ends the ICP rounds.
   double icp_tolerance_iod = 0.002;
   int icp_samples = 1500;  //!< template skin points used per ICP round
   //! Warp the template by an RBF through the landmark pairs. Off for detected landmarks: their
-  //! few millimetres of inconsistent noise bend the template more than they help (measured on
-  //! ict-dev: 1.93 mm mean fit error without, 2.10–3.2 mm with).
+  //! few millimetres of inconsistent noise bend the template more than they help
+  //! (docs/algorithms.md#measured-reasons-for-the-defaults).
   bool landmark_rbf = true;
-  //! Landmark RBF: smoothing in inter-ocular distances. Manual landmarks are near exact (small
-  //! value); detected ones carry a few millimetres of noise and should only guide (≈ 0.5).
+  //! Landmark RBF: smoothing λ in inter-ocular distances (with the Gaussian kernel it is used
+  //! as it is, unscaled). Manual landmarks are near exact (small value); detected ones carry a few
+  //! millimetres of noise and should only guide (≈ 0.5).
   double landmark_regularization_iod = 0.02;
   //! Kernel of the landmark RBF. Linear (biharmonic, with affine part) extrapolates the face's
   //! displacements across the head; Gaussian (width in inter-ocular distances, no affine part)
   //! keeps them local, leaving regions far from landmarks to the similarity and dense steps.
   RbfKernel landmark_kernel = RbfKernel::Linear;
+  //! IOD: the Gaussian kernel's width.
   double landmark_gaussian_width_iod = 0.8;
   //! With fewer landmark pairs than this (e.g. the 9 named points a person picks), a biharmonic
   //! warp extrapolates their small errors across the head: use the local Gaussian kernel with
-  //! `sparse_landmark_regularization_iod` instead. Measured on ict-dev with the 9 manual points:
-  //! 1.73 mm mean fit error against 2.30 mm for the linear kernel.
+  //! `sparse_landmark_regularization_iod` instead, which fits a person's few points better
+  //! (docs/algorithms.md#measured-reasons-for-the-defaults).
   int sparse_landmark_count = 20;
+  //! λ of that Gaussian landmark RBF; used unscaled (the Gaussian kernel is dimensionless),
+  //! despite the name.
   double sparse_landmark_regularization_iod = 0.5;
   //! Coarse-to-fine dense RBF levels: centres per level (farthest-point samples of the skin).
   std::vector<int> rbf_levels = {100, 300, 1000};
+  //! RBF fits per level, each re-pairing the centres (a level stops with fewer than 8 pairs).
   int iterations_per_level = 2;
   //! Dense correspondence gate: farthest accepted closest point per level, in inter-ocular
   //! distances, shrinking from the first level to the last.
   double gate_first_iod = 0.25;
+  //! IOD; the gates of the levels in between are interpolated linearly.
   double gate_last_iod = 0.06;
+  //! IOD: λ of the dense (linear-kernel) RBFs.
   double dense_regularization_iod = 0.01;
   ProjectionParams projection;       //!< max_distance is set from `projection_gate_iod`
+  //! In IOD.
   double projection_gate_iod = 0.1;  //!< farthest a skin vertex may be snapped
   //! After projection, slide the snapped skin along the target until its displacement from the
   //! rest shape is smoothest (slide_on_surface): undoes the bunching of closest-point
-  //! projection. Measured on ict-dev with automatic landmarks: 1.39 mm mean / 3.07 mm p95 fit
-  //! error against 2.05 / 4.46 without.
+  //! projection (docs/algorithms.md#measured-reasons-for-the-defaults).
   bool slide = true;
+  //! The slide's rounds and solver.
   SlideParams slide_params;
   //! The rest shape the slide restores and folds are judged against: the template after the
   //! landmark warp only (true), or after the dense closest-point warp too (false). The dense
   //! warp's closest points carry tangential errors wherever the template meets the target at a
   //! slant; with exact landmarks the landmark warp has already placed the template so that these
-  //! are small and the dense shape is the better rest (ict-dev, 68 true landmarks: 0.98 against
-  //! 1.02 mm mean fit error), with detected landmarks (similarity only) they are not (1.39
-  //! against 1.52 mm). The dense warp still gives the projection its starting points.
+  //! are small and the dense shape is the better rest, with detected landmarks (similarity only)
+  //! they are not (docs/algorithms.md#the-rest-shape). The dense warp still gives the projection
+  //! its starting points.
   bool rest_before_dense_warp = false;
+  //! Relax folds (relax_folds) after the slide, and again after smoothing.
   bool relax = true;
+  //! The relaxation's rounds and solves.
   RelaxParams relax_params;
+  //! Bilateral normal smoothing, with re-projection onto the target.
   bool smooth = true;
+  //! The smoothing's widths and rounds.
   BilateralParams smoothing;
 };
 
+//! What the fit reads (not owned; every pointer must be set).
 struct FitInput {
   const Eigen::MatrixX3d* template_V = nullptr;  //!< template neutral, #V by 3
   const Eigen::MatrixX3i* template_F = nullptr;  //!< its triangles
   const std::vector<char>* skin = nullptr;       //!< #V: vertices that lie on the outer skin
+  //! Template frame; triangle and barycentric (on template_F) let them be read off the fit.
   const LandmarkSet* template_landmarks = nullptr;
   const Eigen::MatrixX3d* target_V = nullptr;    //!< target surface (cleaned)
+  //! Its triangles (indexing target_V).
   const Eigen::MatrixX3i* target_F = nullptr;
+  //! Target frame; paired with the template's by name.
   const LandmarkSet* target_landmarks = nullptr;
 };
 
 struct StageTime {
+  //! "similarity", "rbf_landmarks", … "report".
   std::string stage;
+  //! Wall time of the stage.
   double seconds = 0;
 };
 
 struct FitResult {
   Eigen::MatrixX3d V;              //!< template topology, target frame and units
   Similarity similarity;           //!< template → target
+  //! The robust landmark-only refinement, before ICP.
   SimilarityFitResult similarity_fit;
+  //! Per landmark pair: distance of the template's landmark on the fit (or, without a template
+  //! triangle, moved by the similarity) to the target's, target units.
   std::vector<std::pair<std::string, double>> landmark_residuals;  //!< after the fit, target units
+  //! Pairs used (after the jaw, brow and confidence filters).
   int landmark_pairs = 0;
   int similarity_icp_rounds = 0;   //!< ICP rounds run (they end on convergence)
   int snapped = 0;                 //!< skin vertices on the target
   int unsnapped = 0;               //!< skin vertices that followed the warp (no trustworthy target)
-  //! Dirichlet energy of the skin's displacement from the warped template before and after the
-  //! slide (squared target units; 0 when the slide is off).
+  //! Dirichlet energy of the skin's displacement from the rest shape (the warped template) before
+  //! and after the slide (squared target units; 0 when the slide is off).
   double slide_energy_before = 0, slide_energy_after = 0;
   int slide_rounds = 0;
+  //! Skin triangles turned over or collapsed against the rest shape's normals, before the
+  //! relaxation and at the end.
   int folded_before_relax = 0;
   int folded_after = 0;
   double mean_distance = 0;        //!< skin vertices to the target surface, target units
   Eigen::VectorXd distance;        //!< per vertex: that distance for skin vertices, NaN for the rest
+  //! Largest of those distances, target units.
   double max_distance = 0;
+  //! Target units: the template's outer eye corners (iBUG 36 and 45) scaled by the similarity,
+  //! or a stand-in from the landmarks' spread when the template lacks them.
   double interocular = 0;          //!< target units (scaled template landmarks 36–45)
+  //! Per stage, in order.
   std::vector<StageTime> timings;
 };
 
 //! The whole fit: landmark similarity (Umeyama, Ceres refinement, robust ICP), landmark RBF and
 //! coarse-to-fine dense RBF warp, projection of skin vertices onto the target (closest point with
-//! normal compatibility; others follow the warp by harmonic interpolation), fold relaxation and
-//! bilateral-normal smoothing with re-projection. Inner (non-skin) vertices follow the warp.
-//! Throws InvalidInputError for fewer than 4 landmark pairs.
+//! normal compatibility; others follow the warp by harmonic interpolation), the slide along the
+//! target, fold relaxation and bilateral-normal smoothing with re-projection. Inner (non-skin)
+//! vertices follow the warp. Returns the fitted neutral in the target's frame and units, with
+//! its metrics. Preconditions: every FitInput pointer is set, template_F indexes template_V and
+//! `skin` has #V entries, target_F indexes target_V. Throws InvalidInputError for fewer than 4
+//! landmark pairs or degenerate (collinear) ones, SolverError when an RBF system is singular.
 FitResult fit_template(const FitInput& in, const FitParams& params = {});
 
 }  // namespace fx::fit

@@ -12,20 +12,28 @@ struct SimilarityRefineParams {
   //! pairs (a misplaced landmark, a wrong closest point) cannot drag the fit. ≤ 0: plain least
   //! squares.
   double huber_scale = 0.0;
+  //! Ceres iterations, at most.
   int max_iterations = 100;
 };
 
 struct SimilarityFitResult {
+  //! Maps `from` onto `to`.
   Similarity similarity;
   Eigen::VectorXd residuals;  //!< per pair, |s R from + t − to| (unweighted)
+  //! Ceres cost (½ Σ ρ) at `initial`.
   double initial_cost = 0;
+  //! Ceres cost at the result.
   double final_cost = 0;
+  //! Ceres iterations run.
   int iterations = 0;
+  //! Ceres reported convergence (not an iteration limit).
   bool converged = false;
 };
 
-//! Minimises Σ wᵢ ρ(|s R xᵢ + t − yᵢ|²) over log-scale, rotation (quaternion on its manifold) and
-//! translation, starting from `initial` (e.g. Umeyama). Throws InvalidInputError for < 3 pairs.
+//! Minimises Σ ρ(wᵢ |s R xᵢ + t − yᵢ|²) over log-scale, rotation (quaternion on its manifold) and
+//! translation, starting from `initial` (e.g. Umeyama; scale > 0). `weights`: one per pair, pairs
+//! with weight ≤ 0 are left out; any other size means all 1. Throws InvalidInputError for < 3
+//! pairs or when `from` and `to` differ in row count.
 SimilarityFitResult refine_similarity(const Eigen::MatrixX3d& from, const Eigen::MatrixX3d& to,
                                       const Similarity& initial,
                                       const Eigen::VectorXd& weights = Eigen::VectorXd(),

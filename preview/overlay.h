@@ -16,7 +16,8 @@ struct OverlayPoint {
   Eigen::Vector3i colour{0, 255, 0};  //!< RGB
 };
 
-//! Encodes the render's colour image with the points as PNG and writes it atomically.
+//! Encodes the render's colour image with the points (marks and labels scaled to the image
+//! width) as PNG and writes it atomically.
 //! Throws IoError when writing fails, InvalidInputError when the render has no colour image.
 void write_overlay_png(const render::Render& render, const std::vector<OverlayPoint>& points, const std::string& path);
 

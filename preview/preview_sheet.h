@@ -15,13 +15,17 @@ namespace fx::preview {
 struct PreviewInput {
   std::string title;                      //!< first line of the sheet (target name, key metrics)
   const Eigen::MatrixX3d* target_V = nullptr;  //!< cleaned target, its frame
+  //! Its triangles.
   const Eigen::MatrixX3i* target_F = nullptr;
+  //! Drawn on the target panel (may be null).
   const LandmarkSet* target_landmarks = nullptr;
   const Eigen::MatrixX3d* fitted_V = nullptr;  //!< fitted neutral (template topology)
+  //! The template's triangles.
   const Eigen::MatrixX3i* fitted_F = nullptr;
   const std::vector<char>* skin = nullptr;     //!< per fitted vertex: framed and heat-mapped
   Eigen::VectorXd distance;  //!< per fitted vertex: distance to the target (target units); NaN: none
   double distance_scale = 1;  //!< distance shown as the top of the colour scale (target units)
+  //! Thumbnail labels.
   std::vector<std::string> expression_names;
   std::vector<const Eigen::MatrixX3d*> expressions;  //!< fitted topology, one per name
   //! The face to frame (target frame); without a radius the whole fitted skin is framed.
@@ -39,7 +43,8 @@ struct PreviewParams {
 //! Renders the sheet (OSMesa) and writes it as PNG atomically: top row the target with its
 //! landmarks and names, the fitted neutral, and a heat map of the fitted skin's distance to the
 //! target with a colour scale in the target's units; then a contact sheet of the expressions.
-//! Throws InvalidInputError for missing inputs, IoError when writing fails.
+//! Throws InvalidInputError when target_V, target_F, fitted_V, fitted_F or skin is null,
+//! RenderError when rendering fails, IoError when writing fails.
 void write_preview_png(const PreviewInput& in, const std::string& path, const PreviewParams& params = {});
 
 }  // namespace fx::preview

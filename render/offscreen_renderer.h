@@ -16,13 +16,19 @@ namespace fx::render {
 struct RenderParams {
   //! Skin-like diffuse colour and a dark grey background: untextured renders that 2D face
   //! detectors recognise (see ../shared/docs/field-notes.md).
+  //! RGB, 0..1.
   Eigen::Vector3f albedo{0.9f, 0.75f, 0.65f};
+  //! RGB, 0..1.
   Eigen::Vector3f background{0.25f, 0.25f, 0.25f};
-  //! Lights in camera space (x right, y up, z towards the viewer), directions towards the light.
+  //! Lights in camera space (x right, y up, z towards the viewer), directions towards the light
+  //! (any length: normalised).
   Eigen::Vector3f key_direction{-0.35f, 0.45f, 1.0f};
+  //! Diffuse weight of the key light.
   float key_intensity = 0.75f;
   Eigen::Vector3f fill_direction{0.6f, -0.1f, 1.0f};
+  //! Diffuse weight of the fill light.
   float fill_intensity = 0.25f;
+  //! Light added whatever the normal.
   float ambient = 0.12f;
   float specular = 0.08f;  //!< Blinn highlight strength (a little sheen helps creases read)
   bool shaded = true;      //!< produce the colour image
@@ -33,7 +39,9 @@ struct RenderParams {
 
 //! What one render produces. Images are row-major with the top row first, `width × height`.
 struct Render {
+  //! The camera it was rendered with.
   Camera camera;
+  //! Image size in pixels (the camera's).
   int width = 0;
   int height = 0;
   std::vector<std::uint8_t> rgb;  //!< 3 bytes per pixel (empty when !shaded)
@@ -42,6 +50,7 @@ struct Render {
   //! units), exact (ray/triangle in double precision); +inf for background.
   std::vector<float> depth;
 
+  //! Pixel (x, y)'s entries; preconditions: the id pass ran, 0 ≤ x < width, 0 ≤ y < height.
   int triangle_at(int x, int y) const { return triangle[static_cast<std::size_t>(y) * width + x]; }
   float depth_at(int x, int y) const { return depth[static_cast<std::size_t>(y) * width + x]; }
 };
@@ -50,6 +59,7 @@ struct Render {
 struct SurfacePoint {
   int triangle = -1;
   Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();  //!< weights of corners 0, 1, 2
+  //! World (mesh) coordinates.
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
 };
 
@@ -58,11 +68,15 @@ struct SurfacePoint {
 //! renderer must be used on the thread that created it. Throws RenderError when OSMesa fails.
 class OffscreenRenderer {
 public:
+  //! Copies V and F and computes vertex normals; no OpenGL yet. Precondition: F indexes rows of V.
   OffscreenRenderer(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F);
   ~OffscreenRenderer();
   OffscreenRenderer(const OffscreenRenderer&) = delete;
   OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
 
+  //! One render of `camera.width` × `camera.height` px: the colour image when params.shaded,
+  //! the triangle-id and depth images when params.ids. Throws RenderError when the thread's OSMesa
+  //! context cannot be created or made current, a shader fails or OpenGL reports an error.
   Render render(const Camera& camera, const RenderParams& params = {}) const;
 
 private:
@@ -72,7 +86,8 @@ private:
 
 //! The surface point seen at image position (x, y) (pixels, subpixel allowed): the camera ray
 //! intersected with the triangle under that pixel (or a neighbouring pixel's, when the ray
-//! crosses an edge there). nullopt over background.
+//! crosses an edge there). nullopt over background or outside the image. Preconditions: `render`
+//! has its id image (RenderParams::ids) and was made from this V and F.
 std::optional<SurfacePoint> back_project(const Render& render, const Eigen::MatrixX3d& V,
                                          const Eigen::MatrixX3i& F, double x, double y);
 

@@ -92,106 +92,94 @@ void add_fit_options(CLI::App* cmd, fx::cli::FitOptions& fit) {
   add_output_options(cmd, fit.output);
 }
 
-int run_command(CLI::App& app, const std::map<CLI::App*, std::function<int()>>& commands) {
-  for (const auto& [cmd, run] : commands)
-    if (*cmd) return run();
-  return fx::cli::kUsage;
+// One function per command: its options into its options struct.
+CLI::App* add_info(CLI::App& app, fx::cli::InfoOptions& info) {
+  auto* cmd = app.add_subcommand("info", "Counts, bounding box, components and what cleaning would remove from MESH");
+  cmd->add_option("MESH", info.mesh, "OBJ or PLY file (default: the ICT-FaceKit neutral)");
+  cmd->add_flag("--json", info.json, "Print JSON instead of text");
+  cmd->add_flag("--allow-nonfinite", info.allow_non_finite, "Accept NaN/Inf coordinates (their faces are dropped) instead of rejecting");
+  return cmd;
 }
 
-}  // namespace
+CLI::App* add_clean(CLI::App& app, fx::cli::CleanOptions& clean) {
+  auto* cmd = app.add_subcommand("clean", "Weld, drop degenerate faces and inner pieces; write the surface to fit");
+  cmd->add_option("MESH", clean.mesh, "OBJ or PLY file (default: the ICT-FaceKit neutral)");
+  cmd->add_option("-o,--out", clean.out, "Output mesh (.obj or .ply)")->required();
+  cmd->add_option("--report", clean.report, "Also write the cleaning report as JSON");
+  cmd->add_flag("--no-weld", clean.no_weld, "Do not merge coincident vertices");
+  cmd->add_flag("--keep-pieces", clean.keep_pieces, "Do not remove inner/dangling pieces");
+  cmd->add_flag("--allow-nonfinite", clean.allow_non_finite, "Accept NaN/Inf coordinates (their faces are dropped)");
+  cmd->add_flag("-q,--quiet", clean.quiet, "Print nothing on success");
+  return cmd;
+}
 
-int main(int argc, char** argv) {
-  CLI::App app{"facexfer — retarget facial expressions between face meshes of any topology"};
-  app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("facexfer ") + fx::config::kVersion);
-  std::map<CLI::App*, std::function<int()>> commands;
+CLI::App* add_landmarks(CLI::App& app, fx::cli::LandmarksOptions& lm) {
+  auto* cmd = app.add_subcommand("landmarks", "Find 3D facial landmarks automatically (render, detect, back-project, fuse)");
+  cmd->add_option("MESH", lm.mesh, "OBJ or PLY file (default: the ICT-FaceKit neutral)");
+  cmd->add_option("-o,--out", lm.out, "Landmarks JSON to write")->required();
+  cmd->add_option("--overlay", lm.overlay, "Also write the frontal render with the points (PNG)");
+  cmd->add_option("--depth-png", lm.depth_png, "Also write the frontal depth image (PNG)");
+  cmd->add_option("--reference", lm.reference, "Landmarks to draw in red on the overlay (JSON, .pp, vertex ids)");
+  add_backend(cmd, lm.backend);
+  cmd->add_option("--shape-predictor", lm.shape_predictor, "dlib 68-point model (.dat)");
+  cmd->add_option("--refine", lm.refine,
+                  "fit: fit the template and write its own landmarks where the fit put them (default when a "
+                  "template is found; more accurate); none: the detector's points")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, fx::cli::Refine>{{"fit", fx::cli::Refine::Fit}, {"none", fx::cli::Refine::None}}));
+  cmd->add_option("--template", lm.template_dir, "Template folder for --refine fit (default: ICT-FaceKit)");
+  cmd->add_option("--cache-dir", lm.cache_dir, "Where the template's detected landmarks are kept between runs");
+  cmd->add_flag("--no-cache", lm.no_cache, "Detect the template's landmarks again and keep nothing");
+  cmd->add_flag("--no-clean", lm.no_clean, "Detect on the mesh as it is (keep inner pieces)");
+  cmd->add_flag("-q,--quiet", lm.quiet, "Print nothing on success");
+  return cmd;
+}
 
-  fx::cli::InfoOptions info;
-  auto* info_cmd = app.add_subcommand("info", "Counts, bounding box, components and what cleaning would remove from MESH");
-  info_cmd->add_option("MESH", info.mesh, "OBJ or PLY file (default: the ICT-FaceKit neutral)");
-  info_cmd->add_flag("--json", info.json, "Print JSON instead of text");
-  info_cmd->add_flag("--allow-nonfinite", info.allow_non_finite,
-                     "Accept NaN/Inf coordinates (their faces are dropped) instead of rejecting");
-  commands[info_cmd] = [&] { return fx::cli::run_info(info); };
+CLI::App* add_fit(CLI::App& app, fx::cli::FitOptions& fit) {
+  auto* cmd = app.add_subcommand("fit", "Fit the template onto one target: template topology on the target's surface");
+  cmd->add_option("--target", fit.target, "Target mesh (OBJ or PLY)")->required();
+  cmd->add_option("--out", fit.out, "Output folder (replaced if it holds an earlier output)")->required();
+  cmd->add_option("--target-landmarks", fit.target_landmarks, "Target landmarks (JSON or .pp); default: detect");
+  add_fit_options(cmd, fit);
+  return cmd;
+}
 
-  fx::cli::CleanOptions clean;
-  auto* clean_cmd = app.add_subcommand("clean", "Weld, drop degenerate faces and inner pieces; write the surface to fit");
-  clean_cmd->add_option("MESH", clean.mesh, "OBJ or PLY file (default: the ICT-FaceKit neutral)");
-  clean_cmd->add_option("-o,--out", clean.out, "Output mesh (.obj or .ply)")->required();
-  clean_cmd->add_option("--report", clean.report, "Also write the cleaning report as JSON");
-  clean_cmd->add_flag("--no-weld", clean.no_weld, "Do not merge coincident vertices");
-  clean_cmd->add_flag("--keep-pieces", clean.keep_pieces, "Do not remove inner/dangling pieces");
-  clean_cmd->add_flag("--allow-nonfinite", clean.allow_non_finite, "Accept NaN/Inf coordinates (their faces are dropped)");
-  clean_cmd->add_flag("-q,--quiet", clean.quiet, "Print nothing on success");
-  commands[clean_cmd] = [&] { return fx::cli::run_clean(clean); };
+CLI::App* add_batch(CLI::App& app, fx::cli::BatchOptions& batch) {
+  auto* cmd = app.add_subcommand("batch", "Fit and transfer every target of a folder or CSV list; resumable, in parallel, shardable");
+  cmd->add_option("--targets", batch.targets, "Folder of OBJ/PLY targets, or CSV: mesh[,landmarks[,name]]")->required();
+  cmd->add_option("--out", batch.out, "Output folder: OUT/<name>/..., OUT/summary.json, OUT/summary.csv")->required();
+  cmd->add_option("-j,--jobs", batch.threads, "Targets processed in parallel")->capture_default_str()->check(CLI::Range(1, 1024));
+  cmd->add_option("--shard", batch.shard, "K/N: process only shard K of N (stable split by target name)")->check(kShard);
+  cmd->add_flag("--no-resume", batch.no_resume, "Redo targets whose output is already complete");
+  add_fit_options(cmd, batch.fit);
+  return cmd;
+}
 
-  fx::cli::LandmarksOptions lm;
-  auto* lm_cmd = app.add_subcommand("landmarks", "Find 3D facial landmarks automatically (render, detect, back-project, fuse)");
-  lm_cmd->add_option("MESH", lm.mesh, "OBJ or PLY file (default: the ICT-FaceKit neutral)");
-  lm_cmd->add_option("-o,--out", lm.out, "Landmarks JSON to write")->required();
-  lm_cmd->add_option("--overlay", lm.overlay, "Also write the frontal render with the points (PNG)");
-  lm_cmd->add_option("--depth-png", lm.depth_png, "Also write the frontal depth image (PNG)");
-  lm_cmd->add_option("--reference", lm.reference, "Landmarks to draw in red on the overlay (JSON, .pp, vertex ids)");
-  add_backend(lm_cmd, lm.backend);
-  lm_cmd->add_option("--shape-predictor", lm.shape_predictor, "dlib 68-point model (.dat)");
-  lm_cmd->add_option("--refine", lm.refine,
-                     "fit: fit the template and write its own landmarks where the fit put them (default when a "
-                     "template is found; more accurate); none: the detector's points")
-      ->transform(CLI::CheckedTransformer(std::map<std::string, fx::cli::Refine>{{"fit", fx::cli::Refine::Fit},
-                                                                                {"none", fx::cli::Refine::None}}));
-  lm_cmd->add_option("--template", lm.template_dir, "Template folder for --refine fit (default: ICT-FaceKit)");
-  lm_cmd->add_option("--cache-dir", lm.cache_dir, "Where the template's detected landmarks are kept between runs");
-  lm_cmd->add_flag("--no-cache", lm.no_cache, "Detect the template's landmarks again and keep nothing");
-  lm_cmd->add_flag("--no-clean", lm.no_clean, "Detect on the mesh as it is (keep inner pieces)");
-  lm_cmd->add_flag("-q,--quiet", lm.quiet, "Print nothing on success");
-  commands[lm_cmd] = [&] { return fx::cli::run_landmarks(lm); };
-
-  fx::cli::FitOptions fit;
-  auto* fit_cmd = app.add_subcommand("fit", "Fit the template onto one target: template topology on the target's surface");
-  fit_cmd->add_option("--target", fit.target, "Target mesh (OBJ or PLY)")->required();
-  fit_cmd->add_option("--out", fit.out, "Output folder (replaced if it holds an earlier output)")->required();
-  fit_cmd->add_option("--target-landmarks", fit.target_landmarks, "Target landmarks (JSON or .pp); default: detect");
-  add_fit_options(fit_cmd, fit);
-  commands[fit_cmd] = [&] { return fx::cli::run_fit(fit); };
-
-  fx::cli::BatchOptions batch;
-  auto* batch_cmd = app.add_subcommand("batch", "Fit and transfer every target of a folder or CSV list; resumable, in parallel, shardable");
-  batch_cmd->add_option("--targets", batch.targets, "Folder of OBJ/PLY targets, or CSV: mesh[,landmarks[,name]]")->required();
-  batch_cmd->add_option("--out", batch.out, "Output folder: OUT/<name>/..., OUT/summary.json, OUT/summary.csv")->required();
-  batch_cmd->add_option("-j,--jobs", batch.threads, "Targets processed in parallel")->capture_default_str()->check(CLI::Range(1, 1024));
-  batch_cmd->add_option("--shard", batch.shard, "K/N: process only shard K of N (stable split by target name)")->check(kShard);
-  batch_cmd->add_flag("--no-resume", batch.no_resume, "Redo targets whose output is already complete");
-  add_fit_options(batch_cmd, batch.fit);
-  commands[batch_cmd] = [&] { return fx::cli::run_batch(batch); };
-
-  fx::cli::CompareOptions compare;
-  auto* compare_cmd = app.add_subcommand(
+CLI::App* add_compare(CLI::App& app, fx::cli::CompareOptions& compare) {
+  auto* cmd = app.add_subcommand(
       "compare", "Fit with automatic and with manual landmarks; report how far apart landmarks, neutrals and expressions are");
-  compare_cmd->add_option("--target", compare.target, "Target mesh (OBJ or PLY)");
-  compare_cmd->add_option("--manual", compare.manual, "Manual landmarks of the target (JSON or MeshLab .pp)");
-  compare_cmd->add_option("--targets", compare.targets, "Or a CSV list: mesh,manual_landmarks[,name]");
-  compare_cmd->add_option("--out", compare.out, "Output folder: auto/, manual/, compare.json (per target)")->required();
-  compare_cmd->add_option("--units", compare.mm_per_unit, "Target units (mm, cm, m): also report millimetres")
+  cmd->add_option("--target", compare.target, "Target mesh (OBJ or PLY)");
+  cmd->add_option("--manual", compare.manual, "Manual landmarks of the target (JSON or MeshLab .pp)");
+  cmd->add_option("--targets", compare.targets, "Or a CSV list: mesh,manual_landmarks[,name]");
+  cmd->add_option("--out", compare.out, "Output folder: auto/, manual/, compare.json (per target)")->required();
+  cmd->add_option("--units", compare.mm_per_unit, "Target units (mm, cm, m): also report millimetres")
       ->transform(CLI::CheckedTransformer(std::map<std::string, double>{{"mm", 1.0}, {"cm", 10.0}, {"m", 1000.0}}));
-  add_fit_options(compare_cmd, compare.fit);
-  commands[compare_cmd] = [&] { return fx::cli::run_compare(compare); };
+  add_fit_options(cmd, compare.fit);
+  return cmd;
+}
 
-  fx::cli::ReportOptions report;
-  auto* report_cmd = app.add_subcommand(
+CLI::App* add_report(CLI::App& app, fx::cli::ReportOptions& report) {
+  auto* cmd = app.add_subcommand(
       "report", "Merge the shard summaries in OUT (batch --shard K/N) into OUT/summary.json, summary.csv and report.html");
-  report_cmd->add_option("OUT", report.out, "Batch output folder the shards wrote into")->required();
-  report_cmd->add_flag("-q,--quiet", report.quiet, "Print nothing on success");
-  commands[report_cmd] = [&] { return fx::cli::run_report(report); };
+  cmd->add_option("OUT", report.out, "Batch output folder the shards wrote into")->required();
+  cmd->add_flag("-q,--quiet", report.quiet, "Print nothing on success");
+  return cmd;
+}
 
+// Runs the command; a library error becomes its exit code (README, "Exit codes").
+int run_mapping_errors(const std::function<int()>& run) {
   try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? fx::cli::kOk : fx::cli::kUsage;
-  }
-
-  try {
-    return run_command(app, commands);
+    return run();
   } catch (const fx::ParseError& e) {
     std::cerr << "facexfer: error: " << e.what() << "\n";
     return fx::cli::kInvalidInput;
@@ -211,4 +199,37 @@ int main(int argc, char** argv) {
     std::cerr << "facexfer: internal error: " << e.what() << "\n";
     return fx::cli::kInternalError;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"facexfer — retarget facial expressions between face meshes of any topology"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("facexfer ") + fx::config::kVersion);
+  fx::cli::InfoOptions info;
+  fx::cli::CleanOptions clean;
+  fx::cli::LandmarksOptions landmarks;
+  fx::cli::FitOptions fit;
+  fx::cli::BatchOptions batch;
+  fx::cli::CompareOptions compare;
+  fx::cli::ReportOptions report;
+  const std::vector<std::pair<CLI::App*, std::function<int()>>> commands = {
+      {add_info(app, info), [&] { return fx::cli::run_info(info); }},
+      {add_clean(app, clean), [&] { return fx::cli::run_clean(clean); }},
+      {add_landmarks(app, landmarks), [&] { return fx::cli::run_landmarks(landmarks); }},
+      {add_fit(app, fit), [&] { return fx::cli::run_fit(fit); }},
+      {add_batch(app, batch), [&] { return fx::cli::run_batch(batch); }},
+      {add_compare(app, compare), [&] { return fx::cli::run_compare(compare); }},
+      {add_report(app, report), [&] { return fx::cli::run_report(report); }},
+  };
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? fx::cli::kOk : fx::cli::kUsage;
+  }
+  for (const auto& [cmd, run] : commands)
+    if (*cmd) return run_mapping_errors(run);
+  return fx::cli::kUsage;
 }

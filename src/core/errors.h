@@ -17,6 +17,7 @@ public:
 //! A file could not be opened, read, written or renamed (the OS said no).
 class IoError : public Error {
 public:
+  //! what() reads "<path>: <problem>".
   IoError(const std::string& path, const std::string& problem);
   const std::string& path() const { return path_; }
 
@@ -27,7 +28,8 @@ private:
 //! A file was readable but its content is malformed. Names the file and where (line or byte).
 class ParseError : public Error {
 public:
-  //! `line` is 1-based for text formats; `byte_offset` is used for binary data.
+  //! `line` is 1-based for text formats; `byte_offset` is used for binary data. what() reads
+  //! "<path>[:<line>][ (byte <offset>)]: <problem>".
   ParseError(const std::string& path, const std::string& problem, std::optional<std::int64_t> line,
              std::optional<std::int64_t> byte_offset = std::nullopt);
   const std::string& path() const { return path_; }

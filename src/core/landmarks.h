@@ -11,7 +11,9 @@ namespace fx {
 
 //! The 9 named points and their iBUG-68 indices (subject's own left/right).
 struct SemanticLandmark {
+  //! e.g. "nose_tip".
   const char* name;
+  //! 0-based iBUG-68 index.
   int ibug;
 };
 inline constexpr SemanticLandmark kSemanticLandmarks[] = {
@@ -22,22 +24,25 @@ inline constexpr SemanticLandmark kSemanticLandmarks[] = {
 
 //! Canonical name of iBUG point k (0..67): its semantic name when it has one, else "ibug68_NN".
 std::string ibug_name(int k);
-//! iBUG index of a name (semantic or "ibug68_NN"), or nullopt.
+//! iBUG index of a name (semantic or "ibug68_NN", NN two digits below 68), or nullopt.
 std::optional<int> ibug_index(const std::string& name);
 //! A name other than the numbered "ibug68_NN" ones: the 9 semantic points, or a name a user
 //! gave (what overlays label and summaries average over).
 bool is_named_landmark(const std::string& name);
 
 struct Landmark {
+  //! ibug_name() or a name a user gave.
   std::string name;
   Eigen::Vector3d xyz = Eigen::Vector3d::Zero();  //!< in the mesh's own frame and units
   int triangle = -1;                              //!< surface triangle when known
+  //! On `triangle`, corners 0, 1, 2.
   Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();
   double confidence = -1;                         //!< 0..1 when known, -1 unknown
 };
 
 struct LandmarkSet {
   std::vector<Landmark> points;
+  //! The first point named `name`, or null (valid while `points` is unchanged).
   const Landmark* find(const std::string& name) const;
 };
 
@@ -48,7 +53,7 @@ double mean_named_confidence(const LandmarkSet& set);
 //! Surface points of one mesh (triangle + barycentric) at the same barycentric coordinates on
 //! another embedding `V` of the same triangles `F` — e.g. the template's landmarks on the fitted
 //! template. Triangle and barycentric are kept (they refer to F); points without a triangle, or
-//! with one outside F, are left out.
+//! with one outside F, are left out. Precondition: F indexes rows of V.
 LandmarkSet carry_landmarks(const LandmarkSet& surface_points, const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V);
 
 }  // namespace fx

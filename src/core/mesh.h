@@ -13,9 +13,13 @@ namespace fx {
 //! [offsets[p], offsets[p+1]); each corner has a vertex id and, when present, a UV id and a
 //! normal id (-1 = none). `uvs`/`normals` are either empty or as long as `vertices`.
 struct Polygons {
+  //! count() + 1 corner offsets, first 0, last the corner count.
   std::vector<int> offsets{0};
+  //! Per corner: vertex id.
   std::vector<int> vertices;
+  //! Per corner: UV id or -1 (or empty).
   std::vector<int> uvs;
+  //! Per corner: normal id or -1 (or empty).
   std::vector<int> normals;
 
   int count() const { return static_cast<int>(offsets.size()) - 1; }
@@ -61,25 +65,29 @@ struct Mesh {
 };
 
 //! Fan-triangulates `polygons` into `F`, filling `triangle_polygon` (corner 0 is the fan apex, as
-//! most tools do for convex quads). Polygons with fewer than 3 corners are an invariant violation.
+//! most tools do for convex quads). Polygons with fewer than 3 corners are an invariant violation
+//! (asserted in debug builds).
 void triangulate_polygons(Mesh& mesh);
 
-//! Checks the invariants above and that every index is in range; throws InvalidInputError naming
-//! `what` (usually the file) on the first violation.
+//! Checks the invariants above and that every index is in range (vertex, UV, normal and group
+//! ids); throws InvalidInputError naming `what` (usually the file) on the first violation.
 void validate(const Mesh& mesh, const std::string& what);
 
-//! Builds a triangle mesh from plain V/F (no polygons, UVs or groups).
+//! Builds a triangle mesh from plain V/F (no polygons, UVs or groups). Not validated.
 Mesh make_mesh(Eigen::MatrixX3d V, Eigen::MatrixX3i F);
 
 //! Keeps the triangles with keep[t] true. Polygons whose triangles are all kept stay polygons;
 //! a polygon that lost some triangles is replaced by its surviving triangles (with their UV and
 //! normal corners). Vertices are left as they are (see `remove_unreferenced_vertices`).
+//! Precondition: `keep` has one entry per triangle.
 Mesh keep_triangles(const Mesh& mesh, const std::vector<bool>& keep);
 
-//! Drops vertices no triangle uses. Returns old->new vertex ids (-1 for dropped ones).
+//! Drops vertices no triangle or polygon corner uses, keeping the order of the rest. Returns
+//! old->new vertex ids (-1 for dropped ones).
 std::vector<int> remove_unreferenced_vertices(Mesh& mesh);
 
-//! Rewrites every vertex reference through `old_to_new` and replaces V by `new_V`.
+//! Rewrites every vertex reference (F and polygon corners) through `old_to_new` and replaces V by
+//! `new_V`. Precondition: every referenced vertex maps to a row of `new_V`.
 void remap_vertices(Mesh& mesh, const std::vector<int>& old_to_new, Eigen::MatrixX3d new_V);
 
 }  // namespace fx

@@ -12,27 +12,33 @@ namespace fx::pipeline {
 
 struct BatchTarget {
   std::string name;       //!< output folder name (unique in the batch)
+  //! Mesh file path.
   std::string mesh;
+  //! Empty: the landmarks are detected.
   std::string landmarks;  //!< optional landmark file
   int index = 0;          //!< position in the whole target list (0-based), kept across shards
 };
 
-//! The targets of a batch: every OBJ/PLY/glTF file in a folder (sorted; not recursive), or the
+//! The targets of a batch: every .obj/.ply file in a folder (sorted; not recursive), or the
 //! rows of a CSV list `mesh[,landmarks[,name]]` (header `mesh,landmarks,name` optional; relative
-//! paths are relative to the CSV's folder). Names are the file stems, made unique with the
-//! extension ("head_ply") when two files share one. Throws IoError/ParseError naming the folder
-//! or file, InvalidInputError for an empty list.
+//! paths are relative to the CSV's folder). Names are the file stems (unless the CSV names
+//! them), made unique with the extension ("head_ply") when two files share one, then with a
+//! number. Throws IoError naming the folder or file when it is missing or cannot be listed,
+//! ParseError for a malformed row (more than 3 cells, empty mesh, a name that is not a plain
+//! folder name), InvalidInputError for an empty list.
 std::vector<BatchTarget> list_targets(const std::string& folder_or_csv);
 
 //! One of `count` parts of a collection (1-based `index`), for running a batch on many machines.
 struct Shard {
+  //! 1..count.
   int index = 1;
+  //! ≥ 1; 1 is the whole collection.
   int count = 1;
 };
 
 //! Deterministic split of a collection: target `name` belongs to shard `index` when the FNV-1a
 //! hash of its name is `index - 1` modulo `count`. Stable when targets are added or removed,
-//! unlike a split by position.
+//! unlike a split by position. Always true when `count` ≤ 1.
 bool in_shard(const std::string& name, const Shard& shard);
 
 //! The targets of `targets` that belong to `shard` (all of them for a single shard).
@@ -42,24 +48,34 @@ std::vector<BatchTarget> shard_targets(std::vector<BatchTarget> targets, const S
 std::string summary_stem(const Shard& shard);
 std::string report_stem(const Shard& shard);
 
+//! Done: written and passed the gate; Flagged: written, for review; Skipped: complete from an
+//! earlier run; Failed: threw.
 enum class TargetStatus { Done, Flagged, Skipped, Failed };
+//! "done", "flagged", "skipped" or "failed".
 const char* to_string(TargetStatus s);
 
 struct TargetOutcome {
   BatchTarget target;
   TargetStatus status = TargetStatus::Failed;
   std::string reason;                     //!< the error for Failed, the review flags for Flagged
+  //! "auto" or the landmark file.
   std::string landmarks_source;
   double landmark_confidence = -1;        //!< mean over the detected named points (-1: given)
   double surface_distance_mean_iod = 0;   //!< of the skin, in outer inter-ocular distances
+  //! Median landmark residual after the fit, IOD.
   double landmark_residual_median_iod = 0;
+  //! Folded triangles left after relaxation.
   int folded_triangles = 0;
+  //! Fraction of the template's skin vertices on the target.
   double snapped_fraction = 0;
+  //! Wall time of this target.
   double seconds = 0;
 };
 
 struct BatchProgress {
+  //! Targets so far (done counts flagged ones).
   int done = 0, failed = 0, skipped = 0, remaining = 0;
+  //! Seconds since the batch started.
   double elapsed_seconds = 0;
 };
 
@@ -67,8 +83,11 @@ struct BatchParams {
   int threads = 1;     //!< targets processed at once
   bool resume = true;  //!< skip targets whose output folder is complete
   Shard shard;         //!< which part of the collection this run is (names the summary files)
+  //! How each target is computed.
   TargetParams target;
+  //! What each target's folder holds.
   OutputParams output;
+  //! Where the report page finds three.js.
   ReportParams report;
   //! Called after each target (from the worker that finished it, one call at a time).
   std::function<void(const BatchProgress&, const TargetOutcome&)> progress;
@@ -76,38 +95,47 @@ struct BatchParams {
 
 struct BatchResult {
   std::vector<TargetOutcome> outcomes;  //!< in the order of the targets given
+  //! Wall time of the batch (merged: sum of the shards').
   double seconds = 0;
+  //! The part this result covers.
   Shard shard;
+  //! Outcomes with status `s`.
   int count(TargetStatus s) const;
 };
 
 //! What a batch run leaves besides the target folders.
 struct BatchFiles {
+  //! Paths written.
   std::string summary_json, summary_csv, report_html;
+  //! Whether the 3D viewer was written.
   ReportResult report;
 };
 
 //! Runs every target into `out_dir/<name>/` (compute_target, then write_target). A target that
 //! throws is recorded as Failed with its message and the batch goes on; output folders appear
 //! complete or not at all, so a killed batch rerun with `resume` finishes the rest. `model` is
-//! needed for targets without landmarks (they fail with a clear reason otherwise). Then writes
-//! the summary and the report page (write_batch_files). Throws IoError when `out_dir` cannot be
-//! made.
+//! needed for targets without landmarks with the dlib backend (they fail with a clear reason
+//! otherwise). Stale staging folders in `out_dir` are removed first. Then writes the summary and
+//! the report page (write_batch_files); returns the outcomes and, when `files` is given, what was
+//! written. Throws IoError when `out_dir` cannot be made or the summary cannot be written.
 BatchResult run_batch(const FaceTemplate& tmpl, const std::vector<BatchTarget>& targets,
                       const detect::DlibFaceModel* model, const std::string& out_dir, const BatchParams& params,
                       BatchFiles* files = nullptr);
 
 //! Writes `out_dir/<stem>.json` and `<stem>.csv` (one row per target: status, reason, metrics,
-//! seconds; and totals; docs/formats.md) and the report page, stems from `result.shard`. Atomic.
+//! seconds; and totals; docs/formats.md) and the report page, stems from `result.shard`. Atomic
+//! per file. Returns the paths written. Throws IoError.
 BatchFiles write_batch_files(const BatchResult& result, const std::string& out_dir, const ReportParams& report = {});
 
-//! Reads a summary JSON written by write_batch_files. Throws ParseError naming the file.
+//! Reads a summary JSON written by write_batch_files. Throws IoError when unreadable, ParseError
+//! naming the file when it is not such a summary (or names an unknown status).
 BatchResult read_batch_summary(const std::string& path);
 
 //! Merges every shard's summary in `out_dir` (`summary-shard-K-of-N.json`, one N, every K present)
 //! into `summary.json`, `summary.csv` and `report.html`, as if one batch had run: rows in the
 //! order of the whole target list, `seconds` the sum of the shards' (machine time). Throws
-//! InvalidInputError naming what is missing or inconsistent, IoError.
+//! InvalidInputError naming what is missing or inconsistent (no summaries, summaries of
+//! different splits, a shard missing), IoError, ParseError for an unreadable summary.
 BatchResult merge_shards(const std::string& out_dir, const ReportParams& report = {}, BatchFiles* files = nullptr);
 
 }  // namespace fx::pipeline

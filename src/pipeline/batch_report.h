@@ -24,8 +24,9 @@ struct ReportResult {
 //! first, thumbnails of each target's preview.png linking to its files and viewer, histograms of
 //! surface distance and landmark confidence), `out_dir/viewer.html` (loads `<name>/<name>.glb`
 //! given as `viewer.html?target=<name>`: orbit camera, a slider per expression, the animation,
-//! the target as an overlay) and `out_dir/three/`. Atomic per file. Throws IoError.
-//! `stem` names the report (shards write "report-shard-K-of-N").
+//! the target as an overlay) and `out_dir/three/` — those two only when three.js is found in
+//! `params.three_js_dir` (ReportResult::viewer; else a note on the page). Atomic per file.
+//! Throws IoError. `stem` names the report (shards write "report-shard-K-of-N").
 ReportResult write_batch_report(const BatchResult& result, const std::string& out_dir, const ReportParams& params = {},
                                 const std::string& stem = "report");
 

@@ -138,7 +138,9 @@ std::vector<CompareRow> compare_batch(const FaceTemplate& tmpl, const std::vecto
     csv << ',' << (mm > 0 ? "mm" : "units") << '\n';
     rows.push_back(std::move(row));
   }
-  std::filesystem::create_directories(out_dir);
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw IoError(out_dir, "cannot create the output folder: " + ec.message());
   write_file_atomic((std::filesystem::path(out_dir) / "compare.csv").string(), csv.str());
   return rows;
 }

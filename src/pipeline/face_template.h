@@ -10,19 +10,24 @@
 namespace fx::pipeline {
 
 struct TemplateParams {
+  //! Read `expressions/` (false: the neutral only).
   bool load_expressions = true;
-  //! Template landmarks: a file (vertex ids, JSON or .pp in the template's frame). Empty: the
-  //! ICT layout's `../FaceXModel/vertex_indices.json` or `landmarks.json` in the template folder.
+  //! Template landmarks: a file (vertex ids, JSON or .pp in the template's frame). Empty:
+  //! `landmarks.json` in the template folder, else the ICT layout's
+  //! `../FaceXModel/vertex_indices.json`.
   std::string landmarks_file;
 };
 
 struct FaceTemplate {
+  //! The folder it was loaded from.
   std::string dir;
+  //! As read (polygons, UVs, groups kept).
   Mesh neutral;
   std::vector<std::string> expression_names;  //!< file stems, sorted
   std::vector<Mesh> expressions;              //!< same topology as `neutral`
   std::vector<char> skin;                     //!< per vertex: on the outer skin (what gets fitted)
   LandmarkSet landmarks;          //!< given (vertex ids / file): pair with manual target landmarks
+  //! The file `landmarks` came from.
   std::string landmarks_source;
   //! Detected on the template's skin like a target's (triangle ids refer to `neutral.F`): pair
   //! with automatic target landmarks, so the detector's systematic offsets on untextured renders
@@ -30,9 +35,12 @@ struct FaceTemplate {
   LandmarkSet auto_landmarks;
 };
 
-//! Loads `dir/neutral.(obj|ply)` and `dir/expressions/*.(obj|ply)`. Every expression must have
-//! the neutral's vertex count and faces: InvalidInputError naming the file otherwise. Throws
-//! InvalidInputError when no template landmarks are found (pass landmarks_file).
+//! Loads `dir/neutral.(obj|ply)` and `dir/expressions/*.(obj|ply)` (sorted by file name), marks
+//! the skin (the neutral as cleaning keeps it, without welding) and reads the landmarks. Every
+//! expression must have the neutral's vertex count and faces: InvalidInputError naming the file
+//! otherwise. Throws IoError when `dir` is not a folder, InvalidInputError when it has no
+//! neutral or no template landmarks are found (pass landmarks_file), and what read_mesh,
+//! clean_mesh and read_landmarks throw.
 FaceTemplate load_template(const std::string& dir, const TemplateParams& params = {});
 
 }  // namespace fx::pipeline
@@ -45,10 +53,13 @@ namespace fx::pipeline {
 inline constexpr const char* kTemplateLandmarksVersion = "facexfer-template-landmarks-1";
 
 //! Fills `tmpl.auto_landmarks` by running the automatic detector on the template's skin (`model`
-//! is needed for dlib). With a `cache_dir`, the result is kept there (`template-<hash>.json`, keyed by the neutral's bytes,
-//! the skin, the backend and kTemplateLandmarksVersion) and read back on the next run instead of detecting
-//! again (2–3 s saved per run). Returns true when it came from the cache. A cache that cannot be
-//! written is not an error (the result is simply not kept).
+//! is needed for dlib). With a `cache_dir`, the result is kept there (`template-<hash>.json`,
+//! keyed by the neutral's positions and faces, the skin, the backend and
+//! kTemplateLandmarksVersion) and read back on the next run instead of detecting again, which
+//! saves the detection's time on every later run
+//! (docs/algorithms.md#measured-reasons-for-the-defaults). Returns true when it came from the
+//! cache. A cache that cannot be read or written is not an error (the result is detected again,
+//! or simply not kept). Throws what detect_landmarks_with throws.
 bool detect_template_landmarks(FaceTemplate& tmpl, detect::LandmarkBackend backend, const detect::DlibFaceModel* model,
                                const std::string& cache_dir = "");
 

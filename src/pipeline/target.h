@@ -22,14 +22,15 @@ namespace fx::pipeline {
 //! Which target, and where its landmarks come from.
 struct TargetInput {
   std::string name;       //!< names the target in its outputs (`<name>.glb`, the preview's title)
-  std::string mesh;       //!< mesh file (OBJ, PLY, glTF/GLB)
+  std::string mesh;       //!< mesh file (OBJ or PLY)
   std::string landmarks;  //!< landmark file (JSON, .pp, vertex ids); empty: detect them
 };
 
 //! A fit whose metrics pass one of these is flagged for review (in report.json and the batch
 //! summary), not failed: the outputs are written. Distances are fractions of the target's outer
-//! inter-ocular distance (IOD), so the gate does not depend on units. The defaults sit about
-//! twice above the worst values measured on ict-dev with automatic landmarks (docs/accuracy.md).
+//! inter-ocular distance (IOD), so the gate does not depend on units. The defaults leave a margin
+//! above the worst values of good fits, so that only a broken fit is flagged
+//! (docs/formats.md#quality-gate, docs/algorithms.md#measured-reasons-for-the-defaults).
 struct QualityGate {
   double max_landmark_median_residual_iod = 0.05;  //!< landmarks the fit could not follow
   double max_mean_surface_distance_iod = 0.05;     //!< skin left off the target (crops, holes)
@@ -41,7 +42,8 @@ struct QualityGate {
 //! millimetres of noise, so they place the template (similarity) and leave the shape to the
 //! dense stages — no landmark RBF, no jaw line (it follows the 2D silhouette), the dense RBF's
 //! two coarse levels only, and the slide restores the similarity-placed template's spacing.
-//! Everything else as in `given`. The reasons, measured, are in docs/algorithms.md.
+//! Everything else as in `given`. The reasons, measured, are in
+//! docs/algorithms.md#measured-reasons-for-the-defaults.
 fit::FitParams detected_landmark_fit_params(fit::FitParams given = {});
 
 struct TargetParams {
@@ -52,26 +54,35 @@ struct TargetParams {
   //! Fitted landmarks (TargetResult::fitted_landmarks) farther than this from the target surface
   //! (in IODs; any corner of their triangle) are left out: the warp carried them off the target.
   double fitted_landmark_gate_iod = 0.05;
+  //! How expressions are carried onto the fitted neutral.
   TransferParams transfer;
+  //! When a fit is flagged for review.
   QualityGate quality;
 };
 
 //! A target read from its file and cleaned, with the landmarks the fit will use.
 struct PreparedTarget {
+  //! TargetInput::name.
   std::string name;
+  //! TargetInput::mesh.
   std::string mesh_path;
   CleanResult cleaned;           //!< the surface to fit (cleaned.mesh) and what cleaning removed
   LandmarkSet landmarks;         //!< target frame; triangle ids refer to the file's triangles
   std::string landmarks_source;  //!< "auto" (detected) or the landmark file
+  //! Wall time of the two steps.
   double seconds_read_clean = 0, seconds_landmarks = 0;
+  //! True when the landmarks came from the detector.
   bool detected() const { return landmarks_source == "auto"; }
 };
 
 //! Everything known about one fitted target: what the outputs are written from.
 struct TargetResult {
+  //! TargetInput::name.
   std::string name;
+  //! TargetInput::mesh.
   std::string mesh_path;
   CleanResult cleaned;           //!< the target surface the template was fitted to
+  //! The fitted neutral and its metrics.
   fit::FitResult fit;
   LandmarkSet landmarks;         //!< the target's, as used by the fit (target frame)
   //! The template's own landmarks where the fit put them (target frame): the best estimate of
@@ -79,25 +90,32 @@ struct TargetResult {
   LandmarkSet fitted_landmarks;
   std::string landmarks_source;  //!< "auto" or the landmark file
   ExpressionTransfer transfer;   //!< template-frame motion → target-frame motion
+  //! The mode `transfer` was prepared with.
   TransferMode transfer_mode = TransferMode::Similarity;
   std::vector<std::string> review_flags;  //!< quality-gate findings; empty: passed
   double interocular = 0;                  //!< target's outer inter-ocular distance (target units)
   double landmark_residual_median_iod = 0;  //!< median landmark residual after the fit, in IODs
   double snapped_fraction = 0;             //!< of the template's skin vertices, on the target
   std::vector<std::pair<std::string, double>> seconds;  //!< per stage (writing appends its own)
+  //! Sum of `seconds`.
   double total_seconds() const;
 };
 
 //! Reads and cleans `input.mesh` and takes its landmarks: from `input.landmarks`, else detected
-//! with `params.backend` (`model` is needed for dlib). Throws ParseError/IoError naming the
-//! file, InvalidInputError (no landmarks and no detector), NoFaceError.
+//! with `params.backend` (`model` is needed for dlib) on the cleaned surface. Landmark triangle
+//! ids refer to the file's triangles. Throws ParseError/IoError naming the file,
+//! InvalidInputError (nothing left after cleaning, vertex-id landmarks out of range, no landmarks
+//! and no detector), NoFaceError, RenderError.
 PreparedTarget prepare_target(const TargetInput& input, const detect::DlibFaceModel* model, const TargetParams& params = {});
 
 //! Fits the template onto a prepared target and transfers, measures and gates the result.
+//! Detected landmarks pair with `tmpl.auto_landmarks` (when filled) and use
+//! `params.fit_detected`; given ones pair with `tmpl.landmarks` and use `params.fit_given`.
 //! Throws InvalidInputError (fewer than 4 landmark pairs) and what the fit throws.
 TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target, const TargetParams& params = {});
 
 //! prepare_target, then fit_prepared_target: one target's whole computation. Writes nothing.
+//! Throws what those two throw.
 TargetResult compute_target(const FaceTemplate& tmpl, const TargetInput& input, const detect::DlibFaceModel* model,
                             const TargetParams& params = {});
 
@@ -106,7 +124,8 @@ TargetResult compute_target(const FaceTemplate& tmpl, const TargetInput& input, 
 //! fitted landmarks' centre with about one eye distance around it (radius 0 when unknown).
 render::FaceView face_view(const FaceTemplate& tmpl, const TargetResult& r);
 
-//! Template expression k carried onto the fitted neutral (target frame).
+//! Template expression k carried onto the fitted neutral (target frame and units). Precondition:
+//! k < tmpl.expressions.size() (std::out_of_range otherwise).
 Eigen::MatrixX3d transferred_expression(const FaceTemplate& tmpl, const TargetResult& r, std::size_t k);
 
 }  // namespace fx::pipeline

@@ -20,7 +20,8 @@ struct OutputParams {
   double fps = 30;            //!< frames per second of the animation
   bool frames = false;        //!< also frames/frame_NNNNN.obj for every animation frame
   bool preview = true;        //!< preview.png: target + landmarks, fit, distance heat map, expressions
-  int significant_digits = 9;  //!< of coordinates in OBJ files: finer than any scan, half the bytes
+  //! The measured size and time behind it: docs/algorithms.md#measured-reasons-for-the-defaults.
+  int significant_digits = 9;  //!< of coordinates in OBJ files: finer than any scan, and smaller files
 };
 
 //! Writes `out_dir`: `neutral.obj` (template topology, vertex order, faces, UVs, groups; target
@@ -28,7 +29,9 @@ struct OutputParams {
 //! (`r.fitted_landmarks`), `target_landmarks.json` (the landmarks the fit used), `preview.png`
 //! and, last, `report.json` — as one folder that appears complete or not at all. An earlier
 //! output there is replaced; any other existing folder is refused (IoError) before anything is
-//! written. Appends its stages and "total" to `r.seconds`.
+//! written. Appends its stages and "total" to `r.seconds`. Throws IoError (refused folder, a
+//! write that fails), ParseError/InvalidInputError for a bad animation CSV, RenderError for the
+//! preview.
 void write_target(const FaceTemplate& tmpl, TargetResult& r, const std::string& out_dir, const OutputParams& params = {});
 
 //! Throws IoError when `out_dir` exists and may not be replaced by write_target (call before the
@@ -40,6 +43,7 @@ void check_output_folder(const std::string& out_dir);
 bool is_target_output(const std::string& dir);
 
 //! An earlier output or an empty folder: write_target may replace it (anything else is refused).
+//! Throws nothing.
 bool replaceable_output(const std::string& dir);
 
 }  // namespace fx::pipeline

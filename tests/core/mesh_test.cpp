@@ -1,5 +1,6 @@
-#include "core/errors.h"
+// Tests of src/core/mesh.cpp: the mesh type.
 #include "core/mesh.h"
+#include "core/errors.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>

@@ -16,12 +16,16 @@ struct CleanParams {
   //! How components are told apart. ManifoldEdge separates pieces that only touch the skin
   //! (after welding, lashes and eye shells share rim vertices with the eyelids).
   Connectivity connectivity = Connectivity::ManifoldEdge;
+  //! Tolerance of the weld (used when `weld`).
   WeldParams weld_params;
+  //! What counts as a triangle without area.
   DegenerateParams degenerate_params;
+  //! Size and openness tests (used when `remove_pieces`).
   PieceParams piece_params;
 };
 
 struct CleanReport {
+  //! Counts of the mesh given (triangles: its fan triangulation).
   int input_vertices = 0;
   int input_triangles = 0;
   int welded_vertices = 0;         //!< vertices merged into a coincident one
@@ -29,11 +33,14 @@ struct CleanReport {
   DegenerateResult degenerate;     //!< counts of dropped triangles (keep vector cleared)
   int components = 0;              //!< after welding and degenerate removal
   std::vector<Piece> pieces;       //!< every component with its fate, largest first
+  //! Removed pieces (fate not Skin): how many, their triangles, their vertices (of the welded
+  //! mesh) and their area (squared mesh units).
   int removed_piece_count = 0;
   int removed_piece_triangles = 0;
   int removed_piece_vertices = 0;
   double removed_piece_area = 0;
   int unreferenced_vertices = 0;   //!< vertices no kept triangle uses, dropped at the end
+  //! Counts of CleanResult::mesh.
   int output_vertices = 0;
   int output_triangles = 0;
 };
@@ -42,11 +49,15 @@ struct CleanResult {
   Mesh mesh;                         //!< the surface to fit (polygons kept where whole)
   std::vector<int> vertex_origin;    //!< per output vertex: its (lowest) input vertex id
   std::vector<int> triangle_origin;  //!< per output triangle: its input triangle id
+  //! What each step found and removed.
   CleanReport report;
 };
 
-//! Cleans a target mesh for fitting (see CleanParams). Vertex and triangle order are otherwise
-//! kept. Throws InvalidInputError naming `what` when no triangle survives.
+//! Cleans a target mesh for fitting: weld, drop degenerate triangles, drop pieces that are not
+//! outer skin, drop unreferenced vertices (see CleanParams). Returns the cleaned mesh, the maps
+//! back to `input` and the report; vertex and triangle order are otherwise kept. Precondition:
+//! `input.F` indexes rows of `input.V`. `what` names the mesh in errors. Throws InvalidInputError
+//! naming `what` when no triangle survives.
 CleanResult clean_mesh(const Mesh& input, const CleanParams& params = {},
                        const std::string& what = "mesh");
 

@@ -23,6 +23,8 @@ struct Components {
   int count = 0;                      //!< ids are 0..count-1, numbered by their first triangle
 };
 
+//! Labels the triangles of F (and, through them, the vertices) by connected component under
+//! `connectivity`. Precondition: every index of F lies in [0, vertex_count). Throws nothing.
 Components connected_components(const Eigen::MatrixX3i& F, int vertex_count,
                                  Connectivity connectivity = Connectivity::SharedVertex);
 

@@ -22,7 +22,10 @@ struct DegenerateResult {
   int dropped() const { return repeated_vertex + zero_area + non_finite + duplicate; }
 };
 
-//! Classifies every triangle; the first reason that applies is counted.
+//! Classifies every triangle of F (rows of V); the first reason that applies is counted, tested
+//! in the order repeated vertex, non-finite corner, zero area, duplicate (the earliest of
+//! duplicates is kept). The area threshold is relative to V's bounding box (finite rows).
+//! Precondition: F indexes rows of V. Throws nothing.
 DegenerateResult degenerate_triangles(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
                                       const DegenerateParams& params = {});
 

@@ -14,9 +14,9 @@ struct PieceParams {
   //! (tooth, eyeball, lash strip, scan debris), never skin.
   double min_skin_area_fraction = 0.01;
   //! A larger component is skin only if it is open to the outside: the fraction of rays from
-  //! points on it that escape the largest component must reach this. Measured on the ICT head and
-  //! the ict-dev targets: gums and tongue 0.00, eyeballs 0.13–0.22 (they see out through the lid
-  //! opening only); an outer surface sees at least a half-space (about 0.5 and more).
+  //! points on it that escape the largest component must reach this. The default lies between
+  //! enclosed pieces, which see out through the lid opening at most, and an outer surface, which
+  //! sees at least a half-space (docs/algorithms.md#measured-reasons-for-the-defaults).
   double min_openness = 0.35;
   int openness_samples = 32;     //!< points per component (triangle centroids, spread evenly)
   int openness_directions = 64;  //!< rays per point (Fibonacci sphere)
@@ -28,12 +28,16 @@ enum class PieceFate {
   Inside,  //!< dropped: enclosed by the skin (hidden from outside)
 };
 
+//! "skin", "small" or "inside".
 const char* to_string(PieceFate fate);
 
 struct Piece {
+  //! Id in the Components it was classified from.
   int component = -1;
+  //! Distinct vertices of its triangles.
   int vertices = 0;
   int triangles = 0;
+  //! Squared mesh units.
   double area = 0;
   double area_fraction = 0;  //!< of the largest component
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  //!< area-weighted
@@ -47,7 +51,9 @@ struct PieceResult {
 };
 
 //! Decides, per connected component, whether it is outer skin or a dangling piece to remove. The
-//! largest component is skin; others by the size and openness tests of PieceParams.
+//! largest component (by area) is skin; others by the size and then the openness test of
+//! PieceParams (rays cast against the largest component only). Precondition: F indexes rows of
+//! V and `components` was computed from this F. Throws nothing.
 PieceResult classify_pieces(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
                             const Components& components, const PieceParams& params = {});
 

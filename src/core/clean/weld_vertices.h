@@ -21,9 +21,10 @@ struct WeldResult {
   double tolerance = 0;          //!< absolute tolerance used, in mesh units
 };
 
-//! Merges every pair of vertices within tolerance (transitively). Order is kept: welded vertex
-//! ids follow their lowest input id, so a mesh without duplicates maps to itself. Non-finite
-//! vertices are never merged.
+//! Merges every pair of vertices within the tolerance (distance ≤ relative_tolerance × the
+//! diagonal of V's bounding box, finite rows), transitively. Returns the welded positions and the
+//! maps both ways. Order is kept: welded vertex ids follow their lowest input id, so a mesh
+//! without duplicates maps to itself. Non-finite vertices are never merged. Throws nothing.
 WeldResult weld_vertices(const Eigen::MatrixX3d& V, const WeldParams& params = {});
 
 }  // namespace fx

@@ -22,6 +22,7 @@ enum class TransferMode {
 };
 
 struct TransferParams {
+  //! How a motion is carried into the target frame.
   TransferMode mode = TransferMode::Similarity;
   //! LocalFrames: rings of neighbours whose edges define a vertex's frame (1 = one-ring). Two
   //! rings steady the frame on small, noisy triangles.
@@ -37,16 +38,21 @@ struct ExpressionTransfer {
   std::vector<Eigen::Matrix3d> map;  //!< per vertex: scale · rotation
 };
 
-//! `template_V`/`F` the template neutral, `fitted_V` the fitted neutral (same topology), `S` the
-//! fitted template → target similarity. Throws InvalidInputError on mismatched sizes.
+//! Prepares the per-vertex maps. `template_V`/`F` the template neutral, `fitted_V` the fitted
+//! neutral (same topology: same vertex count, F indexes both), `S` the fitted template → target
+//! similarity. With TransferMode::Similarity every map is S.scale · S.R. Throws InvalidInputError
+//! when template_V and fitted_V differ in vertex count.
 ExpressionTransfer prepare_expression_transfer(const Eigen::MatrixX3d& template_V, const Eigen::MatrixX3i& F,
                                                const Eigen::MatrixX3d& fitted_V, const Similarity& S,
                                                const TransferParams& params = {});
 
-//! The target-frame motion for a template-frame motion (expression − neutral, per vertex).
+//! The target-frame motion (target units) for a template-frame motion (expression − neutral, per
+//! vertex, template units). Throws InvalidInputError when the motion's row count is not the
+//! transfer's vertex count.
 Eigen::MatrixX3d transfer_motion(const ExpressionTransfer& transfer, const Eigen::MatrixX3d& template_motion);
 
 //! neutral + Σ_k weights[k] · motions[k] (blendshape interpolation; weights outside [0, 1] allowed).
+//! Preconditions: one weight per motion, every motion with the neutral's row count.
 Eigen::MatrixX3d blend_motions(const Eigen::MatrixX3d& neutral, const std::vector<Eigen::MatrixX3d>& motions,
                                const std::vector<double>& weights);
 

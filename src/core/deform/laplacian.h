@@ -9,14 +9,16 @@ namespace fx {
 
 //! Smoothly fills in the rows of `values` where `known` is false: minimises the squared
 //! uniform-Laplacian of the field with the known rows fixed (harmonic interpolation, one sparse
-//! Cholesky solve). Unknown rows with no path to a known one get zero. Rows are #V values.
+//! Cholesky solve). Unknown rows with no path to a known one get zero. Returns all #V rows (known
+//! ones unchanged). Preconditions: F indexes rows of `values`, `known` has one entry per row.
 Eigen::MatrixX3d harmonic_fill(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& values, const std::vector<char>& known);
 
 //! Laplacian editing (Sorkine et al., "Laplacian Surface Editing", SGP 2004, with the uniform
 //! Laplacian): solves for the rows where `known` is false so that every unknown vertex's offset
 //! from its neighbours' centroid equals the one it has in `rest`; known rows stay fixed. With a
 //! fold-free `rest` this rebuilds a region in the rest's local shape. harmonic_fill is the case
-//! rest = 0.
+//! rest = 0. Preconditions as for harmonic_fill, and `rest` has the rows of `values`; every
+//! unknown region should touch a known row (otherwise it is placed only up to a translation).
 Eigen::MatrixX3d laplacian_edit(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& values, const std::vector<char>& known,
                                 const Eigen::MatrixX3d& rest);
 

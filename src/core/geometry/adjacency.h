@@ -18,10 +18,12 @@ struct Adjacency {
   int size() const { return static_cast<int>(offsets.size()) - 1; }
 };
 
-//! For each of `vertex_count` vertices, the triangles that use it (ascending).
+//! For each of `vertex_count` vertices, the triangles of F that use it (ascending; a triangle
+//! that repeats the vertex is listed once). Precondition: F's indices lie in [0, vertex_count).
 Adjacency vertex_face_adjacency(const Eigen::MatrixX3i& F, int vertex_count);
 
-//! For each vertex, its distinct edge neighbours (ascending).
+//! For each of `vertex_count` vertices, its distinct edge neighbours in F (ascending, never the
+//! vertex itself). Precondition: F's indices lie in [0, vertex_count).
 Adjacency vertex_vertex_adjacency(const Eigen::MatrixX3i& F, int vertex_count);
 
 //! Breadth-first growth by `rings` rings around `front` (the k-ring of a vertex set): every

@@ -13,12 +13,14 @@ struct EdgeTopology {
   int interior_edges = 0;     //!< edges used by exactly two triangles
 };
 
-//! Counts edges by how many triangles share them (orientation ignored).
+//! Counts the distinct edges of F by how many triangles share them (orientation ignored; edges
+//! of a triangle that repeats a vertex are skipped).
 EdgeTopology edge_topology(const Eigen::MatrixX3i& F);
 
-//! Closed loops of boundary edges, each a vertex sequence following the triangles' orientation
-//! (each boundary edge used once). Where a vertex joins several boundary edges (bow-tie), loops
-//! are split at it. Longest loop first.
+//! Loops of boundary edges (edges used by one triangle), each a vertex sequence following the
+//! triangles' orientation, each boundary edge used once; longest loop first. Where a vertex
+//! starts several boundary edges (bow-tie) the walk takes any of them, so such a vertex may
+//! appear twice in one loop; a chain that does not close is returned as far as it goes.
 std::vector<std::vector<int>> boundary_loops(const Eigen::MatrixX3i& F);
 
 }  // namespace fx

@@ -5,6 +5,7 @@
 
 namespace fx {
 
+//! An axis-aligned box; all-zero when empty.
 struct BoundingBox {
   Eigen::Vector3d min = Eigen::Vector3d::Zero();
   Eigen::Vector3d max = Eigen::Vector3d::Zero();

@@ -15,18 +15,21 @@ namespace fx {
 
 struct RayHit {
   int triangle = -1;
-  double t = 0;                 //!< distance along the (unit or not) direction
+  //! The ray parameter: the hit is origin + t · direction (a distance only for a unit direction).
+  double t = 0;
   Eigen::Vector3d barycentric;  //!< weights of the triangle's corners 0, 1, 2
 };
 
 //! Axis-aligned BVH (median split on the longest axis, leaves of ≤ 4 triangles) with
 //! Möller–Trumbore ray/triangle tests and branch-and-bound closest-point queries. Keeps copies of V and F; immutable after construction,
-//! so one instance may be queried from several threads.
+//! so one instance may be queried from several threads. Distances are in units of V.
 class TriangleBvh {
 public:
+  //! Precondition: F indexes rows of V (an empty F gives an empty hierarchy: no hits).
   TriangleBvh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F);
 
-  //! Closest hit with t in (t_min, t_max), either side of the triangle.
+  //! Closest hit of the ray origin + t · direction with t in (t_min, t_max), either side of the
+  //! triangle; nullopt when none. `direction` need not be unit (t scales with it).
   std::optional<RayHit> intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                                   double t_min = 0,
                                   double t_max = std::numeric_limits<double>::infinity()) const;
@@ -36,14 +39,18 @@ public:
                 double t_max = std::numeric_limits<double>::infinity()) const;
 
   //! Exact closest point of the surface to p among the triangles t with accept(t) (every
-  //! triangle when `accept` is empty) that lie within max_distance; triangle −1 when none does.
+  //! triangle when `accept` is empty) that lie within max_distance (units of V); triangle −1 and
+  //! distance +inf when none does. Ties between triangles sharing the closest point go to the one
+  //! whose centroid is nearest.
   //! Boxes are visited nearest first and skipped once they are farther than the best point so
   //! far, so the cost does not depend on how unevenly the triangles are sized.
   ClosestPoint closest(const Eigen::Vector3d& p, double max_distance = std::numeric_limits<double>::infinity(),
                        const std::function<bool(int)>& accept = {}) const;
 
   int triangle_count() const { return static_cast<int>(F_.rows()); }
+  //! The copy of V.
   const Eigen::MatrixX3d& V() const { return V_; }
+  //! The copy of F.
   const Eigen::MatrixX3i& F() const { return F_; }
 
 private:

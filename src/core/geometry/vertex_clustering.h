@@ -20,7 +20,9 @@ struct ClusteredMesh {
 //! Rossignac & Borrel, "Multi-resolution 3D approximations for rendering complex scenes" (1993):
 //! vertices are merged per cell of a uniform grid, triangles that collapse are dropped, the rest
 //! keep their orientation. For renders that only a 2D detector looks at (orientation search),
-//! not for geometry: thin parts (lids, lips) may merge. Linear in the mesh size.
+//! not for geometry: thin parts (lids, lips) may merge. Linear in the mesh size. Non-finite
+//! vertices and their triangles are dropped; a surface without area is returned unchanged.
+//! Precondition: F indexes rows of V.
 ClusteredMesh cluster_vertices(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const ClusterParams& params = {});
 
 }  // namespace fx

@@ -13,7 +13,8 @@ struct CsvRow {
 };
 
 //! Rows of a simple CSV file: `#` starts a comment, blank lines are skipped, cells are split at
-//! commas and trimmed. Throws IoError when the file cannot be read.
+//! commas and trimmed (a trailing comma gives an empty last cell). Throws IoError when the file
+//! cannot be read.
 std::vector<CsvRow> read_csv_rows(const std::string& path);
 
 //! One text cell of a CSV file facexfer writes (RFC 4180): in double quotes, inner quotes

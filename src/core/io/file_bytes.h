@@ -12,7 +12,8 @@ std::string read_file_bytes(const std::string& path);
 //! Writes `data` to `path` atomically: the bytes go to a temporary file in the same folder, which
 //! is flushed and then renamed over `path`. A crash or an error leaves either the old file or
 //! none, never a partial one — also after `kill -9`. `durable` adds an fsync before the rename so
-//! the content also survives a power loss (slower: one disk flush per file). Throws IoError.
+//! the content also survives a power loss (slower: one disk flush per file). Throws IoError
+//! naming `path` when the temporary file cannot be made, written, flushed or renamed.
 void write_file_atomic(const std::string& path, std::string_view data, bool durable = false);
 
 }  // namespace fx
@@ -26,13 +27,19 @@ namespace fx {
 //! or, after a kill, by `remove_stale_staging` on the next run.
 class StagedFolder {
 public:
+  //! Creates `final_dir`'s parent folders and the staging folder. Throws IoError when either
+  //! cannot be made.
   explicit StagedFolder(const std::string& final_dir);
+  //! Removes the staging folder unless published (best effort, never throws).
   ~StagedFolder();
   StagedFolder(const StagedFolder&) = delete;
   StagedFolder& operator=(const StagedFolder&) = delete;
 
+  //! The staging folder to write into.
   const std::string& path() const { return staging_; }
-  //! Throws IoError when `final_dir` exists and is not replaceable, or a rename fails.
+  //! Renames the staging folder to `final_dir`; an existing `final_dir` is moved aside first and
+  //! removed after, restored when the rename fails. Throws IoError when `final_dir` exists and
+  //! `replaceable` is null or says no, or a rename fails.
   void publish(bool (*replaceable)(const std::string& dir));
 
 private:
@@ -42,7 +49,8 @@ private:
 };
 
 //! Removes staging folders left in `parent` by killed runs: those made on this machine by a
-//! process that is gone, and those of other machines untouched for an hour. Returns how many.
+//! process that is gone, and those of other machines untouched for an hour. Returns how many were
+//! removed (0 when `parent` is not a folder). Throws nothing.
 int remove_stale_staging(const std::string& parent);
 
 }  // namespace fx

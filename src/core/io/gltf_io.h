@@ -12,7 +12,9 @@ namespace fx {
 
 //! Morph-target weights over time: weights(frame, target) at times[frame] seconds.
 struct MorphAnimation {
+  //! The glTF animation's name.
   std::string name = "sequence";
+  //! Seconds, one per frame.
   std::vector<double> times;
   Eigen::MatrixXd weights;  //!< frames × targets
 };
@@ -23,23 +25,31 @@ struct MorphAnimation {
 //! `animation` as a weights channel when given. Vertices
 //! whose UV differs between faces are duplicated for glTF; the first #V glTF vertices are the
 //! mesh's own, in its order (`mesh.extras.sourceVertexCount` says how many). Written atomically.
-//! Throws InvalidInputError on mismatched sizes, IoError when the file cannot be written.
+//! Preconditions: `base.F` indexes rows of `base.V`. Throws InvalidInputError when `names` and
+//! `deltas` differ in count, a delta's row count is not #V, or the animation's weights are not
+//! frames × targets; IoError when the file cannot be serialised or written.
 void write_glb(const std::string& path, const Mesh& base, const std::vector<std::string>& names,
                const std::vector<Eigen::MatrixX3d>& deltas, const MorphAnimation* animation = nullptr);
 
 //! What a .glb holds, as read back by a standard loader (tinygltf): the first mesh primitive.
 struct GlbContents {
+  //! glTF vertices (seam copies included).
   Eigen::MatrixX3d V;
+  //! Triangles, glTF vertex ids.
   Eigen::MatrixX3i F;
   Eigen::MatrixX2d UV;  //!< empty without TEXCOORD_0
+  //! From `mesh.extras.targetNames`; empty when absent.
   std::vector<std::string> target_names;
+  //! Per morph target: per-vertex position offsets.
   std::vector<Eigen::MatrixX3d> deltas;
   int source_vertex_count = -1;     //!< from extras, -1 when absent
+  //! Every channel that animates the weights.
   std::vector<MorphAnimation> animations;
 };
 
-//! Reads a .glb written by any tool (float or integer accessors, dense or sparse). Throws
-//! ParseError naming the file.
+//! Reads a .glb written by any tool (float or integer accessors, dense or sparse). Throws IoError
+//! when the file cannot be read, ParseError naming the file when it is not a glTF binary, has no
+//! mesh or POSITION, or its accessors or animations are malformed.
 GlbContents read_glb(const std::string& path);
 
 }  // namespace fx

@@ -21,14 +21,15 @@ struct WriteParams {
   PlyEncoding ply_encoding = PlyEncoding::BinaryLittleEndian;
   //! PLY only: store coordinates as float64 (exact round trip) rather than float32 (half size).
   bool ply_double = true;
-  //! Write texture coordinates and normals when the mesh has them.
+  //! Write texture coordinates and normals when the mesh has them (PLY writes no normals).
   bool write_uvs = true;
+  //! OBJ only.
   bool write_normals = true;
   //! OBJ only: 0 writes every coordinate in its shortest exact form (bit-exact round trip);
   //! n > 0 writes each block (positions, UVs, normals) with the same absolute precision: n
   //! significant digits of its largest magnitude, i.e. every value within 5·10^-n of that
-  //! magnitude (9: about 1e-9 of the mesh's extent, beyond float precision, in about half the
-  //! bytes and a fraction of the time).
+  //! magnitude (9: about 1e-9 of the mesh's extent, beyond float precision, in fewer bytes and
+  //! less time; docs/algorithms.md#measured-reasons-for-the-defaults).
   int significant_digits = 0;
 };
 

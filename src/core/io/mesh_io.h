@@ -10,13 +10,14 @@ namespace fx {
 
 //! Reads OBJ or PLY, chosen by the file's content ("ply" magic) or else its extension.
 //! Throws IoError / ParseError (see read_obj, read_ply); ParseError for an unknown format.
+//! Returns the mesh with V, F and what the file carries (polygons, UVs, normals, groups).
 Mesh read_mesh(const std::string& path, const ReadParams& params = {});
 
-//! Writes OBJ or PLY by the extension of `path` (case-insensitive), atomically.
+//! Writes OBJ or PLY by the extension of `path` (case-insensitive), atomically, with `params`.
 //! Throws InvalidInputError for an unsupported extension, IoError when writing fails.
 void write_mesh(const Mesh& mesh, const std::string& path, const WriteParams& params = {});
 
-//! True when `path` has an extension read_mesh understands (.obj, .ply).
+//! True when `path` has an extension read_mesh understands (.obj, .ply; case-insensitive).
 bool is_mesh_path(const std::string& path);
 
 }  // namespace fx

@@ -18,11 +18,13 @@ namespace fx {
 //! coordinates, NaN/Inf (unless allowed), index 0 or out of range, faces with < 3 corners.
 Mesh read_obj(const std::string& path, const ReadParams& params = {});
 
-//! Parses OBJ text already in memory; `name` is used in error messages.
+//! Parses OBJ text already in memory; `name` is used in error messages. Throws ParseError as
+//! read_obj does.
 Mesh parse_obj(std::string_view text, const std::string& name, const ReadParams& params = {});
 
 //! Serialises a mesh as OBJ text: numbers in their shortest exact form (so reading the text back
-//! gives the same doubles), polygons and groups as stored, triangles when there are no polygons.
+//! gives the same doubles) unless WriteParams::significant_digits > 0, polygons and groups as
+//! stored, triangles (without UVs or normals) when there are no polygons. Throws nothing.
 std::string format_obj(const Mesh& mesh, const WriteParams& params = {});
 
 //! Formats many meshes of one topology (a template's expressions): everything but the vertex
@@ -30,10 +32,11 @@ std::string format_obj(const Mesh& mesh, const WriteParams& params = {});
 //! lines. `format(mesh.V)` equals `format_obj(mesh)`.
 class ObjFormatter {
 public:
+  //! Formats everything of `mesh` but its positions (the mesh need not outlive the formatter).
   explicit ObjFormatter(const Mesh& mesh, const WriteParams& params = {});
-  //! The OBJ text of the mesh with positions `V`. InvalidInputError for another vertex count.
+  //! The OBJ text of the mesh with positions `V`. Throws InvalidInputError for another vertex count.
   std::string format(const Eigen::MatrixX3d& V) const;
-  //! Writes `format(V)` to `path` atomically. Throws IoError.
+  //! Writes `format(V)` to `path` atomically. Throws IoError, and InvalidInputError as format.
   void write(const Eigen::MatrixX3d& V, const std::string& path) const;
 
 private:

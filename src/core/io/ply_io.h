@@ -19,11 +19,12 @@ namespace fx {
 //! vertices, indices out of range, NaN/Inf coordinates (unless allowed).
 Mesh read_ply(const std::string& path, const ReadParams& params = {});
 
-//! Parses PLY bytes already in memory; `name` is used in error messages.
+//! Parses PLY bytes already in memory; `name` is used in error messages. Throws ParseError as
+//! read_ply does.
 Mesh parse_ply(std::string_view bytes, const std::string& name, const ReadParams& params = {});
 
 //! Serialises as PLY (encoding and precision from params). Polygons are written as polygons;
-//! corner UVs as a per-face `texcoord` list.
+//! corner UVs as a per-face `texcoord` list (only with polygons); no normals. Throws nothing.
 std::string format_ply(const Mesh& mesh, const WriteParams& params = {});
 
 //! Writes `format_ply(mesh)` to `path` atomically. Throws IoError.

@@ -1,5 +1,6 @@
-#include "render/camera.h"
+// Tests of render/offscreen_renderer.cpp: OSMesa renders, exact depth and triangle ids, back-projection.
 #include "render/offscreen_renderer.h"
+#include "render/camera.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
@@ -10,27 +11,6 @@
 
 namespace fx::render {
 namespace {
-
-TEST(Camera, ProjectInvertsPixelRay) {
-  for (bool ortho : {false, true}) {
-    Camera c = frame_sphere(Eigen::Vector3d(1, 2, 3), 2.0, Eigen::Vector3d(0.3, -0.2, -1),
-                            Eigen::Vector3d::UnitY(), {.orthographic = ortho, .width = 320, .height = 200});
-    for (double x : {0.5, 100.25, 319.5})
-      for (double y : {0.5, 77.75, 199.5}) {
-        Eigen::Vector3d o, d;
-        c.pixel_ray(x, y, o, d);
-        EXPECT_NEAR(d.norm(), 1.0, 1e-12);
-        const Eigen::Vector3d p = c.project(o + 7.0 * d);
-        EXPECT_NEAR(p.x(), x, 1e-9);
-        EXPECT_NEAR(p.y(), y, 1e-9);
-      }
-    // The target is at the image centre; image-up is world-up.
-    const Eigen::Vector3d t = c.project(c.target);
-    EXPECT_NEAR(t.x(), 160, 1e-9);
-    EXPECT_NEAR(t.y(), 100, 1e-9);
-    EXPECT_LT(c.project(c.target + Eigen::Vector3d::UnitY()).y(), 100);
-  }
-}
 
 TEST(Render, CubeFrontFaceDepthAndIdsAreExact) {
   const Mesh cube = test::cube_mesh();  // [0,1]^3; faces 2,3 are the top (z = 1) face

@@ -1,6 +1,7 @@
+// Tests of src/core/io/ply_io.cpp: PLY reading and writing.
+#include "core/io/ply_io.h"
 #include "core/errors.h"
 #include "core/io/mesh_io.h"
-#include "core/io/ply_io.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
@@ -105,68 +106,84 @@ INSTANTIATE_TEST_SUITE_P(Encodings, PlyBinary,
                                             ::testing::Values("int", "uint", "ushort")));
 
 TEST(PlyRead, RejectsEmpty) { expect_parse_error("", "empty file"); }
+
 TEST(PlyRead, RejectsGarbage) { expect_parse_error(std::string("\x89PNG\r\n\x1a\n\0\0", 10), "not a PLY"); }
+
 TEST(PlyRead, RejectsMissingEndHeader) { expect_parse_error("ply\nformat ascii 1.0\nelement vertex 1\n", "end_header"); }
+
 TEST(PlyRead, RejectsUnknownFormat) {
   expect_parse_error("ply\nformat binary_middle_endian 1.0\nend_header\n", "unknown PLY format");
 }
+
 TEST(PlyRead, RejectsUnknownType) {
   expect_parse_error("ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n",
                      "unknown property type");
 }
+
 TEST(PlyRead, RejectsTruncatedBinary) {
   std::string s = binary_ply(false, false, false, "int");
   s.resize(s.size() - 20);
   expect_parse_error(s, "truncated");
 }
+
 TEST(PlyRead, RejectsTruncatedAscii) {
   std::string s = kAsciiQuad;
   s.resize(s.size() - 8);
   expect_parse_error(s, "truncated");
 }
+
 TEST(PlyRead, RejectsHeaderClaimingTooFewElements) {
   std::string s = kAsciiQuad;
   s.replace(s.find("element face 2"), 14, "element face 1");
   expect_parse_error(s, "left over");
 }
+
 TEST(PlyRead, RejectsHeaderClaimingTooManyVertices) {
   std::string s = binary_ply(false, false, false, "int");
   s.replace(s.find("element vertex 4"), 16, "element vertex 9");
   EXPECT_THROW(parse(s), ParseError);
 }
+
 TEST(PlyRead, RejectsTwoGigabyteClaimBeforeAllocating) {
   expect_parse_error(
       "ply\nformat binary_little_endian 1.0\nelement vertex 2000000000\nproperty float x\n"
       "property float y\nproperty float z\nend_header\n\0\0\0\0",
       "claims");
 }
+
 TEST(PlyRead, RejectsCountAboveLimit) {
   expect_parse_error("ply\nformat ascii 1.0\nelement vertex 99999999999\nproperty float x\nend_header\n",
                      "limit");
 }
+
 TEST(PlyRead, RejectsIndexOutOfRange) {
   std::string s = kAsciiQuad;
   s.replace(s.find("3 3 2 4"), 7, "3 3 2 5");
   expect_parse_error(s, "uses vertex 5");
 }
+
 TEST(PlyRead, RejectsNegativeIndex) {
   std::string s = kAsciiQuad;
   s.replace(s.find("3 3 2 4"), 7, "3 3 2 -1");
   expect_parse_error(s, "vertex index -1");
 }
+
 TEST(PlyRead, RejectsShortFace) {
   std::string s = kAsciiQuad;
   s.replace(s.find("3 3 2 4"), 7, "2 3 2");
   expect_parse_error(s, "needs at least 3");
 }
+
 TEST(PlyRead, RejectsNaN) {
   std::string s = kAsciiQuad;
   s.replace(s.find("0.5 2 0.25"), 10, "0.5 nan 0.25");
   expect_parse_error(s, "non-finite");
 }
+
 TEST(PlyRead, RejectsMissingXyz) {
   expect_parse_error("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n1\n", "lacks x");
 }
+
 TEST(PlyRead, RejectsNoVertices) {
   expect_parse_error("ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\nend_header\n",
                      "no vertices");
@@ -199,14 +216,6 @@ TEST(PlyWrite, ViaWriteMeshByExtension) {
   const Mesh r = read_mesh(dir.file("c.PLY"));
   EXPECT_EQ(r.F, test::cube_mesh().F);
   EXPECT_THROW(write_mesh(test::cube_mesh(), dir.file("c.stl")), InvalidInputError);
-}
-
-TEST(MeshIo, SniffsPlyMagicWhateverTheExtension) {
-  test::TempDir dir;
-  test::write_text(dir.file("mislabelled.obj"), kAsciiQuad);
-  EXPECT_EQ(read_mesh(dir.file("mislabelled.obj")).triangle_count(), 3);
-  test::write_text(dir.file("x.stl"), "solid x\n");
-  EXPECT_THROW(read_mesh(dir.file("x.stl")), ParseError);
 }
 
 TEST(PlyRealData, BinaryTargetsRead) {

@@ -1,6 +1,6 @@
-// Tests for folders that appear complete or not at all.
-#include "core/errors.h"
+// Tests of src/core/io/file_bytes.cpp: whole-file reads, atomic writes and folders that appear complete or not at all.
 #include "core/io/file_bytes.h"
+#include "core/errors.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
-// Tests for the .glb writer, read back with tinygltf (a standard glTF loader).
-#include "core/errors.h"
+// Tests of src/core/io/gltf_io.cpp: the .glb writer and reader, read back with tinygltf (a standard glTF loader).
 #include "core/io/gltf_io.h"
+#include "core/errors.h"
 #include "core/io/mesh_io.h"
 #include "test_support.h"
 

@@ -1,6 +1,7 @@
+// Tests of src/core/io/obj_io.cpp: OBJ reading and writing.
+#include "core/io/obj_io.h"
 #include "core/errors.h"
 #include "core/io/mesh_io.h"
-#include "core/io/obj_io.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
@@ -110,40 +111,55 @@ TEST(ObjRead, Utf8NamesAreAccepted) {
 }
 
 TEST(ObjRead, RejectsEmptyFile) { expect_parse_error("", 0, "empty file"); }
+
 TEST(ObjRead, RejectsNoVertices) { expect_parse_error("# nothing\n", 0, "no vertices"); }
+
 TEST(ObjRead, RejectsBinaryGarbage) {
   expect_parse_error(std::string("v 0 0 0\n\x01\x02\x00\xff garbage", 20), 2, "binary");
 }
+
 TEST(ObjRead, RejectsNonUtf8Junk) { expect_parse_error("v 0 0 0\ng caf\xe9\n", 2, "UTF-8"); }
+
 TEST(ObjRead, RejectsMissingCoordinate) { expect_parse_error("v 0 0\n", 1, "vertex z"); }
+
 TEST(ObjRead, RejectsNonNumericCoordinate) { expect_parse_error("v 0 zero 0\n", 1, "vertex y"); }
+
 TEST(ObjRead, RejectsNaN) { expect_parse_error("v 0 0 0\nv nan 0 0\n", 2, "non-finite"); }
+
 TEST(ObjRead, RejectsInf) { expect_parse_error("v 0 0 0\nv 0 -inf 0\n", 2, "non-finite"); }
+
 TEST(ObjRead, RejectsOverflowingNumber) { expect_parse_error("v 1e999 0 0\n", 1, "non-finite"); }
+
 TEST(ObjRead, AcceptsNaNWhenAllowed) {
   const Mesh m = parse("v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", {.allow_non_finite = true});
   EXPECT_TRUE(std::isnan(m.V(0, 0)));
 }
+
 TEST(ObjRead, RejectsIndexZero) {
   expect_parse_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", 4, "index 0");
 }
+
 TEST(ObjRead, RejectsIndexOutOfRange) {
   expect_parse_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", 4, "out of range");
   expect_parse_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -4\n", 4, "out of range");
   expect_parse_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1 2/1 3/1\n", 4, "texture coordinate index");
   expect_parse_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1//2 2//1 3//1\n", 4, "normal index");
 }
+
 TEST(ObjRead, RejectsHugeIndex) {
   expect_parse_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99999999999999999999999\n", 4, "expected a vertex index");
 }
+
 TEST(ObjRead, RejectsShortFaces) {
   expect_parse_error("v 0 0 0\nv 1 0 0\nf 1 2\n", 3, "needs at least 3");
   expect_parse_error("v 0 0 0\nf\n", 2, "needs at least 3");
 }
+
 TEST(ObjRead, RejectsMalformedCorner) {
   expect_parse_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3x\n", 4, "unexpected character");
   expect_parse_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf a b c\n", 4, "expected a vertex index");
 }
+
 TEST(ObjRead, ErrorNamesTheFileOnDisk) {
   test::TempDir dir;
   const std::string path = dir.file("broken.obj");
@@ -155,6 +171,7 @@ TEST(ObjRead, ErrorNamesTheFileOnDisk) {
     EXPECT_EQ(std::string(e.what()).rfind(path + ":3:", 0), 0u) << e.what();
   }
 }
+
 TEST(ObjRead, MissingFileIsIoError) { EXPECT_THROW(read_obj("/nonexistent/x.obj"), IoError); }
 
 TEST(ObjWrite, RoundTripIsExact) {

@@ -1,0 +1,82 @@
+// Tests of src/core/geometry/triangle_bvh.cpp: the triangle BVH: rays and closest points.
+#include "core/geometry/triangle_bvh.h"
+#include "core/geometry/adjacency.h"
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <numbers>
+#include <random>
+#include <set>
+
+namespace fx {
+namespace {
+
+TEST(TriangleBvh, RayHitsSphereAtAnalyticDistance) {
+  const Mesh s = test::sphere_mesh(1.0, 4);
+  const TriangleBvh bvh(s.V, s.F);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> g;
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector3d d = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+    const auto hit = bvh.intersect(Eigen::Vector3d::Zero(), d);
+    ASSERT_TRUE(hit.has_value());
+    EXPECT_NEAR(hit->t, 1.0, 0.01);
+    // The hit point is the barycentric combination of the triangle's corners.
+    const Eigen::Vector3d p = hit->barycentric(0) * s.V.row(s.F(hit->triangle, 0)).transpose() +
+                              hit->barycentric(1) * s.V.row(s.F(hit->triangle, 1)).transpose() +
+                              hit->barycentric(2) * s.V.row(s.F(hit->triangle, 2)).transpose();
+    EXPECT_NEAR((p - hit->t * d).norm(), 0, 1e-12);
+    EXPECT_TRUE(bvh.occluded(Eigen::Vector3d::Zero(), d));
+    EXPECT_FALSE(bvh.occluded(Eigen::Vector3d::Zero(), d, 0, 0.9));
+    EXPECT_FALSE(bvh.occluded(3 * d, d));  // pointing away, outside
+  }
+}
+
+TEST(TriangleBvh, ClosestHitAmongSeveral) {
+  const Mesh a = test::sphere_mesh(1.0, 2), b = test::sphere_mesh(2.0, 2);
+  const Mesh both = test::concatenate(a, b);
+  const TriangleBvh bvh(both.V, both.F);
+  const auto hit = bvh.intersect(Eigen::Vector3d(0, 0, -5), Eigen::Vector3d(0, 0, 1));
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_NEAR(hit->t, 3.0, 0.05);
+  EXPECT_GE(hit->triangle, a.triangle_count());
+}
+
+// Branch and bound must return what testing every triangle returns, also on a mesh whose
+// triangles differ in size by orders of magnitude and with a filter and a distance limit.
+TEST(TriangleBvh, ClosestPointMatchesBruteForceWithFilterAndLimit) {
+  Mesh big = test::sphere_mesh(1.0, 4);
+  Mesh coarse = test::sphere_mesh(3.0, 0, Eigen::Vector3d(0.5, 0, 0));  // 20 huge triangles
+  const Mesh both = test::concatenate(big, coarse);
+  const TriangleBvh bvh(both.V, both.F);
+  auto even = [](int t) { return t % 2 == 0; };
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-4, 4);
+  for (int i = 0; i < 300; ++i) {
+    const Eigen::Vector3d q(u(rng), u(rng), u(rng));
+    double all = std::numeric_limits<double>::infinity(), filtered = all;
+    int all_t = -1;
+    for (int t = 0; t < both.triangle_count(); ++t) {
+      const double d = closest_point_on_triangle(q, both.V.row(both.F(t, 0)), both.V.row(both.F(t, 1)), both.V.row(both.F(t, 2))).distance;
+      if (d < all) all = d, all_t = t;
+      if (even(t)) filtered = std::min(filtered, d);
+    }
+    const ClosestPoint c = bvh.closest(q);
+    EXPECT_NEAR(c.distance, all, 1e-12);
+    EXPECT_NEAR(closest_point_on_triangle(q, both.V.row(both.F(c.triangle, 0)), both.V.row(both.F(c.triangle, 1)),
+                                          both.V.row(both.F(c.triangle, 2))).distance, all, 1e-12) << all_t;
+    EXPECT_NEAR((c.point - q).norm(), c.distance, 1e-12);
+    const ClosestPoint f = bvh.closest(q, std::numeric_limits<double>::infinity(), even);
+    EXPECT_NEAR(f.distance, filtered, 1e-12);
+    EXPECT_TRUE(even(f.triangle));
+    // A limit below the nearest distance finds nothing; one above it finds the same point.
+    EXPECT_EQ(bvh.closest(q, 0.5 * all).triangle, -1);
+    EXPECT_NEAR(bvh.closest(q, 1.01 * all).distance, all, 1e-12);
+  }
+}
+
+}  // namespace
+}  // namespace fx
