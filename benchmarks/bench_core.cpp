@@ -118,7 +118,8 @@ void BM_ClosestPointIct01(benchmark::State& state) {
   std::vector<Eigen::Vector3d> queries;
   const Eigen::Vector3d size = m.V.colwise().maxCoeff() - m.V.colwise().minCoeff();
   for (Eigen::Index v = 0; v < m.V.rows(); v += 7)
-    queries.push_back(m.V.row(v).transpose() + 0.003 * size.norm() * Eigen::Vector3d(std::sin(v), std::cos(3.0 * v), std::sin(5.0 * v)));
+    queries.push_back(m.V.row(v).transpose() +
+                      0.003 * size.norm() * Eigen::Vector3d(std::sin(v), std::cos(3.0 * v), std::sin(5.0 * v)));
   for (auto _ : state)
     for (const Eigen::Vector3d& q : queries) benchmark::DoNotOptimize(index.closest(q));
   state.SetItemsProcessed(state.iterations() * queries.size());

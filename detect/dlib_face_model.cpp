@@ -35,9 +35,8 @@ std::optional<dlib::rect_detection> best_face(const Scanner& prototype, const dl
   std::vector<dlib::rect_detection> dets;
   thread_scanner(prototype)(img, dets, min_score);
   if (dets.empty()) return std::nullopt;
-  return *std::max_element(dets.begin(), dets.end(), [](const auto& a, const auto& b) {
-    return a.detection_confidence < b.detection_confidence;
-  });
+  return *std::max_element(dets.begin(), dets.end(),
+                           [](const auto& a, const auto& b) { return a.detection_confidence < b.detection_confidence; });
 }
 }  // namespace
 
@@ -47,8 +46,7 @@ struct DlibFaceModel::Impl {
 };
 
 DlibFaceModel::DlibFaceModel(const std::string& path) : impl_(std::make_unique<Impl>()) {
-  if (!std::filesystem::exists(path))
-    throw IoError(path, "dlib shape predictor not found (install Debian's libdlib-data)");
+  if (!std::filesystem::exists(path)) throw IoError(path, "dlib shape predictor not found (install Debian's libdlib-data)");
   try {
     dlib::deserialize(path) >> impl_->predictor;
   } catch (const std::exception& e) {
@@ -61,8 +59,7 @@ DlibFaceModel::DlibFaceModel(const std::string& path) : impl_(std::make_unique<I
 
 DlibFaceModel::~DlibFaceModel() = default;
 
-std::optional<FaceDetection2D> DlibFaceModel::detect(const std::uint8_t* rgb, int w, int h,
-                                                     double min_score) const {
+std::optional<FaceDetection2D> DlibFaceModel::detect(const std::uint8_t* rgb, int w, int h, double min_score) const {
   const auto img = to_gray(rgb, w, h);
   const auto det = best_face(impl_->face_detector, img, min_score);
   if (!det) return std::nullopt;
@@ -78,8 +75,7 @@ std::optional<FaceDetection2D> DlibFaceModel::detect(const std::uint8_t* rgb, in
   return out;
 }
 
-std::optional<double> DlibFaceModel::face_score(const std::uint8_t* rgb, int w, int h,
-                                                double min_score) const {
+std::optional<double> DlibFaceModel::face_score(const std::uint8_t* rgb, int w, int h, double min_score) const {
   const auto det = best_face(impl_->face_detector, to_gray(rgb, w, h), min_score);
   if (!det) return std::nullopt;
   return det->detection_confidence;

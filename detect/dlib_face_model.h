@@ -37,13 +37,11 @@ public:
   //! The most confident face in a 3-channel RGB image (`width` × `height` px, rows top-down,
   //! 3 bytes per pixel), with its 68 points in pixels (pixel centres at .5), or nullopt. Faces
   //! scoring below `min_score` are ignored (negative values accept weaker detections).
-  std::optional<FaceDetection2D> detect(const std::uint8_t* rgb, int width, int height,
-                                        double min_score = 0.0) const;
+  std::optional<FaceDetection2D> detect(const std::uint8_t* rgb, int width, int height, double min_score = 0.0) const;
 
   //! HOG detection score of the most confident face only (no landmarks; same image layout as
   //! detect), or nullopt below `min_score`: used to rank candidate views.
-  std::optional<double> face_score(const std::uint8_t* rgb, int width, int height,
-                                   double min_score = -0.5) const;
+  std::optional<double> face_score(const std::uint8_t* rgb, int width, int height, double min_score = -0.5) const;
 
 private:
   struct Impl;

@@ -21,7 +21,8 @@ Eigen::Vector2d onto_rim(const Render& r, const Eigen::Vector2d& p, int radius, 
   if (px < 0 || py < 0 || px >= r.width || py >= r.height) return p;
   float nearest = std::numeric_limits<float>::infinity();
   for (int y = std::max(0, py - radius); y <= std::min(r.height - 1, py + radius); ++y)
-    for (int x = std::max(0, px - radius); x <= std::min(r.width - 1, px + radius); ++x) nearest = std::min(nearest, r.depth_at(x, y));
+    for (int x = std::max(0, px - radius); x <= std::min(r.width - 1, px + radius); ++x)
+      nearest = std::min(nearest, r.depth_at(x, y));
   if (!std::isfinite(nearest) || r.depth_at(px, py) <= nearest + step) return p;
   Eigen::Vector2d best = p;
   double best_d = std::numeric_limits<double>::infinity();
@@ -73,7 +74,8 @@ const ViewRecord* best_of(const std::vector<ViewRecord>& views) {
 }  // namespace
 
 std::optional<ViewRecord> search_orientation(const render::OffscreenRenderer& renderer, const Eigen::Vector3d& center,
-                                             double radius, int size, const ViewScore& score, std::vector<ViewRecord>& views) {
+                                             double radius, int size, const ViewScore& score,
+                                             std::vector<ViewRecord>& views) {
   auto try_view = [&](const Eigen::Vector3d& dir, const Eigen::Vector3d& up) {
     const render::Camera cam = render::frame_sphere(center, radius, dir, up, {.width = size, .height = size});
     const auto s = score(renderer.render(cam, {.ids = false}));
@@ -124,7 +126,6 @@ double median(std::vector<double> v) {
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
   return v[v.size() / 2];
 }
-
 
 namespace {
 
@@ -227,7 +228,8 @@ public:
   // two ends' positions along the axis.
   std::pair<double, double> corners(double fraction) const {
     const int bins = static_cast<int>(std::ceil(width())) + 1;
-    std::vector<double> lo(bins, std::numeric_limits<double>::infinity()), hi(bins, -std::numeric_limits<double>::infinity());
+    std::vector<double> lo(bins, std::numeric_limits<double>::infinity()),
+        hi(bins, -std::numeric_limits<double>::infinity());
     for (const auto& [x, y] : region_) {
       const int bin = std::clamp(static_cast<int>(along(x, y) - tmin), 0, bins - 1);
       lo[bin] = std::min(lo[bin], across(x, y));

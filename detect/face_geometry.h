@@ -9,8 +9,8 @@
 
 #include <array>
 #include <functional>
-#include <optional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace fx::detect::internal {
@@ -41,7 +41,8 @@ using ViewScore = std::function<std::optional<double>(const render::Render&)>;
 //! scores, from all 26 directions with 8 (those not tried yet); appends every view to `views`
 //! and returns the best-scoring one (the first of equals), nullopt when none scores.
 std::optional<ViewRecord> search_orientation(const render::OffscreenRenderer& renderer, const Eigen::Vector3d& center,
-                                             double radius, int size, const ViewScore& score, std::vector<ViewRecord>& views);
+                                             double radius, int size, const ViewScore& score,
+                                             std::vector<ViewRecord>& views);
 
 //! Geometric median (Weiszfeld), started from the component-wise median.
 Eigen::Vector3d geometric_median(const std::vector<Eigen::Vector3d>& pts);

@@ -11,10 +11,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <numbers>
-#include <optional>
 #include <cstdio>
 #include <cstdlib>
+#include <numbers>
+#include <optional>
 
 namespace fx::detect {
 
@@ -92,14 +92,15 @@ std::optional<FaceFrame> frame_from_points(const ViewPoints& p) {
   f.center = *inner;
   // Outer corners when both are on the surface; else the eye-centre distance scaled by the
   // typical outer/centre ratio of human eyes.
-  f.iod = (p.valid[36] && p.valid[45]) ? (p.xyz.row(45) - p.xyz.row(36)).norm() : internal::kOuterPerCentreEyeDistance * eye_distance;
+  f.iod = (p.valid[36] && p.valid[45]) ? (p.xyz.row(45) - p.xyz.row(36)).norm()
+                                       : internal::kOuterPerCentreEyeDistance * eye_distance;
   return f;
 }
 
 Camera face_camera(const FaceFrame& f, double yaw_deg, double pitch_deg, int size, const LandmarkParams& params) {
-  const Eigen::Matrix3d R = (Eigen::AngleAxisd(yaw_deg * kDeg, f.axes.col(1)) *
-                             Eigen::AngleAxisd(pitch_deg * kDeg, f.axes.col(0)))
-                                .toRotationMatrix();
+  const Eigen::Matrix3d R =
+      (Eigen::AngleAxisd(yaw_deg * kDeg, f.axes.col(1)) * Eigen::AngleAxisd(pitch_deg * kDeg, f.axes.col(0)))
+          .toRotationMatrix();
   return render::frame_sphere(f.center, params.face_radius_iod * f.iod, R * (-f.axes.col(2)), R * f.axes.col(1),
                               {.fill = params.face_fill, .width = size, .height = size});
 }
@@ -148,9 +149,11 @@ std::array<std::vector<Eigen::Vector3d>, 68> sample_views(const OffscreenRendere
                                                           const Eigen::MatrixX3i& F, const DlibFaceModel& model,
                                                           const FaceFrame& frame, const LandmarkParams& params,
                                                           LandmarkResult& result) {
-  const std::array<std::pair<double, double>, 5> offsets = {
-      std::pair{0.0, 0.0}, {params.yaw_offset_deg, 0.0}, {-params.yaw_offset_deg, 0.0},
-      {0.0, params.pitch_offset_deg}, {0.0, -params.pitch_offset_deg}};
+  const std::array<std::pair<double, double>, 5> offsets = {std::pair{0.0, 0.0},
+                                                            {params.yaw_offset_deg, 0.0},
+                                                            {-params.yaw_offset_deg, 0.0},
+                                                            {0.0, params.pitch_offset_deg},
+                                                            {0.0, -params.pitch_offset_deg}};
   const double step = params.opening_depth_iod * frame.iod;
   std::array<std::vector<Eigen::Vector3d>, 68> samples;
   for (const auto& [yaw, pitch] : offsets) {
@@ -177,7 +180,8 @@ std::array<std::vector<Eigen::Vector3d>, 68> sample_views(const OffscreenRendere
 
 // Puts `l` on the surface where a ray from a quarter inter-ocular distance above `p` down `axis`
 // first meets it; false (l unchanged) when it meets nothing within half that distance.
-bool drop_onto_surface(const TriangleBvh& bvh, double iod, Landmark& l, const Eigen::Vector3d& p, const Eigen::Vector3d& axis) {
+bool drop_onto_surface(const TriangleBvh& bvh, double iod, Landmark& l, const Eigen::Vector3d& p,
+                       const Eigen::Vector3d& axis) {
   const Eigen::Vector3d origin = p + axis * (0.25 * iod);
   const auto hit = bvh.intersect(origin, -axis, 0, 0.5 * iod);
   if (!hit) return false;

@@ -13,22 +13,22 @@
 namespace fx::detect {
 
 struct LandmarkParams {
-  int search_size = 256;        //!< px: candidate views of the orientation search
+  int search_size = 256;  //!< px: candidate views of the orientation search
   //! Meshes with more triangles are searched on a vertex-clustered stand-in of about this many
   //! (shaded image only): the search's two dozen renders cost by triangle count, not by pixel.
   int search_proxy_triangles = 40000;
-  int final_size = 512;         //!< px: the views that are fused
+  int final_size = 512;  //!< px: the views that are fused
   //! Framing of the final views: the face sphere's radius in outer inter-ocular distances, and
   //! the fraction of the image height it fills (the face then spans about half the image, as in
   //! the photos dlib's detector was trained on).
   double face_radius_iod = 1.6;
   double face_fill = 0.95;
   //! In degrees.
-  double yaw_offset_deg = 12;   //!< extra views at ±yaw and ±pitch around the frontal one
+  double yaw_offset_deg = 12;  //!< extra views at ±yaw and ±pitch around the frontal one
   //! Pitch of the extra views, degrees.
   double pitch_offset_deg = 8;
-  int frame_iterations = 2;     //!< frontal re-renders to settle the face frame
-  double min_score = 0.0;       //!< HOG score a view needs to count as a face
+  int frame_iterations = 2;  //!< frontal re-renders to settle the face frame
+  double min_score = 0.0;    //!< HOG score a view needs to count as a face
   //! Points whose views disagree by more than this (in inter-ocular distances, median absolute
   //! deviation) are rejected instead of guessed.
   double max_spread_iod = 0.08;
@@ -45,7 +45,7 @@ struct LandmarkParams {
   //! In IOD.
   double nose_search_iod = 0.15;  //!< search radius around dlib's tip
   //! In IOD.
-  double nose_cap_iod = 0.01;     //!< height of the cap averaged at the top (all extrema)
+  double nose_cap_iod = 0.01;  //!< height of the cap averaged at the top (all extrema)
   //! Redraw each eye on the rim of the opening into its socket — a depth pocket at least
   //! `opening_depth_iod` inter-ocular distances behind the lids — when one of plausible size lies
   //! within `corner_search` eye widths of dlib's eye.
@@ -67,8 +67,8 @@ struct ViewRecord {
   Eigen::Vector3d view_direction = Eigen::Vector3d::Zero();  //!< camera → face
   //! Image up of the view.
   Eigen::Vector3d up = Eigen::Vector3d::Zero();
-  double score = 0;      //!< HOG score, NaN when no face
-  bool fused = false;    //!< contributed points to the fused landmarks
+  double score = 0;    //!< HOG score, NaN when no face
+  bool fused = false;  //!< contributed points to the fused landmarks
 };
 
 struct LandmarkResult {
@@ -78,10 +78,10 @@ struct LandmarkResult {
   Eigen::Matrix3d face_frame = Eigen::Matrix3d::Identity();
   //! Centre of the face sphere, mesh coordinates.
   Eigen::Vector3d face_center = Eigen::Vector3d::Zero();
-  double interocular = 0;  //!< outer eye-corner distance, mesh units
+  double interocular = 0;         //!< outer eye-corner distance, mesh units
   std::vector<ViewRecord> views;  //!< every view tried, in order
-  int rejected = 0;        //!< points dropped (holes, disagreement)
-  render::Render frontal;  //!< the frontal face view (for overlays)
+  int rejected = 0;               //!< points dropped (holes, disagreement)
+  render::Render frontal;         //!< the frontal face view (for overlays)
 };
 
 //! Finds the 68 iBUG landmarks on a mesh without any hint of its orientation or unit: searches
@@ -92,9 +92,8 @@ struct LandmarkResult {
 //! whose views disagree (max_spread_iod) are left out. Precondition: F indexes rows of V. `what`
 //! names the mesh in errors. Throws NoFaceError ("no face found in <what> after N views"),
 //! RenderError when rendering fails.
-LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
-                                const DlibFaceModel& model, const LandmarkParams& params = {},
-                                const std::string& what = "mesh");
+LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const DlibFaceModel& model,
+                                const LandmarkParams& params = {}, const std::string& what = "mesh");
 
 //! Pixel positions (x right, y down) of the landmarks' 3D points through `camera`, one row per
 //! point in set order.

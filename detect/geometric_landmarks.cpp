@@ -55,7 +55,8 @@ struct Points2D {
   using P = Eigen::Vector2d;
   P right_eye = P::Zero(), left_eye = P::Zero();  // socket centres (image left = subject's right)
   P right_outer = P::Zero(), right_inner = P::Zero(), left_inner = P::Zero(), left_outer = P::Zero();
-  P nose = P::Zero(), subnasale = P::Zero(), stomion = P::Zero(), right_mouth = P::Zero(), left_mouth = P::Zero(), chin = P::Zero();
+  P nose = P::Zero(), subnasale = P::Zero(), stomion = P::Zero(), right_mouth = P::Zero(), left_mouth = P::Zero(),
+    chin = P::Zero();
 };
 
 // The deepest pixel of `score` in a box (over the surface only): an eye socket.
@@ -113,12 +114,18 @@ struct FaceImage {
   cv::Mat smooth;    // depth smoothed at iod/40: the midline profile
   cv::Mat sharp;     // lightly smoothed: the narrow slit between the lips
   FaceImage(const Render& render, double iod_px, double iod_w)
-      : r(render), iod(iod_px), iod_world(iod_w), smooth(smoothed_depth(render, iod_px / 40)), sharp(smoothed_depth(render, 1.0)) {}
+      : r(render),
+        iod(iod_px),
+        iod_world(iod_w),
+        smooth(smoothed_depth(render, iod_px / 40)),
+        sharp(smoothed_depth(render, 1.0)) {}
   static double at(const cv::Mat& m, int x, int y) {
     return static_cast<double>(m.at<float>(std::clamp(y, 0, m.rows - 1), std::clamp(x, 0, m.cols - 1)));
   }
   // Concavity (depth minus the mean of the depth h above and h below: blind to the view's tilt).
-  double concavity(const cv::Mat& m, int x, int y, int h) const { return at(m, x, y) - 0.5 * (at(m, x, y - h) + at(m, x, y + h)); }
+  double concavity(const cv::Mat& m, int x, int y, int h) const {
+    return at(m, x, y) - 0.5 * (at(m, x, y - h) + at(m, x, y + h));
+  }
 };
 
 // The nearest pixel to the camera within `half` px of `c`; nullopt over background only.
@@ -189,8 +196,9 @@ void read_midline(const FaceImage& f, Points2D& p) {
   for (int y = y_sto + static_cast<int>(0.2 * iod); y < r.height - 1 && y < y_sto + static_cast<int>(1.0 * iod); ++y) {
     const double a = depth(r, x_mid, y), b = depth(r, x_mid, y + 1);
     y_chin = y;
-    if (!std::isfinite(b) || b - a > 0.1 * f.iod_world) break;                                  // background or a step to the neck
-    if (FaceImage::at(f.smooth, x_mid, y + 1) - FaceImage::at(f.smooth, x_mid, y) > 2.75 * world_per_px) break;  // along the view ray
+    if (!std::isfinite(b) || b - a > 0.1 * f.iod_world) break;  // background or a step to the neck
+    if (FaceImage::at(f.smooth, x_mid, y + 1) - FaceImage::at(f.smooth, x_mid, y) > 2.75 * world_per_px)
+      break;  // along the view ray
   }
   p.subnasale = {x_mid + 0.5, y_sub + 0.5};
   p.stomion = {x_mid + 0.5, y_sto + 0.5};
@@ -235,13 +243,15 @@ void read_mouth_corners(const FaceImage& f, Points2D& p) {
 
 // Reads the points from a render where the face is upright and frontal, given rough pixel
 // positions of the two eye sockets and the nose tip and the eye distance in pixels `iod`.
-std::optional<Points2D> read_face(const Render& r, Eigen::Vector2d right_eye, Eigen::Vector2d left_eye,
-                                  Eigen::Vector2d nose, double iod, double iod_world, const LandmarkParams& lp) {
+std::optional<Points2D> read_face(const Render& r, Eigen::Vector2d right_eye, Eigen::Vector2d left_eye, Eigen::Vector2d nose,
+                                  double iod, double iod_world, const LandmarkParams& lp) {
   Points2D p;
   const cv::Mat pockets = pocket_depth(r, iod / 30);
   const int e = static_cast<int>(0.18 * iod);  // sockets: the deepest spots near the rough eyes
-  p.right_eye = deepest(pockets, r, cv::Rect(static_cast<int>(right_eye.x()) - e, static_cast<int>(right_eye.y()) - e, 2 * e, 2 * e));
-  p.left_eye = deepest(pockets, r, cv::Rect(static_cast<int>(left_eye.x()) - e, static_cast<int>(left_eye.y()) - e, 2 * e, 2 * e));
+  p.right_eye =
+      deepest(pockets, r, cv::Rect(static_cast<int>(right_eye.x()) - e, static_cast<int>(right_eye.y()) - e, 2 * e, 2 * e));
+  p.left_eye =
+      deepest(pockets, r, cv::Rect(static_cast<int>(left_eye.x()) - e, static_cast<int>(left_eye.y()) - e, 2 * e, 2 * e));
   const auto tip = nearest_pixel(r, nose, static_cast<int>(0.15 * iod));
   if (!tip) return std::nullopt;
   p.nose = *tip;
@@ -329,7 +339,8 @@ Frontal read_frontal_views(const OffscreenRenderer& renderer, const Eigen::Matri
         if (corners > 1.2 * eye_distance && corners < 1.8 * eye_distance) a.iod = corners;
       }
     a.centre = 0.5 * (eyes_mid + no->position);
-    cam = render::frame_sphere(a.centre, 1.2 * a.iod, -a.out, a.up, {.width = params.final_size, .height = params.final_size});
+    cam =
+        render::frame_sphere(a.centre, 1.2 * a.iod, -a.out, a.up, {.width = params.final_size, .height = params.final_size});
     r = renderer.render(cam);
     result.views.push_back({cam.axes().col(2), cam.axes().col(1), std::nan(""), true});
     const Eigen::Vector3d pr = cam.project(re->position), pl = cam.project(le->position), pn = cam.project(no->position);
@@ -345,10 +356,15 @@ void back_project_named(const Frontal& f, const Eigen::MatrixX3d& V, const Eigen
                         LandmarkResult& result) {
   const double step = lp.opening_depth_iod * f.axes.iod;
   const Points2D& p = f.points;
-  const std::pair<const char*, Eigen::Vector2d> named[] = {
-      {"right_eye_outer", p.right_outer}, {"right_eye_inner", p.right_inner},   {"left_eye_inner", p.left_inner},
-      {"left_eye_outer", p.left_outer},   {"nose_tip", p.nose},                 {"subnasale", p.subnasale},
-      {"right_mouth_corner", p.right_mouth}, {"left_mouth_corner", p.left_mouth}, {"chin", p.chin}};
+  const std::pair<const char*, Eigen::Vector2d> named[] = {{"right_eye_outer", p.right_outer},
+                                                           {"right_eye_inner", p.right_inner},
+                                                           {"left_eye_inner", p.left_inner},
+                                                           {"left_eye_outer", p.left_outer},
+                                                           {"nose_tip", p.nose},
+                                                           {"subnasale", p.subnasale},
+                                                           {"right_mouth_corner", p.right_mouth},
+                                                           {"left_mouth_corner", p.left_mouth},
+                                                           {"chin", p.chin}};
   for (const auto& [name, q] : named) {
     const std::string n = name;
     const bool rim = n.find("eye") != std::string::npos || n.find("mouth") != std::string::npos;

@@ -23,8 +23,8 @@ struct GeometricParams {
   int search_size = 256;  //!< px: candidate views of the orientation search
   //! Meshes with more triangles are searched on a vertex-clustered stand-in of about this many.
   int search_proxy_triangles = 40000;
-  int final_size = 512;   //!< px: the frontal views the points are read from
-  int refinements = 2;    //!< frontal re-renders, each framed by the previous points
+  int final_size = 512;  //!< px: the frontal views the points are read from
+  int refinements = 2;   //!< frontal re-renders, each framed by the previous points
 };
 
 //! The 9 named points (right/left eye outer/inner, nose tip, subnasale, right/left mouth corner,

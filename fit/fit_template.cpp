@@ -21,7 +21,7 @@ constexpr std::size_t kMinLandmarkPairs = 4;  // a similarity needs them (3 coul
 // Robust loss scales (Huber) in inter-ocular distances: the landmark fit tolerates a detector's
 // millimetres; ICP rounds, with many dense pairs, trust them less.
 constexpr double kLandmarkHuberIod = 0.05, kIcpHuberIod = 0.02;
-constexpr double kIcpGateIod = 0.15;   // farthest accepted closest point in an ICP round
+constexpr double kIcpGateIod = 0.15;                        // farthest accepted closest point in an ICP round
 constexpr std::size_t kMinIcpPairs = 10, kMinRbfPairs = 8;  // fewer: the round or level stops
 
 struct Timer {
@@ -63,8 +63,8 @@ Pairs dense_pairs(const Eigen::MatrixX3d& X, const Eigen::MatrixX3d& N, const st
 // The fit's view of the target: the surface with what the dense stages test against it.
 struct TargetSurface {
   SurfaceIndex index;
-  Eigen::MatrixX3d normals;   // per triangle
-  std::vector<char> border;   // triangles on the target's open border
+  Eigen::MatrixX3d normals;  // per triangle
+  std::vector<char> border;  // triangles on the target's open border
   TargetSurface(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F)
       : index(V, F), normals(face_normals(V, F)), border(border_triangles(F)) {}
 };
@@ -83,10 +83,12 @@ LandmarkPairs pair_landmarks(const FitInput& in, const FitParams& params) {
     if (params.ignore_jaw_contour && k && *k <= kLastJawPoint) continue;
     if (params.ignore_brows && k && *k >= kFirstBrowPoint && *k <= kLastBrowPoint) continue;
     if (t.confidence >= 0 && t.confidence < params.min_landmark_confidence) continue;
-    if (const Landmark* s = in.template_landmarks->find(t.name)) names.push_back(t.name), a.push_back(s->xyz), b.push_back(t.xyz);
+    if (const Landmark* s = in.template_landmarks->find(t.name))
+      names.push_back(t.name), a.push_back(s->xyz), b.push_back(t.xyz);
   }
   if (names.size() < kMinLandmarkPairs)
-    throw InvalidInputError("fit: only " + std::to_string(names.size()) + " landmark pairs shared by template and target (need 4)");
+    throw InvalidInputError("fit: only " + std::to_string(names.size()) +
+                            " landmark pairs shared by template and target (need 4)");
   LandmarkPairs p{std::move(names), Eigen::MatrixX3d(a.size(), 3), Eigen::MatrixX3d(b.size(), 3)};
   for (std::size_t i = 0; i < a.size(); ++i) p.from.row(i) = a[i].transpose(), p.to.row(i) = b[i].transpose();
   return p;
@@ -94,7 +96,7 @@ LandmarkPairs pair_landmarks(const FitInput& in, const FitParams& params) {
 
 // The template's outer eye-corner distance, or a stand-in from the landmarks' spread.
 double template_interocular(const LandmarkSet& landmarks, const Eigen::MatrixX3d& from) {
-  if (const Landmark *ro = landmarks.find("right_eye_outer"), *lo = landmarks.find("left_eye_outer"); ro && lo)
+  if (const Landmark* ro = landmarks.find("right_eye_outer"), *lo = landmarks.find("left_eye_outer"); ro && lo)
     return (ro->xyz - lo->xyz).norm();
   return 0.5 * std::sqrt((from.rowwise() - from.colwise().mean()).rowwise().squaredNorm().mean());
 }
@@ -108,8 +110,8 @@ Eigen::MatrixX3d rows_of(const Eigen::MatrixX3d& X, const std::vector<int>& ids)
 
 // 1. Similarity: Umeyama on the landmarks, a robust refinement, then ICP rounds on dense pairs
 // plus the landmarks (weighing as much as the dense pairs together) until they converge.
-void fit_similarity(const FitInput& in, const LandmarkPairs& lm, const TargetSurface& target, const std::vector<int>& skin_ids,
-                    double template_iod, const FitParams& params, FitResult& r) {
+void fit_similarity(const FitInput& in, const LandmarkPairs& lm, const TargetSurface& target,
+                    const std::vector<int>& skin_ids, double template_iod, const FitParams& params, FitResult& r) {
   const Eigen::MatrixX3d& TV = *in.template_V;
   const Similarity initial = umeyama_similarity(lm.from, lm.to);
   r.similarity_fit = refine_similarity(lm.from, lm.to, initial, Eigen::VectorXd(),
@@ -141,7 +143,8 @@ void fit_similarity(const FitInput& in, const LandmarkPairs& lm, const TargetSur
 }
 
 // 2. The landmark RBF on the similarity-placed template X (local Gaussian for few landmarks).
-void warp_by_landmarks(Eigen::MatrixX3d& X, const LandmarkPairs& lm, const Similarity& S, double iod, const FitParams& params) {
+void warp_by_landmarks(Eigen::MatrixX3d& X, const LandmarkPairs& lm, const Similarity& S, double iod,
+                       const FitParams& params) {
   const Eigen::MatrixX3d c = S.apply(lm.from);
   const bool sparse = static_cast<int>(lm.names.size()) < params.sparse_landmark_count;
   const RbfKernel kernel = sparse ? RbfKernel::Gaussian : params.landmark_kernel;
@@ -157,8 +160,8 @@ void warp_by_landmarks(Eigen::MatrixX3d& X, const LandmarkPairs& lm, const Simil
 
 // 3. Coarse-to-fine dense RBF: skin samples pulled to their closest target points, the gate
 // shrinking from the first level to the last.
-void warp_densely(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, const std::vector<int>& skin_ids, const TargetSurface& target,
-                  double iod, const FitParams& params) {
+void warp_densely(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, const std::vector<int>& skin_ids,
+                  const TargetSurface& target, double iod, const FitParams& params) {
   const int levels = static_cast<int>(params.rbf_levels.size());
   for (int level = 0; level < levels; ++level) {
     const double f = levels > 1 ? static_cast<double>(level) / (levels - 1) : 1.0;
@@ -181,13 +184,16 @@ ProjectionResult project_skin(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, c
                               const TargetSurface& target, double iod, const FitParams& params) {
   ProjectionParams pp = params.projection;
   pp.max_distance = params.projection_gate_iod * iod;
-  ProjectionResult proj = project_to_surface(X, vertex_normals(X, TF), skin, target.index, target.normals, target.border, pp);
+  ProjectionResult proj =
+      project_to_surface(X, vertex_normals(X, TF), skin, target.index, target.normals, target.border, pp);
   const Eigen::Index nv = X.rows();
   Eigen::MatrixX3d delta = Eigen::MatrixX3d::Zero(nv, 3);
   std::vector<char> known(nv, 1);
   for (Eigen::Index v = 0; v < nv; ++v) {
-    if (proj.snapped[v]) delta.row(v) = proj.V.row(v) - X.row(v);
-    else if (skin[v]) known[v] = 0;
+    if (proj.snapped[v])
+      delta.row(v) = proj.V.row(v) - X.row(v);
+    else if (skin[v])
+      known[v] = 0;
   }
   const Eigen::MatrixX3d filled = harmonic_fill(TF, delta, known);
   for (Eigen::Index v = 0; v < nv; ++v)
@@ -197,14 +203,16 @@ ProjectionResult project_skin(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, c
 
 // 6. Fold relaxation, 7. bilateral-normal smoothing, both keeping snapped vertices on the target
 // (re-projected from their last triangle) and judging folds against the rest shape.
-void relax_and_smooth(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, const Eigen::MatrixX3d& rest, const std::vector<char>& skin,
-                      const std::vector<char>& snapped, const std::vector<int>& on_triangle, const TargetSurface& target,
-                      const FitParams& params, FitResult& r, Timer& timer) {
+void relax_and_smooth(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, const Eigen::MatrixX3d& rest,
+                      const std::vector<char>& skin, const std::vector<char>& snapped, const std::vector<int>& on_triangle,
+                      const TargetSurface& target, const FitParams& params, FitResult& r, Timer& timer) {
   const Eigen::MatrixX3d reference_normals = face_normals(rest, TF);
   std::vector<char> checked(TF.rows(), 0);
   for (Eigen::Index t = 0; t < TF.rows(); ++t) checked[t] = skin[TF(t, 0)] && skin[TF(t, 1)] && skin[TF(t, 2)];
   r.folded_before_relax = static_cast<int>(folded_triangles(X, TF, reference_normals, checked).size());
-  auto relax = [&] { X = relax_folds(X, TF, rest, reference_normals, checked, skin, snapped, &target.index, params.relax_params).V; };
+  auto relax = [&] {
+    X = relax_folds(X, TF, rest, reference_normals, checked, skin, snapped, &target.index, params.relax_params).V;
+  };
   if (params.relax && r.folded_before_relax > 0) relax();
   timer.lap("relaxation");
   if (params.smooth) {

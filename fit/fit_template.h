@@ -69,7 +69,7 @@ struct FitParams {
   double gate_last_iod = 0.06;
   //! IOD: λ of the dense (linear-kernel) RBFs.
   double dense_regularization_iod = 0.01;
-  ProjectionParams projection;       //!< max_distance is set from `projection_gate_iod`
+  ProjectionParams projection;  //!< max_distance is set from `projection_gate_iod`
   //! In IOD.
   double projection_gate_iod = 0.1;  //!< farthest a skin vertex may be snapped
   //! After projection, slide the snapped skin along the target until its displacement from the
@@ -103,7 +103,7 @@ struct FitInput {
   const std::vector<char>* skin = nullptr;       //!< #V: vertices that lie on the outer skin
   //! Template frame; triangle and barycentric (on template_F) let them be read off the fit.
   const LandmarkSet* template_landmarks = nullptr;
-  const Eigen::MatrixX3d* target_V = nullptr;    //!< target surface (cleaned)
+  const Eigen::MatrixX3d* target_V = nullptr;  //!< target surface (cleaned)
   //! Its triangles (indexing target_V).
   const Eigen::MatrixX3i* target_F = nullptr;
   //! Target frame; paired with the template's by name.
@@ -118,8 +118,8 @@ struct StageTime {
 };
 
 struct FitResult {
-  Eigen::MatrixX3d V;              //!< template topology, target frame and units
-  Similarity similarity;           //!< template → target
+  Eigen::MatrixX3d V;     //!< template topology, target frame and units
+  Similarity similarity;  //!< template → target
   //! The robust landmark-only refinement, before ICP.
   SimilarityFitResult similarity_fit;
   //! Per landmark pair: distance of the template's landmark on the fit (or, without a template
@@ -127,9 +127,9 @@ struct FitResult {
   std::vector<std::pair<std::string, double>> landmark_residuals;  //!< after the fit, target units
   //! Pairs used (after the jaw, brow and confidence filters).
   int landmark_pairs = 0;
-  int similarity_icp_rounds = 0;   //!< ICP rounds run (they end on convergence)
-  int snapped = 0;                 //!< skin vertices on the target
-  int unsnapped = 0;               //!< skin vertices that followed the warp (no trustworthy target)
+  int similarity_icp_rounds = 0;  //!< ICP rounds run (they end on convergence)
+  int snapped = 0;                //!< skin vertices on the target
+  int unsnapped = 0;              //!< skin vertices that followed the warp (no trustworthy target)
   //! Dirichlet energy of the skin's displacement from the rest shape (the warped template) before
   //! and after the slide (squared target units; 0 when the slide is off).
   double slide_energy_before = 0, slide_energy_after = 0;
@@ -138,13 +138,13 @@ struct FitResult {
   //! relaxation and at the end.
   int folded_before_relax = 0;
   int folded_after = 0;
-  double mean_distance = 0;        //!< skin vertices to the target surface, target units
-  Eigen::VectorXd distance;        //!< per vertex: that distance for skin vertices, NaN for the rest
+  double mean_distance = 0;  //!< skin vertices to the target surface, target units
+  Eigen::VectorXd distance;  //!< per vertex: that distance for skin vertices, NaN for the rest
   //! Largest of those distances, target units.
   double max_distance = 0;
   //! Target units: the template's outer eye corners (iBUG 36 and 45) scaled by the similarity,
   //! or a stand-in from the landmarks' spread when the template lacks them.
-  double interocular = 0;          //!< target units (scaled template landmarks 36–45)
+  double interocular = 0;  //!< target units (scaled template landmarks 36–45)
   //! Per stage, in order.
   std::vector<StageTime> timings;
 };

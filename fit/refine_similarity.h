@@ -34,8 +34,7 @@ struct SimilarityFitResult {
 //! translation, starting from `initial` (e.g. Umeyama; scale > 0). `weights`: one per pair, pairs
 //! with weight ≤ 0 are left out; any other size means all 1. Throws InvalidInputError for < 3
 //! pairs or when `from` and `to` differ in row count.
-SimilarityFitResult refine_similarity(const Eigen::MatrixX3d& from, const Eigen::MatrixX3d& to,
-                                      const Similarity& initial,
+SimilarityFitResult refine_similarity(const Eigen::MatrixX3d& from, const Eigen::MatrixX3d& to, const Similarity& initial,
                                       const Eigen::VectorXd& weights = Eigen::VectorXd(),
                                       const SimilarityRefineParams& params = {});
 

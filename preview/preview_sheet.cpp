@@ -19,7 +19,7 @@ namespace {
 using internal::outlined_text;
 using internal::to_bgr;
 
-constexpr int kHeaderHeight = 28;   // px: the title line
+constexpr int kHeaderHeight = 28;      // px: the title line
 constexpr int kThumbLabelHeight = 16;  // px below each expression thumbnail
 
 // OpenCV's Turbo colour map (blue → green → yellow → red) as a 256-entry BGR table.
@@ -115,8 +115,8 @@ cv::Mat heat_map(const PreviewInput& in, const render::Render& r, const cv::Mat&
 }
 
 // The fitted neutral and, on the same render, its distance to the target with a colour scale.
-void fitted_panels(const PreviewInput& in, const Eigen::MatrixX3i& F, const render::Camera& camera,
-                   const PreviewParams& p, cv::Mat& sheet) {
+void fitted_panels(const PreviewInput& in, const Eigen::MatrixX3i& F, const render::Camera& camera, const PreviewParams& p,
+                   cv::Mat& sheet) {
   const render::OffscreenRenderer renderer(*in.fitted_V, F);
   const render::Render r = renderer.render(camera);
   cv::Mat img = to_bgr(r);
@@ -127,7 +127,8 @@ void fitted_panels(const PreviewInput& in, const Eigen::MatrixX3i& F, const rend
   img.copyTo(sheet(cv::Rect(p.panel, kHeaderHeight, p.panel, p.panel)));
   const int bar_y = p.panel - 44, bar_x = 10, bar_w = p.panel - 20;
   for (int i = 0; i < bar_w; ++i)
-    cv::line(heat, {bar_x + i, bar_y}, {bar_x + i, bar_y + 10}, cv::Scalar(heat_colour(static_cast<double>(i) / (bar_w - 1))));
+    cv::line(heat, {bar_x + i, bar_y}, {bar_x + i, bar_y + 10},
+             cv::Scalar(heat_colour(static_cast<double>(i) / (bar_w - 1))));
   outlined_text(heat, "0", {bar_x, bar_y - 4}, 0.4);
   outlined_text(heat, ">= " + number(scale), {bar_x + bar_w - 70, bar_y - 4}, 0.4);
   outlined_text(heat, "distance to target (target units; grey: not fitted)", {6, p.panel - 8}, 0.4);
@@ -136,8 +137,8 @@ void fitted_panels(const PreviewInput& in, const Eigen::MatrixX3i& F, const rend
 
 // A contact sheet of the expressions under the panels, with the panels' framing so they compare
 // (fresh normals per expression).
-void expression_thumbnails(const PreviewInput& in, const Eigen::MatrixX3i& F, render::Camera small,
-                           const PreviewParams& p, cv::Mat& sheet) {
+void expression_thumbnails(const PreviewInput& in, const Eigen::MatrixX3i& F, render::Camera small, const PreviewParams& p,
+                           cv::Mat& sheet) {
   small.width = small.height = p.thumb;
   for (std::size_t k = 0; k < in.expressions.size(); ++k) {
     const render::OffscreenRenderer renderer(*in.expressions[k], F);
@@ -160,7 +161,8 @@ void write_preview_png(const PreviewInput& in, const std::string& path, const Pr
   const int count = static_cast<int>(in.expressions.size());
   const int thumb_rows = (count + p.columns - 1) / p.columns;
   const int width = std::max(3 * p.panel, p.columns * p.thumb);
-  cv::Mat sheet(kHeaderHeight + p.panel + thumb_rows * (p.thumb + kThumbLabelHeight), width, CV_8UC3, cv::Scalar(40, 40, 40));
+  cv::Mat sheet(kHeaderHeight + p.panel + thumb_rows * (p.thumb + kThumbLabelHeight), width, CV_8UC3,
+                cv::Scalar(40, 40, 40));
   outlined_text(sheet, in.title, {8, 19}, 0.5);
   target_panel(in, camera, p).copyTo(sheet(cv::Rect(0, kHeaderHeight, p.panel, p.panel)));
   fitted_panels(in, F, camera, p, sheet);

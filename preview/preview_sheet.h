@@ -13,7 +13,7 @@
 namespace fx::preview {
 
 struct PreviewInput {
-  std::string title;                      //!< first line of the sheet (target name, key metrics)
+  std::string title;                           //!< first line of the sheet (target name, key metrics)
   const Eigen::MatrixX3d* target_V = nullptr;  //!< cleaned target, its frame
   //! Its triangles.
   const Eigen::MatrixX3i* target_F = nullptr;
@@ -22,9 +22,9 @@ struct PreviewInput {
   const Eigen::MatrixX3d* fitted_V = nullptr;  //!< fitted neutral (template topology)
   //! The template's triangles.
   const Eigen::MatrixX3i* fitted_F = nullptr;
-  const std::vector<char>* skin = nullptr;     //!< per fitted vertex: framed and heat-mapped
-  Eigen::VectorXd distance;  //!< per fitted vertex: distance to the target (target units); NaN: none
-  double distance_scale = 1;  //!< distance shown as the top of the colour scale (target units)
+  const std::vector<char>* skin = nullptr;  //!< per fitted vertex: framed and heat-mapped
+  Eigen::VectorXd distance;                 //!< per fitted vertex: distance to the target (target units); NaN: none
+  double distance_scale = 1;                //!< distance shown as the top of the colour scale (target units)
   //! Thumbnail labels.
   std::vector<std::string> expression_names;
   std::vector<const Eigen::MatrixX3d*> expressions;  //!< fitted topology, one per name
@@ -33,9 +33,9 @@ struct PreviewInput {
 };
 
 struct PreviewParams {
-  int panel = 384;   //!< px: target, fitted and heat-map panels
-  int thumb = 128;   //!< px: expression thumbnails
-  int columns = 9;   //!< thumbnails per row
+  int panel = 384;  //!< px: target, fitted and heat-map panels
+  int thumb = 128;  //!< px: expression thumbnails
+  int columns = 9;  //!< thumbnails per row
   //! Targets with more triangles are drawn from a vertex-clustered stand-in of about this many.
   int target_triangles = 200000;
 };

@@ -85,9 +85,8 @@ void Camera::pixel_ray(double x, double y, Eigen::Vector3d& origin, Eigen::Vecto
   }
 }
 
-Camera frame_sphere(const Eigen::Vector3d& center, double radius,
-                    const Eigen::Vector3d& view_direction, const Eigen::Vector3d& up,
-                    const FramingParams& params) {
+Camera frame_sphere(const Eigen::Vector3d& center, double radius, const Eigen::Vector3d& view_direction,
+                    const Eigen::Vector3d& up, const FramingParams& params) {
   assert(radius > 0 && params.fill > 0);
   Camera c;
   c.width = params.width;
@@ -112,8 +111,8 @@ Camera frame_sphere(const Eigen::Vector3d& center, double radius,
   return c;
 }
 
-Camera frame_points(const Eigen::MatrixX3d& V, const Eigen::Vector3d& view_direction,
-                    const Eigen::Vector3d& up, const FramingParams& params) {
+Camera frame_points(const Eigen::MatrixX3d& V, const Eigen::Vector3d& view_direction, const Eigen::Vector3d& up,
+                    const FramingParams& params) {
   const BoundingBox b = bounding_box(V);
   const double r = std::max(b.diagonal() / 2, 1e-12);
   return frame_sphere(b.center(), r, view_direction, up, params);

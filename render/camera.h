@@ -54,14 +54,13 @@ struct FramingParams {
 //! Camera looking along `view_direction` (from the camera towards the object; any length) with
 //! image-up `up`, framing the sphere (center, radius in world units); near/far planes enclose the
 //! sphere. Precondition: radius > 0 and params.fill > 0 (asserted).
-Camera frame_sphere(const Eigen::Vector3d& center, double radius,
-                    const Eigen::Vector3d& view_direction, const Eigen::Vector3d& up,
-                    const FramingParams& params = {});
+Camera frame_sphere(const Eigen::Vector3d& center, double radius, const Eigen::Vector3d& view_direction,
+                    const Eigen::Vector3d& up, const FramingParams& params = {});
 
 //! frame_sphere around the bounding sphere of the finite rows of V (box centre, half diagonal;
 //! a tiny radius for a single point or none).
-Camera frame_points(const Eigen::MatrixX3d& V, const Eigen::Vector3d& view_direction,
-                    const Eigen::Vector3d& up, const FramingParams& params = {});
+Camera frame_points(const Eigen::MatrixX3d& V, const Eigen::Vector3d& view_direction, const Eigen::Vector3d& up,
+                    const FramingParams& params = {});
 
 //! How to look at a face: from where, which way up, and the sphere around it (radius 0 when
 //! unknown: then whatever points are given are framed instead).

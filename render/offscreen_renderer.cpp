@@ -4,9 +4,9 @@
 #include "core/geometry/measures.h"
 
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/osmesa.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
+#include <GL/osmesa.h>
 
 #include <Eigen/Geometry>
 
@@ -104,8 +104,7 @@ struct ThreadContext {
       width = w, height = h;
     }
     if (!OSMesaMakeCurrent(context, buffer.data(), GL_UNSIGNED_BYTE, w, h))
-      throw RenderError("render: OSMesaMakeCurrent failed for " + std::to_string(w) + "x" +
-                        std::to_string(h));
+      throw RenderError("render: OSMesaMakeCurrent failed for " + std::to_string(w) + "x" + std::to_string(h));
     if (!shaded) {
       shaded = link(kVertexShader, kShadedFragment);
       ids = link(kVertexShader, kIdFragment);
@@ -173,8 +172,7 @@ Render OffscreenRenderer::render(const Camera& camera, const RenderParams& param
     glUniformMatrix3fv(glGetUniformLocation(program, "view_rotation"), 1, GL_FALSE, view_rotation.data());
     glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(I.size()), GL_UNSIGNED_INT, I.data());
     glFinish();
-    if (const GLenum e = glGetError(); e != GL_NO_ERROR)
-      throw RenderError("render: OpenGL error " + std::to_string(e));
+    if (const GLenum e = glGetError(); e != GL_NO_ERROR) throw RenderError("render: OpenGL error " + std::to_string(e));
   };
 
   Render out;
@@ -261,8 +259,8 @@ Eigen::Vector3d clamp_barycentric(Eigen::Vector3d b) {
 }
 }  // namespace
 
-std::optional<SurfacePoint> back_project(const Render& r, const Eigen::MatrixX3d& V,
-                                         const Eigen::MatrixX3i& F, double x, double y) {
+std::optional<SurfacePoint> back_project(const Render& r, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, double x,
+                                         double y) {
   const int px = static_cast<int>(std::floor(x)), py = static_cast<int>(std::floor(y));
   if (px < 0 || py < 0 || px >= r.width || py >= r.height) return std::nullopt;
   const int centre = r.triangle_at(px, py);
@@ -298,8 +296,7 @@ std::optional<SurfacePoint> back_project(const Render& r, const Eigen::MatrixX3d
   }
   if (best.triangle < 0) return std::nullopt;
   const int f = best.triangle;
-  best.position = best.barycentric(0) * V.row(F(f, 0)).transpose() +
-                  best.barycentric(1) * V.row(F(f, 1)).transpose() +
+  best.position = best.barycentric(0) * V.row(F(f, 0)).transpose() + best.barycentric(1) * V.row(F(f, 1)).transpose() +
                   best.barycentric(2) * V.row(F(f, 2)).transpose();
   return best;
 }

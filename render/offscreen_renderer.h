@@ -88,7 +88,7 @@ private:
 //! intersected with the triangle under that pixel (or a neighbouring pixel's, when the ray
 //! crosses an edge there). nullopt over background or outside the image. Preconditions: `render`
 //! has its id image (RenderParams::ids) and was made from this V and F.
-std::optional<SurfacePoint> back_project(const Render& render, const Eigen::MatrixX3d& V,
-                                         const Eigen::MatrixX3i& F, double x, double y);
+std::optional<SurfacePoint> back_project(const Render& render, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
+                                         double x, double y);
 
 }  // namespace fx::render

@@ -50,7 +50,8 @@ int run_batch(const BatchOptions& o) {
   params.threads = o.threads;
   params.resume = !o.no_resume;
   params.shard = shard_of(o.shard);
-  const std::vector<pipeline::BatchTarget> targets = pipeline::shard_targets(pipeline::list_targets(o.targets), params.shard);
+  const std::vector<pipeline::BatchTarget> targets =
+      pipeline::shard_targets(pipeline::list_targets(o.targets), params.shard);
   const bool any_auto = std::any_of(targets.begin(), targets.end(), [](const auto& t) { return t.landmarks.empty(); });
   const auto model = load_model_if_needed(o.fit.backend, any_auto);
   const pipeline::FaceTemplate tmpl = prepare_template(o.fit, params.output.expressions, model.get(), any_auto);

@@ -19,11 +19,12 @@ void print_comparison(const pipeline::FitComparison& c, double mm) {
   for (const auto& d : c.landmarks)
     std::printf("%-20s %10.3f %8.2f %10.3f\n", d.name.c_str(), d.distance * scale, d.percent_iod,
                 d.fitted_distance >= 0 ? d.fitted_distance * scale : std::nan(""));
-  std::printf("mean %.3f %s (%.2f %% IOD; refined by the fit %.3f); neutrals apart mean %.3f max %.3f; %d expressions "
-              "apart mean %.3f max %.3f %s\n",
-              c.landmark_mean * scale, unit, c.interocular > 0 ? 100 * c.landmark_mean / c.interocular : 0.0,
-              c.fitted_landmark_mean * scale, c.neutral_mean * scale, c.neutral_max * scale, c.expressions,
-              c.expressions_mean * scale, c.expressions_max * scale, unit);
+  std::printf(
+      "mean %.3f %s (%.2f %% IOD; refined by the fit %.3f); neutrals apart mean %.3f max %.3f; %d expressions "
+      "apart mean %.3f max %.3f %s\n",
+      c.landmark_mean * scale, unit, c.interocular > 0 ? 100 * c.landmark_mean / c.interocular : 0.0,
+      c.fitted_landmark_mean * scale, c.neutral_mean * scale, c.neutral_max * scale, c.expressions,
+      c.expressions_mean * scale, c.expressions_max * scale, unit);
 }
 
 }  // namespace
@@ -39,7 +40,8 @@ int run_compare(const CompareOptions& o) {
   const auto model = load_model_if_needed(o.fit.backend, true);
   const pipeline::FaceTemplate tmpl = prepare_template(o.fit, params.output.expressions, model.get(), true);
   if (!o.target.empty()) {
-    const pipeline::FitComparison c = pipeline::compare_target(tmpl, {"target", o.target, o.manual}, model.get(), o.out, params);
+    const pipeline::FitComparison c =
+        pipeline::compare_target(tmpl, {"target", o.target, o.manual}, model.get(), o.out, params);
     if (!o.fit.quiet) print_comparison(c, o.mm_per_unit);
     return kOk;
   }
@@ -51,7 +53,8 @@ int run_compare(const CompareOptions& o) {
     failed += row.failed;
     if (o.fit.quiet) continue;
     const pipeline::FitComparison& c = row.comparison;
-    if (row.failed) std::printf("%s: failed: %s\n", row.target.name.c_str(), row.reason.c_str());
+    if (row.failed)
+      std::printf("%s: failed: %s\n", row.target.name.c_str(), row.reason.c_str());
     else
       std::printf("%s: landmarks apart %.3f %s (%.2f %% IOD), neutrals %.3f, expressions %.3f\n", row.target.name.c_str(),
                   c.landmark_mean * scale, unit, c.interocular > 0 ? 100 * c.landmark_mean / c.interocular : 0.0,

@@ -64,10 +64,11 @@ std::unique_ptr<detect::DlibFaceModel> load_model_if_needed(detect::LandmarkBack
 
 pipeline::FaceTemplate prepare_template(const FitOptions& o, bool expressions, const detect::DlibFaceModel* model,
                                         bool detect_landmarks) {
-  pipeline::FaceTemplate tmpl = pipeline::load_template(template_or_default(o.template_dir),
-                                                        {.load_expressions = expressions, .landmarks_file = o.template_landmarks});
+  pipeline::FaceTemplate tmpl = pipeline::load_template(
+      template_or_default(o.template_dir), {.load_expressions = expressions, .landmarks_file = o.template_landmarks});
   if (detect_landmarks)
-    pipeline::detect_template_landmarks(tmpl, o.backend, model, o.no_cache ? std::string() : cache_dir_or_default(o.cache_dir));
+    pipeline::detect_template_landmarks(tmpl, o.backend, model,
+                                        o.no_cache ? std::string() : cache_dir_or_default(o.cache_dir));
   return tmpl;
 }
 
@@ -84,11 +85,12 @@ int run_fit(const FitOptions& o) {
   pipeline::TargetResult r = pipeline::compute_target(tmpl, {name, o.target, o.target_landmarks}, model.get(), params);
   pipeline::write_target(tmpl, r, o.out, output);
   if (!o.quiet) {
-    std::printf("%s: %d landmark pairs (%s), surface distance mean %.4g max %.4g, folds %d -> %d, %d skin vertices "
-                "followed the warp, %zu expressions, %.2f s -> %s\n",
-                o.target.c_str(), r.fit.landmark_pairs, r.landmarks_source.c_str(), r.fit.mean_distance,
-                r.fit.max_distance, r.fit.folded_before_relax, r.fit.folded_after, r.fit.unsnapped,
-                output.expressions ? tmpl.expressions.size() : std::size_t{0}, r.seconds.back().second, o.out.c_str());
+    std::printf(
+        "%s: %d landmark pairs (%s), surface distance mean %.4g max %.4g, folds %d -> %d, %d skin vertices "
+        "followed the warp, %zu expressions, %.2f s -> %s\n",
+        o.target.c_str(), r.fit.landmark_pairs, r.landmarks_source.c_str(), r.fit.mean_distance, r.fit.max_distance,
+        r.fit.folded_before_relax, r.fit.folded_after, r.fit.unsnapped,
+        output.expressions ? tmpl.expressions.size() : std::size_t{0}, r.seconds.back().second, o.out.c_str());
     for (const std::string& flag : r.review_flags) std::printf("  review: %s\n", flag.c_str());
   }
   return kOk;

@@ -17,7 +17,8 @@ int run_landmarks(const LandmarksOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const std::string path = mesh_or_default(o.mesh);
   const auto model = load_model_if_needed(o.backend, true, o.shape_predictor);
-  const bool refine = o.refine == Refine::Fit || (o.refine == Refine::Default && (!o.template_dir.empty() || find_default_template()));
+  const bool refine =
+      o.refine == Refine::Fit || (o.refine == Refine::Default && (!o.template_dir.empty() || find_default_template()));
   std::optional<pipeline::FaceTemplate> tmpl;
   if (refine) {
     FitOptions fo;

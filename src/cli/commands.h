@@ -109,7 +109,7 @@ struct CompareOptions {
   std::string target, manual;  //!< one target
   std::string targets;         //!< or a CSV list mesh,manual[,name]
   std::string out;
-  double mm_per_unit = 0;      //!< from --units mm|cm|m: also report mm
+  double mm_per_unit = 0;  //!< from --units mm|cm|m: also report mm
 };
 
 struct ReportOptions {

@@ -47,7 +47,8 @@ void add_fit_stage_options(CLI::App* cmd, fx::cli::FitOptions& fit) {
          "--rbf-levels", [&fit](const std::vector<int>& v) { fit.rbf_levels = v; },
          "Dense RBF centres per level (0 for none; default 100,300,1000, or 100,300 with detected landmarks)")
       ->delimiter(',');
-  cmd->add_option_function<int>("--icp-rounds", [&fit](int n) { fit.icp_rounds = n; }, "Dense ICP rounds refining the similarity (at most)")
+  cmd->add_option_function<int>(
+         "--icp-rounds", [&fit](int n) { fit.icp_rounds = n; }, "Dense ICP rounds refining the similarity (at most)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option_function<double>(
          "--landmark-regularization", [&fit](double r) { fit.landmark_regularization = r; },
@@ -97,7 +98,8 @@ CLI::App* add_info(CLI::App& app, fx::cli::InfoOptions& info) {
   auto* cmd = app.add_subcommand("info", "Counts, bounding box, components and what cleaning would remove from MESH");
   cmd->add_option("MESH", info.mesh, "OBJ or PLY file (default: the ICT-FaceKit neutral)");
   cmd->add_flag("--json", info.json, "Print JSON instead of text");
-  cmd->add_flag("--allow-nonfinite", info.allow_non_finite, "Accept NaN/Inf coordinates (their faces are dropped) instead of rejecting");
+  cmd->add_flag("--allow-nonfinite", info.allow_non_finite,
+                "Accept NaN/Inf coordinates (their faces are dropped) instead of rejecting");
   return cmd;
 }
 
@@ -145,10 +147,13 @@ CLI::App* add_fit(CLI::App& app, fx::cli::FitOptions& fit) {
 }
 
 CLI::App* add_batch(CLI::App& app, fx::cli::BatchOptions& batch) {
-  auto* cmd = app.add_subcommand("batch", "Fit and transfer every target of a folder or CSV list; resumable, in parallel, shardable");
+  auto* cmd = app.add_subcommand("batch",
+                                 "Fit and transfer every target of a folder or CSV list; resumable, in parallel, shardable");
   cmd->add_option("--targets", batch.targets, "Folder of OBJ/PLY targets, or CSV: mesh[,landmarks[,name]]")->required();
   cmd->add_option("--out", batch.out, "Output folder: OUT/<name>/..., OUT/summary.json, OUT/summary.csv")->required();
-  cmd->add_option("-j,--jobs", batch.threads, "Targets processed in parallel")->capture_default_str()->check(CLI::Range(1, 1024));
+  cmd->add_option("-j,--jobs", batch.threads, "Targets processed in parallel")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1024));
   cmd->add_option("--shard", batch.shard, "K/N: process only shard K of N (stable split by target name)")->check(kShard);
   cmd->add_flag("--no-resume", batch.no_resume, "Redo targets whose output is already complete");
   add_fit_options(cmd, batch.fit);
@@ -157,7 +162,8 @@ CLI::App* add_batch(CLI::App& app, fx::cli::BatchOptions& batch) {
 
 CLI::App* add_compare(CLI::App& app, fx::cli::CompareOptions& compare) {
   auto* cmd = app.add_subcommand(
-      "compare", "Fit with automatic and with manual landmarks; report how far apart landmarks, neutrals and expressions are");
+      "compare",
+      "Fit with automatic and with manual landmarks; report how far apart landmarks, neutrals and expressions are");
   cmd->add_option("--target", compare.target, "Target mesh (OBJ or PLY)");
   cmd->add_option("--manual", compare.manual, "Manual landmarks of the target (JSON or MeshLab .pp)");
   cmd->add_option("--targets", compare.targets, "Or a CSV list: mesh,manual_landmarks[,name]");

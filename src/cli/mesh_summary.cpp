@@ -81,30 +81,26 @@ std::string summary_text(const std::string& path, const Mesh& mesh, const CleanR
   const EdgeTopology topo = edge_topology(mesh.F);
   const CleanReport& r = cleaned.report;
   o << path << "\n";
-  o << "  vertices " << mesh.vertex_count() << ", faces " << mesh.face_count() << " ("
-    << mesh.triangle_count() << " triangles), uvs " << mesh.UV.rows() << ", groups "
-    << mesh.groups.size() << "\n";
-  o << "  bbox min (" << box.min.transpose() << ") max (" << box.max.transpose() << "), diagonal "
-    << box.diagonal() << "\n";
-  o << "  edges: " << topo.boundary_edges << " boundary, " << topo.non_manifold_edges
-    << " non-manifold; " << boundary_loops(mesh.F).size() << " boundary loops\n";
-  o << "  cleaning: welded " << r.welded_vertices << " vertices (tolerance "
-    << fmt("%.3g", r.weld_tolerance) << "), dropped " << r.degenerate.dropped()
-    << " triangles (repeated vertex " << r.degenerate.repeated_vertex << ", zero area "
-    << r.degenerate.zero_area << ", non-finite " << r.degenerate.non_finite << ", duplicate "
+  o << "  vertices " << mesh.vertex_count() << ", faces " << mesh.face_count() << " (" << mesh.triangle_count()
+    << " triangles), uvs " << mesh.UV.rows() << ", groups " << mesh.groups.size() << "\n";
+  o << "  bbox min (" << box.min.transpose() << ") max (" << box.max.transpose() << "), diagonal " << box.diagonal() << "\n";
+  o << "  edges: " << topo.boundary_edges << " boundary, " << topo.non_manifold_edges << " non-manifold; "
+    << boundary_loops(mesh.F).size() << " boundary loops\n";
+  o << "  cleaning: welded " << r.welded_vertices << " vertices (tolerance " << fmt("%.3g", r.weld_tolerance)
+    << "), dropped " << r.degenerate.dropped() << " triangles (repeated vertex " << r.degenerate.repeated_vertex
+    << ", zero area " << r.degenerate.zero_area << ", non-finite " << r.degenerate.non_finite << ", duplicate "
     << r.degenerate.duplicate << ")\n";
-  o << "  components: " << r.components << "; removed " << r.removed_piece_count << " pieces ("
-    << r.removed_piece_vertices << " vertices, " << r.removed_piece_triangles << " triangles, area "
-    << fmt("%.4g", r.removed_piece_area) << ")\n";
+  o << "  components: " << r.components << "; removed " << r.removed_piece_count << " pieces (" << r.removed_piece_vertices
+    << " vertices, " << r.removed_piece_triangles << " triangles, area " << fmt("%.4g", r.removed_piece_area) << ")\n";
   int shown = 0;
   for (const Piece& p : r.pieces) {
     if (++shown > 12) {
       o << "    ... " << r.pieces.size() - 12 << " more\n";
       break;
     }
-    o << "    " << to_string(p.fate) << ": " << p.vertices << " vertices, " << p.triangles
-      << " triangles, area " << fmt("%.4g", p.area) << " (" << fmt("%.2f", 100 * p.area_fraction)
-      << " %), centroid (" << p.centroid.transpose() << ")";
+    o << "    " << to_string(p.fate) << ": " << p.vertices << " vertices, " << p.triangles << " triangles, area "
+      << fmt("%.4g", p.area) << " (" << fmt("%.2f", 100 * p.area_fraction) << " %), centroid (" << p.centroid.transpose()
+      << ")";
     if (p.openness >= 0) o << ", openness " << fmt("%.2f", p.openness);
     o << "\n";
   }

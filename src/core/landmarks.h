@@ -17,8 +17,8 @@ struct SemanticLandmark {
   int ibug;
 };
 inline constexpr SemanticLandmark kSemanticLandmarks[] = {
-    {"right_eye_outer", 36}, {"right_eye_inner", 39},    {"left_eye_inner", 42},
-    {"left_eye_outer", 45},  {"nose_tip", 30},           {"subnasale", 33},
+    {"right_eye_outer", 36},    {"right_eye_inner", 39},   {"left_eye_inner", 42},
+    {"left_eye_outer", 45},     {"nose_tip", 30},          {"subnasale", 33},
     {"right_mouth_corner", 48}, {"left_mouth_corner", 54}, {"chin", 8},
 };
 
@@ -37,7 +37,7 @@ struct Landmark {
   int triangle = -1;                              //!< surface triangle when known
   //! On `triangle`, corners 0, 1, 2.
   Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();
-  double confidence = -1;                         //!< 0..1 when known, -1 unknown
+  double confidence = -1;  //!< 0..1 when known, -1 unknown
 };
 
 struct LandmarkSet {

@@ -36,15 +36,13 @@ void validate(const Mesh& mesh, const std::string& what) {
   for (int t = 0; t < mesh.triangle_count(); ++t)
     for (int k = 0; k < 3; ++k)
       if (mesh.F(t, k) < 0 || mesh.F(t, k) >= nv)
-        fail(what, "triangle " + std::to_string(t) + " uses vertex " + std::to_string(mesh.F(t, k)) +
-                       " of " + std::to_string(nv));
+        fail(what,
+             "triangle " + std::to_string(t) + " uses vertex " + std::to_string(mesh.F(t, k)) + " of " + std::to_string(nv));
   const Polygons& P = mesh.polygons;
-  if (P.offsets.empty() || P.offsets.front() != 0 ||
-      P.offsets.back() != static_cast<int>(P.vertices.size()))
+  if (P.offsets.empty() || P.offsets.front() != 0 || P.offsets.back() != static_cast<int>(P.vertices.size()))
     fail(what, "polygon offsets do not cover the corner list");
   if (P.has_uvs() && P.uvs.size() != P.vertices.size()) fail(what, "UV corner count mismatch");
-  if (P.has_normals() && P.normals.size() != P.vertices.size())
-    fail(what, "normal corner count mismatch");
+  if (P.has_normals() && P.normals.size() != P.vertices.size()) fail(what, "normal corner count mismatch");
   int triangles = 0;
   for (int p = 0; p < P.count(); ++p) {
     if (P.size(p) < 3) fail(what, "polygon " + std::to_string(p) + " has fewer than 3 corners");
@@ -52,19 +50,16 @@ void validate(const Mesh& mesh, const std::string& what) {
   }
   for (std::size_t c = 0; c < P.vertices.size(); ++c) {
     if (P.vertices[c] < 0 || P.vertices[c] >= nv) fail(what, "polygon corner vertex out of range");
-    if (P.has_uvs() && (P.uvs[c] < -1 || P.uvs[c] >= mesh.UV.rows()))
-      fail(what, "polygon corner UV out of range");
+    if (P.has_uvs() && (P.uvs[c] < -1 || P.uvs[c] >= mesh.UV.rows())) fail(what, "polygon corner UV out of range");
     if (P.has_normals() && (P.normals[c] < -1 || P.normals[c] >= mesh.N.rows()))
       fail(what, "polygon corner normal out of range");
   }
   if (!P.empty()) {
-    if (triangles != mesh.triangle_count() ||
-        static_cast<int>(mesh.triangle_polygon.size()) != triangles)
+    if (triangles != mesh.triangle_count() || static_cast<int>(mesh.triangle_polygon.size()) != triangles)
       fail(what, "triangles do not match the polygons");
   }
   if (!mesh.face_group.empty()) {
-    if (static_cast<int>(mesh.face_group.size()) != mesh.face_count())
-      fail(what, "face group count mismatch");
+    if (static_cast<int>(mesh.face_group.size()) != mesh.face_count()) fail(what, "face group count mismatch");
     for (int g : mesh.face_group)
       if (g < 0 || g >= static_cast<int>(mesh.groups.size())) fail(what, "face group out of range");
   }

@@ -48,14 +48,14 @@ struct FaceGroup {
 //!  - `face_group` is empty or has one entry per polygon (or per triangle when `polygons` is
 //!    empty), indexing `groups`.
 struct Mesh {
-  Eigen::MatrixX3d V;                  //!< #V by 3 vertex positions, in file order.
-  Eigen::MatrixX3i F;                  //!< #F by 3 triangles (counter-clockwise = outward).
-  Polygons polygons;                   //!< the original faces (may be empty, see above).
-  std::vector<int> triangle_polygon;   //!< #F polygon of each triangle (empty without polygons).
-  Eigen::MatrixX2d UV;                 //!< #UV by 2 texture coordinates (vt).
-  Eigen::MatrixX3d N;                  //!< #N by 3 normals as read (vn); not recomputed.
-  std::vector<int> face_group;         //!< group id per polygon (or triangle), or empty.
-  std::vector<FaceGroup> groups;       //!< distinct object/group/material triples.
+  Eigen::MatrixX3d V;                           //!< #V by 3 vertex positions, in file order.
+  Eigen::MatrixX3i F;                           //!< #F by 3 triangles (counter-clockwise = outward).
+  Polygons polygons;                            //!< the original faces (may be empty, see above).
+  std::vector<int> triangle_polygon;            //!< #F polygon of each triangle (empty without polygons).
+  Eigen::MatrixX2d UV;                          //!< #UV by 2 texture coordinates (vt).
+  Eigen::MatrixX3d N;                           //!< #N by 3 normals as read (vn); not recomputed.
+  std::vector<int> face_group;                  //!< group id per polygon (or triangle), or empty.
+  std::vector<FaceGroup> groups;                //!< distinct object/group/material triples.
   std::vector<std::string> material_libraries;  //!< OBJ `mtllib` names, written back as given.
 
   int vertex_count() const { return static_cast<int>(V.rows()); }

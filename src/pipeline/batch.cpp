@@ -230,12 +230,12 @@ const char* to_string(TargetStatus s) {
 }
 
 int BatchResult::count(TargetStatus s) const {
-  return static_cast<int>(std::count_if(outcomes.begin(), outcomes.end(), [&](const TargetOutcome& o) { return o.status == s; }));
+  return static_cast<int>(
+      std::count_if(outcomes.begin(), outcomes.end(), [&](const TargetOutcome& o) { return o.status == s; }));
 }
 
-BatchResult run_batch(const FaceTemplate& tmpl, const std::vector<BatchTarget>& targets,
-                      const detect::DlibFaceModel* model, const std::string& out_dir, const BatchParams& params,
-                      BatchFiles* files) {
+BatchResult run_batch(const FaceTemplate& tmpl, const std::vector<BatchTarget>& targets, const detect::DlibFaceModel* model,
+                      const std::string& out_dir, const BatchParams& params, BatchFiles* files) {
   const auto start = Clock::now();
   std::error_code ec;
   fs::create_directories(out_dir, ec);
@@ -252,7 +252,8 @@ BatchResult run_batch(const FaceTemplate& tmpl, const std::vector<BatchTarget>& 
   progress.remaining = static_cast<int>(targets.size());
   auto work = [&] {
     for (std::size_t i = next++; i < targets.size(); i = next++) {
-      const TargetOutcome o = process_target(tmpl, targets[i], model, fs::path(out_dir) / targets[i].name, params, skin_count);
+      const TargetOutcome o =
+          process_target(tmpl, targets[i], model, fs::path(out_dir) / targets[i].name, params, skin_count);
 #ifdef __GLIBC__
       // Hand the target's freed memory back: without this glibc keeps the per-thread arenas'
       // high-water marks and a long batch creeps upwards.
@@ -261,9 +262,12 @@ BatchResult run_batch(const FaceTemplate& tmpl, const std::vector<BatchTarget>& 
       std::lock_guard lock(report_mutex);
       result.outcomes[i] = o;
       --progress.remaining;
-      if (o.status == TargetStatus::Failed) ++progress.failed;
-      else if (o.status == TargetStatus::Skipped) ++progress.skipped;
-      else ++progress.done;
+      if (o.status == TargetStatus::Failed)
+        ++progress.failed;
+      else if (o.status == TargetStatus::Skipped)
+        ++progress.skipped;
+      else
+        ++progress.done;
       progress.elapsed_seconds = since(start);
       if (params.progress) params.progress(progress, o);
     }

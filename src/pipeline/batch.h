@@ -11,7 +11,7 @@
 namespace fx::pipeline {
 
 struct BatchTarget {
-  std::string name;       //!< output folder name (unique in the batch)
+  std::string name;  //!< output folder name (unique in the batch)
   //! Mesh file path.
   std::string mesh;
   //! Empty: the landmarks are detected.
@@ -57,11 +57,11 @@ const char* to_string(TargetStatus s);
 struct TargetOutcome {
   BatchTarget target;
   TargetStatus status = TargetStatus::Failed;
-  std::string reason;                     //!< the error for Failed, the review flags for Flagged
+  std::string reason;  //!< the error for Failed, the review flags for Flagged
   //! "auto" or the landmark file.
   std::string landmarks_source;
-  double landmark_confidence = -1;        //!< mean over the detected named points (-1: given)
-  double surface_distance_mean_iod = 0;   //!< of the skin, in outer inter-ocular distances
+  double landmark_confidence = -1;       //!< mean over the detected named points (-1: given)
+  double surface_distance_mean_iod = 0;  //!< of the skin, in outer inter-ocular distances
   //! Median landmark residual after the fit, IOD.
   double landmark_residual_median_iod = 0;
   //! Folded triangles left after relaxation.
@@ -118,9 +118,8 @@ struct BatchFiles {
 //! otherwise). Stale staging folders in `out_dir` are removed first. Then writes the summary and
 //! the report page (write_batch_files); returns the outcomes and, when `files` is given, what was
 //! written. Throws IoError when `out_dir` cannot be made or the summary cannot be written.
-BatchResult run_batch(const FaceTemplate& tmpl, const std::vector<BatchTarget>& targets,
-                      const detect::DlibFaceModel* model, const std::string& out_dir, const BatchParams& params,
-                      BatchFiles* files = nullptr);
+BatchResult run_batch(const FaceTemplate& tmpl, const std::vector<BatchTarget>& targets, const detect::DlibFaceModel* model,
+                      const std::string& out_dir, const BatchParams& params, BatchFiles* files = nullptr);
 
 //! Writes `out_dir/<stem>.json` and `<stem>.csv` (one row per target: status, reason, metrics,
 //! seconds; and totals; docs/formats.md) and the report page, stems from `result.shard`. Atomic

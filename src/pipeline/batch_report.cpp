@@ -113,13 +113,15 @@ ReportResult write_batch_report(const BatchResult& result, const std::string& ou
   ReportResult rr;
   // three.js next to the report (no network): the classic-script builds work from file://.
   const fs::path three(params.three_js_dir);
-  const std::vector<std::pair<fs::path, std::string>> scripts = {{three / "three.min.js", "three.min.js"},
-                                                                 {three / "examples/js/loaders/GLTFLoader.js", "GLTFLoader.js"},
-                                                                 {three / "examples/js/controls/OrbitControls.js", "OrbitControls.js"}};
+  const std::vector<std::pair<fs::path, std::string>> scripts = {
+      {three / "three.min.js", "three.min.js"},
+      {three / "examples/js/loaders/GLTFLoader.js", "GLTFLoader.js"},
+      {three / "examples/js/controls/OrbitControls.js", "OrbitControls.js"}};
   rr.viewer = std::all_of(scripts.begin(), scripts.end(), [](const auto& s) { return fs::is_regular_file(s.first); });
   if (rr.viewer) {
     fs::create_directories(fs::path(out_dir) / "three");
-    for (const auto& [from, name] : scripts) write_file_atomic((fs::path(out_dir) / "three" / name).string(), read_file_bytes(from.string()));
+    for (const auto& [from, name] : scripts)
+      write_file_atomic((fs::path(out_dir) / "three" / name).string(), read_file_bytes(from.string()));
     write_file_atomic((fs::path(out_dir) / "viewer.html").string(), kViewerHtml);
   } else {
     rr.note = "three.js not found in " + params.three_js_dir + " (Debian package libjs-three): no 3D viewer";
@@ -140,10 +142,10 @@ ReportResult write_batch_report(const BatchResult& result, const std::string& ou
   std::ostringstream html;
   html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>facexfer batch report</title><style>"
        << kReportStyle << "</style></head><body>\n<h1>facexfer batch report</h1>\n<p class=\"totals\">"
-       << "<span>" << result.outcomes.size() << " targets</span><span>" << result.count(TargetStatus::Done) << " done</span><span>"
-       << result.count(TargetStatus::Flagged) << " flagged for review</span><span>" << result.count(TargetStatus::Skipped)
-       << " skipped (complete earlier)</span><span>" << result.count(TargetStatus::Failed) << " failed</span><span>"
-       << fixed(result.seconds, 1) << " s</span></p>\n";
+       << "<span>" << result.outcomes.size() << " targets</span><span>" << result.count(TargetStatus::Done)
+       << " done</span><span>" << result.count(TargetStatus::Flagged) << " flagged for review</span><span>"
+       << result.count(TargetStatus::Skipped) << " skipped (complete earlier)</span><span>"
+       << result.count(TargetStatus::Failed) << " failed</span><span>" << fixed(result.seconds, 1) << " s</span></p>\n";
   if (!rr.viewer) html << "<p><b>" << escape(rr.note) << "</b></p>\n";
   html << histogram_svg(distance, "mean distance of the fitted skin to the target", "IOD")
        << histogram_svg(confidence, "landmark confidence (mean over the named points)", "") << "\n";
@@ -155,12 +157,14 @@ ReportResult write_batch_report(const BatchResult& result, const std::string& ou
     const bool ok = o->status != TargetStatus::Failed;
     const bool has_preview = ok && fs::exists(fs::path(out_dir) / o->target.name / "preview.png");
     html << "<tr class=\"" << to_string(o->status) << "\"><td data-sort=\"" << n << "\">";
-    if (has_preview) html << "<a href=\"" << n << "/preview.png\"><img class=\"thumb\" src=\"" << n << "/preview.png\" alt=\"" << n << "\"></a>";
+    if (has_preview)
+      html << "<a href=\"" << n << "/preview.png\"><img class=\"thumb\" src=\"" << n << "/preview.png\" alt=\"" << n
+           << "\"></a>";
     html << "</td><td>" << n << "</td><td data-sort=\"" << status_rank(o->status) << "\">" << to_string(o->status)
          << "</td><td>" << escape(o->reason) << "</td><td>" << escape(o->landmarks_source) << "</td>";
     auto num = [&](double v, int digits, bool show) {
-      html << "<td class=\"num\" data-sort=\"" << (show ? fixed(v, 9) : std::string("")) << "\">" << (show ? fixed(v, digits) : "")
-           << "</td>";
+      html << "<td class=\"num\" data-sort=\"" << (show ? fixed(v, 9) : std::string("")) << "\">"
+           << (show ? fixed(v, digits) : "") << "</td>";
     };
     num(o->landmark_confidence, 2, ok && o->landmark_confidence >= 0);
     num(o->surface_distance_mean_iod, 4, ok);
@@ -170,11 +174,12 @@ ReportResult write_batch_report(const BatchResult& result, const std::string& ou
     num(o->seconds, 1, true);
     html << "<td>";
     if (ok) {
-      html << "<a href=\"" << n << "/neutral.obj\">neutral.obj</a> · <a href=\"" << n << "/" << n << ".glb\">glb</a> · <a href=\"" << n
-           << "/report.json\">report</a>";
+      html << "<a href=\"" << n << "/neutral.obj\">neutral.obj</a> · <a href=\"" << n << "/" << n
+           << ".glb\">glb</a> · <a href=\"" << n << "/report.json\">report</a>";
       if (rr.viewer) html << " · <a href=\"viewer.html?target=" << n << "\">3D viewer</a>";
     } else {
-      html << "<span title=\"" << escape(o->target.mesh) << "\">" << escape(fs::path(o->target.mesh).filename().string()) << "</span>";
+      html << "<span title=\"" << escape(o->target.mesh) << "\">" << escape(fs::path(o->target.mesh).filename().string())
+           << "</span>";
     }
     html << "</td></tr>\n";
   }

@@ -10,8 +10,8 @@ namespace fx::pipeline {
 struct BatchResult;
 
 struct ReportParams {
-  //! Debian's libjs-three by default (FACEXFER_THREE_JS_DIR): three.min.js and the classic-script GLTFLoader/OrbitControls are
-  //! copied from here next to the report, so the pages need no network.
+  //! Debian's libjs-three by default (FACEXFER_THREE_JS_DIR): three.min.js and the classic-script GLTFLoader/OrbitControls
+  //! are copied from here next to the report, so the pages need no network.
   std::string three_js_dir = config::kThreeJsDir;
 };
 

@@ -60,8 +60,10 @@ void write_comparison_png(const FaceTemplate& tmpl, const TargetResult& automati
     const Landmark* m = manual.landmarks.find(d.name);
     if (!a || !m) continue;
     char text[96];
-    if (mm_per_unit > 0) std::snprintf(text, sizeof text, "%s %.1f mm", d.name.c_str(), d.distance * mm_per_unit);
-    else std::snprintf(text, sizeof text, "%s %.1f%%", d.name.c_str(), d.percent_iod);
+    if (mm_per_unit > 0)
+      std::snprintf(text, sizeof text, "%s %.1f mm", d.name.c_str(), d.distance * mm_per_unit);
+    else
+      std::snprintf(text, sizeof text, "%s %.1f%%", d.name.c_str(), d.percent_iod);
     pairs.push_back({is_named_landmark(d.name) ? text : "", a->xyz, m->xyz});
   }
   preview::write_landmark_pairs_png(manual.cleaned.mesh.V, manual.cleaned.mesh.F, face_view(tmpl, manual), pairs, path);
@@ -106,7 +108,8 @@ FitComparison compare_target(const FaceTemplate& tmpl, const BatchTarget& t, con
   write_target(tmpl, manual, (dir / "manual").string(), params.output);
   const FitComparison c = compare_fits(tmpl, automatic, manual);
   write_comparison(c, (dir / "compare.json").string(), params.mm_per_unit);
-  if (params.output.preview) write_comparison_png(tmpl, automatic, manual, c, (dir / "compare.png").string(), params.mm_per_unit);
+  if (params.output.preview)
+    write_comparison_png(tmpl, automatic, manual, c, (dir / "compare.png").string(), params.mm_per_unit);
   return c;
 }
 

@@ -25,8 +25,8 @@ struct FitComparison {
   double landmark_mean = 0;                   //!< target units
   //! Mean fitted_distance over the landmarks that have one, target units.
   double fitted_landmark_mean = 0;  //!< of the refined points, over the landmarks that have one
-  double interocular = 0;  //!< outer inter-ocular distance (manual eye corners, else the fit's), target units
-  double neutral_mean = 0, neutral_max = 0;   //!< between the two fitted neutrals, over all vertices
+  double interocular = 0;           //!< outer inter-ocular distance (manual eye corners, else the fit's), target units
+  double neutral_mean = 0, neutral_max = 0;          //!< between the two fitted neutrals, over all vertices
   double expressions_mean = 0, expressions_max = 0;  //!< over all vertices of all expressions
   //! Template expressions compared.
   int expressions = 0;
@@ -50,7 +50,7 @@ void write_comparison(const FitComparison& c, const std::string& path, double mm
 struct CompareParams {
   //! Both fits' computation.
   TargetParams target;
-  OutputParams output;    //!< of both fits' folders; `output.preview` also draws compare.png
+  OutputParams output;     //!< of both fits' folders; `output.preview` also draws compare.png
   double mm_per_unit = 0;  //!< > 0: distances also in millimetres
 };
 

@@ -68,7 +68,8 @@ FaceTemplate load_template(const std::string& dir, const TemplateParams& params)
       }
   }
   if (lm.empty())
-    throw InvalidInputError(dir + ": no template landmarks (give --template-landmarks, or put landmarks.json in the folder)");
+    throw InvalidInputError(dir +
+                            ": no template landmarks (give --template-landmarks, or put landmarks.json in the folder)");
   t.landmarks = read_landmarks(lm, &t.neutral);
   t.landmarks_source = lm;
   return t;
@@ -100,7 +101,8 @@ std::optional<LandmarkSet> read_cached(const fs::path& file, int triangle_count)
     for (const auto& p : j.at("points")) {
       Landmark l;
       l.name = p.at("name").get<std::string>();
-      for (int k = 0; k < 3; ++k) l.xyz(k) = p.at("xyz")[k].get<double>(), l.barycentric(k) = p.at("barycentric")[k].get<double>();
+      for (int k = 0; k < 3; ++k)
+        l.xyz(k) = p.at("xyz")[k].get<double>(), l.barycentric(k) = p.at("barycentric")[k].get<double>();
       l.triangle = p.at("triangle").get<int>();
       l.confidence = p.at("confidence").get<double>();
       if (l.triangle >= triangle_count) return std::nullopt;
@@ -122,7 +124,8 @@ void write_cached(const fs::path& file, const LandmarkSet& set) {
                       {"confidence", l.confidence}});
   try {
     fs::create_directories(file.parent_path());
-    write_file_atomic(file.string(), nlohmann::json{{"version", kTemplateLandmarksVersion}, {"points", points}}.dump() + "\n");
+    write_file_atomic(file.string(),
+                      nlohmann::json{{"version", kTemplateLandmarksVersion}, {"points", points}}.dump() + "\n");
   } catch (const std::exception&) {
     // A read-only or full cache only costs the detection next time.
   }

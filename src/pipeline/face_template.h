@@ -26,7 +26,7 @@ struct FaceTemplate {
   std::vector<std::string> expression_names;  //!< file stems, sorted
   std::vector<Mesh> expressions;              //!< same topology as `neutral`
   std::vector<char> skin;                     //!< per vertex: on the outer skin (what gets fitted)
-  LandmarkSet landmarks;          //!< given (vertex ids / file): pair with manual target landmarks
+  LandmarkSet landmarks;                      //!< given (vertex ids / file): pair with manual target landmarks
   //! The file `landmarks` came from.
   std::string landmarks_source;
   //! Detected on the template's skin like a target's (triangle ids refer to `neutral.F`): pair

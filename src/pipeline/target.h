@@ -47,8 +47,8 @@ struct QualityGate {
 fit::FitParams detected_landmark_fit_params(fit::FitParams given = {});
 
 struct TargetParams {
-  fit::FitParams fit_given;                                       //!< landmarks from a file
-  fit::FitParams fit_detected = detected_landmark_fit_params();   //!< landmarks detected here
+  fit::FitParams fit_given;                                      //!< landmarks from a file
+  fit::FitParams fit_detected = detected_landmark_fit_params();  //!< landmarks detected here
   //! Automatic landmarks (targets without a landmark file, and the template's) come from this.
   detect::LandmarkBackend backend = detect::LandmarkBackend::Dlib;
   //! Fitted landmarks (TargetResult::fitted_landmarks) farther than this from the target surface
@@ -81,10 +81,10 @@ struct TargetResult {
   std::string name;
   //! TargetInput::mesh.
   std::string mesh_path;
-  CleanResult cleaned;           //!< the target surface the template was fitted to
+  CleanResult cleaned;  //!< the target surface the template was fitted to
   //! The fitted neutral and its metrics.
   fit::FitResult fit;
-  LandmarkSet landmarks;         //!< the target's, as used by the fit (target frame)
+  LandmarkSet landmarks;  //!< the target's, as used by the fit (target frame)
   //! The template's own landmarks where the fit put them (target frame): the best estimate of
   //! the target's landmarks. Only those on the target surface (TargetParams::fitted_landmark_gate_iod).
   LandmarkSet fitted_landmarks;
@@ -92,10 +92,10 @@ struct TargetResult {
   ExpressionTransfer transfer;   //!< template-frame motion → target-frame motion
   //! The mode `transfer` was prepared with.
   TransferMode transfer_mode = TransferMode::Similarity;
-  std::vector<std::string> review_flags;  //!< quality-gate findings; empty: passed
-  double interocular = 0;                  //!< target's outer inter-ocular distance (target units)
-  double landmark_residual_median_iod = 0;  //!< median landmark residual after the fit, in IODs
-  double snapped_fraction = 0;             //!< of the template's skin vertices, on the target
+  std::vector<std::string> review_flags;                //!< quality-gate findings; empty: passed
+  double interocular = 0;                               //!< target's outer inter-ocular distance (target units)
+  double landmark_residual_median_iod = 0;              //!< median landmark residual after the fit, in IODs
+  double snapped_fraction = 0;                          //!< of the template's skin vertices, on the target
   std::vector<std::pair<std::string, double>> seconds;  //!< per stage (writing appends its own)
   //! Sum of `seconds`.
   double total_seconds() const;

@@ -58,7 +58,8 @@ void write_landmark_overlay(const TargetLandmarks& t, const std::string& path) {
     points.push_back({camera.project(l.xyz).head<2>(), named ? l.name : "",
                       named ? Eigen::Vector3i(255, 255, 0) : Eigen::Vector3i(0, 255, 0)});
   }
-  for (const Landmark& l : t.reference.points) points.push_back({camera.project(l.xyz).head<2>(), "", Eigen::Vector3i(255, 40, 40)});
+  for (const Landmark& l : t.reference.points)
+    points.push_back({camera.project(l.xyz).head<2>(), "", Eigen::Vector3i(255, 40, 40)});
   preview::write_overlay_png(t.detection.frontal, points, path);
 }
 

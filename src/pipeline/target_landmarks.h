@@ -9,9 +9,9 @@
 namespace fx::pipeline {
 
 struct TargetLandmarksParams {
-  bool clean = true;             //!< detect on the cleaned surface (false: the mesh as it is)
-  TargetParams fit;              //!< the refining fit; its backend detects
-  std::string reference_file;    //!< optional landmarks to read alongside (JSON, .pp, vertex ids)
+  bool clean = true;           //!< detect on the cleaned surface (false: the mesh as it is)
+  TargetParams fit;            //!< the refining fit; its backend detects
+  std::string reference_file;  //!< optional landmarks to read alongside (JSON, .pp, vertex ids)
 };
 
 struct TargetLandmarks {

@@ -32,8 +32,11 @@ nlohmann::json similarity_json(const fit::FitResult& f) {
   return {{"scale", f.similarity.scale},
           {"rotation", {vec(R.row(0).transpose()), vec(R.row(1).transpose()), vec(R.row(2).transpose())}},
           {"translation", vec(f.similarity.t)},
-          {"refinement", {{"initial_cost", f.similarity_fit.initial_cost}, {"final_cost", f.similarity_fit.final_cost},
-                          {"iterations", f.similarity_fit.iterations}, {"converged", f.similarity_fit.converged}}},
+          {"refinement",
+           {{"initial_cost", f.similarity_fit.initial_cost},
+            {"final_cost", f.similarity_fit.final_cost},
+            {"iterations", f.similarity_fit.iterations},
+            {"converged", f.similarity_fit.converged}}},
           {"icp_rounds", f.similarity_icp_rounds}};
 }
 
@@ -46,27 +49,31 @@ nlohmann::json report_json(const FaceTemplate& tmpl, const TargetResult& r, int 
   for (const auto& [name, d] : f.landmark_residuals) residuals[name] = d;
   json timings = json::object();
   for (const auto& [stage, s] : r.seconds) timings[stage] = s;
-  return {{"target", r.mesh_path},
-          {"template", tmpl.dir},
-          {"status", r.review_flags.empty() ? "done" : "flagged"},
-          {"review", r.review_flags},
-          {"landmarks_source", r.landmarks_source},
-          {"landmark_pairs", f.landmark_pairs},
-          {"similarity", similarity_json(f)},
-          {"landmark_residuals", residuals},
-          {"landmark_residual_median_iod", r.landmark_residual_median_iod},
-          {"interocular", f.interocular},
-          {"surface_distance", {{"mean", f.mean_distance}, {"max", f.max_distance}}},
-          {"skin_vertices", {{"snapped", f.snapped}, {"followed_warp", f.unsnapped}}},
-          {"slide_energy", {{"before", f.slide_energy_before}, {"after", f.slide_energy_after}}},
-          {"slide_rounds", f.slide_rounds},
-          {"folded_triangles", {{"before_relaxation", f.folded_before_relax}, {"after", f.folded_after}}},
-          {"cleaning", {{"welded", cleaning.welded_vertices}, {"removed_pieces", cleaning.removed_piece_count},
-                        {"removed_triangles", cleaning.removed_piece_triangles + cleaning.degenerate.dropped()}}},
-          {"expressions", expressions},
-          {"transfer", r.transfer_mode == TransferMode::Similarity ? "similarity" : "local-frames"},
-          {"view", {{"direction", vec(view.direction)}, {"up", vec(view.up)}, {"center", vec(view.center)}, {"radius", view.radius}}},
-          {"seconds", timings}};
+  return {
+      {"target", r.mesh_path},
+      {"template", tmpl.dir},
+      {"status", r.review_flags.empty() ? "done" : "flagged"},
+      {"review", r.review_flags},
+      {"landmarks_source", r.landmarks_source},
+      {"landmark_pairs", f.landmark_pairs},
+      {"similarity", similarity_json(f)},
+      {"landmark_residuals", residuals},
+      {"landmark_residual_median_iod", r.landmark_residual_median_iod},
+      {"interocular", f.interocular},
+      {"surface_distance", {{"mean", f.mean_distance}, {"max", f.max_distance}}},
+      {"skin_vertices", {{"snapped", f.snapped}, {"followed_warp", f.unsnapped}}},
+      {"slide_energy", {{"before", f.slide_energy_before}, {"after", f.slide_energy_after}}},
+      {"slide_rounds", f.slide_rounds},
+      {"folded_triangles", {{"before_relaxation", f.folded_before_relax}, {"after", f.folded_after}}},
+      {"cleaning",
+       {{"welded", cleaning.welded_vertices},
+        {"removed_pieces", cleaning.removed_piece_count},
+        {"removed_triangles", cleaning.removed_piece_triangles + cleaning.degenerate.dropped()}}},
+      {"expressions", expressions},
+      {"transfer", r.transfer_mode == TransferMode::Similarity ? "similarity" : "local-frames"},
+      {"view",
+       {{"direction", vec(view.direction)}, {"up", vec(view.up)}, {"center", vec(view.center)}, {"radius", view.radius}}},
+      {"seconds", timings}};
 }
 
 // The fitted template as a mesh: template faces, UVs and groups; its normals no longer apply.
@@ -154,7 +161,8 @@ void write_frames(const TargetResult& r, const fs::path& dir, const OutputParams
     const Eigen::RowVectorXd w = animation.weights.row(f);
     char file[32];
     std::snprintf(file, sizeof file, "frame_%05d.obj", static_cast<int>(f));
-    obj.write(blend_motions(r.fit.V, motions, std::vector<double>(w.data(), w.data() + w.size())), (dir / "frames" / file).string());
+    obj.write(blend_motions(r.fit.V, motions, std::vector<double>(w.data(), w.data() + w.size())),
+              (dir / "frames" / file).string());
   }
 }
 

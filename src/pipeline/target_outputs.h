@@ -10,9 +10,9 @@ namespace fx::pipeline {
 //! What goes into a target's folder besides neutral.obj, landmarks.json, target_landmarks.json
 //! and report.json.
 struct OutputParams {
-  bool expressions = true;   //!< expressions/<name>.obj for every template expression
-  bool ply = false;          //!< also neutral.ply and expressions/<name>.ply
-  bool glb = true;           //!< <name>.glb (neutral + expressions as named morph targets) and target.glb
+  bool expressions = true;  //!< expressions/<name>.obj for every template expression
+  bool ply = false;         //!< also neutral.ply and expressions/<name>.ply
+  bool glb = true;          //!< <name>.glb (neutral + expressions as named morph targets) and target.glb
   //! target.glb (the viewer's overlay) of a denser target is a clustered stand-in of this many triangles.
   int overlay_triangles = 200000;
   std::string animation_csv;  //!< weights file (frame,name,weight) → animation in the .glb

@@ -7,13 +7,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <csignal>
-#include <chrono>
 #include <thread>
-#include <algorithm>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -61,13 +61,12 @@ TEST(Cli, HelpAndUsage) {
 
 TEST(Cli, InfoAndCleanOnAGoodMesh) {
   test::TempDir dir;
-  test::write_text(dir.file("soup.obj"),
-                   "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 4 5 6\n");
+  test::write_text(dir.file("soup.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 4 5 6\n");
   const CommandResult info = run("info --json " + dir.file("soup.obj"));
   ASSERT_EQ(info.code, 0) << info.out;
   EXPECT_NE(info.out.find("\"welded_vertices\": 2"), std::string::npos) << info.out;
-  const CommandResult clean = run("clean " + dir.file("soup.obj") + " -o " + dir.file("clean.ply") +
-                        " --report " + dir.file("report.json"));
+  const CommandResult clean =
+      run("clean " + dir.file("soup.obj") + " -o " + dir.file("clean.ply") + " --report " + dir.file("report.json"));
   ASSERT_EQ(clean.code, 0) << clean.out;
   EXPECT_TRUE(fs::exists(dir.file("clean.ply")));
   EXPECT_TRUE(fs::exists(dir.file("report.json")));
@@ -83,14 +82,19 @@ struct BadInput {
 TEST(Cli, BadInputsFailCleanlyAndWriteNothing) {
   const std::vector<BadInput> cases = {
       {"empty.obj", "", "empty file"},
-      {"garbage.obj", std::string("\x7f" "ELF\x02\x01\x01\0\0\0", 10), "binary"},
+      {"garbage.obj",
+       std::string("\x7f"
+                   "ELF\x02\x01\x01\0\0\0",
+                   10),
+       "binary"},
       {"nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "non-finite"},
       {"range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", "out of range"},
       {"zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", "index 0"},
       {"short.obj", "v 0 0 0\nv 1 0 0\nf 1 2\n", "at least 3"},
       {"latin1.obj", "v 0 0 0\ng t\xeate\n", "UTF-8"},
-      {"huge.ply", std::string("ply\nformat binary_little_endian 1.0\nelement vertex 2000000000\n"
-                               "property float x\nproperty float y\nproperty float z\nend_header\n"),
+      {"huge.ply",
+       std::string("ply\nformat binary_little_endian 1.0\nelement vertex 2000000000\n"
+                   "property float x\nproperty float y\nproperty float z\nend_header\n"),
        "claims"},
       {"format.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n", "unknown PLY format"},
       {"trunc.ply",
@@ -121,11 +125,14 @@ TEST(Cli, LandmarksOnAFacelessMeshSayNoFaceAndWriteNothing) {
   const Mesh sphere = test::sphere_mesh(3.0, 3);
   std::string obj;
   for (int v = 0; v < sphere.vertex_count(); ++v)
-    obj += "v " + std::to_string(sphere.V(v, 0)) + " " + std::to_string(sphere.V(v, 1)) + " " + std::to_string(sphere.V(v, 2)) + "\n";
+    obj += "v " + std::to_string(sphere.V(v, 0)) + " " + std::to_string(sphere.V(v, 1)) + " " +
+           std::to_string(sphere.V(v, 2)) + "\n";
   for (int t = 0; t < sphere.triangle_count(); ++t)
-    obj += "f " + std::to_string(sphere.F(t, 0) + 1) + " " + std::to_string(sphere.F(t, 1) + 1) + " " + std::to_string(sphere.F(t, 2) + 1) + "\n";
+    obj += "f " + std::to_string(sphere.F(t, 0) + 1) + " " + std::to_string(sphere.F(t, 1) + 1) + " " +
+           std::to_string(sphere.F(t, 2) + 1) + "\n";
   test::write_text(dir.file("ball.obj"), obj);
-  const CommandResult r = run("landmarks " + dir.file("ball.obj") + " -o " + dir.file("l.json") + " --overlay " + dir.file("o.png"));
+  const CommandResult r =
+      run("landmarks " + dir.file("ball.obj") + " -o " + dir.file("l.json") + " --overlay " + dir.file("o.png"));
   EXPECT_EQ(r.code, 5) << r.out;
   EXPECT_NE(r.out.find("no face found in " + dir.file("ball.obj") + " after"), std::string::npos) << r.out;
   EXPECT_EQ(file_count(dir.path()), 1);
@@ -135,8 +142,9 @@ TEST(Cli, FitRejectsABrokenTargetAndWritesNothing) {
   FX_REQUIRE_SHARED(shared);
   test::TempDir dir;
   test::write_text(dir.file("broken.ply"), "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n");
-  const CommandResult r = run("fit --target " + dir.file("broken.ply") + " --out " + dir.file("out") + " --target-landmarks " +
-                              (shared / "bench/ict-dev/ict-01-scan-cm/manual_landmarks.pp").string());
+  const CommandResult r =
+      run("fit --target " + dir.file("broken.ply") + " --out " + dir.file("out") + " --target-landmarks " +
+          (shared / "bench/ict-dev/ict-01-scan-cm/manual_landmarks.pp").string());
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_NE(r.out.find("broken.ply"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(dir.file("out")));
@@ -198,7 +206,7 @@ TEST(Cli, BatchKilledMidwayResumesAndLeavesNoHalfWrittenOutput) {
   const CommandResult again = run("batch --targets " + list + " --out " + out.string());
   ASSERT_EQ(again.code, 0) << again.out;
   EXPECT_EQ(entries(out), (std::vector<std::string>{"head0", "head1", "head2", "head3", "report.html", "summary.csv",
-                                                   "summary.json", "three", "viewer.html"}));
+                                                    "summary.json", "three", "viewer.html"}));
   for (int i = 0; i < 4; ++i) {
     const fs::path t = out / ("head" + std::to_string(i));
     EXPECT_TRUE(fs::exists(t / "report.json"));
@@ -218,8 +226,8 @@ TEST(Cli, BatchShardsSplitTheListAndBrokenTargetsGiveExitCode6) {
   int broken_code = -1;
   for (const char* shard : {"1/2", "2/2"}) {
     const fs::path out = dir.path() / (std::string("out") + shard[0]);
-    const CommandResult r = run("batch --targets " + list + " --out " + out.string() +
-                                " --no-expressions --no-glb -j 2 --shard " + shard);
+    const CommandResult r =
+        run("batch --targets " + list + " --out " + out.string() + " --no-expressions --no-glb -j 2 --shard " + shard);
     for (const std::string& e : entries(out))
       if (e.rfind("head", 0) == 0) seen.push_back(e);
     EXPECT_TRUE(fs::exists(out / ("summary-shard-" + std::string(1, shard[0]) + "-of-2.json"))) << r.out;
@@ -297,9 +305,10 @@ TEST(Cli, LandmarksRefinedByTheFitLieNearTheGroundTruth) {
   auto error9 = [&](const std::string& file, double& worst) {
     std::ifstream f(file);
     const auto pts = nlohmann::json::parse(f)["landmarks"];
-    const std::pair<const char*, int> named[] = {{"right_eye_outer", 36}, {"right_eye_inner", 39}, {"left_eye_inner", 42},
-                                                 {"left_eye_outer", 45},  {"nose_tip", 30},        {"subnasale", 33},
-                                                 {"right_mouth_corner", 48}, {"left_mouth_corner", 54}, {"chin", 8}};
+    const std::pair<const char*, int> named[] = {
+        {"right_eye_outer", 36},    {"right_eye_inner", 39},   {"left_eye_inner", 42},
+        {"left_eye_outer", 45},     {"nose_tip", 30},          {"subnasale", 33},
+        {"right_mouth_corner", 48}, {"left_mouth_corner", 54}, {"chin", 8}};
     double sum = 0;
     int n = 0;
     worst = 0;
@@ -316,8 +325,8 @@ TEST(Cli, LandmarksRefinedByTheFitLieNearTheGroundTruth) {
   double worst_fit = 0, worst_detected = 0;
   const double fit_mean = error9(dir.file("fit.json"), worst_fit);
   const double detected_mean = error9(dir.file("det.json"), worst_detected);
-  EXPECT_LT(fit_mean, 1.8);   // measured 1.27 mm
-  EXPECT_LT(worst_fit, 3.5);  // measured 2.54 mm
+  EXPECT_LT(fit_mean, 1.8);            // measured 1.27 mm
+  EXPECT_LT(worst_fit, 3.5);           // measured 2.54 mm
   EXPECT_GT(detected_mean, fit_mean);  // measured 2.80 mm: the refinement is what makes the difference
 }
 

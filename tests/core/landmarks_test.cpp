@@ -47,7 +47,7 @@ TEST(CarryLandmarks, SurfacePointsFollowTheMeshAndOthersAreLeftOut) {
   const Mesh cube = test::cube_mesh();
   LandmarkSet s;
   s.points.push_back({"nose_tip", Eigen::Vector3d::Zero(), 3, Eigen::Vector3d(0.2, 0.3, 0.5), 0.7});
-  s.points.push_back({"chin", Eigen::Vector3d(9, 9, 9), -1, Eigen::Vector3d::Zero(), -1});   // no triangle
+  s.points.push_back({"chin", Eigen::Vector3d(9, 9, 9), -1, Eigen::Vector3d::Zero(), -1});       // no triangle
   s.points.push_back({"subnasale", Eigen::Vector3d::Zero(), 12, Eigen::Vector3d(1, 0, 0), -1});  // not in F
   // The same triangles, moved by a known affine map: a point keeps its barycentric place.
   Eigen::Matrix3d A;
@@ -56,7 +56,8 @@ TEST(CarryLandmarks, SurfacePointsFollowTheMeshAndOthersAreLeftOut) {
   const Eigen::MatrixX3d moved = (cube.V * A.transpose()).rowwise() + t.transpose();
   const LandmarkSet c = carry_landmarks(s, cube.F, moved);
   ASSERT_EQ(c.points.size(), 1u);
-  const Eigen::Vector3d before = 0.2 * cube.V.row(cube.F(3, 0)) + 0.3 * cube.V.row(cube.F(3, 1)) + 0.5 * cube.V.row(cube.F(3, 2));
+  const Eigen::Vector3d before =
+      0.2 * cube.V.row(cube.F(3, 0)) + 0.3 * cube.V.row(cube.F(3, 1)) + 0.5 * cube.V.row(cube.F(3, 2));
   EXPECT_LT((c.points[0].xyz - (A * before + t)).norm(), 1e-12);
   EXPECT_EQ(c.points[0].triangle, 3);
   EXPECT_EQ(c.points[0].confidence, 0.7);

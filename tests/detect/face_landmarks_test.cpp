@@ -24,9 +24,7 @@ const DlibFaceModel& model() {
   return m;
 }
 
-TEST(DlibFaceModel, MissingModelIsIoError) {
-  EXPECT_THROW(DlibFaceModel("/nonexistent/predictor.dat"), IoError);
-}
+TEST(DlibFaceModel, MissingModelIsIoError) { EXPECT_THROW(DlibFaceModel("/nonexistent/predictor.dat"), IoError); }
 
 TEST(FaceLandmarks, NoFaceOnASphereIsAClearError) {
   const Mesh s = test::sphere_mesh(5.0, 3);
@@ -61,13 +59,12 @@ TEST_P(OrientationRecovery, FrameAndNoseTip) {
   EXPECT_GE(r.landmarks.points.size(), 55u);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Rotations, OrientationRecovery,
-    ::testing::Values(std::tuple{"z_up", Eigen::Vector3d(1, 0, 0), 90.0},
-                      std::tuple{"upside_down", Eigen::Vector3d(0, 0, 1), 180.0},
-                      std::tuple{"facing_x_rolled", Eigen::Vector3d(1, 1, 0.3), 75.0},
-                      std::tuple{"yaw_35", Eigen::Vector3d(0, 1, 0), 35.0}),
-    [](const auto& param_info) { return std::string(std::get<0>(param_info.param)); });
+INSTANTIATE_TEST_SUITE_P(Rotations, OrientationRecovery,
+                         ::testing::Values(std::tuple{"z_up", Eigen::Vector3d(1, 0, 0), 90.0},
+                                           std::tuple{"upside_down", Eigen::Vector3d(0, 0, 1), 180.0},
+                                           std::tuple{"facing_x_rolled", Eigen::Vector3d(1, 1, 0.3), 75.0},
+                                           std::tuple{"yaw_35", Eigen::Vector3d(0, 1, 0), 35.0}),
+                         [](const auto& param_info) { return std::string(std::get<0>(param_info.param)); });
 
 TEST(FaceLandmarks, PointsLieOnTheSurfaceWithConfidence) {
   FX_REQUIRE_SHARED(shared);
@@ -101,8 +98,8 @@ TEST(FaceLandmarks, DenseMeshIsDetectedOnAStandInAndMappedBackOntoTheMesh) {
   const Skin* skin = ict_skin();
   ASSERT_NE(skin, nullptr);
   ASSERT_GT(skin->mesh.F.rows(), 15000);
-  const LandmarkResult r = detect_landmarks_with(LandmarkBackend::Dlib, skin->mesh.V, skin->mesh.F, &model(), "ict",
-                                                 {.max_triangles = 15000});
+  const LandmarkResult r =
+      detect_landmarks_with(LandmarkBackend::Dlib, skin->mesh.V, skin->mesh.F, &model(), "ict", {.max_triangles = 15000});
   ASSERT_GE(r.landmarks.points.size(), 40u);
   for (const Landmark& l : r.landmarks.points) {
     ASSERT_GE(l.triangle, 0) << l.name;

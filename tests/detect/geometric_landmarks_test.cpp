@@ -19,7 +19,6 @@ using test_data::angle_deg;
 using test_data::ict_skin;
 using test_data::Skin;
 
-
 // The geometric backend, without any learned landmark model: the same rotations are recovered
 // and its 9 points land near the template's own (measured on the template: 0.4–6.5 mm).
 class GeometricRecovery : public ::testing::TestWithParam<std::tuple<const char*, Eigen::Vector3d, double>> {};
@@ -44,12 +43,11 @@ TEST_P(GeometricRecovery, FrameAndNamedPoints) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Rotations, GeometricRecovery,
-    ::testing::Values(std::tuple{"z_up", Eigen::Vector3d(1, 0, 0), 90.0},
-                      std::tuple{"upside_down", Eigen::Vector3d(0, 0, 1), 180.0},
-                      std::tuple{"yaw_25", Eigen::Vector3d(0, 1, 0), 25.0}),
-    [](const auto& param_info) { return std::string(std::get<0>(param_info.param)); });
+INSTANTIATE_TEST_SUITE_P(Rotations, GeometricRecovery,
+                         ::testing::Values(std::tuple{"z_up", Eigen::Vector3d(1, 0, 0), 90.0},
+                                           std::tuple{"upside_down", Eigen::Vector3d(0, 0, 1), 180.0},
+                                           std::tuple{"yaw_25", Eigen::Vector3d(0, 1, 0), 25.0}),
+                         [](const auto& param_info) { return std::string(std::get<0>(param_info.param)); });
 
 TEST(GeometricLandmarks, NoFaceOnASphereAndMissingCascadeAreClearErrors) {
   const Mesh s = test::sphere_mesh(5.0, 3);

@@ -20,7 +20,7 @@ struct Skin {
 };
 
 inline const Skin* ict_skin() {
-  static const Skin* skin = [] () -> const Skin* {
+  static const Skin* skin = []() -> const Skin* {
     const auto shared = ::fx::test::shared_dir();
     if (shared.empty()) return nullptr;  // the tests say why (FX_REQUIRE_SHARED)
     const Mesh t = read_mesh((shared / "data/ict-facekit/template/neutral.obj").string());

@@ -30,7 +30,9 @@ TEST(FitTemplate, LandsOnADifferentTopologyTargetWithoutFolds) {
   const Mesh tmpl = test::sphere_mesh(1.0, 3);
   Mesh target = test::sphere_mesh(1.0, 4);
   // A smooth bulge (an identity change) then a similarity (pose and unit).
-  auto bulge = [](const Eigen::Vector3d& p) { return Eigen::Vector3d(p * (1.0 + 0.15 * std::exp(-4 * (p - Eigen::Vector3d(0, 0, 1)).squaredNorm()))); };
+  auto bulge = [](const Eigen::Vector3d& p) {
+    return Eigen::Vector3d(p * (1.0 + 0.15 * std::exp(-4 * (p - Eigen::Vector3d(0, 0, 1)).squaredNorm())));
+  };
   const Similarity S = known();
   for (int v = 0; v < target.vertex_count(); ++v) target.V.row(v) = S.apply(bulge(target.V.row(v).transpose())).transpose();
   LandmarkSet tl, gl;

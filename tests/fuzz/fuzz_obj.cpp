@@ -9,8 +9,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
-    const fx::Mesh m = fx::parse_obj(std::string_view(reinterpret_cast<const char*>(data), size),
-                                     "fuzz.obj", {.max_elements = 1 << 20});
+    const fx::Mesh m =
+        fx::parse_obj(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.obj", {.max_elements = 1 << 20});
     fx::validate(m, "fuzz.obj");
     const std::string text = fx::format_obj(m);
     const fx::Mesh again = fx::parse_obj(text, "roundtrip.obj");

@@ -8,8 +8,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
-    const fx::Mesh m = fx::parse_ply(std::string_view(reinterpret_cast<const char*>(data), size),
-                                     "fuzz.ply", {.max_elements = 1 << 20});
+    const fx::Mesh m =
+        fx::parse_ply(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.ply", {.max_elements = 1 << 20});
     fx::validate(m, "fuzz.ply");
     const fx::Mesh again = fx::parse_ply(fx::format_ply(m), "roundtrip.ply");
     if (again.V.rows() != m.V.rows() || again.F != m.F) __builtin_trap();

@@ -1,12 +1,12 @@
 // Batch, transfer and outputs on real data: ICT template onto ict-dev's coarse case, with broken
 // targets mixed in.
+#include "pipeline/batch.h"
+#include "bench_cases.h"
 #include "core/errors.h"
 #include "core/io/file_bytes.h"
 #include "core/io/gltf_io.h"
 #include "core/io/mesh_io.h"
 #include "detect/dlib_face_model.h"
-#include "pipeline/batch.h"
-#include "bench_cases.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
@@ -14,9 +14,9 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <cmath>
 #include <set>
 
 namespace fx::pipeline {
@@ -44,11 +44,11 @@ TEST_F(BatchRealData, GoodTargetsAreDoneBrokenOnesFailAndTheBatchGoesOn) {
   const std::string gt = test::write_ground_truth_landmarks(case_dir, dir.file("gt.json"));
   test::write_text(dir.file("garbage.obj"), "v 0 0 0\nf 1 2 3\n");
   test::write_text(dir.file("few.json"), R"({"landmarks": {"nose_tip": [0, 0, 0]}})");
-  test::write_text(dir.file("list.csv"),
-                   "mesh,landmarks,name\n" + (case_dir / "target.obj").string() + "," + gt + ",coarse\n" +
-                       "garbage.obj,gt.json\n"
-                       "missing.ply,gt.json\n" +
-                       (case_dir / "target.obj").string() + ",few.json,too-few-landmarks\n");
+  test::write_text(dir.file("list.csv"), "mesh,landmarks,name\n" + (case_dir / "target.obj").string() + "," + gt +
+                                             ",coarse\n" +
+                                             "garbage.obj,gt.json\n"
+                                             "missing.ply,gt.json\n" +
+                                             (case_dir / "target.obj").string() + ",few.json,too-few-landmarks\n");
   const std::vector<BatchTarget> targets = list_targets(dir.file("list.csv"));
   ASSERT_EQ(targets.size(), 4u);
   EXPECT_EQ(targets[1].name, "garbage");
@@ -90,8 +90,8 @@ TEST_F(BatchRealData, GoodTargetsAreDoneBrokenOnesFailAndTheBatchGoesOn) {
   const auto report = nlohmann::json::parse(read_file_bytes((coarse / "report.json").string()));
   const double scale = report["similarity"]["scale"].get<double>();
   EXPECT_EQ(report["expressions"].get<int>(), 53);
-  const std::size_t jaw = std::find(tmpl_->expression_names.begin(), tmpl_->expression_names.end(), "jawOpen") -
-                          tmpl_->expression_names.begin();
+  const std::size_t jaw =
+      std::find(tmpl_->expression_names.begin(), tmpl_->expression_names.end(), "jawOpen") - tmpl_->expression_names.begin();
   ASSERT_LT(jaw, tmpl_->expression_names.size());
   const Mesh open = read_mesh((coarse / "expressions" / "jawOpen.obj").string());
   const Eigen::VectorXd fitted_motion = (open.V - neutral.V).rowwise().norm();
@@ -163,7 +163,8 @@ TEST_F(BatchRealData, ShardsMergedAreOneBatch) {
   const BatchResult read = read_batch_summary(out + "/summary.json");
   EXPECT_EQ(read.outcomes.size(), whole.outcomes.size());
   EXPECT_EQ(read.shard.count, 1);
-  EXPECT_EQ(read_file_bytes(out + "/summary.csv").substr(0, 40), read_file_bytes(dir.file("whole") + "/summary.csv").substr(0, 40));
+  EXPECT_EQ(read_file_bytes(out + "/summary.csv").substr(0, 40),
+            read_file_bytes(dir.file("whole") + "/summary.csv").substr(0, 40));
   // A summary of another split in the same folder is refused.
   test::write_text(out + "/summary-shard-1-of-2.json", read_file_bytes(out + "/summary-shard-1-of-3.json"));
   EXPECT_THROW(merge_shards(out), InvalidInputError);

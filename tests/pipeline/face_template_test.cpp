@@ -1,8 +1,8 @@
 // The template: loading, its checks, and its automatically detected landmarks' cache.
+#include "pipeline/face_template.h"
 #include "core/errors.h"
 #include "core/io/mesh_io.h"
 #include "detect/dlib_face_model.h"
-#include "pipeline/face_template.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
@@ -47,7 +47,8 @@ TEST(TemplateCache, DetectedTemplateLandmarksAreKeptAndReadBackExactly) {
   const detect::DlibFaceModel model;
   FaceTemplate a = load_template((shared / "data/ict-facekit/template").string(), {.load_expressions = false});
   FaceTemplate b = a;
-  EXPECT_FALSE(detect_template_landmarks(a, detect::LandmarkBackend::Dlib, &model, cache.path().string()));  // detected, then kept
+  EXPECT_FALSE(
+      detect_template_landmarks(a, detect::LandmarkBackend::Dlib, &model, cache.path().string()));  // detected, then kept
   ASSERT_GE(a.auto_landmarks.points.size(), 60u);
   EXPECT_TRUE(detect_template_landmarks(b, detect::LandmarkBackend::Dlib, &model, cache.path().string()));  // read back
   ASSERT_EQ(b.auto_landmarks.points.size(), a.auto_landmarks.points.size());

@@ -54,8 +54,8 @@ TEST(TargetRealData, ManualLandmarksFitLiesOnTheTargetInTemplateTopology) {
   // Fit error over the narrow face (vertices 0-6705) against the ground truth, in mm (cm x 10).
   double sum = 0;
   for (int v = 0; v < 6706; ++v) sum += (fitted.V.row(v) - gt.V.row(v)).norm() * 10;
-  EXPECT_LT(sum / 6706, 1.2);  // measured 0.85
-  EXPECT_LT(r.fit.mean_distance * 10, 0.05);  // skin on the target surface
+  EXPECT_LT(sum / 6706, 1.2);                      // measured 0.85
+  EXPECT_LT(r.fit.mean_distance * 10, 0.05);       // skin on the target surface
   EXPECT_NEAR(r.fit.similarity.scale, 1.0, 0.05);  // a new person: head size differs by a few %
   // Every template landmark lands on this whole target.
   EXPECT_EQ(r.fitted_landmarks.points.size(), 68u);
@@ -78,7 +78,8 @@ TEST(TargetRealData, FittedLandmarksBeyondACropAreLeftOut) {
   const Eigen::Vector3d mouth = gt.V.row(ids[48].get<int>()).transpose();
   test::TempDir dir;
   nlohmann::json lm;
-  for (const char* name : {"right_eye_outer", "right_eye_inner", "left_eye_inner", "left_eye_outer", "nose_tip", "subnasale"}) {
+  for (const char* name :
+       {"right_eye_outer", "right_eye_inner", "left_eye_inner", "left_eye_outer", "nose_tip", "subnasale"}) {
     const int v = ids[*ibug_index(name)].get<int>();
     lm["landmarks"][name] = {gt.V(v, 0), gt.V(v, 1), gt.V(v, 2)};
   }
@@ -99,9 +100,11 @@ TEST(TargetRealData, FittedLandmarksBeyondACropAreLeftOut) {
   const TargetResult r = compute_target(tmpl, {"cropped", dir.file("cropped.obj"), dir.file("upper.json")}, nullptr, params);
   EXPECT_EQ(r.fitted_landmarks.find("chin"), nullptr);
   EXPECT_EQ(r.fitted_landmarks.find("ibug68_07"), nullptr);
-  for (const char* name : {"right_eye_outer", "left_eye_outer", "nose_tip", "subnasale"}) EXPECT_NE(r.fitted_landmarks.find(name), nullptr) << name;
+  for (const char* name : {"right_eye_outer", "left_eye_outer", "nose_tip", "subnasale"})
+    EXPECT_NE(r.fitted_landmarks.find(name), nullptr) << name;
   // What is reported lies on what is left of the target (above the cut, up to the 0.05 IOD gate).
-  for (const Landmark& l : r.fitted_landmarks.points) EXPECT_GT((l.xyz - mouth).dot(up), -1.0 - 0.05 * r.interocular) << l.name;
+  for (const Landmark& l : r.fitted_landmarks.points)
+    EXPECT_GT((l.xyz - mouth).dot(up), -1.0 - 0.05 * r.interocular) << l.name;
   EXPECT_LT(r.fitted_landmarks.points.size(), 68u);
 }
 
@@ -116,8 +119,9 @@ TEST(SelfFit, TheTemplateInAnotherUnitPoseAndLayoutIsRecovered) {
   detect_template_landmarks(tmpl, detect::LandmarkBackend::Dlib, &model, cache.path().string());
   Similarity S;
   S.scale = 10;  // cm → mm
-  S.R = (Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(25 * M_PI / 180, Eigen::Vector3d::UnitY()))
-            .toRotationMatrix();  // Z-up, yawed
+  S.R =
+      (Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(25 * M_PI / 180, Eigen::Vector3d::UnitY()))
+          .toRotationMatrix();  // Z-up, yawed
   S.t = Eigen::Vector3d(250, -40, 1200);
   Mesh target = tmpl.neutral;
   target.V = S.apply(tmpl.neutral.V);
@@ -143,7 +147,8 @@ TEST(SelfFit, TheTemplateInAnotherUnitPoseAndLayoutIsRecovered) {
   EXPECT_EQ(r.fit.folded_after, 0);
   // Expressions ride along in the target's unit and pose.
   const Mesh jaw = read_mesh(dir.file("out/expressions/jawOpen.obj"));
-  const std::size_t k = std::find(tmpl.expression_names.begin(), tmpl.expression_names.end(), "jawOpen") - tmpl.expression_names.begin();
+  const std::size_t k =
+      std::find(tmpl.expression_names.begin(), tmpl.expression_names.end(), "jawOpen") - tmpl.expression_names.begin();
   const Eigen::MatrixX3d expected = S.apply(tmpl.expressions[k].V);
   double jaw_sum = 0;
   for (int v = 0; v < 6706; ++v) jaw_sum += (jaw.V.row(v) - expected.row(v)).norm();

@@ -20,9 +20,9 @@ namespace fs = std::filesystem;
 
 render::Render sphere_render(const Mesh& sphere, int size, bool colour = true) {
   const render::OffscreenRenderer renderer(sphere.V, sphere.F);
-  return renderer.render(render::frame_points(sphere.V, -Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(),
-                                              {.width = size, .height = size}),
-                         {.shaded = colour});
+  return renderer.render(
+      render::frame_points(sphere.V, -Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(), {.width = size, .height = size}),
+      {.shaded = colour});
 }
 
 TEST(Overlay, PointsAreDrawnInTheirColourWhereTheyProject) {
@@ -96,8 +96,8 @@ TEST(PreviewSheet, LayoutFollowsTheParametersAndMissingInputsAreRefused) {
   const PreviewParams p{.panel = 100, .thumb = 40, .columns = 4};
   write_preview_png(in, dir.file("p.png"), p);
   const cv::Mat img = cv::imread(dir.file("p.png"), cv::IMREAD_COLOR);
-  EXPECT_EQ(img.cols, 300);                          // three panels
-  EXPECT_EQ(img.rows, 28 + 100 + 3 * (40 + 16));     // title, panels, three rows of four thumbnails
+  EXPECT_EQ(img.cols, 300);                       // three panels
+  EXPECT_EQ(img.rows, 28 + 100 + 3 * (40 + 16));  // title, panels, three rows of four thumbnails
   // The heat map of a zero distance is the colour map's low end (blue-ish), not grey (above the
   // colour scale and its labels in the panel's lower half).
   const cv::Vec3b heat = img.at<cv::Vec3b>(28 + 30, 250);

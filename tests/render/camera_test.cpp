@@ -10,8 +10,8 @@ namespace {
 
 TEST(Camera, ProjectInvertsPixelRay) {
   for (bool ortho : {false, true}) {
-    Camera c = frame_sphere(Eigen::Vector3d(1, 2, 3), 2.0, Eigen::Vector3d(0.3, -0.2, -1),
-                            Eigen::Vector3d::UnitY(), {.orthographic = ortho, .width = 320, .height = 200});
+    Camera c = frame_sphere(Eigen::Vector3d(1, 2, 3), 2.0, Eigen::Vector3d(0.3, -0.2, -1), Eigen::Vector3d::UnitY(),
+                            {.orthographic = ortho, .width = 320, .height = 200});
     for (double x : {0.5, 100.25, 319.5})
       for (double y : {0.5, 77.75, 199.5}) {
         Eigen::Vector3d o, d;

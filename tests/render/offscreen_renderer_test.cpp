@@ -45,8 +45,8 @@ TEST(Render, CubeFrontFaceDepthAndIdsAreExact) {
 TEST(Render, SphereDepthMatchesAnalyticAndBackProjectionLiesOnTheMesh) {
   const double radius = 3.0;
   const Mesh s = test::sphere_mesh(radius, 4, Eigen::Vector3d(10, -4, 2));
-  const Camera c = frame_sphere(Eigen::Vector3d(10, -4, 2), radius, Eigen::Vector3d(0, 0, -1),
-                                Eigen::Vector3d::UnitY(), {.width = 128, .height = 128});
+  const Camera c = frame_sphere(Eigen::Vector3d(10, -4, 2), radius, Eigen::Vector3d(0, 0, -1), Eigen::Vector3d::UnitY(),
+                                {.width = 128, .height = 128});
   const OffscreenRenderer renderer(s.V, s.F);
   const Render r = renderer.render(c);
   const double distance = (c.eye - c.target).norm();
@@ -82,12 +82,12 @@ TEST(Render, SphereDepthMatchesAnalyticAndBackProjectionLiesOnTheMesh) {
 
 TEST(Render, ShadedImageShowsTheObjectOnTheBackground) {
   const Mesh s = test::sphere_mesh(1.0, 3);
-  const Camera c = frame_sphere(Eigen::Vector3d::Zero(), 1.0, Eigen::Vector3d(0, 0, -1),
-                                Eigen::Vector3d::UnitY(), {.width = 64, .height = 64});
+  const Camera c = frame_sphere(Eigen::Vector3d::Zero(), 1.0, Eigen::Vector3d(0, 0, -1), Eigen::Vector3d::UnitY(),
+                                {.width = 64, .height = 64});
   const Render r = OffscreenRenderer(s.V, s.F).render(c);
   ASSERT_EQ(r.rgb.size(), 64u * 64 * 3);
   const auto px = [&](int x, int y, int ch) { return r.rgb[(y * 64 + x) * 3 + ch]; };
-  EXPECT_EQ(px(0, 0, 0), px(0, 0, 2));  // grey background
+  EXPECT_EQ(px(0, 0, 0), px(0, 0, 2));         // grey background
   EXPECT_GT(px(32, 32, 0), px(0, 0, 0) + 80);  // lit skin, reddish
   EXPECT_GT(px(32, 32, 0), px(32, 32, 2));
   // Key light from upper left: the upper-left of the sphere is brighter than the lower right.
@@ -98,15 +98,15 @@ TEST(Render, ContextIsPerThreadAndReusableAcrossSizes) {
   const Mesh s = test::sphere_mesh(1.0, 2);
   const OffscreenRenderer renderer(s.V, s.F);
   for (int size : {32, 96, 48}) {
-    const Camera c = frame_sphere(Eigen::Vector3d::Zero(), 1.0, Eigen::Vector3d(0, 0, -1),
-                                  Eigen::Vector3d::UnitY(), {.width = size, .height = size});
+    const Camera c = frame_sphere(Eigen::Vector3d::Zero(), 1.0, Eigen::Vector3d(0, 0, -1), Eigen::Vector3d::UnitY(),
+                                  {.width = size, .height = size});
     EXPECT_GE(renderer.render(c).triangle_at(size / 2, size / 2), 0);
   }
   int other_thread_hit = -2;
   std::thread t([&] {
     const OffscreenRenderer own(s.V, s.F);
-    const Camera c = frame_sphere(Eigen::Vector3d::Zero(), 1.0, Eigen::Vector3d(1, 0, 0),
-                                  Eigen::Vector3d::UnitY(), {.width = 32, .height = 32});
+    const Camera c = frame_sphere(Eigen::Vector3d::Zero(), 1.0, Eigen::Vector3d(1, 0, 0), Eigen::Vector3d::UnitY(),
+                                  {.width = 32, .height = 32});
     other_thread_hit = own.render(c).triangle_at(16, 16);
   });
   t.join();

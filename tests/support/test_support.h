@@ -17,10 +17,10 @@ bool in_ci();
 
 //! In a test body (or a fixture's SetUp): declares `var` as the ../shared folder, or ends the test
 //! when the data is missing: skipped locally (GTEST_SKIP), failed under CI.
-#define FX_REQUIRE_SHARED(var)                                                                    \
-  [[maybe_unused]] const std::filesystem::path var = ::fx::test::shared_dir();                                   \
-  if (var.empty()) {                                                                              \
-    if (::fx::test::in_ci()) FAIL() << "CI is set but the shared data folder is missing";         \
+#define FX_REQUIRE_SHARED(var)                                                                   \
+  [[maybe_unused]] const std::filesystem::path var = ::fx::test::shared_dir();                   \
+  if (var.empty()) {                                                                             \
+    if (::fx::test::in_ci()) FAIL() << "CI is set but the shared data folder is missing";        \
     GTEST_SKIP() << "shared data missing (set FACEXFER_SHARED or FACEXFER_SHARED_DIR): skipped"; \
   }
 
@@ -43,8 +43,7 @@ void write_text(const std::string& path, const std::string& text);
 //! Axis-aligned unit cube [0,1]^3 as 12 outward triangles, 8 vertices.
 Mesh cube_mesh();
 //! Icosphere of `radius` around `center` with `subdivisions` 1:4 splits (outward triangles).
-Mesh sphere_mesh(double radius = 1.0, int subdivisions = 3,
-                 const Eigen::Vector3d& center = Eigen::Vector3d::Zero());
+Mesh sphere_mesh(double radius = 1.0, int subdivisions = 3, const Eigen::Vector3d& center = Eigen::Vector3d::Zero());
 //! n×n quads on the unit square in z=0 (as quads in `polygons`), (n+1)^2 vertices.
 Mesh grid_mesh(int n);
 //! Concatenates meshes as separate components (triangles only).

@@ -64,8 +64,8 @@ CleanResult clean_mesh(const Mesh& input, const CleanParams& params, const std::
     if (old_to_new[v] >= 0) r.vertex_origin[old_to_new[v]] = origin[v];
   // Pieces count vertices of the welded mesh; that is what the report describes.
   if (m.triangle_count() == 0)
-    throw InvalidInputError(what + ": no usable triangles left after cleaning (" +
-                            std::to_string(rep.input_triangles) + " in the input)");
+    throw InvalidInputError(what + ": no usable triangles left after cleaning (" + std::to_string(rep.input_triangles) +
+                            " in the input)");
   rep.output_vertices = m.vertex_count();
   rep.output_triangles = m.triangle_count();
   r.triangle_origin = std::move(triangle_origin);

@@ -11,8 +11,8 @@
 namespace fx {
 
 struct CleanParams {
-  bool weld = true;            //!< merge coincident vertices first (polygon soup → mesh)
-  bool remove_pieces = true;   //!< drop components that are not outer skin
+  bool weld = true;           //!< merge coincident vertices first (polygon soup → mesh)
+  bool remove_pieces = true;  //!< drop components that are not outer skin
   //! How components are told apart. ManifoldEdge separates pieces that only touch the skin
   //! (after welding, lashes and eye shells share rim vertices with the eyelids).
   Connectivity connectivity = Connectivity::ManifoldEdge;
@@ -28,18 +28,18 @@ struct CleanReport {
   //! Counts of the mesh given (triangles: its fan triangulation).
   int input_vertices = 0;
   int input_triangles = 0;
-  int welded_vertices = 0;         //!< vertices merged into a coincident one
-  double weld_tolerance = 0;       //!< absolute, in mesh units
-  DegenerateResult degenerate;     //!< counts of dropped triangles (keep vector cleared)
-  int components = 0;              //!< after welding and degenerate removal
-  std::vector<Piece> pieces;       //!< every component with its fate, largest first
+  int welded_vertices = 0;      //!< vertices merged into a coincident one
+  double weld_tolerance = 0;    //!< absolute, in mesh units
+  DegenerateResult degenerate;  //!< counts of dropped triangles (keep vector cleared)
+  int components = 0;           //!< after welding and degenerate removal
+  std::vector<Piece> pieces;    //!< every component with its fate, largest first
   //! Removed pieces (fate not Skin): how many, their triangles, their vertices (of the welded
   //! mesh) and their area (squared mesh units).
   int removed_piece_count = 0;
   int removed_piece_triangles = 0;
   int removed_piece_vertices = 0;
   double removed_piece_area = 0;
-  int unreferenced_vertices = 0;   //!< vertices no kept triangle uses, dropped at the end
+  int unreferenced_vertices = 0;  //!< vertices no kept triangle uses, dropped at the end
   //! Counts of CleanResult::mesh.
   int output_vertices = 0;
   int output_triangles = 0;
@@ -58,7 +58,6 @@ struct CleanResult {
 //! back to `input` and the report; vertex and triangle order are otherwise kept. Precondition:
 //! `input.F` indexes rows of `input.V`. `what` names the mesh in errors. Throws InvalidInputError
 //! naming `what` when no triangle survives.
-CleanResult clean_mesh(const Mesh& input, const CleanParams& params = {},
-                       const std::string& what = "mesh");
+CleanResult clean_mesh(const Mesh& input, const CleanParams& params = {}, const std::string& what = "mesh");
 
 }  // namespace fx

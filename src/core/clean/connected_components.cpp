@@ -20,8 +20,7 @@ struct UnionFind {
 };
 }  // namespace
 
-Components connected_components(const Eigen::MatrixX3i& F, int vertex_count,
-                                 Connectivity connectivity) {
+Components connected_components(const Eigen::MatrixX3i& F, int vertex_count, Connectivity connectivity) {
   const int nf = static_cast<int>(F.rows());
   Components c;
   c.face_component.resize(nf);

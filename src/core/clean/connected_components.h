@@ -16,16 +16,16 @@ enum class Connectivity {
 };
 
 struct Components {
-  std::vector<int> face_component;    //!< #F component id
+  std::vector<int> face_component;  //!< #F component id
   //! #V component id of the vertex's first triangle; -1 for vertices no triangle uses. (With
   //! ManifoldEdge a vertex may lie in several components.)
   std::vector<int> vertex_component;
-  int count = 0;                      //!< ids are 0..count-1, numbered by their first triangle
+  int count = 0;  //!< ids are 0..count-1, numbered by their first triangle
 };
 
 //! Labels the triangles of F (and, through them, the vertices) by connected component under
 //! `connectivity`. Precondition: every index of F lies in [0, vertex_count). Throws nothing.
 Components connected_components(const Eigen::MatrixX3i& F, int vertex_count,
-                                 Connectivity connectivity = Connectivity::SharedVertex);
+                                Connectivity connectivity = Connectivity::SharedVertex);
 
 }  // namespace fx

@@ -11,9 +11,7 @@
 
 namespace fx {
 
-
-DegenerateResult degenerate_triangles(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
-                                      const DegenerateParams& params) {
+DegenerateResult degenerate_triangles(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const DegenerateParams& params) {
   DegenerateResult r;
   r.keep.assign(F.rows(), true);
   const double diag = bounding_box(V).diagonal();

@@ -14,11 +14,11 @@ struct DegenerateParams {
 };
 
 struct DegenerateResult {
-  std::vector<bool> keep;  //!< #F, false for dropped triangles
-  int repeated_vertex = 0; //!< a vertex used twice (e.g. after welding)
-  int zero_area = 0;       //!< three distinct but collinear/coincident vertices
-  int non_finite = 0;      //!< a corner with NaN/Inf coordinates
-  int duplicate = 0;       //!< same three vertices as an earlier triangle (either orientation)
+  std::vector<bool> keep;   //!< #F, false for dropped triangles
+  int repeated_vertex = 0;  //!< a vertex used twice (e.g. after welding)
+  int zero_area = 0;        //!< three distinct but collinear/coincident vertices
+  int non_finite = 0;       //!< a corner with NaN/Inf coordinates
+  int duplicate = 0;        //!< same three vertices as an earlier triangle (either orientation)
   int dropped() const { return repeated_vertex + zero_area + non_finite + duplicate; }
 };
 

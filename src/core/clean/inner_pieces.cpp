@@ -6,8 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <memory>
+#include <numbers>
 #include <numeric>
 
 namespace fx {
@@ -34,8 +34,8 @@ std::vector<Eigen::Vector3d> fibonacci_sphere(int n) {
 }
 }  // namespace
 
-PieceResult classify_pieces(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
-                            const Components& components, const PieceParams& params) {
+PieceResult classify_pieces(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const Components& components,
+                            const PieceParams& params) {
   const int n = components.count;
   const Eigen::VectorXd area = face_areas(V, F);
   std::vector<Piece> by_id(n);
@@ -61,8 +61,7 @@ PieceResult classify_pieces(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F
   if (n == 0) return r;
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return by_id[a].area > by_id[b].area; });
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return by_id[a].area > by_id[b].area; });
   const int skin = order[0];
   const double skin_area = by_id[skin].area;
 

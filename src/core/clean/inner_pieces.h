@@ -39,9 +39,9 @@ struct Piece {
   int triangles = 0;
   //! Squared mesh units.
   double area = 0;
-  double area_fraction = 0;  //!< of the largest component
+  double area_fraction = 0;                            //!< of the largest component
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  //!< area-weighted
-  double openness = -1;      //!< fraction of escaping rays; -1 when not evaluated
+  double openness = -1;                                //!< fraction of escaping rays; -1 when not evaluated
   PieceFate fate = PieceFate::Skin;
 };
 
@@ -54,7 +54,7 @@ struct PieceResult {
 //! largest component (by area) is skin; others by the size and then the openness test of
 //! PieceParams (rays cast against the largest component only). Precondition: F indexes rows of
 //! V and `components` was computed from this F. Throws nothing.
-PieceResult classify_pieces(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
-                            const Components& components, const PieceParams& params = {});
+PieceResult classify_pieces(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const Components& components,
+                            const PieceParams& params = {});
 
 }  // namespace fx

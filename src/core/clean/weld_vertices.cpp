@@ -49,8 +49,7 @@ WeldResult weld_vertices(const Eigen::MatrixX3d& V, const WeldParams& params) {
     const Eigen::Vector3d p = V.row(i).transpose();
     if (!p.allFinite()) continue;
     const Eigen::Vector3d q = (p - box.min) / cell;
-    const CellKey k{static_cast<std::int64_t>(std::floor(q.x())),
-                    static_cast<std::int64_t>(std::floor(q.y())),
+    const CellKey k{static_cast<std::int64_t>(std::floor(q.x())), static_cast<std::int64_t>(std::floor(q.y())),
                     static_cast<std::int64_t>(std::floor(q.z()))};
     const Eigen::Vector3d frac(q.x() - k.x, q.y() - k.y, q.z() - k.z);
     int lo[3], hi[3];

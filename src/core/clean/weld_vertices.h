@@ -14,11 +14,11 @@ struct WeldParams {
 };
 
 struct WeldResult {
-  Eigen::MatrixX3d V;            //!< welded positions (each the position of its lowest old id)
-  std::vector<int> old_to_new;   //!< #V_in map into the welded vertices
-  std::vector<int> new_to_old;   //!< representative (lowest) old id of each welded vertex
-  int merged = 0;                //!< input vertices that were merged into another one
-  double tolerance = 0;          //!< absolute tolerance used, in mesh units
+  Eigen::MatrixX3d V;           //!< welded positions (each the position of its lowest old id)
+  std::vector<int> old_to_new;  //!< #V_in map into the welded vertices
+  std::vector<int> new_to_old;  //!< representative (lowest) old id of each welded vertex
+  int merged = 0;               //!< input vertices that were merged into another one
+  double tolerance = 0;         //!< absolute tolerance used, in mesh units
 };
 
 //! Merges every pair of vertices within the tolerance (distance ≤ relative_tolerance × the

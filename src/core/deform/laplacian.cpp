@@ -33,8 +33,10 @@ Eigen::MatrixX3d laplacian_edit(const Eigen::MatrixX3i& F, const Eigen::MatrixX3
     rhs.row(i) += static_cast<double>(nb.size()) * rest.row(v);
     for (int w : nb) rhs.row(i) -= rest.row(w);
     for (int w : nb) {
-      if (known[w]) rhs.row(i) += values.row(w);
-      else T.emplace_back(i, index[w], -1.0);
+      if (known[w])
+        rhs.row(i) += values.row(w);
+      else
+        T.emplace_back(i, index[w], -1.0);
     }
   }
   Eigen::SparseMatrix<double> A(u, u);

@@ -28,8 +28,8 @@ std::vector<char> border_triangles(const Eigen::MatrixX3i& F) {
 
 ProjectionResult project_to_surface(const Eigen::MatrixX3d& V, const Eigen::MatrixX3d& normals,
                                     const std::vector<char>& movable, const SurfaceIndex& target,
-                                    const Eigen::MatrixX3d& target_face_normals,
-                                    const std::vector<char>& border, const ProjectionParams& params) {
+                                    const Eigen::MatrixX3d& target_face_normals, const std::vector<char>& border,
+                                    const ProjectionParams& params) {
   ProjectionResult r;
   r.V = V;
   r.snapped.assign(V.rows(), 0);

@@ -30,10 +30,10 @@ struct ProjectionParams {
 };
 
 struct ProjectionResult {
-  Eigen::MatrixX3d V;           //!< snapped positions (unsnapped vertices unchanged)
+  Eigen::MatrixX3d V;  //!< snapped positions (unsnapped vertices unchanged)
   //! 1 when the vertex was moved onto the target.
-  std::vector<char> snapped;    //!< per vertex
-  std::vector<int> triangle;    //!< target triangle per snapped vertex (-1 otherwise)
+  std::vector<char> snapped;  //!< per vertex
+  std::vector<int> triangle;  //!< target triangle per snapped vertex (-1 otherwise)
   int snapped_count = 0;
   //! Movable vertices not snapped: farther than max_distance (or an empty target), no
   //! compatible normal within reach, beside the target's border.
@@ -49,8 +49,7 @@ struct ProjectionResult {
 ProjectionResult project_to_surface(const Eigen::MatrixX3d& V, const Eigen::MatrixX3d& normals,
                                     const std::vector<char>& movable, const SurfaceIndex& target,
                                     const Eigen::MatrixX3d& target_face_normals,
-                                    const std::vector<char>& target_border_triangle,
-                                    const ProjectionParams& params = {});
+                                    const std::vector<char>& target_border_triangle, const ProjectionParams& params = {});
 
 //! Per triangle of F: 1 when at least one of its edges is used by no other triangle.
 std::vector<char> border_triangles(const Eigen::MatrixX3i& F);

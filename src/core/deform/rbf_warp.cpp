@@ -30,7 +30,8 @@ void add_kernel_sums(const Eigen::MatrixX3d& X, const Eigen::MatrixX3d& centers,
   constexpr Eigen::Index kBlock = 512;
   for (Eigen::Index start = 0; start < X.rows(); start += kBlock) {
     const Eigen::Index len = std::min(kBlock, X.rows() - start);
-    const Eigen::ArrayXd x = X.col(0).segment(start, len), y = X.col(1).segment(start, len), z = X.col(2).segment(start, len);
+    const Eigen::ArrayXd x = X.col(0).segment(start, len), y = X.col(1).segment(start, len),
+                         z = X.col(2).segment(start, len);
     Eigen::ArrayXd dx = Eigen::ArrayXd::Zero(len), dy = Eigen::ArrayXd::Zero(len), dz = Eigen::ArrayXd::Zero(len), k(len);
     for (Eigen::Index c = 0; c < centers.rows(); ++c) {
       k = phi(((x - centers(c, 0)).square() + (y - centers(c, 1)).square() + (z - centers(c, 2)).square()));
@@ -51,14 +52,17 @@ Eigen::MatrixX3d RbfWarp::displacement(const Eigen::MatrixX3d& X) const {
   // φ of the squared distance, per kernel.
   switch (params.kernel) {
     case RbfKernel::Linear:
-      add_kernel_sums(X, centers, weights, [](const auto& r2) { return r2.sqrt(); }, D);
+      add_kernel_sums(
+          X, centers, weights, [](const auto& r2) { return r2.sqrt(); }, D);
       break;
     case RbfKernel::Cubic:
-      add_kernel_sums(X, centers, weights, [](const auto& r2) { return r2 * r2.sqrt(); }, D);
+      add_kernel_sums(
+          X, centers, weights, [](const auto& r2) { return r2 * r2.sqrt(); }, D);
       break;
     case RbfKernel::Gaussian: {
       const double inv = 1.0 / (params.gaussian_width * params.gaussian_width);
-      add_kernel_sums(X, centers, weights, [inv](const auto& r2) { return (-inv * r2).exp(); }, D);
+      add_kernel_sums(
+          X, centers, weights, [inv](const auto& r2) { return (-inv * r2).exp(); }, D);
       break;
     }
   }

@@ -15,8 +15,8 @@ namespace {
 // Collapsed: the area (|cross|) below this fraction of the longest squared edge.
 constexpr double kCollapsedArea = 1e-12;
 
-bool folded_at(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, Eigen::Index t, const Eigen::MatrixX3d& reference_normals,
-               double min_dot) {
+bool folded_at(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, Eigen::Index t,
+               const Eigen::MatrixX3d& reference_normals, double min_dot) {
   const Eigen::Vector3d a = V.row(F(t, 0)), b = V.row(F(t, 1)), c = V.row(F(t, 2));
   const Eigen::Vector3d n = (b - a).cross(c - a);
   const double scale = std::max({(b - a).squaredNorm(), (c - a).squaredNorm(), (c - b).squaredNorm()});
@@ -29,12 +29,26 @@ bool folded_at(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, Eigen::Inde
 // touched (other vertices do not move, so their triangles keep their state).
 class LocalRelaxation {
 public:
-  LocalRelaxation(RelaxResult& r, const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& rest, const Eigen::MatrixX3d& reference_normals,
-                  const std::vector<char>& checked, const std::vector<char>& movable, const std::vector<char>& snapped,
-                  const SurfaceIndex* target, const RelaxParams& params)
-      : r_(r), F_(F), rest_(rest), reference_(reference_normals), checked_(checked), movable_(movable), target_(target),
-        params_(params), n_(static_cast<int>(r.V.rows())), vv_(vertex_vertex_adjacency(F, n_)), vf_(vertex_face_adjacency(F, n_)),
-        held_(snapped), active_(n_, 0), face_seen_(F.rows(), 0), is_fold_(F.rows(), 0), on_triangle_(n_, -1) {}
+  LocalRelaxation(RelaxResult& r, const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& rest,
+                  const Eigen::MatrixX3d& reference_normals, const std::vector<char>& checked,
+                  const std::vector<char>& movable, const std::vector<char>& snapped, const SurfaceIndex* target,
+                  const RelaxParams& params)
+      : r_(r),
+        F_(F),
+        rest_(rest),
+        reference_(reference_normals),
+        checked_(checked),
+        movable_(movable),
+        target_(target),
+        params_(params),
+        n_(static_cast<int>(r.V.rows())),
+        vv_(vertex_vertex_adjacency(F, n_)),
+        vf_(vertex_face_adjacency(F, n_)),
+        held_(snapped),
+        active_(n_, 0),
+        face_seen_(F.rows(), 0),
+        is_fold_(F.rows(), 0),
+        on_triangle_(n_, -1) {}
 
   const Adjacency& neighbours() const { return vv_; }
 
@@ -134,7 +148,8 @@ private:
     for (int v : region_)
       for (int t : vf_[v])
         if (!face_seen_[t]) face_seen_[t] = 1, touched.push_back(t);
-    for (int t : touched) is_fold_[t] = checked_[t] && folded_at(r_.V, F_, t, reference_, params_.min_dot), face_seen_[t] = 0;
+    for (int t : touched)
+      is_fold_[t] = checked_[t] && folded_at(r_.V, F_, t, reference_, params_.min_dot), face_seen_[t] = 0;
     std::vector<int> still;
     for (int t : folds)
       if (is_fold_[t]) still.push_back(t), face_seen_[t] = 1;
@@ -165,9 +180,10 @@ private:
 // What the local rounds could not undo: growing regions around the folds (1, 2, … rings of
 // movable vertices) rebuilt in the rest shape's local form with one sparse solve each (their
 // border stays where it is).
-std::vector<int> solve_rings(Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const Adjacency& vv, const Eigen::MatrixX3d& rest,
-                             const Eigen::MatrixX3d& reference_normals, const std::vector<char>& checked,
-                             const std::vector<char>& movable, std::vector<int> folds, const RelaxParams& params) {
+std::vector<int> solve_rings(Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const Adjacency& vv,
+                             const Eigen::MatrixX3d& rest, const Eigen::MatrixX3d& reference_normals,
+                             const std::vector<char>& checked, const std::vector<char>& movable, std::vector<int> folds,
+                             const RelaxParams& params) {
   for (int ring = 1; ring <= params.solve_rings && !folds.empty(); ++ring) {
     std::vector<char> known(V.rows(), 1);
     std::vector<int> corners;
@@ -197,9 +213,9 @@ std::vector<int> folded_triangles(const Eigen::MatrixX3d& V, const Eigen::Matrix
 }
 
 RelaxResult relax_folds(const Eigen::MatrixX3d& V0, const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& rest,
-                        const Eigen::MatrixX3d& reference_normals,
-                        const std::vector<char>& checked, const std::vector<char>& movable,
-                        const std::vector<char>& snapped, const SurfaceIndex* target, const RelaxParams& params) {
+                        const Eigen::MatrixX3d& reference_normals, const std::vector<char>& checked,
+                        const std::vector<char>& movable, const std::vector<char>& snapped, const SurfaceIndex* target,
+                        const RelaxParams& params) {
   RelaxResult r;
   r.V = V0;
   r.folded_before = static_cast<int>(folded_triangles(r.V, F, reference_normals, checked).size());

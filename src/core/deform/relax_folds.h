@@ -26,7 +26,7 @@ struct RelaxParams {
   int patience = 10;
   //! Fraction of the way to the target position (neighbours' centroid plus the rest Laplacian
   //! coordinate) a vertex moves per round.
-  double step = 0.5;         //!< fraction of the way to the neighbours' centroid per round
+  double step = 0.5;  //!< fraction of the way to the neighbours' centroid per round
   //! Grow the relaxed region by one ring every this many rounds that leave folds.
   int grow_every = 10;
   //! Relax triangles whose normal is more than acos(min_dot) from the reference, not only those
@@ -60,8 +60,8 @@ struct RelaxResult {
 //! `checked` per triangle; `movable` and `snapped` per vertex. Returns the relaxed positions and
 //! the fold counts. Throws nothing.
 RelaxResult relax_folds(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& rest,
-                        const Eigen::MatrixX3d& reference_normals,
-                        const std::vector<char>& checked, const std::vector<char>& movable,
-                        const std::vector<char>& snapped, const SurfaceIndex* target, const RelaxParams& params = {});
+                        const Eigen::MatrixX3d& reference_normals, const std::vector<char>& checked,
+                        const std::vector<char>& movable, const std::vector<char>& snapped, const SurfaceIndex* target,
+                        const RelaxParams& params = {});
 
 }  // namespace fx

@@ -12,9 +12,7 @@ namespace fx {
 struct Adjacency {
   std::vector<int> offsets{0};
   std::vector<int> indices;
-  std::span<const int> operator[](int v) const {
-    return {indices.data() + offsets[v], indices.data() + offsets[v + 1]};
-  }
+  std::span<const int> operator[](int v) const { return {indices.data() + offsets[v], indices.data() + offsets[v + 1]}; }
   int size() const { return static_cast<int>(offsets.size()) - 1; }
 };
 

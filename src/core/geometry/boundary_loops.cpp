@@ -33,9 +33,12 @@ EdgeTopology edge_topology(const Eigen::MatrixX3i& F) {
     std::size_t j = i;
     while (j < e.size() && e[j].first == e[i].first) ++j;
     const std::size_t n = j - i;
-    if (n == 1) ++t.boundary_edges;
-    else if (n == 2) ++t.interior_edges;
-    else ++t.non_manifold_edges;
+    if (n == 1)
+      ++t.boundary_edges;
+    else if (n == 2)
+      ++t.interior_edges;
+    else
+      ++t.non_manifold_edges;
     i = j;
   }
   return t;
@@ -70,8 +73,7 @@ std::vector<std::vector<int>> boundary_loops(const Eigen::MatrixX3i& F) {
     }
     if (!loop.empty()) loops.push_back(std::move(loop));
   }
-  std::stable_sort(loops.begin(), loops.end(),
-                   [](const auto& x, const auto& y) { return x.size() > y.size(); });
+  std::stable_sort(loops.begin(), loops.end(), [](const auto& x, const auto& y) { return x.size() > y.size(); });
   return loops;
 }
 

@@ -8,9 +8,9 @@
 namespace fx {
 
 struct EdgeTopology {
-  int boundary_edges = 0;     //!< edges used by exactly one triangle
-  int non_manifold_edges = 0; //!< edges used by three or more triangles
-  int interior_edges = 0;     //!< edges used by exactly two triangles
+  int boundary_edges = 0;      //!< edges used by exactly one triangle
+  int non_manifold_edges = 0;  //!< edges used by three or more triangles
+  int interior_edges = 0;      //!< edges used by exactly two triangles
 };
 
 //! Counts the distinct edges of F by how many triangles share them (orientation ignored; edges

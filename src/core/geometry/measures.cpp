@@ -17,9 +17,7 @@ Eigen::VectorXd face_areas(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F)
   return A;
 }
 
-double surface_area(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
-  return face_areas(V, F).sum();
-}
+double surface_area(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) { return face_areas(V, F).sum(); }
 
 Eigen::MatrixX3d face_normals(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
   Eigen::MatrixX3d N(F.rows(), 3);

@@ -4,8 +4,8 @@
 
 namespace fx {
 
-ClosestPoint closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                       const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+ClosestPoint closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                       const Eigen::Vector3d& c) {
   ClosestPoint r;
   auto done = [&](double u, double v, double w) {
     r.barycentric = Eigen::Vector3d(u, v, w);

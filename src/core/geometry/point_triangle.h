@@ -19,7 +19,7 @@ struct ClosestPoint {
 //! Closest point of triangle (a, b, c) to p (Ericson, "Real-Time Collision Detection", 5.1.5),
 //! with its barycentric weights and distance; `triangle` is left −1 for the caller to set. A
 //! degenerate triangle whose closest point is interior answers corner a.
-ClosestPoint closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                       const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+ClosestPoint closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                       const Eigen::Vector3d& c);
 
 }  // namespace fx

@@ -72,8 +72,8 @@ double box_entry(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eig
 }  // namespace
 
 template <bool AnyHit>
-std::optional<RayHit> TriangleBvh::traverse(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                                            double t_min, double t_max) const {
+std::optional<RayHit> TriangleBvh::traverse(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min,
+                                            double t_max) const {
   if (nodes_.empty()) return std::nullopt;
   const Eigen::Vector3d inv_d = d.cwiseInverse();
   std::optional<RayHit> best;
@@ -82,8 +82,7 @@ std::optional<RayHit> TriangleBvh::traverse(const Eigen::Vector3d& o, const Eige
   stack[top++] = 0;
   while (top > 0) {
     const Node& node = nodes_[stack[--top]];
-    if (box_entry(node.lo, node.hi, o, inv_d, t_min, t_max) == std::numeric_limits<double>::infinity())
-      continue;
+    if (box_entry(node.lo, node.hi, o, inv_d, t_min, t_max) == std::numeric_limits<double>::infinity()) continue;
     if (node.count == 0) {
       const int left = static_cast<int>(&node - nodes_.data()) + 1;
       stack[top++] = node.first;
@@ -113,8 +112,7 @@ std::optional<RayHit> TriangleBvh::traverse(const Eigen::Vector3d& o, const Eige
   return best;
 }
 
-std::optional<RayHit> TriangleBvh::intersect(const Eigen::Vector3d& origin,
-                                             const Eigen::Vector3d& direction, double t_min,
+std::optional<RayHit> TriangleBvh::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_min,
                                              double t_max) const {
   return traverse<false>(origin, direction, t_min, t_max);
 }
@@ -181,8 +179,8 @@ ClosestPoint TriangleBvh::closest(const Eigen::Vector3d& p, double max_distance,
   return best;
 }
 
-bool TriangleBvh::occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                           double t_min, double t_max) const {
+bool TriangleBvh::occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_min,
+                           double t_max) const {
   return traverse<true>(origin, direction, t_min, t_max).has_value();
 }
 

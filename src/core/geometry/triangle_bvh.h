@@ -21,8 +21,8 @@ struct RayHit {
 };
 
 //! Axis-aligned BVH (median split on the longest axis, leaves of ≤ 4 triangles) with
-//! Möller–Trumbore ray/triangle tests and branch-and-bound closest-point queries. Keeps copies of V and F; immutable after construction,
-//! so one instance may be queried from several threads. Distances are in units of V.
+//! Möller–Trumbore ray/triangle tests and branch-and-bound closest-point queries. Keeps copies of V and F; immutable after
+//! construction, so one instance may be queried from several threads. Distances are in units of V.
 class TriangleBvh {
 public:
   //! Precondition: F indexes rows of V (an empty F gives an empty hierarchy: no hits).
@@ -30,8 +30,7 @@ public:
 
   //! Closest hit of the ray origin + t · direction with t in (t_min, t_max), either side of the
   //! triangle; nullopt when none. `direction` need not be unit (t scales with it).
-  std::optional<RayHit> intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                                  double t_min = 0,
+  std::optional<RayHit> intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_min = 0,
                                   double t_max = std::numeric_limits<double>::infinity()) const;
 
   //! True when any triangle is hit with t in (t_min, t_max) (faster than intersect).
@@ -61,8 +60,7 @@ private:
   };
   int build(int begin, int end, std::vector<Eigen::Vector3d>& centroids);
   template <bool AnyHit>
-  std::optional<RayHit> traverse(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min,
-                                 double t_max) const;
+  std::optional<RayHit> traverse(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, double t_max) const;
 
   Eigen::MatrixX3d V_;
   Eigen::MatrixX3i F_;

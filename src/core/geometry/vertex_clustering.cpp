@@ -48,8 +48,8 @@ ClusteredMesh cluster_vertices(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i
   std::vector<std::array<int, 3>> kept;
   struct Hash {
     std::size_t operator()(const std::array<int, 3>& r) const {
-      return (static_cast<std::size_t>(r[0]) * 0x9E3779B97F4A7C15ull) ^ (static_cast<std::size_t>(r[1]) * 0xC2B2AE3D27D4EB4Full) ^
-             static_cast<std::size_t>(r[2]);
+      return (static_cast<std::size_t>(r[0]) * 0x9E3779B97F4A7C15ull) ^
+             (static_cast<std::size_t>(r[1]) * 0xC2B2AE3D27D4EB4Full) ^ static_cast<std::size_t>(r[2]);
     }
   };
   std::unordered_set<std::array<int, 3>, Hash> seen;
@@ -62,7 +62,8 @@ ClusteredMesh cluster_vertices(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i
     if (seen.insert(r).second) kept.push_back(r);
   }
   out.F.resize(static_cast<Eigen::Index>(kept.size()), 3);
-  for (std::size_t t = 0; t < kept.size(); ++t) out.F.row(static_cast<Eigen::Index>(t)) << kept[t][0], kept[t][1], kept[t][2];
+  for (std::size_t t = 0; t < kept.size(); ++t)
+    out.F.row(static_cast<Eigen::Index>(t)) << kept[t][0], kept[t][1], kept[t][2];
   return out;
 }
 

@@ -33,8 +33,10 @@ std::vector<CsvRow> read_csv_rows(const std::string& path) {
 std::string csv_quoted(const std::string& text) {
   std::string q = "\"";
   for (char c : text) {
-    if (c == '"') q += "\"\"";
-    else q += (c == '\n' || c == '\r') ? ' ' : c;
+    if (c == '"')
+      q += "\"\"";
+    else
+      q += (c == '\n' || c == '\r') ? ' ' : c;
   }
   return q + "\"";
 }

@@ -3,10 +3,10 @@
 #include "core/errors.h"
 
 #include <cerrno>
-#include <cstring>
-#include <filesystem>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
+#include <filesystem>
 #include <random>
 
 #include <signal.h>
@@ -67,8 +67,7 @@ void write_file_atomic(const std::string& path, std::string_view data, bool dura
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   std::random_device rd;
   const std::string tmp =
-      (dir / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
-              std::to_string(rd())))
+      (dir / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(rd())))
           .string();
   FileDescriptor f{::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644)};
   if (f.fd < 0) throw IoError(path, "cannot create temporary file " + tmp + ": " + os_error());
@@ -121,8 +120,8 @@ StagedFolder::StagedFolder(const std::string& final_dir) : final_(final_dir) {
   fs::create_directories(parent, ec);
   if (ec) throw IoError(parent.string(), "cannot create folder: " + ec.message());
   std::random_device rd;
-  staging_ = (parent / ("." + target.filename().string() + ".partial." + host_name() + "." + std::to_string(::getpid()) + "." +
-                        std::to_string(rd())))
+  staging_ = (parent / ("." + target.filename().string() + ".partial." + host_name() + "." + std::to_string(::getpid()) +
+                        "." + std::to_string(rd())))
                  .string();
   if (!fs::create_directory(staging_, ec) || ec) throw IoError(staging_, "cannot create staging folder: " + ec.message());
 }

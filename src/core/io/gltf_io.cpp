@@ -49,8 +49,8 @@ void set_bounds(tinygltf::Accessor& a, const std::vector<T>& values, int count, 
 
 // Appends raw values as a new buffer view + accessor; returns the accessor id.
 template <class T>
-int add_accessor(tinygltf::Model& m, const std::vector<T>& values, int component_type, int type, int count,
-                 int target, bool with_bounds, int components) {
+int add_accessor(tinygltf::Model& m, const std::vector<T>& values, int component_type, int type, int count, int target,
+                 bool with_bounds, int components) {
   tinygltf::Accessor a;
   a.bufferView = add_view(m, values, target);
   a.componentType = component_type;
@@ -90,7 +90,8 @@ Eigen::MatrixX3i triangle_uv_corners(const Mesh& mesh) {
 int add_morph_accessor(tinygltf::Model& m, const std::vector<float>& offsets, int count) {
   std::vector<std::uint32_t> moving;
   for (int i = 0; i < count; ++i)
-    if (offsets[3 * i] != 0.f || offsets[3 * i + 1] != 0.f || offsets[3 * i + 2] != 0.f) moving.push_back(static_cast<std::uint32_t>(i));
+    if (offsets[3 * i] != 0.f || offsets[3 * i + 1] != 0.f || offsets[3 * i + 2] != 0.f)
+      moving.push_back(static_cast<std::uint32_t>(i));
   if (moving.empty() || 2 * moving.size() >= static_cast<std::size_t>(count))
     return add_accessor(m, offsets, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, count, kArrayBuffer, true, 3);
   std::vector<float> values(moving.size() * 3);
@@ -129,8 +130,8 @@ void check_morphs(const std::string& path, int nv, const std::vector<std::string
 
 // glTF vertices: the mesh's own first, then one copy per further (vertex, UV) pair on UV seams.
 struct GlbVertices {
-  std::vector<int> source;   // per glTF vertex: the mesh vertex it copies
-  std::vector<int> uv_of;    // per glTF vertex: its UV id (-1 without UVs)
+  std::vector<int> source;             // per glTF vertex: the mesh vertex it copies
+  std::vector<int> uv_of;              // per glTF vertex: its UV id (-1 without UVs)
   std::vector<std::uint32_t> indices;  // triangle corners, glTF vertex ids
   bool has_uv = false;
 };
@@ -150,7 +151,8 @@ GlbVertices split_uv_seams(const Mesh& base) {
       int v = base.F(t, j);
       if (g.has_uv) {
         const int uv = uv_corner(t, j);
-        if (g.uv_of[v] < 0) g.uv_of[v] = uv;
+        if (g.uv_of[v] < 0)
+          g.uv_of[v] = uv;
         else if (g.uv_of[v] != uv) {
           auto [it, fresh] = seam_copy.try_emplace({v, uv}, static_cast<int>(g.source.size()));
           if (fresh) g.source.push_back(v), g.uv_of.push_back(uv);
@@ -243,8 +245,8 @@ void write_glb(const std::string& path, const Mesh& base, const std::vector<std:
   mesh.weights.assign(deltas.size(), 0.0);
   tinygltf::Value::Array target_names;
   for (const std::string& n : names) target_names.emplace_back(n);
-  mesh.extras = tinygltf::Value(tinygltf::Value::Object{{"targetNames", tinygltf::Value(target_names)},
-                                                        {"sourceVertexCount", tinygltf::Value(nv)}});
+  mesh.extras = tinygltf::Value(
+      tinygltf::Value::Object{{"targetNames", tinygltf::Value(target_names)}, {"sourceVertexCount", tinygltf::Value(nv)}});
   m.meshes.push_back(mesh);
   tinygltf::Node node;
   node.mesh = 0;
@@ -283,9 +285,24 @@ std::vector<double> view_values(const tinygltf::Model& m, int view_index, std::s
       const unsigned char* p = data.data() + begin + i * stride + static_cast<std::size_t>(c) * size;
       double v = 0;
       switch (component_type) {
-        case TINYGLTF_COMPONENT_TYPE_FLOAT: { float f; std::memcpy(&f, p, 4); v = f; break; }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { std::uint32_t u; std::memcpy(&u, p, 4); v = u; break; }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { std::uint16_t u; std::memcpy(&u, p, 2); v = u; break; }
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+          float f;
+          std::memcpy(&f, p, 4);
+          v = f;
+          break;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+          std::uint32_t u;
+          std::memcpy(&u, p, 4);
+          v = u;
+          break;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+          std::uint16_t u;
+          std::memcpy(&u, p, 2);
+          v = u;
+          break;
+        }
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: v = *p; break;
         default: throw ParseError(path, "unsupported component type " + std::to_string(component_type), std::nullopt);
       }
@@ -296,7 +313,8 @@ std::vector<double> view_values(const tinygltf::Model& m, int view_index, std::s
 
 // Accessor data as doubles, row-major (count × components), sparse substitution applied.
 std::vector<double> accessor_values(const tinygltf::Model& m, int index, const std::string& path) {
-  if (index < 0 || index >= static_cast<int>(m.accessors.size())) throw ParseError(path, "accessor out of range", std::nullopt);
+  if (index < 0 || index >= static_cast<int>(m.accessors.size()))
+    throw ParseError(path, "accessor out of range", std::nullopt);
   const tinygltf::Accessor& a = m.accessors[index];
   const int components = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
   if (components <= 0) throw ParseError(path, "malformed accessor " + std::to_string(index), std::nullopt);
@@ -311,7 +329,8 @@ std::vector<double> accessor_values(const tinygltf::Model& m, int index, const s
         view_values(m, a.sparse.values.bufferView, a.sparse.values.byteOffset, a.componentType, components, count, path);
     for (std::size_t j = 0; j < count; ++j) {
       const auto i = static_cast<std::size_t>(at[j]);
-      if (i >= a.count) throw ParseError(path, "sparse index out of range in accessor " + std::to_string(index), std::nullopt);
+      if (i >= a.count)
+        throw ParseError(path, "sparse index out of range in accessor " + std::to_string(index), std::nullopt);
       for (int c = 0; c < components; ++c) out[i * components + c] = values[j * components + c];
     }
   }

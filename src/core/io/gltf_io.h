@@ -42,7 +42,7 @@ struct GlbContents {
   std::vector<std::string> target_names;
   //! Per morph target: per-vertex position offsets.
   std::vector<Eigen::MatrixX3d> deltas;
-  int source_vertex_count = -1;     //!< from extras, -1 when absent
+  int source_vertex_count = -1;  //!< from extras, -1 when absent
   //! Every channel that animates the weights.
   std::vector<MorphAnimation> animations;
 };

@@ -22,8 +22,7 @@ json parse_json(const std::string& path) {
   try {
     return json::parse(text);
   } catch (const json::parse_error& e) {
-    throw ParseError(path, std::string("invalid JSON: ") + e.what(), std::nullopt,
-                     static_cast<std::int64_t>(e.byte));
+    throw ParseError(path, std::string("invalid JSON: ") + e.what(), std::nullopt, static_cast<std::int64_t>(e.byte));
   }
 }
 
@@ -43,8 +42,8 @@ const json& landmark_object(const json& doc, const std::string& path) {
 
 Landmark on_vertex(const Mesh& mesh, int v, const std::string& name, const std::string& path) {
   if (v < 0 || v >= mesh.vertex_count())
-    throw InvalidInputError(path + ": landmark " + name + " uses vertex " + std::to_string(v) +
-                            " but the mesh has " + std::to_string(mesh.vertex_count()));
+    throw InvalidInputError(path + ": landmark " + name + " uses vertex " + std::to_string(v) + " but the mesh has " +
+                            std::to_string(mesh.vertex_count()));
   Landmark l;
   l.name = name;
   l.xyz = mesh.V.row(v).transpose();
@@ -131,15 +130,16 @@ LandmarkSet read_picked_points(const std::string& path) {
   std::size_t p = 0;
   while ((p = text.find("<point", p)) != std::string::npos) {
     const std::size_t e = text.find('>', p);
-    if (e == std::string::npos) throw ParseError(path, "unterminated <point> tag", std::nullopt, static_cast<std::int64_t>(p));
+    if (e == std::string::npos)
+      throw ParseError(path, "unterminated <point> tag", std::nullopt, static_cast<std::int64_t>(p));
     const std::string tag = text.substr(p, e - p);
     p = e;
     if (attribute(tag, "active") == "0") continue;
     Landmark l;
     l.name = attribute(tag, "name");
     try {
-      l.xyz = Eigen::Vector3d(std::stod(attribute(tag, "x")), std::stod(attribute(tag, "y")),
-                              std::stod(attribute(tag, "z")));
+      l.xyz =
+          Eigen::Vector3d(std::stod(attribute(tag, "x")), std::stod(attribute(tag, "y")), std::stod(attribute(tag, "z")));
     } catch (const std::exception&) {
       throw ParseError(path, "point '" + l.name + "' lacks numeric x/y/z", std::nullopt);
     }

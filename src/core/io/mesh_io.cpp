@@ -30,8 +30,7 @@ Mesh read_mesh(const std::string& path, const ReadParams& params) {
     return parse_ply(bytes, path, params);
   if (ext == ".ply") return parse_ply(bytes, path, params);
   if (ext == ".obj") return parse_obj(bytes, path, params);
-  throw ParseError(path, "unsupported mesh format '" + ext + "' (facexfer reads .obj and .ply)",
-                   std::nullopt);
+  throw ParseError(path, "unsupported mesh format '" + ext + "' (facexfer reads .obj and .ply)", std::nullopt);
 }
 
 void write_mesh(const Mesh& mesh, const std::string& path, const WriteParams& params) {

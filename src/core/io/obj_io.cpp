@@ -30,10 +30,9 @@ public:
   Mesh run() {
     if (text_.empty()) throw ParseError(name_, "empty file", std::nullopt);
     if (const auto bad = detail::find_invalid_text_byte(text_); bad >= 0)
-      throw ParseError(name_,
-                       "not OBJ text: byte 0x" + hex(static_cast<unsigned char>(text_[bad])) +
-                           " is binary data or invalid UTF-8",
-                       detail::line_of_offset(text_, bad), bad);
+      throw ParseError(
+          name_, "not OBJ text: byte 0x" + hex(static_cast<unsigned char>(text_[bad])) + " is binary data or invalid UTF-8",
+          detail::line_of_offset(text_, bad), bad);
     const char* p = text_.data();
     const char* end = p + text_.size();
     while (p < end) {
@@ -47,9 +46,7 @@ public:
   }
 
 private:
-  [[noreturn]] void fail(const std::string& problem) const {
-    throw ParseError(name_, problem, line_);
-  }
+  [[noreturn]] void fail(const std::string& problem) const { throw ParseError(name_, problem, line_); }
 
   static std::string hex(unsigned char c) {
     const char* digits = "0123456789abcdef";
@@ -58,15 +55,13 @@ private:
 
   void check_count(std::size_t n, const char* what) const {
     if (static_cast<std::int64_t>(n) > params_.max_elements)
-      fail(std::string("more ") + what + " than the limit of " +
-           std::to_string(params_.max_elements));
+      fail(std::string("more ") + what + " than the limit of " + std::to_string(params_.max_elements));
   }
 
   const char* number(const char* p, const char* end, double& out, const char* what) const {
     const char* q = parse_double(p, end, out);
     if (!q) fail(std::string("expected a number for ") + what);
-    if (!std::isfinite(out) && !params_.allow_non_finite)
-      fail(std::string("non-finite coordinate (NaN or Inf) in ") + what);
+    if (!std::isfinite(out) && !params_.allow_non_finite) fail(std::string("non-finite coordinate (NaN or Inf) in ") + what);
     return q;
   }
 
@@ -102,9 +97,12 @@ private:
     } else if (kw == "o" || kw == "g" || kw == "usemtl") {
       std::string name = rest_of_line(p, end);
       FaceGroup next = current_;
-      if (kw == "o") next.object = std::move(name);
-      else if (kw == "g") next.group = std::move(name);
-      else next.material = std::move(name);
+      if (kw == "o")
+        next.object = std::move(name);
+      else if (kw == "g")
+        next.group = std::move(name);
+      else
+        next.material = std::move(name);
       set_group(next);
     } else if (kw == "mtllib") {
       libraries_.push_back(rest_of_line(p, end));
@@ -133,8 +131,8 @@ private:
     const std::int64_t n = static_cast<std::int64_t>(count);
     const std::int64_t i = index > 0 ? index - 1 : n + index;
     if (i < 0 || i >= n)
-      fail(std::string(what) + " index " + std::to_string(index) + " out of range (" +
-           std::to_string(n) + " defined so far)");
+      fail(std::string(what) + " index " + std::to_string(index) + " out of range (" + std::to_string(n) +
+           " defined so far)");
     return static_cast<int>(i);
   }
 
@@ -166,8 +164,7 @@ private:
           n = resolve(idx, nn, "normal");
         }
       }
-      if (p < end && !detail::is_blank(*p) && *p != '#')
-        fail(std::string("unexpected character '") + *p + "' in face");
+      if (p < end && !detail::is_blank(*p) && *p != '#') fail(std::string("unexpected character '") + *p + "' in face");
       corner_t_.push_back(t);
       corner_n_.push_back(n);
       any_uv_ = any_uv_ || t >= 0;
@@ -263,8 +260,10 @@ void append_rows(detail::TextOut& out, std::string_view tag, const M& m, const W
     out << tag;
     for (Eigen::Index k = 0; k < m.cols(); ++k) {
       out << ' ';
-      if (params.significant_digits > 0) out << Digits{static_cast<double>(m(r, k)), params.significant_digits};
-      else out << num(m(r, k));
+      if (params.significant_digits > 0)
+        out << Digits{static_cast<double>(m(r, k)), params.significant_digits};
+      else
+        out << num(m(r, k));
     }
     out << '\n';
   }
@@ -272,7 +271,8 @@ void append_rows(detail::TextOut& out, std::string_view tag, const M& m, const W
 
 }  // namespace
 
-ObjFormatter::ObjFormatter(const Mesh& mesh, const WriteParams& params) : params_(params), vertex_count_(mesh.vertex_count()) {
+ObjFormatter::ObjFormatter(const Mesh& mesh, const WriteParams& params)
+    : params_(params), vertex_count_(mesh.vertex_count()) {
   const Polygons& P = mesh.polygons;
   TextOut head(64);
   head << "# written by facexfer\n";
@@ -297,8 +297,7 @@ ObjFormatter::ObjFormatter(const Mesh& mesh, const WriteParams& params) : params
   if (P.empty()) {
     for (int t = 0; t < mesh.triangle_count(); ++t) {
       switch_group(t);
-      out << 'f' << ' ' << num(mesh.F(t, 0) + 1) << ' ' << num(mesh.F(t, 1) + 1) << ' '
-          << num(mesh.F(t, 2) + 1) << '\n';
+      out << 'f' << ' ' << num(mesh.F(t, 0) + 1) << ' ' << num(mesh.F(t, 1) + 1) << ' ' << num(mesh.F(t, 2) + 1) << '\n';
     }
   } else {
     for (int p = 0; p < P.count(); ++p) {
@@ -322,8 +321,8 @@ ObjFormatter::ObjFormatter(const Mesh& mesh, const WriteParams& params) : params
 
 std::string ObjFormatter::format(const Eigen::MatrixX3d& V) const {
   if (V.rows() != vertex_count_)
-    throw InvalidInputError("OBJ: " + std::to_string(V.rows()) + " positions for a mesh of " + std::to_string(vertex_count_) +
-                            " vertices");
+    throw InvalidInputError("OBJ: " + std::to_string(V.rows()) + " positions for a mesh of " +
+                            std::to_string(vertex_count_) + " vertices");
   TextOut out(head_.size() + static_cast<std::size_t>(V.rows()) * 36 + tail_.size());
   out << std::string_view(head_);
   append_rows(out, "v", V, params_);

@@ -6,10 +6,10 @@
 
 #include <algorithm>
 #include <bit>
-#include <limits>
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 namespace fx {
@@ -20,9 +20,13 @@ enum class Type { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
 
 int type_size(Type t) {
   switch (t) {
-    case Type::Int8: case Type::UInt8: return 1;
-    case Type::Int16: case Type::UInt16: return 2;
-    case Type::Int32: case Type::UInt32: case Type::Float32: return 4;
+    case Type::Int8:
+    case Type::UInt8: return 1;
+    case Type::Int16:
+    case Type::UInt16: return 2;
+    case Type::Int32:
+    case Type::UInt32:
+    case Type::Float32: return 4;
     case Type::Float64: return 8;
   }
   return 0;
@@ -32,12 +36,10 @@ bool is_integer(Type t) { return t != Type::Float32 && t != Type::Float64; }
 
 bool parse_type(std::string_view s, Type& t) {
   static const std::pair<const char*, Type> names[] = {
-      {"char", Type::Int8},      {"int8", Type::Int8},       {"uchar", Type::UInt8},
-      {"uint8", Type::UInt8},    {"short", Type::Int16},     {"int16", Type::Int16},
-      {"ushort", Type::UInt16},  {"uint16", Type::UInt16},   {"int", Type::Int32},
-      {"int32", Type::Int32},    {"uint", Type::UInt32},     {"uint32", Type::UInt32},
-      {"float", Type::Float32},  {"float32", Type::Float32}, {"double", Type::Float64},
-      {"float64", Type::Float64}};
+      {"char", Type::Int8},     {"int8", Type::Int8},       {"uchar", Type::UInt8},    {"uint8", Type::UInt8},
+      {"short", Type::Int16},   {"int16", Type::Int16},     {"ushort", Type::UInt16},  {"uint16", Type::UInt16},
+      {"int", Type::Int32},     {"int32", Type::Int32},     {"uint", Type::UInt32},    {"uint32", Type::UInt32},
+      {"float", Type::Float32}, {"float32", Type::Float32}, {"double", Type::Float64}, {"float64", Type::Float64}};
   for (const auto& [name, type] : names)
     if (s == name) {
       t = type;
@@ -111,10 +113,14 @@ Header parse_header(std::string_view data, const std::string& name, const ReadPa
     }
     if (w[0] == "format") {
       if (w.size() < 2) fail("format line without a format");
-      if (w[1] == "ascii") h.format = Format::Ascii;
-      else if (w[1] == "binary_little_endian") h.format = Format::BinaryLE;
-      else if (w[1] == "binary_big_endian") h.format = Format::BinaryBE;
-      else fail("unknown PLY format '" + std::string(w[1]) + "'");
+      if (w[1] == "ascii")
+        h.format = Format::Ascii;
+      else if (w[1] == "binary_little_endian")
+        h.format = Format::BinaryLE;
+      else if (w[1] == "binary_big_endian")
+        h.format = Format::BinaryBE;
+      else
+        fail("unknown PLY format '" + std::string(w[1]) + "'");
       if (w.size() >= 3 && w[2] != "1.0") fail("unsupported PLY version '" + std::string(w[2]) + "'");
       have_format = true;
     } else if (w[0] == "element") {
@@ -124,8 +130,7 @@ Header parse_header(std::string_view data, const std::string& name, const ReadPa
       std::int64_t count = -1;
       const auto* end = w[2].data() + w[2].size();
       auto r = std::from_chars(w[2].data(), end, count);
-      if (r.ec != std::errc() || r.ptr != end || count < 0)
-        fail("invalid element count '" + std::string(w[2]) + "'");
+      if (r.ec != std::errc() || r.ptr != end || count < 0) fail("invalid element count '" + std::string(w[2]) + "'");
       if (count > params.max_elements)
         fail("element " + e.name + " claims " + std::string(w[2]) + " entries, above the limit of " +
              std::to_string(params.max_elements));
@@ -157,8 +162,7 @@ Header parse_header(std::string_view data, const std::string& name, const ReadPa
 class BinaryBody {
 public:
   BinaryBody(std::string_view data, std::size_t offset, bool big_endian, const std::string& name)
-      : data_(data), pos_(offset), swap_(big_endian != (std::endian::native == std::endian::big)),
-        name_(name) {}
+      : data_(data), pos_(offset), swap_(big_endian != (std::endian::native == std::endian::big)), name_(name) {}
 
   double real(Type t) { return read_as<double>(t); }
   std::int64_t integer(Type t) {
@@ -195,14 +199,42 @@ private:
     if (swap_)
       for (int i = 0; i < n / 2; ++i) std::swap(b[i], b[n - 1 - i]);
     switch (t) {
-      case Type::Int8: { std::int8_t v; std::memcpy(&v, b, 1); return static_cast<Out>(v); }
+      case Type::Int8: {
+        std::int8_t v;
+        std::memcpy(&v, b, 1);
+        return static_cast<Out>(v);
+      }
       case Type::UInt8: return static_cast<Out>(b[0]);
-      case Type::Int16: { std::int16_t v; std::memcpy(&v, b, 2); return static_cast<Out>(v); }
-      case Type::UInt16: { std::uint16_t v; std::memcpy(&v, b, 2); return static_cast<Out>(v); }
-      case Type::Int32: { std::int32_t v; std::memcpy(&v, b, 4); return static_cast<Out>(v); }
-      case Type::UInt32: { std::uint32_t v; std::memcpy(&v, b, 4); return static_cast<Out>(v); }
-      case Type::Float32: { float v; std::memcpy(&v, b, 4); return static_cast<Out>(v); }
-      case Type::Float64: { double v; std::memcpy(&v, b, 8); return static_cast<Out>(v); }
+      case Type::Int16: {
+        std::int16_t v;
+        std::memcpy(&v, b, 2);
+        return static_cast<Out>(v);
+      }
+      case Type::UInt16: {
+        std::uint16_t v;
+        std::memcpy(&v, b, 2);
+        return static_cast<Out>(v);
+      }
+      case Type::Int32: {
+        std::int32_t v;
+        std::memcpy(&v, b, 4);
+        return static_cast<Out>(v);
+      }
+      case Type::UInt32: {
+        std::uint32_t v;
+        std::memcpy(&v, b, 4);
+        return static_cast<Out>(v);
+      }
+      case Type::Float32: {
+        float v;
+        std::memcpy(&v, b, 4);
+        return static_cast<Out>(v);
+      }
+      case Type::Float64: {
+        double v;
+        std::memcpy(&v, b, 8);
+        return static_cast<Out>(v);
+      }
     }
     return Out{};
   }
@@ -215,8 +247,7 @@ private:
 
 class AsciiBody {
 public:
-  AsciiBody(std::string_view data, std::size_t offset, std::int64_t first_line,
-            const std::string& name)
+  AsciiBody(std::string_view data, std::size_t offset, std::int64_t first_line, const std::string& name)
       : p_(data.data() + offset), end_(data.data() + data.size()), line_(first_line), name_(name) {
     if (detail::find_invalid_text_byte(data.substr(offset)) >= 0)
       throw ParseError(name, "ascii PLY body contains binary or non-UTF-8 bytes", std::nullopt);
@@ -242,14 +273,11 @@ public:
   void skip(Type t, std::int64_t n) {
     for (std::int64_t i = 0; i < n; ++i) real(t);
   }
-  [[noreturn]] void fail(const std::string& problem) const {
-    throw ParseError(name_, problem, line_);
-  }
+  [[noreturn]] void fail(const std::string& problem) const { throw ParseError(name_, problem, line_); }
   std::int64_t remaining() const { return end_ - p_; }
   void finish() {
     skip_space();
-    if (p_ < end_)
-      fail("data left over after the last element: the header's counts do not match the body");
+    if (p_ < end_) fail("data left over after the last element: the header's counts do not match the body");
   }
 
 private:
@@ -279,11 +307,16 @@ VertexSlots vertex_slots(const Element& e) {
   for (int i = 0; i < static_cast<int>(e.properties.size()); ++i) {
     const auto& n = e.properties[i].name;
     if (e.properties[i].is_list) continue;
-    if (n == "x") s.x = i;
-    else if (n == "y") s.y = i;
-    else if (n == "z") s.z = i;
-    else if (n == "u" || n == "s" || n == "texture_u" || n == "texture_s") s.u = i;
-    else if (n == "v" || n == "t" || n == "texture_v" || n == "texture_t") s.v = i;
+    if (n == "x")
+      s.x = i;
+    else if (n == "y")
+      s.y = i;
+    else if (n == "z")
+      s.z = i;
+    else if (n == "u" || n == "s" || n == "texture_u" || n == "texture_s")
+      s.u = i;
+    else if (n == "v" || n == "t" || n == "texture_v" || n == "texture_t")
+      s.v = i;
   }
   return s;
 }
@@ -307,8 +340,10 @@ template <class Body>
 void skip_element(Body& body, const Element& e) {
   for (std::int64_t i = 0; i < e.count; ++i)
     for (const Property& p : e.properties) {
-      if (p.is_list) skip_list(body, p);
-      else body.real(p.type);
+      if (p.is_list)
+        skip_list(body, p);
+      else
+        body.real(p.type);
     }
 }
 
@@ -432,9 +467,12 @@ template <class Body>
 Mesh read_body(Body& body, const Header& h, const std::string& name, const ReadParams& params) {
   BodyData d;
   for (const Element& e : h.elements) {
-    if (e.name == "vertex") read_vertices(body, e, params, d);
-    else if (e.name == "face") read_faces(body, e, params, d);
-    else skip_element(body, e);
+    if (e.name == "vertex")
+      read_vertices(body, e, params, d);
+    else if (e.name == "face")
+      read_faces(body, e, params, d);
+    else
+      skip_element(body, e);
   }
   body.finish();
   return assemble_mesh(d, name);
@@ -463,9 +501,8 @@ Mesh parse_ply(std::string_view bytes, const std::string& name, const ReadParams
     needed += static_cast<long double>(per) * e.count;
     if (needed > static_cast<long double>(body_bytes) + 1)
       throw ParseError(name,
-                       "header claims " + std::to_string(e.count) + " " + e.name +
-                           " elements but the file holds only " + std::to_string(body_bytes) +
-                           " bytes of data (truncated or lying header)",
+                       "header claims " + std::to_string(e.count) + " " + e.name + " elements but the file holds only " +
+                           std::to_string(body_bytes) + " bytes of data (truncated or lying header)",
                        std::nullopt, static_cast<std::int64_t>(h.body_offset));
   }
   if (h.format == Format::Ascii) {
@@ -507,18 +544,26 @@ std::string format_ply(const Mesh& mesh, const WriteParams& params) {
 
   detail::TextOut text(ascii ? mesh.vertex_count() * 40 + faces * 40 : 0);
   auto real = [&](double v) {
-    if (ascii) text << detail::num(dbl ? v : static_cast<double>(static_cast<float>(v)));
-    else if (dbl) put<double>(out, v, be);
-    else put<float>(out, static_cast<float>(v), be);
+    if (ascii)
+      text << detail::num(dbl ? v : static_cast<double>(static_cast<float>(v)));
+    else if (dbl)
+      put<double>(out, v, be);
+    else
+      put<float>(out, static_cast<float>(v), be);
   };
   auto count = [&](int n) {
-    if (ascii) text << detail::num(n);
-    else if (max_corners > 255) put<std::int32_t>(out, n, be);
-    else put<std::uint8_t>(out, static_cast<std::uint8_t>(n), be);
+    if (ascii)
+      text << detail::num(n);
+    else if (max_corners > 255)
+      put<std::int32_t>(out, n, be);
+    else
+      put<std::uint8_t>(out, static_cast<std::uint8_t>(n), be);
   };
   auto index = [&](int v) {
-    if (ascii) text << detail::num(v);
-    else put<std::int32_t>(out, v, be);
+    if (ascii)
+      text << detail::num(v);
+    else
+      put<std::int32_t>(out, v, be);
   };
   auto sep = [&](char c) {
     if (ascii) text << c;

@@ -22,15 +22,24 @@ std::int64_t find_invalid_text_byte(std::string_view data) {
     // Multi-byte UTF-8 sequence (RFC 3629): reject overlongs, surrogates and > U+10FFFF.
     int len;
     unsigned lo = 0x80, hi = 0xBF;
-    if (c >= 0xC2 && c <= 0xDF) len = 2;
-    else if (c == 0xE0) len = 3, lo = 0xA0;
-    else if (c >= 0xE1 && c <= 0xEC) len = 3;
-    else if (c == 0xED) len = 3, hi = 0x9F;
-    else if (c >= 0xEE && c <= 0xEF) len = 3;
-    else if (c == 0xF0) len = 4, lo = 0x90;
-    else if (c >= 0xF1 && c <= 0xF3) len = 4;
-    else if (c == 0xF4) len = 4, hi = 0x8F;
-    else return i;
+    if (c >= 0xC2 && c <= 0xDF)
+      len = 2;
+    else if (c == 0xE0)
+      len = 3, lo = 0xA0;
+    else if (c >= 0xE1 && c <= 0xEC)
+      len = 3;
+    else if (c == 0xED)
+      len = 3, hi = 0x9F;
+    else if (c >= 0xEE && c <= 0xEF)
+      len = 3;
+    else if (c == 0xF0)
+      len = 4, lo = 0x90;
+    else if (c >= 0xF1 && c <= 0xF3)
+      len = 4;
+    else if (c == 0xF4)
+      len = 4, hi = 0x8F;
+    else
+      return i;
     if (i + len > n) return i;
     if (s[i + 1] < lo || s[i + 1] > hi) return i;
     for (int k = 2; k < len; ++k)
@@ -41,8 +50,7 @@ std::int64_t find_invalid_text_byte(std::string_view data) {
 }
 
 std::int64_t line_of_offset(std::string_view data, std::int64_t offset) {
-  return 1 + std::count(data.begin(), data.begin() + std::min<std::int64_t>(offset, data.size()),
-                        '\n');
+  return 1 + std::count(data.begin(), data.begin() + std::min<std::int64_t>(offset, data.size()), '\n');
 }
 
 }  // namespace fx::detail

@@ -4,8 +4,8 @@
 #include "core/io/csv_rows.h"
 
 #include <charconv>
-#include <filesystem>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <sstream>
 
@@ -20,7 +20,8 @@ MorphAnimation read_weights_csv(const std::string& path, const std::vector<std::
   for (const CsvRow& row : read_csv_rows(path)) {
     const std::vector<std::string>& cells = row.cells;
     const int number = row.line;
-    if (cells.size() != 3) throw ParseError(path, "expected 'frame,name,weight', got " + std::to_string(cells.size()) + " fields", number);
+    if (cells.size() != 3)
+      throw ParseError(path, "expected 'frame,name,weight', got " + std::to_string(cells.size()) + " fields", number);
     if (rows.empty() && last_frame < 0 && cells[0] == "frame") continue;  // header
     int frame = -1;
     double weight = 0;

@@ -37,8 +37,7 @@ void expect_exact_skin(const std::string& path, int skin_vertices, int skin_tria
   const CleanResult c = clean_mesh(target, {}, path);
   EXPECT_EQ(c.mesh.vertex_count(), skin_vertices) << path;
   EXPECT_EQ(c.mesh.triangle_count(), skin_triangles) << path;
-  EXPECT_EQ(c.report.removed_piece_triangles + c.report.degenerate.dropped(),
-            target.triangle_count() - skin_triangles);
+  EXPECT_EQ(c.report.removed_piece_triangles + c.report.degenerate.dropped(), target.triangle_count() - skin_triangles);
   for (const Piece& p : c.report.pieces)
     if (p.fate == PieceFate::Skin) {
       EXPECT_GT(p.area_fraction, 0.99) << "a second piece was kept";

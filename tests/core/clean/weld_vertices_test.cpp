@@ -30,8 +30,7 @@ TEST(Weld, SoupBecomesTheOriginalMesh) {
   EXPECT_NEAR(surface_area(c.mesh.V, c.mesh.F), 6.0, 1e-12);
   // Every output triangle is the input triangle it came from, corner for corner.
   for (int t = 0; t < c.mesh.triangle_count(); ++t)
-    for (int k = 0; k < 3; ++k)
-      EXPECT_EQ(c.mesh.V.row(c.mesh.F(t, k)), soup.V.row(soup.F(c.triangle_origin[t], k)));
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(c.mesh.V.row(c.mesh.F(t, k)), soup.V.row(soup.F(c.triangle_origin[t], k)));
 }
 
 TEST(Weld, ToleranceIsRelativeToSize) {

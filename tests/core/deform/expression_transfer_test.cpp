@@ -38,8 +38,7 @@ TEST(ExpressionTransfer, LocalFramesOfARigidCopyAreTheSimilarity) {
   // A fitted neutral that is exactly the similarity-placed template has no local frame change.
   const Mesh m = test::sphere_mesh(1, 2);
   const Similarity S = known_similarity();
-  const ExpressionTransfer t =
-      prepare_expression_transfer(m.V, m.F, S.apply(m.V), S, {.mode = TransferMode::LocalFrames});
+  const ExpressionTransfer t = prepare_expression_transfer(m.V, m.F, S.apply(m.V), S, {.mode = TransferMode::LocalFrames});
   const Eigen::MatrixX3d motion = some_motion(m.vertex_count());
   EXPECT_LT((transfer_motion(t, motion) - S.apply_linear(motion)).cwiseAbs().maxCoeff(), 1e-9);
 }

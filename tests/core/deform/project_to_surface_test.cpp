@@ -23,8 +23,8 @@ TEST(Projection, PointsOnTheSurfaceStayPut) {
     P.row(t) = 0.2 * s.V.row(s.F(t, 0)) + 0.3 * s.V.row(s.F(t, 1)) + 0.5 * s.V.row(s.F(t, 2));
     N.row(t) = FN.row(t);
   }
-  const ProjectionResult r = project_to_surface(P, N, std::vector<char>(P.rows(), 1), index, FN,
-                                                border_triangles(s.F), {.max_distance = 0.1});
+  const ProjectionResult r =
+      project_to_surface(P, N, std::vector<char>(P.rows(), 1), index, FN, border_triangles(s.F), {.max_distance = 0.1});
   EXPECT_EQ(r.snapped_count, P.rows());
   EXPECT_LT((r.V - P).cwiseAbs().maxCoeff(), 1e-12);
 }
@@ -48,7 +48,8 @@ TEST(Projection, NormalCompatibilityPicksTheMatchingSide) {
   ASSERT_EQ(r.snapped_count, 1);
   EXPECT_NEAR(r.V(0, 2), 0.2, 1e-12);
   // Out of reach: not snapped.
-  const ProjectionResult far = project_to_surface(P, N, {1}, index, FN, border, {.max_distance = 0.1, .reject_border = false});
+  const ProjectionResult far =
+      project_to_surface(P, N, {1}, index, FN, border, {.max_distance = 0.1, .reject_border = false});
   EXPECT_EQ(far.snapped_count, 0);
 }
 
@@ -65,8 +66,8 @@ TEST(Projection, NoSnapBesideABorderButNearestVertexModeSnapsToVertices) {
   EXPECT_FALSE(r.snapped[0]);
   EXPECT_TRUE(r.snapped[1]);
   EXPECT_NEAR(r.V(1, 2), 0.0, 1e-12);
-  const ProjectionResult v = project_to_surface(P, N, {0, 1}, index, FN, border,
-                                                {.mode = ProjectionMode::NearestVertex, .max_distance = 1.0});
+  const ProjectionResult v =
+      project_to_surface(P, N, {0, 1}, index, FN, border, {.mode = ProjectionMode::NearestVertex, .max_distance = 1.0});
   EXPECT_EQ(v.V.row(1), Eigen::RowVector3d(0.5, 0.5, 0.0));
 }
 

@@ -28,7 +28,8 @@ TEST(ClosestPoint, MatchesBruteForce) {
     const Eigen::Vector3d q = Q.row(i).transpose();
     double best = std::numeric_limits<double>::infinity();
     for (int t = 0; t < s.triangle_count(); ++t)
-      best = std::min(best, closest_point_on_triangle(q, s.V.row(s.F(t, 0)), s.V.row(s.F(t, 1)), s.V.row(s.F(t, 2))).distance);
+      best =
+          std::min(best, closest_point_on_triangle(q, s.V.row(s.F(t, 0)), s.V.row(s.F(t, 1)), s.V.row(s.F(t, 2))).distance);
     const ClosestPoint c = index.closest(q);
     EXPECT_NEAR(c.distance, best, 1e-12);
     EXPECT_NEAR((c.point - q).norm(), c.distance, 1e-12);

@@ -39,8 +39,7 @@ TEST(Measures, SphereAreaApproachesAnalytic) {
   const Mesh s = test::sphere_mesh(2.0, 4);
   EXPECT_NEAR(surface_area(s.V, s.F), 4 * std::numbers::pi * 4.0, 0.01 * 16 * std::numbers::pi);
   const Eigen::MatrixX3d VN = vertex_normals(s.V, s.F);
-  for (int v = 0; v < s.vertex_count(); ++v)
-    EXPECT_GT(VN.row(v).dot(s.V.row(v).normalized()), 0.999);
+  for (int v = 0; v < s.vertex_count(); ++v) EXPECT_GT(VN.row(v).dot(s.V.row(v).normalized()), 0.999);
 }
 
 TEST(Measures, EdgeLengths) {

@@ -60,14 +60,19 @@ TEST(TriangleBvh, ClosestPointMatchesBruteForceWithFilterAndLimit) {
     double all = std::numeric_limits<double>::infinity(), filtered = all;
     int all_t = -1;
     for (int t = 0; t < both.triangle_count(); ++t) {
-      const double d = closest_point_on_triangle(q, both.V.row(both.F(t, 0)), both.V.row(both.F(t, 1)), both.V.row(both.F(t, 2))).distance;
+      const double d =
+          closest_point_on_triangle(q, both.V.row(both.F(t, 0)), both.V.row(both.F(t, 1)), both.V.row(both.F(t, 2)))
+              .distance;
       if (d < all) all = d, all_t = t;
       if (even(t)) filtered = std::min(filtered, d);
     }
     const ClosestPoint c = bvh.closest(q);
     EXPECT_NEAR(c.distance, all, 1e-12);
     EXPECT_NEAR(closest_point_on_triangle(q, both.V.row(both.F(c.triangle, 0)), both.V.row(both.F(c.triangle, 1)),
-                                          both.V.row(both.F(c.triangle, 2))).distance, all, 1e-12) << all_t;
+                                          both.V.row(both.F(c.triangle, 2)))
+                    .distance,
+                all, 1e-12)
+        << all_t;
     EXPECT_NEAR((c.point - q).norm(), c.distance, 1e-12);
     const ClosestPoint f = bvh.closest(q, std::numeric_limits<double>::infinity(), even);
     EXPECT_NEAR(f.distance, filtered, 1e-12);

@@ -78,7 +78,7 @@ TEST(StagedFolder, StagingOfAKilledProcessIsRemovedOnTheNextRun) {
   }
   int status = 0;
   ::waitpid(child, &status, 0);
-  ASSERT_EQ(entries(dir.path()), 1);  // the dead process's staging folder
+  ASSERT_EQ(entries(dir.path()), 1);     // the dead process's staging folder
   StagedFolder live(dir.file("other"));  // a live one (this process) must survive
   EXPECT_EQ(remove_stale_staging(dir.path().string()), 1);
   EXPECT_EQ(entries(dir.path()), 1);

@@ -26,7 +26,7 @@ TEST(Glb, RoundTripsMeshMorphTargetsNamesAndAnimation) {
   test::TempDir dir;
   const Mesh m = seamed_mesh(dir);
   std::vector<Eigen::MatrixX3d> deltas = {Eigen::MatrixX3d::Zero(6, 3), Eigen::MatrixX3d::Zero(6, 3)};
-  deltas[0](1, 2) = 0.5;   // on the seam: both glTF copies must move
+  deltas[0](1, 2) = 0.5;  // on the seam: both glTF copies must move
   deltas[1].col(0).setConstant(-0.25);
   MorphAnimation anim;
   anim.times = {0, 0.5, 1};

@@ -46,7 +46,10 @@ TEST(LandmarkVertices, IdsPlacedOnTheMeshAndRangeChecked) {
   EXPECT_EQ(s.find("nose_tip")->xyz, Eigen::Vector3d(1, 1, 1));
   const Landmark* c = s.find("chin");
   ASSERT_GE(c->triangle, 0);
-  EXPECT_EQ(cube.F(c->triangle, static_cast<int>(std::distance(c->barycentric.data(), std::max_element(c->barycentric.data(), c->barycentric.data() + 3)))), 0);
+  EXPECT_EQ(
+      cube.F(c->triangle, static_cast<int>(std::distance(
+                              c->barycentric.data(), std::max_element(c->barycentric.data(), c->barycentric.data() + 3)))),
+      0);
   test::write_text(dir.file("out.json"), R"({"landmarks": {"nose_tip": 8}})");
   EXPECT_THROW(read_landmarks(dir.file("out.json"), &cube), InvalidInputError);
   EXPECT_THROW(read_landmarks(dir.file("v.json")), InvalidInputError);  // ids without a mesh

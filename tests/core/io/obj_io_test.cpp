@@ -135,9 +135,7 @@ TEST(ObjRead, AcceptsNaNWhenAllowed) {
   EXPECT_TRUE(std::isnan(m.V(0, 0)));
 }
 
-TEST(ObjRead, RejectsIndexZero) {
-  expect_parse_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", 4, "index 0");
-}
+TEST(ObjRead, RejectsIndexZero) { expect_parse_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", 4, "index 0"); }
 
 TEST(ObjRead, RejectsIndexOutOfRange) {
   expect_parse_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", 4, "out of range");
@@ -186,8 +184,7 @@ TEST(ObjWrite, RoundTripIsExact) {
   EXPECT_EQ(r.N, m.N);
   EXPECT_EQ(r.polygons, m.polygons);
   EXPECT_EQ(r.groups.size(), m.groups.size());
-  for (std::size_t f = 0; f < m.face_group.size(); ++f)
-    EXPECT_EQ(r.groups[r.face_group[f]], m.groups[m.face_group[f]]);
+  for (std::size_t f = 0; f < m.face_group.size(); ++f) EXPECT_EQ(r.groups[r.face_group[f]], m.groups[m.face_group[f]]);
   EXPECT_EQ(r.material_libraries, m.material_libraries);
 }
 

@@ -68,7 +68,7 @@ std::string binary_ply(bool big_endian, bool use_double, bool int_count, const c
   s += "property float nx\n";  // ignored
   s += "element face 2\n";
   s += std::string("property list ") + (int_count ? "int " : "uchar ") + index_type + " vertex_indices\n";
-  s += "property int flags\n";  // ignored
+  s += "property int flags\n";                                          // ignored
   s += "element edge 1\nproperty int vertex1\nproperty int vertex2\n";  // skipped element
   s += "end_header\n";
   const double pos[4][3] = {{0, 0, 0}, {1.5, 0, 0}, {1.5, 2.25, 0}, {0, 2.25, -3.125}};
@@ -80,9 +80,12 @@ std::string binary_ply(bool big_endian, bool use_double, bool int_count, const c
   for (const auto& f : faces) {
     int_count ? put<std::int32_t>(s, 3, big_endian) : put<std::uint8_t>(s, 3);
     for (int v : f) {
-      if (std::string(index_type) == "uint") put<std::uint32_t>(s, v, big_endian);
-      else if (std::string(index_type) == "ushort") put<std::uint16_t>(s, v, big_endian);
-      else put<std::int32_t>(s, v, big_endian);
+      if (std::string(index_type) == "uint")
+        put<std::uint32_t>(s, v, big_endian);
+      else if (std::string(index_type) == "ushort")
+        put<std::uint16_t>(s, v, big_endian);
+      else
+        put<std::int32_t>(s, v, big_endian);
     }
     put<std::int32_t>(s, 99, big_endian);
   }
@@ -116,8 +119,7 @@ TEST(PlyRead, RejectsUnknownFormat) {
 }
 
 TEST(PlyRead, RejectsUnknownType) {
-  expect_parse_error("ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n",
-                     "unknown property type");
+  expect_parse_error("ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n", "unknown property type");
 }
 
 TEST(PlyRead, RejectsTruncatedBinary) {
@@ -152,8 +154,7 @@ TEST(PlyRead, RejectsTwoGigabyteClaimBeforeAllocating) {
 }
 
 TEST(PlyRead, RejectsCountAboveLimit) {
-  expect_parse_error("ply\nformat ascii 1.0\nelement vertex 99999999999\nproperty float x\nend_header\n",
-                     "limit");
+  expect_parse_error("ply\nformat ascii 1.0\nelement vertex 99999999999\nproperty float x\nend_header\n", "limit");
 }
 
 TEST(PlyRead, RejectsIndexOutOfRange) {
@@ -185,8 +186,9 @@ TEST(PlyRead, RejectsMissingXyz) {
 }
 
 TEST(PlyRead, RejectsNoVertices) {
-  expect_parse_error("ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\nend_header\n",
-                     "no vertices");
+  expect_parse_error(
+      "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\nend_header\n",
+      "no vertices");
 }
 
 TEST(PlyWrite, RoundTripAllEncodings) {
