@@ -1,5 +1,8 @@
 #include "detect/face_geometry.h"
 
+#include "core/errors.h"
+#include "core/geometry/bounding_box.h"
+
 #include "core/geometry/vertex_clustering.h"
 
 #include <Eigen/Geometry>
@@ -58,6 +61,7 @@ std::vector<Eigen::Vector3d> search_directions(bool axes_only) {
 std::vector<Eigen::Vector3d> up_vectors(const Eigen::Vector3d& dir, int count) {
   const Eigen::Vector3d base = dir.unitOrthogonal();
   std::vector<Eigen::Vector3d> ups;
+  ups.reserve(count);
   for (int i = 0; i < count; ++i) ups.push_back(Eigen::AngleAxisd(2 * std::numbers::pi * i / count, dir) * base);
   return ups;
 }
@@ -73,12 +77,26 @@ const ViewRecord* best_of(const std::vector<ViewRecord>& views) {
 
 }  // namespace
 
-std::optional<ViewRecord> search_orientation(const render::OffscreenRenderer& renderer, const Eigen::Vector3d& center,
-                                             double radius, int size, const ViewScore& score,
-                                             std::vector<ViewRecord>& views) {
+DetectionScene::DetectionScene(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, int search_triangles) : renderer(V, F) {
+  const BoundingBox box = bounding_box(V);
+  center = box.center();
+  radius = std::max(box.diagonal() / 2, 1e-12);
+  if (F.rows() > search_triangles) {
+    const ClusteredMesh coarse = cluster_vertices(V, F, {.target_triangles = search_triangles});
+    stand_in = std::make_unique<render::OffscreenRenderer>(coarse.V, coarse.F);
+  }
+}
+
+render::Render DetectionScene::view(const ViewRecord& v, int size) const {
+  return renderer.render(render::frame_sphere(center, radius, v.view_direction, v.up, {.width = size, .height = size}));
+}
+
+ViewRecord DetectionScene::search(int size, const ViewScore& score, const std::string& what,
+                                  std::vector<ViewRecord>& views) const {
+  const render::OffscreenRenderer& search_renderer = stand_in ? *stand_in : renderer;
   auto try_view = [&](const Eigen::Vector3d& dir, const Eigen::Vector3d& up) {
     const render::Camera cam = render::frame_sphere(center, radius, dir, up, {.width = size, .height = size});
-    const auto s = score(renderer.render(cam, {.ids = false}));
+    const auto s = score(search_renderer.render(cam, {.ids = false}));
     views.push_back({dir, up, s ? *s : std::nan(""), false});
   };
   const std::size_t first = views.size();
@@ -95,7 +113,8 @@ std::optional<ViewRecord> search_orientation(const render::OffscreenRenderer& re
       }
   }
   const ViewRecord* best = best_of(views);
-  return best ? std::optional<ViewRecord>(*best) : std::nullopt;
+  if (!best) throw NoFaceError("no face found in " + what + " after " + std::to_string(views.size()) + " views");
+  return *best;
 }
 
 // Geometric median (Weiszfeld), started from the component-wise median.
@@ -103,6 +122,7 @@ Eigen::Vector3d geometric_median(const std::vector<Eigen::Vector3d>& pts) {
   Eigen::Vector3d m;
   for (int a = 0; a < 3; ++a) {
     std::vector<double> c;
+    c.reserve(pts.size());
     for (const auto& p : pts) c.push_back(p(a));
     std::nth_element(c.begin(), c.begin() + c.size() / 2, c.end());
     m(a) = c[c.size() / 2];
@@ -270,7 +290,7 @@ private:
   // From a pocket pixel, step along `dir` until the deep mask ends.
   Eigen::Vector2d rim(Eigen::Vector2d q, const Eigen::Vector2d& dir) const {
     for (int step = 0; step < 6; ++step) {
-      const Eigen::Vector2d n = q + dir;
+      Eigen::Vector2d n = q + dir;
       if (!w_.is_deep(static_cast<int>(std::floor(n.x())), static_cast<int>(std::floor(n.y())))) return n;
       q = n;
     }
@@ -313,13 +333,6 @@ void snap_eye_to_opening(const Render& r, FaceDetection2D& d, std::array<int, 6>
   d.points.row(up2) = outline.lid_point(2.0 / 3, -1).transpose();
   d.points.row(lo1) = outline.lid_point(1.0 / 3, +1).transpose();
   d.points.row(lo2) = outline.lid_point(2.0 / 3, +1).transpose();
-}
-
-std::unique_ptr<render::OffscreenRenderer> search_stand_in(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
-                                                           int max_triangles) {
-  if (F.rows() <= max_triangles) return nullptr;
-  const ClusteredMesh coarse = cluster_vertices(V, F, {.target_triangles = max_triangles});
-  return std::make_unique<render::OffscreenRenderer>(coarse.V, coarse.F);
 }
 
 }  // namespace fx::detect::internal

@@ -11,6 +11,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace fx::detect::internal {
@@ -26,23 +27,31 @@ Eigen::Vector2d onto_rim(const render::Render& r, const Eigen::Vector2d& p, int 
 //! Directions on the unit sphere: the 6 axes, then (unless `axes_only`) 12 edge and 8 corner
 //! diagonals.
 std::vector<Eigen::Vector3d> search_directions(bool axes_only);
-//! A renderer of a vertex-clustered stand-in when the mesh has more than `max_triangles`
-//! (orientation-search views: colour only, cost per triangle), else null: render the mesh itself.
-std::unique_ptr<render::OffscreenRenderer> search_stand_in(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
-                                                           int max_triangles);
 //! `count` image-up vectors evenly around `dir`.
 std::vector<Eigen::Vector3d> up_vectors(const Eigen::Vector3d& dir, int count);
 
 //! How sure a 2D face detector is that a render shows a face (higher is surer); nullopt: no face.
 using ViewScore = std::function<std::optional<double>(const render::Render&)>;
 
-//! The orientation search: renders the mesh (colour only, `size` px, framing the sphere
-//! `center`, `radius`) from the 6 axis directions with 4 image-up vectors each and, when no view
-//! scores, from all 26 directions with 8 (those not tried yet); appends every view to `views`
-//! and returns the best-scoring one (the first of equals), nullopt when none scores.
-std::optional<ViewRecord> search_orientation(const render::OffscreenRenderer& renderer, const Eigen::Vector3d& center,
-                                             double radius, int size, const ViewScore& score,
-                                             std::vector<ViewRecord>& views);
+//! A mesh to detect a face on: its renderer and bounding sphere, and, when it has more than
+//! `search_triangles`, a vertex-clustered stand-in for the orientation search (whose views are
+//! colour only and cost per triangle).
+struct DetectionScene {
+  DetectionScene(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, int search_triangles);
+  render::OffscreenRenderer renderer;
+  Eigen::Vector3d center;  //!< of the bounding box
+  double radius;           //!< half the bounding box's diagonal (mesh units, > 0)
+  std::unique_ptr<render::OffscreenRenderer> stand_in;
+
+  //! The orientation search: renders (colour only, `size` px, framing the bounding sphere) from
+  //! the 6 axis directions with 4 image-up vectors each and, when no view scores, from all 26
+  //! directions with 8 (those not tried yet); appends every view to `views` and returns the
+  //! best-scoring one (the first of equals). Throws NoFaceError ("no face found in <what> after
+  //! N views") when none scores.
+  ViewRecord search(int size, const ViewScore& score, const std::string& what, std::vector<ViewRecord>& views) const;
+  //! A colour + id render of the mesh itself from `view`, framing the bounding sphere.
+  render::Render view(const ViewRecord& view, int size) const;
+};
 
 //! Geometric median (Weiszfeld), started from the component-wise median.
 Eigen::Vector3d geometric_median(const std::vector<Eigen::Vector3d>& pts);

@@ -3,7 +3,6 @@
 #include "detect/face_geometry.h"
 
 #include "core/errors.h"
-#include "core/geometry/bounding_box.h"
 #include "core/geometry/triangle_bvh.h"
 
 #include <Eigen/Geometry>
@@ -117,14 +116,12 @@ namespace {
 
 // 2. The face frame from the best search view, settled by frontal re-renders (each framed by the
 // points of the one before).
-FaceFrame settle_frame(const OffscreenRenderer& renderer, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
-                       const DlibFaceModel& model, const ViewRecord& best, const BoundingBox& box, double radius,
-                       const LandmarkParams& params, const std::string& what, LandmarkResult& result) {
+FaceFrame settle_frame(const internal::DetectionScene& scene, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
+                       const DlibFaceModel& model, const ViewRecord& best, const LandmarkParams& params,
+                       const std::string& what, LandmarkResult& result) {
   std::optional<FaceFrame> frame;
   {
-    const Camera cam = render::frame_sphere(box.center(), radius, best.view_direction, best.up,
-                                            {.width = params.final_size, .height = params.final_size});
-    const Render r = renderer.render(cam);
+    const Render r = scene.view(best, params.final_size);
     if (const auto det = model.detect(r.rgb.data(), r.width, r.height, params.min_score - kWeakDetection))
       frame = frame_from_points(back_project_points(r, V, F, *det));
   }
@@ -133,7 +130,7 @@ FaceFrame settle_frame(const OffscreenRenderer& renderer, const Eigen::MatrixX3d
                       " views (a face was seen but its landmarks miss the surface)");
   for (int it = 0; it < params.frame_iterations; ++it) {
     const Camera cam = face_camera(*frame, 0, 0, params.final_size, params);
-    const Render r = renderer.render(cam);
+    const Render r = scene.renderer.render(cam);
     result.views.push_back({cam.axes().col(2), cam.axes().col(1), std::nan(""), false});
     const auto det = model.detect(r.rgb.data(), r.width, r.height, params.min_score - kWeakDetection);
     if (!det) break;
@@ -166,14 +163,14 @@ std::array<std::vector<Eigen::Vector3d>, 68> sample_views(const OffscreenRendere
       snap_eye_to_opening(r, *det, kLeftEye, step, params);
     }
     const bool frontal = yaw == 0 && pitch == 0;
+    if (det) {
+      result.views.back().score = det->score;
+      result.views.back().fused = true;
+      const ViewPoints vp = back_project_points(r, V, F, *det, params.rim_radius_px, step);
+      for (int k = 0; k < 68; ++k)
+        if (vp.valid[k]) samples[k].push_back(vp.xyz.row(k).transpose());
+    }
     if (frontal) result.frontal = std::move(r);
-    if (!det) continue;
-    const Render& used = frontal ? result.frontal : r;
-    result.views.back().score = det->score;
-    result.views.back().fused = true;
-    const ViewPoints vp = back_project_points(used, V, F, *det, params.rim_radius_px, step);
-    for (int k = 0; k < 68; ++k)
-      if (vp.valid[k]) samples[k].push_back(vp.xyz.row(k).transpose());
   }
   return samples;
 }
@@ -252,18 +249,15 @@ void refine_nose_tip(Landmark& l, const Eigen::MatrixX3d& V, const FaceFrame& fr
 LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const DlibFaceModel& model,
                                 const LandmarkParams& params, const std::string& what) {
   LandmarkResult result;
-  const OffscreenRenderer renderer(V, F);
-  const BoundingBox box = bounding_box(V);
-  const double radius = std::max(box.diagonal() / 2, 1e-12);
   // 1. Orientation: the candidate view dlib's face detector trusts most (on a coarse stand-in of
   // a dense mesh: nothing is back-projected from these views).
-  const auto proxy = internal::search_stand_in(V, F, params.search_proxy_triangles);
-  const auto best = internal::search_orientation(
-      proxy ? *proxy : renderer, box.center(), radius, params.search_size,
-      [&](const Render& r) { return model.face_score(r.rgb.data(), r.width, r.height, params.min_score); }, result.views);
-  if (!best) throw NoFaceError("no face found in " + what + " after " + std::to_string(result.views.size()) + " views");
-  const FaceFrame frame = settle_frame(renderer, V, F, model, *best, box, radius, params, what, result);
-  const auto samples = sample_views(renderer, V, F, model, frame, params, result);
+  const internal::DetectionScene scene(V, F, params.search_proxy_triangles);
+  const ViewRecord best = scene.search(
+      params.search_size,
+      [&](const Render& r) { return model.face_score(r.rgb.data(), r.width, r.height, params.min_score); }, what,
+      result.views);
+  const FaceFrame frame = settle_frame(scene, V, F, model, best, params, what, result);
+  const auto samples = sample_views(scene.renderer, V, F, model, frame, params, result);
   int fused_views = 0;
   for (const auto& v : result.views) fused_views += v.fused;
   if (fused_views == 0)

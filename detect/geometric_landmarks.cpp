@@ -1,7 +1,6 @@
 #include "detect/geometric_landmarks.h"
 
 #include "core/errors.h"
-#include "core/geometry/bounding_box.h"
 #include "detect/face_geometry.h"
 
 #include <Eigen/Geometry>
@@ -243,8 +242,8 @@ void read_mouth_corners(const FaceImage& f, Points2D& p) {
 
 // Reads the points from a render where the face is upright and frontal, given rough pixel
 // positions of the two eye sockets and the nose tip and the eye distance in pixels `iod`.
-std::optional<Points2D> read_face(const Render& r, Eigen::Vector2d right_eye, Eigen::Vector2d left_eye, Eigen::Vector2d nose,
-                                  double iod, double iod_world, const LandmarkParams& lp) {
+std::optional<Points2D> read_face(const Render& r, const Eigen::Vector2d& right_eye, const Eigen::Vector2d& left_eye,
+                                  const Eigen::Vector2d& nose, double iod, double iod_world, const LandmarkParams& lp) {
   Points2D p;
   const cv::Mat pockets = pocket_depth(r, iod / 30);
   const int e = static_cast<int>(0.18 * iod);  // sockets: the deepest spots near the rough eyes
@@ -389,25 +388,20 @@ LandmarkResult detect_landmarks_geometric(const Eigen::MatrixX3d& V, const Eigen
                                           const GeometricParams& params, const std::string& what) {
   LandmarkResult result;
   Detector detector(params.cascade);
-  const OffscreenRenderer renderer(V, F);
-  const BoundingBox box = bounding_box(V);
-  const double radius = std::max(box.diagonal() / 2, 1e-12);
   // 1. Orientation: the candidate view the cascade trusts most, on a coarse stand-in of a dense mesh.
-  const auto proxy = internal::search_stand_in(V, F, params.search_proxy_triangles);
-  const auto best = internal::search_orientation(
-      proxy ? *proxy : renderer, box.center(), radius, params.search_size,
+  const internal::DetectionScene scene(V, F, params.search_proxy_triangles);
+  const ViewRecord best = scene.search(
+      params.search_size,
       [&](const Render& r) -> std::optional<double> {
         const auto face = detector.detect(r);
         return face ? std::optional<double>(face->second) : std::nullopt;
       },
-      result.views);
-  if (!best) throw NoFaceError("no face found in " + what + " after " + std::to_string(result.views.size()) + " views");
-  const Camera cam = render::frame_sphere(box.center(), radius, best->view_direction, best->up,
-                                          {.width = params.final_size, .height = params.final_size});
-  Render r = renderer.render(cam);
+      what, result.views);
+  Render r = scene.view(best, params.final_size);
+  const Camera cam = r.camera;
   const RoughFace rough = rough_face(detector, r, what, result.views.size());
   const LandmarkParams lp;
-  Frontal frontal = read_frontal_views(renderer, V, F, std::move(r), cam, rough, params, lp, what, result);
+  Frontal frontal = read_frontal_views(scene.renderer, V, F, std::move(r), cam, rough, params, lp, what, result);
   back_project_named(frontal, V, F, lp, result);
   result.face_frame.col(0) = frontal.axes.left;
   result.face_frame.col(1) = frontal.axes.up;

@@ -23,7 +23,7 @@ cv::Point pixel_of(const Eigen::Vector2d& p) {
   return {static_cast<int>(std::lround(p.x() - 0.5)), static_cast<int>(std::lround(p.y() - 0.5))};
 }
 
-void outlined_text(cv::Mat& img, const std::string& text, cv::Point at, double scale, cv::Scalar colour) {
+void outlined_text(cv::Mat& img, const std::string& text, cv::Point at, double scale, const cv::Scalar& colour) {
   cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
   cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, colour, 1, cv::LINE_AA);
 }

@@ -18,7 +18,8 @@ cv::Mat to_bgr(const render::Render& r);
 cv::Point pixel_of(const Eigen::Vector2d& p);
 
 //! Text with a dark outline, readable on any background (BGR colour).
-void outlined_text(cv::Mat& img, const std::string& text, cv::Point at, double scale, cv::Scalar colour = {235, 235, 235});
+void outlined_text(cv::Mat& img, const std::string& text, cv::Point at, double scale,
+                   const cv::Scalar& colour = {235, 235, 235});
 
 //! Encodes `img` (BGR or grey) as PNG and writes it atomically. Throws IoError naming `path`.
 void write_png(const cv::Mat& img, const std::string& path);

@@ -216,7 +216,7 @@ Render OffscreenRenderer::render(const Camera& camera, const RenderParams& param
   for (int y = 0; y < h; ++y) {
     const std::uint8_t* row = ctx.buffer.data() + static_cast<std::size_t>(h - 1 - y) * w * 4;
     for (int x = 0; x < w; ++x) {
-      const std::uint8_t* p = row + x * 4;
+      const std::uint8_t* p = row + static_cast<std::size_t>(x) * 4;
       const std::uint32_t id = p[0] | (p[1] << 8) | (p[2] << 16) | (std::uint32_t(p[3]) << 24);
       const std::size_t i = static_cast<std::size_t>(y) * w + x;
       out.triangle[i] = static_cast<int>(id) - 1;

@@ -9,7 +9,8 @@ PACKAGES=(
   libopencv-dev opencv-data libosmesa6-dev libdlib-dev libdlib-data
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libtinygltf-dev
-  python3-numpy python3-scipy   # Debian's python3 for ../shared/tools/score.py
+  python3-numpy python3-scipy python3-open3d  # Debian's python3 for ../shared/tools/score.py and score_foreign.py
+  parallel dpkg-dev clang-format clang-tidy   # the shard test (GNU parallel), the .deb test, the layout and tidy checks
   libjs-three chromium python3-pil  # the batch report's 3D viewer (three.js, copied next to it) and its browser test
 )
 if [[ "${1:-}" == "--fuzz" ]]; then PACKAGES+=(clang libclang-rt-14-dev); fi

@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # README command 2 (and .ci/run): install what is missing, build, run the whole test suite —
-# the Release build with ctest -j2, then the input code's tests again under ASan/UBSan.
+# the Release build with ctest -j2, clang-tidy over the sources (.clang-tidy), then the input
+# code's tests again under ASan/UBSan.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup-debian.sh
 scripts/build.sh
 (cd build && ctest -j2 --output-on-failure --timeout 900)
+scripts/tidy.sh build
 # Sanitizer pass over the parsers, cleaning and CLI-free core (small: no OpenCV/Ceres targets).
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFACEXFER_SANITIZE=ON \
   -DFACEXFER_CORE_ONLY=ON > /dev/null

@@ -207,9 +207,8 @@ int run_mapping_errors(const std::function<int()>& run) {
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// The command line: parse, run the command it names.
+int run(int argc, char** argv) {
   CLI::App app{"facexfer — retarget facial expressions between face meshes of any topology"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("facexfer ") + fx::config::kVersion);
@@ -238,4 +237,15 @@ int main(int argc, char** argv) {
   for (const auto& [cmd, run] : commands)
     if (*cmd) return run_mapping_errors(run);
   return fx::cli::kUsage;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (...) {  // only setting the options up can throw here (out of memory): a bug or worse
+    std::fputs("facexfer: internal error while reading the command line\n", stderr);
+    return fx::cli::kInternalError;
+  }
 }

@@ -106,7 +106,7 @@ FitComparison compare_target(const FaceTemplate& tmpl, const BatchTarget& t, con
   write_target(tmpl, automatic, (dir / "auto").string(), params.output);
   TargetResult manual = compute_target(tmpl, {t.name, t.mesh, t.landmarks}, nullptr, params.target);
   write_target(tmpl, manual, (dir / "manual").string(), params.output);
-  const FitComparison c = compare_fits(tmpl, automatic, manual);
+  FitComparison c = compare_fits(tmpl, automatic, manual);
   write_comparison(c, (dir / "compare.json").string(), params.mm_per_unit);
   if (params.output.preview)
     write_comparison_png(tmpl, automatic, manual, c, (dir / "compare.png").string(), params.mm_per_unit);

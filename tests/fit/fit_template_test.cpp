@@ -15,13 +15,7 @@
 namespace fx::fit {
 namespace {
 
-Similarity known() {
-  Similarity s;
-  s.scale = 10.0;
-  s.R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, -0.5).normalized()).toRotationMatrix();
-  s.t = Eigen::Vector3d(3, -40, 250);
-  return s;
-}
+Similarity known() { return test::make_similarity(10.0, 0.7, {1, 2, -0.5}, {3, -40, 250}); }
 
 // A template sphere (its "landmarks" a few vertices) fitted onto a differently tessellated,
 // scaled, rotated, moved and bulged target: the result lies on the target, keeps the template's

@@ -1,6 +1,8 @@
 // Tests of fit/refine_similarity.cpp: the robust similarity refinement (Ceres).
 #include "fit/refine_similarity.h"
 
+#include "test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -10,13 +12,7 @@
 namespace fx::fit {
 namespace {
 
-Similarity known() {
-  Similarity s;
-  s.scale = 10.0;
-  s.R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, -0.5).normalized()).toRotationMatrix();
-  s.t = Eigen::Vector3d(3, -40, 250);
-  return s;
-}
+Similarity known() { return test::make_similarity(10.0, 0.7, {1, 2, -0.5}, {3, -40, 250}); }
 
 TEST(RefineSimilarity, RecoversAKnownTransformFromAPerturbedStart) {
   std::mt19937 rng(1);

@@ -43,6 +43,31 @@ void write_text(const std::string& path, const std::string& text) {
   f << text;
 }
 
+Eigen::MatrixX3d random_points(int n, unsigned seed, double scale) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-scale, scale);
+  Eigen::MatrixX3d P(n, 3);
+  for (int i = 0; i < n; ++i) P.row(i) << u(rng), u(rng), u(rng);
+  return P;
+}
+
+Similarity make_similarity(double scale, double angle, const Eigen::Vector3d& axis, const Eigen::Vector3d& t) {
+  Similarity s;
+  s.scale = scale;
+  s.R = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+  s.t = t;
+  return s;
+}
+
+const char* const kAsciiPlyQuad =
+    "ply\nformat ascii 1.0\ncomment a quad and a triangle\n"
+    "element vertex 5\nproperty float x\nproperty float y\nproperty float z\n"
+    "property uchar red\n"
+    "element face 2\nproperty list uchar int vertex_indices\n"
+    "end_header\n"
+    "0 0 0 255\n1 0 0 0\n1 1 0 0\n0 1 0 0\n0.5 2 0.25 7\n"
+    "4 0 1 2 3\n3 3 2 4\n";
+
 Mesh cube_mesh() {
   Eigen::MatrixX3d V(8, 3);
   V << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1;

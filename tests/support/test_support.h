@@ -1,6 +1,7 @@
 // facexfer tests — shared helpers: meshes made by code and access to ../shared data.
 #pragma once
 
+#include "core/deform/similarity.h"
 #include "core/mesh.h"
 
 #include <filesystem>
@@ -39,6 +40,15 @@ private:
 };
 
 void write_text(const std::string& path, const std::string& text);
+
+//! `n` points uniform in the cube [-scale, scale]^3, the same for the same `seed`.
+Eigen::MatrixX3d random_points(int n, unsigned seed, double scale = 1.0);
+
+//! x → scale · R x + t with R the rotation by `angle` (radians) about `axis` (normalised here).
+Similarity make_similarity(double scale, double angle, const Eigen::Vector3d& axis, const Eigen::Vector3d& t);
+
+//! An ascii PLY of a quad and a triangle (5 vertices, an extra vertex property).
+extern const char* const kAsciiPlyQuad;
 
 //! Axis-aligned unit cube [0,1]^3 as 12 outward triangles, 8 vertices.
 Mesh cube_mesh();

@@ -111,7 +111,7 @@ private:
   // the rest shape; tangential for vertices held on the target (re-projected there), full for
   // free ones, which also irons out folds across the normal.
   Eigen::Vector3d moved(int v) {
-    const Eigen::Vector3d p = r_.V.row(v).transpose();
+    Eigen::Vector3d p = r_.V.row(v).transpose();
     if (!movable_[v] || vv_[v].empty()) return p;
     Eigen::Vector3d c = Eigen::Vector3d::Zero(), rest_c = Eigen::Vector3d::Zero();
     for (int w : vv_[v]) c += r_.V.row(w).transpose(), rest_c += rest_.row(w).transpose();

@@ -89,10 +89,10 @@ public:
     scalar_.compute(L);
   }
   Eigen::VectorXd operator()(const Eigen::VectorXd& residual) const {
-    for (int a = 0; a < s_.count; ++a) lifted_.row(a) = (s_.tangent[a] * residual.segment<2>(2 * a)).transpose();
+    for (Eigen::Index a = 0; a < s_.count; ++a) lifted_.row(a) = (s_.tangent[a] * residual.segment<2>(2 * a)).transpose();
     const Eigen::MatrixX3d x = scalar_.solve(lifted_);
     Eigen::VectorXd z(residual.size());
-    for (int a = 0; a < s_.count; ++a) z.segment<2>(2 * a) = s_.tangent[a].transpose() * x.row(a).transpose();
+    for (Eigen::Index a = 0; a < s_.count; ++a) z.segment<2>(2 * a) = s_.tangent[a].transpose() * x.row(a).transpose();
     return z;
   }
 
@@ -129,10 +129,10 @@ void project_and_frame(Eigen::MatrixX3d& V, const SurfaceIndex& target, Sliders&
 void assemble(const Eigen::MatrixX3d& V, const Eigen::MatrixX3d& rest, const Adjacency& vv, const Sliders& s, double damping,
               Eigen::SparseMatrix<double>& H, Eigen::VectorXd& g) {
   std::vector<Eigen::Triplet<double>> T;
-  g.setZero(2 * s.count);
+  g.setZero(2 * static_cast<Eigen::Index>(s.count));
   std::vector<double> degree(s.count, 0.0);
   for (int i = 0; i < vv.size(); ++i) {
-    const int a = s.index[i];
+    const Eigen::Index a = s.index[i];
     if (a < 0) continue;
     const Frame& Ti = s.tangent[a];
     for (int j : vv[i]) {
@@ -148,7 +148,7 @@ void assemble(const Eigen::MatrixX3d& V, const Eigen::MatrixX3d& rest, const Adj
   }
   for (int a = 0; a < s.count; ++a)
     for (int p = 0; p < 2; ++p) T.emplace_back(2 * a + p, 2 * a + p, degree[a] + damping);
-  H.resize(2 * s.count, 2 * s.count);
+  H.resize(2 * static_cast<Eigen::Index>(s.count), 2 * static_cast<Eigen::Index>(s.count));
   H.setFromTriplets(T.begin(), T.end());
 }
 
@@ -187,8 +187,9 @@ SlideResult slide_on_surface(const Eigen::MatrixX3d& V0, const Eigen::MatrixX3i&
     double step = 0;
     for (int v = 0; v < n; ++v) {
       if (s.index[v] < 0) continue;
-      r.V.row(v) += (s.tangent[s.index[v]] * u.segment<2>(2 * s.index[v])).transpose();
-      step += u.segment<2>(2 * s.index[v]).norm();
+      const Eigen::Index a = s.index[v];
+      r.V.row(v) += (s.tangent[a] * u.segment<2>(2 * a)).transpose();
+      step += u.segment<2>(2 * a).norm();
     }
     r.rounds = round + 1;
     r.last_step = step / s.count;

@@ -89,7 +89,7 @@ Eigen::MatrixX3i triangle_uv_corners(const Mesh& mesh) {
 // than half the vertices move, as most blendshapes do; dense otherwise.
 int add_morph_accessor(tinygltf::Model& m, const std::vector<float>& offsets, int count) {
   std::vector<std::uint32_t> moving;
-  for (int i = 0; i < count; ++i)
+  for (std::size_t i = 0; i < static_cast<std::size_t>(count); ++i)
     if (offsets[3 * i] != 0.f || offsets[3 * i + 1] != 0.f || offsets[3 * i + 2] != 0.f)
       moving.push_back(static_cast<std::uint32_t>(i));
   if (moving.empty() || 2 * moving.size() >= static_cast<std::size_t>(count))
@@ -176,7 +176,7 @@ tinygltf::Primitive face_primitive(tinygltf::Model& m, const Mesh& base, const G
                                            TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, count, kArrayBuffer, false, 3);
   if (g.has_uv) {
     std::vector<float> uv(static_cast<std::size_t>(count) * 2, 0.f);
-    for (int i = 0; i < count; ++i)
+    for (std::size_t i = 0; i < static_cast<std::size_t>(count); ++i)
       if (g.uv_of[i] >= 0) {
         uv[2 * i] = static_cast<float>(base.UV(g.uv_of[i], 0));
         uv[2 * i + 1] = static_cast<float>(1.0 - base.UV(g.uv_of[i], 1));  // glTF's v runs downwards

@@ -26,11 +26,9 @@ std::int64_t find_invalid_text_byte(std::string_view data) {
       len = 2;
     else if (c == 0xE0)
       len = 3, lo = 0xA0;
-    else if (c >= 0xE1 && c <= 0xEC)
-      len = 3;
     else if (c == 0xED)
       len = 3, hi = 0x9F;
-    else if (c >= 0xEE && c <= 0xEF)
+    else if (c >= 0xE1 && c <= 0xEF)  // E0 and ED taken above
       len = 3;
     else if (c == 0xF0)
       len = 4, lo = 0x90;

@@ -12,13 +12,7 @@
 namespace fx {
 namespace {
 
-Similarity known_similarity() {
-  Similarity S;
-  S.scale = 2.5;
-  S.R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, -1).normalized()).toRotationMatrix();
-  S.t = Eigen::Vector3d(3, -1, 7);
-  return S;
-}
+Similarity known_similarity() { return test::make_similarity(2.5, 0.7, {1, 2, -1}, {3, -1, 7}); }
 
 Eigen::MatrixX3d some_motion(int rows) {
   Eigen::MatrixX3d M(rows, 3);

@@ -13,17 +13,9 @@
 namespace fx {
 namespace {
 
-Eigen::MatrixX3d random_points(int n, unsigned seed, double scale = 1.0) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-scale, scale);
-  Eigen::MatrixX3d P(n, 3);
-  for (int i = 0; i < n; ++i) P.row(i) << u(rng), u(rng), u(rng);
-  return P;
-}
-
 TEST(Rbf, InterpolatesItsCentresExactlyWithoutRegularisation) {
-  const Eigen::MatrixX3d C = random_points(60, 3);
-  const Eigen::MatrixX3d D = random_points(60, 4, 0.1);
+  const Eigen::MatrixX3d C = test::random_points(60, 3);
+  const Eigen::MatrixX3d D = test::random_points(60, 4, 0.1);
   for (RbfKernel k : {RbfKernel::Linear, RbfKernel::Cubic, RbfKernel::Gaussian}) {
     const RbfWarp w = fit_rbf(C, D, {.kernel = k, .gaussian_width = 0.8});
     EXPECT_LT((w.displacement(C) - D).cwiseAbs().maxCoeff(), 1e-9) << static_cast<int>(k);
@@ -31,19 +23,19 @@ TEST(Rbf, InterpolatesItsCentresExactlyWithoutRegularisation) {
 }
 
 TEST(Rbf, ReproducesAnAffineFieldEverywhere) {
-  const Eigen::MatrixX3d C = random_points(20, 5);
+  const Eigen::MatrixX3d C = test::random_points(20, 5);
   Eigen::Matrix3d A;
   A << 0.1, -0.2, 0.05, 0.0, 0.3, 0.1, -0.1, 0.0, 0.2;
   const Eigen::RowVector3d b(0.5, -1, 2);
   const auto field = [&](const Eigen::MatrixX3d& X) -> Eigen::MatrixX3d { return (X * A).rowwise() + b; };
   const RbfWarp w = fit_rbf(C, field(C));
-  const Eigen::MatrixX3d X = random_points(50, 6, 3.0);
+  const Eigen::MatrixX3d X = test::random_points(50, 6, 3.0);
   EXPECT_LT((w.displacement(X) - field(X)).cwiseAbs().maxCoeff(), 1e-8);
 }
 
 TEST(Rbf, RegularisationSmoothsAndStaysSolvable) {
-  const Eigen::MatrixX3d C = random_points(80, 7);
-  const Eigen::MatrixX3d D = random_points(80, 8, 0.1);
+  const Eigen::MatrixX3d C = test::random_points(80, 7);
+  const Eigen::MatrixX3d D = test::random_points(80, 8, 0.1);
   double previous = 0;
   for (double lambda : {0.01, 0.1, 0.5, 2.0}) {
     const RbfWarp w = fit_rbf(C, D, {.regularization = lambda});

@@ -12,24 +12,10 @@
 namespace fx {
 namespace {
 
-Eigen::MatrixX3d random_points(int n, unsigned seed, double scale = 1.0) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-scale, scale);
-  Eigen::MatrixX3d P(n, 3);
-  for (int i = 0; i < n; ++i) P.row(i) << u(rng), u(rng), u(rng);
-  return P;
-}
-
-Similarity known_similarity() {
-  Similarity s;
-  s.scale = 0.0137;
-  s.R = Eigen::AngleAxisd(1.1, Eigen::Vector3d(0.3, -1, 0.4).normalized()).toRotationMatrix();
-  s.t = Eigen::Vector3d(40, -25, 300);
-  return s;
-}
+Similarity known_similarity() { return test::make_similarity(0.0137, 1.1, {0.3, -1, 0.4}, {40, -25, 300}); }
 
 TEST(Similarity, UmeyamaRecoversAKnownTransform) {
-  const Eigen::MatrixX3d P = random_points(30, 1, 10);
+  const Eigen::MatrixX3d P = test::random_points(30, 1, 10);
   const Similarity truth = known_similarity();
   const Similarity s = umeyama_similarity(P, truth.apply(P));
   EXPECT_NEAR(s.scale, truth.scale, 1e-12);
@@ -42,7 +28,7 @@ TEST(Similarity, UmeyamaRecoversAKnownTransform) {
 
 TEST(Similarity, InverseUndoes) {
   const Similarity s = known_similarity();
-  const Eigen::MatrixX3d P = random_points(5, 2);
+  const Eigen::MatrixX3d P = test::random_points(5, 2);
   EXPECT_LT((s.inverse().apply(s.apply(P)) - P).norm(), 1e-9);
 }
 

@@ -12,18 +12,10 @@
 namespace fx {
 namespace {
 
-Eigen::MatrixX3d random_points(int n, unsigned seed, double scale = 1.0) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-scale, scale);
-  Eigen::MatrixX3d P(n, 3);
-  for (int i = 0; i < n; ++i) P.row(i) << u(rng), u(rng), u(rng);
-  return P;
-}
-
 TEST(ClosestPoint, MatchesBruteForce) {
   const Mesh s = test::sphere_mesh(2.0, 3, Eigen::Vector3d(1, 0, -1));
   const SurfaceIndex index(s.V, s.F);
-  const Eigen::MatrixX3d Q = random_points(100, 9, 4.0);
+  const Eigen::MatrixX3d Q = test::random_points(100, 9, 4.0);
   for (int i = 0; i < Q.rows(); ++i) {
     const Eigen::Vector3d q = Q.row(i).transpose();
     double best = std::numeric_limits<double>::infinity();
@@ -43,7 +35,7 @@ TEST(ClosestPoint, AHintNeverChangesTheAnswer) {
   // gives exactly the unhinted closest point (same triangle, same point).
   const Mesh s = test::sphere_mesh(2.0, 3, Eigen::Vector3d(1, 0, -1));
   const SurfaceIndex index(s.V, s.F);
-  const Eigen::MatrixX3d Q = random_points(200, 11, 4.0);
+  const Eigen::MatrixX3d Q = test::random_points(200, 11, 4.0);
   std::mt19937 rng(5);
   std::uniform_int_distribution<int> any(0, s.triangle_count() - 1);
   for (int i = 0; i < Q.rows(); ++i) {

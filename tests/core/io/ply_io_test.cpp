@@ -33,17 +33,8 @@ void put(std::string& s, T v, bool big_endian = false) {
   s.append(b, sizeof(T));
 }
 
-const char* kAsciiQuad =
-    "ply\nformat ascii 1.0\ncomment a quad and a triangle\n"
-    "element vertex 5\nproperty float x\nproperty float y\nproperty float z\n"
-    "property uchar red\n"
-    "element face 2\nproperty list uchar int vertex_indices\n"
-    "end_header\n"
-    "0 0 0 255\n1 0 0 0\n1 1 0 0\n0 1 0 0\n0.5 2 0.25 7\n"
-    "4 0 1 2 3\n3 3 2 4\n";
-
 TEST(PlyRead, AsciiWithPolygonAndExtraProperty) {
-  const Mesh m = parse(kAsciiQuad);
+  const Mesh m = parse(test::kAsciiPlyQuad);
   ASSERT_EQ(m.vertex_count(), 5);
   EXPECT_EQ(m.polygons.count(), 2);
   EXPECT_EQ(m.triangle_count(), 3);
@@ -53,7 +44,7 @@ TEST(PlyRead, AsciiWithPolygonAndExtraProperty) {
 }
 
 TEST(PlyRead, AsciiCrlfHeader) {
-  std::string s = kAsciiQuad;
+  std::string s = test::kAsciiPlyQuad;
   std::string crlf;
   for (char c : s) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
   EXPECT_EQ(parse(crlf).triangle_count(), 3);
@@ -129,13 +120,13 @@ TEST(PlyRead, RejectsTruncatedBinary) {
 }
 
 TEST(PlyRead, RejectsTruncatedAscii) {
-  std::string s = kAsciiQuad;
+  std::string s = test::kAsciiPlyQuad;
   s.resize(s.size() - 8);
   expect_parse_error(s, "truncated");
 }
 
 TEST(PlyRead, RejectsHeaderClaimingTooFewElements) {
-  std::string s = kAsciiQuad;
+  std::string s = test::kAsciiPlyQuad;
   s.replace(s.find("element face 2"), 14, "element face 1");
   expect_parse_error(s, "left over");
 }
@@ -158,25 +149,25 @@ TEST(PlyRead, RejectsCountAboveLimit) {
 }
 
 TEST(PlyRead, RejectsIndexOutOfRange) {
-  std::string s = kAsciiQuad;
+  std::string s = test::kAsciiPlyQuad;
   s.replace(s.find("3 3 2 4"), 7, "3 3 2 5");
   expect_parse_error(s, "uses vertex 5");
 }
 
 TEST(PlyRead, RejectsNegativeIndex) {
-  std::string s = kAsciiQuad;
+  std::string s = test::kAsciiPlyQuad;
   s.replace(s.find("3 3 2 4"), 7, "3 3 2 -1");
   expect_parse_error(s, "vertex index -1");
 }
 
 TEST(PlyRead, RejectsShortFace) {
-  std::string s = kAsciiQuad;
+  std::string s = test::kAsciiPlyQuad;
   s.replace(s.find("3 3 2 4"), 7, "2 3 2");
   expect_parse_error(s, "needs at least 3");
 }
 
 TEST(PlyRead, RejectsNaN) {
-  std::string s = kAsciiQuad;
+  std::string s = test::kAsciiPlyQuad;
   s.replace(s.find("0.5 2 0.25"), 10, "0.5 nan 0.25");
   expect_parse_error(s, "non-finite");
 }
