@@ -136,6 +136,83 @@ OffscreenRenderer::OffscreenRenderer(const Eigen::MatrixX3d& V, const Eigen::Mat
 
 OffscreenRenderer::~OffscreenRenderer() = default;
 
+namespace {
+
+// One draw of the uploaded triangles with a program, and what its uniforms need.
+struct DrawCall {
+  Eigen::Matrix4f mvp;
+  Eigen::Matrix3f view_rotation;
+  const GLuint* indices = nullptr;
+  GLsizei count = 0;
+  void operator()(GLuint program) const {
+    glUseProgram(program);
+    glUniformMatrix4fv(glGetUniformLocation(program, "mvp"), 1, GL_FALSE, mvp.data());
+    glUniformMatrix3fv(glGetUniformLocation(program, "view_rotation"), 1, GL_FALSE, view_rotation.data());
+    glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT, indices);
+    glFinish();
+    if (const GLenum e = glGetError(); e != GL_NO_ERROR) throw RenderError("render: OpenGL error " + std::to_string(e));
+  }
+};
+
+// The colour image: the lit, skin-coloured surface over the background (GL is bottom-up).
+void shaded_pass(const ThreadContext& ctx, const DrawCall& draw, const RenderParams& params, Render& out) {
+  glClearColor(params.background.x(), params.background.y(), params.background.z(), 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glUseProgram(ctx.shaded);
+  glUniform3fv(glGetUniformLocation(ctx.shaded, "albedo"), 1, params.albedo.data());
+  const Eigen::Vector3f key = params.key_direction.normalized(), fill = params.fill_direction.normalized();
+  glUniform3fv(glGetUniformLocation(ctx.shaded, "key_direction"), 1, key.data());
+  glUniform3fv(glGetUniformLocation(ctx.shaded, "fill_direction"), 1, fill.data());
+  glUniform1f(glGetUniformLocation(ctx.shaded, "key_intensity"), params.key_intensity);
+  glUniform1f(glGetUniformLocation(ctx.shaded, "fill_intensity"), params.fill_intensity);
+  glUniform1f(glGetUniformLocation(ctx.shaded, "ambient"), params.ambient);
+  glUniform1f(glGetUniformLocation(ctx.shaded, "specular"), params.specular);
+  draw(ctx.shaded);
+  const int w = out.width, h = out.height;
+  out.rgb.resize(static_cast<std::size_t>(w) * h * 3);
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* row = ctx.buffer.data() + static_cast<std::size_t>(h - 1 - y) * w * 4;
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c)
+        out.rgb[(static_cast<std::size_t>(y) * w + x) * 3 + c] = row[static_cast<std::size_t>(x) * 4 + c];
+  }
+}
+
+// The triangle-id image: each triangle drawn in its id + 1 as a 32-bit colour (0: background).
+void id_pass(const ThreadContext& ctx, const DrawCall& draw, Eigen::Index triangles, Render& out) {
+  glClearColor(0, 0, 0, 0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  draw(ctx.ids);
+  const int w = out.width, h = out.height;
+  out.triangle.resize(static_cast<std::size_t>(w) * h);
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* row = ctx.buffer.data() + static_cast<std::size_t>(h - 1 - y) * w * 4;
+    for (int x = 0; x < w; ++x) {
+      const std::uint8_t* p = row + static_cast<std::size_t>(x) * 4;
+      const std::uint32_t id = p[0] | (p[1] << 8) | (p[2] << 16) | (std::uint32_t(p[3]) << 24);
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      out.triangle[i] = static_cast<int>(id) - 1;
+      if (id != 0 && out.triangle[i] >= triangles) throw RenderError("render: corrupt triangle id");
+    }
+  }
+}
+
+// Exact depth at every pixel centre over a triangle: the camera ray against it, in double precision.
+void exact_depth(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, Render& out) {
+  const int w = out.width, h = out.height;
+  out.depth.assign(static_cast<std::size_t>(w) * h, std::numeric_limits<float>::infinity());
+  const Eigen::Vector3d forward = out.camera.axes().col(2);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      if (out.triangle[i] < 0) continue;
+      if (auto sp = back_project(out, V, F, x + 0.5, y + 0.5))
+        out.depth[i] = static_cast<float>((sp->position - out.camera.eye).dot(forward));
+    }
+}
+
+}  // namespace
+
 Render OffscreenRenderer::render(const Camera& camera, const RenderParams& params) const {
   const int w = camera.width, h = camera.height;
   ThreadContext& ctx = thread_context();
@@ -147,11 +224,10 @@ Render OffscreenRenderer::render(const Camera& camera, const RenderParams& param
   Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor> P = (impl_->V.rowwise() - origin.transpose()).cast<float>();
   Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor> N = impl_->normals.cast<float>();
   Eigen::Matrix<GLuint, Eigen::Dynamic, 3, Eigen::RowMajor> I = impl_->F.cast<GLuint>();
-
   Eigen::Affine3d shift = Eigen::Affine3d::Identity();
   shift.translate(origin);
-  const Eigen::Matrix4f mvp = (camera.projection_matrix() * camera.view_matrix() * shift.matrix()).cast<float>();
-  const Eigen::Matrix3f view_rotation = to_float3(camera.view_matrix().block<3, 3>(0, 0));
+  const DrawCall draw{(camera.projection_matrix() * camera.view_matrix() * shift.matrix()).cast<float>(),
+                      to_float3(camera.view_matrix().block<3, 3>(0, 0)), I.data(), static_cast<GLsizei>(I.size())};
 
   glViewport(0, 0, w, h);
   glDisable(GL_DITHER);
@@ -166,71 +242,15 @@ Render OffscreenRenderer::render(const Camera& camera, const RenderParams& param
   glEnableVertexAttribArray(1);
   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, N.data());
 
-  auto draw = [&](GLuint program) {
-    glUseProgram(program);
-    glUniformMatrix4fv(glGetUniformLocation(program, "mvp"), 1, GL_FALSE, mvp.data());
-    glUniformMatrix3fv(glGetUniformLocation(program, "view_rotation"), 1, GL_FALSE, view_rotation.data());
-    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(I.size()), GL_UNSIGNED_INT, I.data());
-    glFinish();
-    if (const GLenum e = glGetError(); e != GL_NO_ERROR) throw RenderError("render: OpenGL error " + std::to_string(e));
-  };
-
   Render out;
   out.camera = camera;
   out.width = w;
   out.height = h;
-  const std::size_t n = static_cast<std::size_t>(w) * h;
-
-  if (params.shaded) {
-    glClearColor(params.background.x(), params.background.y(), params.background.z(), 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    glUseProgram(ctx.shaded);
-    glUniform3fv(glGetUniformLocation(ctx.shaded, "albedo"), 1, params.albedo.data());
-    const Eigen::Vector3f key = params.key_direction.normalized(), fill = params.fill_direction.normalized();
-    glUniform3fv(glGetUniformLocation(ctx.shaded, "key_direction"), 1, key.data());
-    glUniform3fv(glGetUniformLocation(ctx.shaded, "fill_direction"), 1, fill.data());
-    glUniform1f(glGetUniformLocation(ctx.shaded, "key_intensity"), params.key_intensity);
-    glUniform1f(glGetUniformLocation(ctx.shaded, "fill_intensity"), params.fill_intensity);
-    glUniform1f(glGetUniformLocation(ctx.shaded, "ambient"), params.ambient);
-    glUniform1f(glGetUniformLocation(ctx.shaded, "specular"), params.specular);
-    draw(ctx.shaded);
-    out.rgb.resize(n * 3);
-    for (int y = 0; y < h; ++y) {
-      const std::uint8_t* row = ctx.buffer.data() + static_cast<std::size_t>(h - 1 - y) * w * 4;  // GL is bottom-up
-      for (int x = 0; x < w; ++x)
-        for (int c = 0; c < 3; ++c) out.rgb[(static_cast<std::size_t>(y) * w + x) * 3 + c] = row[x * 4 + c];
-    }
+  if (params.shaded) shaded_pass(ctx, draw, params, out);
+  if (params.ids) {
+    id_pass(ctx, draw, impl_->F.rows(), out);
+    exact_depth(impl_->V, impl_->F, out);
   }
-
-  if (!params.ids) {
-    glDisableVertexAttribArray(0);
-    glDisableVertexAttribArray(1);
-    return out;
-  }
-  glClearColor(0, 0, 0, 0);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  draw(ctx.ids);
-  out.triangle.resize(n);
-  out.depth.assign(n, std::numeric_limits<float>::infinity());
-  const Eigen::Vector3d forward = camera.axes().col(2);
-  for (int y = 0; y < h; ++y) {
-    const std::uint8_t* row = ctx.buffer.data() + static_cast<std::size_t>(h - 1 - y) * w * 4;
-    for (int x = 0; x < w; ++x) {
-      const std::uint8_t* p = row + static_cast<std::size_t>(x) * 4;
-      const std::uint32_t id = p[0] | (p[1] << 8) | (p[2] << 16) | (std::uint32_t(p[3]) << 24);
-      const std::size_t i = static_cast<std::size_t>(y) * w + x;
-      out.triangle[i] = static_cast<int>(id) - 1;
-      if (id == 0) continue;
-      if (out.triangle[i] >= impl_->F.rows()) throw RenderError("render: corrupt triangle id");
-    }
-  }
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y) * w + x;
-      if (out.triangle[i] < 0) continue;
-      if (auto sp = back_project(out, impl_->V, impl_->F, x + 0.5, y + 0.5))
-        out.depth[i] = static_cast<float>((sp->position - camera.eye).dot(forward));
-    }
   glDisableVertexAttribArray(0);
   glDisableVertexAttribArray(1);
   return out;

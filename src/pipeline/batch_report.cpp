@@ -108,10 +108,12 @@ document.title = 'facexfer batch report: ' + document.querySelectorAll('#targets
 
 extern const char* const kViewerHtml;
 
-ReportResult write_batch_report(const BatchResult& result, const std::string& out_dir, const ReportParams& params,
-                                const std::string& stem) {
+namespace {
+
+// three.js next to the report (no network: the classic-script builds work from file://) and the
+// viewer page; a note instead when Debian's libjs-three is not there.
+ReportResult copy_viewer(const std::string& out_dir, const ReportParams& params) {
   ReportResult rr;
-  // three.js next to the report (no network): the classic-script builds work from file://.
   const fs::path three(params.three_js_dir);
   const std::vector<std::pair<fs::path, std::string>> scripts = {
       {three / "three.min.js", "three.min.js"},
@@ -126,20 +128,18 @@ ReportResult write_batch_report(const BatchResult& result, const std::string& ou
   } else {
     rr.note = "three.js not found in " + params.three_js_dir + " (Debian package libjs-three): no 3D viewer";
   }
+  return rr;
+}
 
-  std::vector<const TargetOutcome*> rows;
-  for (const TargetOutcome& o : result.outcomes) rows.push_back(&o);
-  std::stable_sort(rows.begin(), rows.end(), [](const TargetOutcome* a, const TargetOutcome* b) {
-    return status_rank(a->status) < status_rank(b->status);
-  });
+// The totals line and the histograms of the targets that did not fail.
+void write_head(std::ostringstream& html, const BatchResult& result, const std::vector<const TargetOutcome*>& rows,
+                const ReportResult& rr) {
   std::vector<double> distance, confidence;
   for (const TargetOutcome* o : rows) {
     if (o->status == TargetStatus::Failed) continue;
     distance.push_back(o->surface_distance_mean_iod);
     if (o->landmark_confidence >= 0) confidence.push_back(o->landmark_confidence);
   }
-
-  std::ostringstream html;
   html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>facexfer batch report</title><style>"
        << kReportStyle << "</style></head><body>\n<h1>facexfer batch report</h1>\n<p class=\"totals\">"
        << "<span>" << result.outcomes.size() << " targets</span><span>" << result.count(TargetStatus::Done)
@@ -149,40 +149,57 @@ ReportResult write_batch_report(const BatchResult& result, const std::string& ou
   if (!rr.viewer) html << "<p><b>" << escape(rr.note) << "</b></p>\n";
   html << histogram_svg(distance, "mean distance of the fitted skin to the target", "IOD")
        << histogram_svg(confidence, "landmark confidence (mean over the named points)", "") << "\n";
+}
+
+// One table row: thumbnail, name, status, reason, metrics (sortable), links to the files.
+void write_row(std::ostringstream& html, const TargetOutcome& o, const std::string& out_dir, bool viewer) {
+  const std::string n = escape(o.target.name);
+  const bool ok = o.status != TargetStatus::Failed;
+  const bool has_preview = ok && fs::exists(fs::path(out_dir) / o.target.name / "preview.png");
+  html << "<tr class=\"" << to_string(o.status) << "\"><td data-sort=\"" << n << "\">";
+  if (has_preview)
+    html << "<a href=\"" << n << "/preview.png\"><img class=\"thumb\" src=\"" << n << "/preview.png\" alt=\"" << n
+         << "\"></a>";
+  html << "</td><td>" << n << "</td><td data-sort=\"" << status_rank(o.status) << "\">" << to_string(o.status) << "</td><td>"
+       << escape(o.reason) << "</td><td>" << escape(o.landmarks_source) << "</td>";
+  auto num = [&](double v, int digits, bool show) {
+    html << "<td class=\"num\" data-sort=\"" << (show ? fixed(v, 9) : std::string("")) << "\">"
+         << (show ? fixed(v, digits) : "") << "</td>";
+  };
+  num(o.landmark_confidence, 2, ok && o.landmark_confidence >= 0);
+  num(o.surface_distance_mean_iod, 4, ok);
+  num(o.landmark_residual_median_iod, 4, ok);
+  num(o.folded_triangles, 0, ok);
+  num(o.snapped_fraction, 3, ok);
+  num(o.seconds, 1, true);
+  html << "<td>";
+  if (ok) {
+    html << "<a href=\"" << n << "/neutral.obj\">neutral.obj</a> · <a href=\"" << n << "/" << n
+         << ".glb\">glb</a> · <a href=\"" << n << "/report.json\">report</a>";
+    if (viewer) html << " · <a href=\"viewer.html?target=" << n << "\">3D viewer</a>";
+  } else {
+    html << "<span title=\"" << escape(o.target.mesh) << "\">" << escape(fs::path(o.target.mesh).filename().string())
+         << "</span>";
+  }
+  html << "</td></tr>\n";
+}
+
+}  // namespace
+
+ReportResult write_batch_report(const BatchResult& result, const std::string& out_dir, const ReportParams& params,
+                                const std::string& stem) {
+  ReportResult rr = copy_viewer(out_dir, params);
+  std::vector<const TargetOutcome*> rows;
+  for (const TargetOutcome& o : result.outcomes) rows.push_back(&o);
+  std::stable_sort(rows.begin(), rows.end(), [](const TargetOutcome* a, const TargetOutcome* b) {
+    return status_rank(a->status) < status_rank(b->status);
+  });
+  std::ostringstream html;
+  write_head(html, result, rows, rr);
   html << "<table id=\"targets\"><thead><tr><th>preview</th><th>target</th><th>status</th><th>reason</th><th>landmarks</th>"
           "<th>confidence</th><th>surface distance (IOD)</th><th>landmark residual (IOD)</th><th>folds</th>"
           "<th>on target</th><th>seconds</th><th>files</th></tr></thead><tbody>\n";
-  for (const TargetOutcome* o : rows) {
-    const std::string n = escape(o->target.name);
-    const bool ok = o->status != TargetStatus::Failed;
-    const bool has_preview = ok && fs::exists(fs::path(out_dir) / o->target.name / "preview.png");
-    html << "<tr class=\"" << to_string(o->status) << "\"><td data-sort=\"" << n << "\">";
-    if (has_preview)
-      html << "<a href=\"" << n << "/preview.png\"><img class=\"thumb\" src=\"" << n << "/preview.png\" alt=\"" << n
-           << "\"></a>";
-    html << "</td><td>" << n << "</td><td data-sort=\"" << status_rank(o->status) << "\">" << to_string(o->status)
-         << "</td><td>" << escape(o->reason) << "</td><td>" << escape(o->landmarks_source) << "</td>";
-    auto num = [&](double v, int digits, bool show) {
-      html << "<td class=\"num\" data-sort=\"" << (show ? fixed(v, 9) : std::string("")) << "\">"
-           << (show ? fixed(v, digits) : "") << "</td>";
-    };
-    num(o->landmark_confidence, 2, ok && o->landmark_confidence >= 0);
-    num(o->surface_distance_mean_iod, 4, ok);
-    num(o->landmark_residual_median_iod, 4, ok);
-    num(o->folded_triangles, 0, ok);
-    num(o->snapped_fraction, 3, ok);
-    num(o->seconds, 1, true);
-    html << "<td>";
-    if (ok) {
-      html << "<a href=\"" << n << "/neutral.obj\">neutral.obj</a> · <a href=\"" << n << "/" << n
-           << ".glb\">glb</a> · <a href=\"" << n << "/report.json\">report</a>";
-      if (rr.viewer) html << " · <a href=\"viewer.html?target=" << n << "\">3D viewer</a>";
-    } else {
-      html << "<span title=\"" << escape(o->target.mesh) << "\">" << escape(fs::path(o->target.mesh).filename().string())
-           << "</span>";
-    }
-    html << "</td></tr>\n";
-  }
+  for (const TargetOutcome* o : rows) write_row(html, *o, out_dir, rr.viewer);
   html << "</tbody></table>\n<script>" << kReportScript << "</script>\n</body></html>\n";
   write_file_atomic((fs::path(out_dir) / (stem + ".html")).string(), html.str());
   return rr;
