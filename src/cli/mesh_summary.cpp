@@ -59,6 +59,10 @@ json clean_json(const CleanResult& c) {
             {"vertices", r.removed_piece_vertices},
             {"area", r.removed_piece_area}}},
           {"pieces", pieces},
+          {"winding",
+           {{"turned_for_consistency", r.turned_for_consistency},
+            {"turned_outward", r.turned_outward},
+            {"pieces_turned_outward", r.pieces_turned_outward}}},
           {"unreferenced_vertices", r.unreferenced_vertices},
           {"kept", {{"vertices", r.output_vertices}, {"triangles", r.output_triangles}}}};
 }
@@ -104,6 +108,8 @@ std::string summary_text(const std::string& path, const Mesh& mesh, const CleanR
     if (p.openness >= 0) o << ", openness " << fmt("%.2f", p.openness);
     o << "\n";
   }
+  o << "  winding: " << r.turned_for_consistency << " triangles turned to agree with their neighbours, "
+    << r.pieces_turned_outward << " pieces (" << r.turned_outward << " triangles) turned outward\n";
   o << "  kept: " << r.output_vertices << " vertices, " << r.output_triangles << " triangles\n";
   return o.str();
 }

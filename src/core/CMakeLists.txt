@@ -20,10 +20,12 @@ add_library(facexfer_core STATIC
   geometry/vertex_clustering.cpp
   geometry/triangle_bvh.cpp
   geometry/closest_point.cpp
+  geometry/sphere_directions.cpp
   clean/weld_vertices.cpp
   clean/degenerate_triangles.cpp
   clean/connected_components.cpp
   clean/inner_pieces.cpp
+  clean/orient_faces.cpp
   clean/clean_mesh.cpp
   deform/similarity.cpp
   deform/rbf_warp.cpp

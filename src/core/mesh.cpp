@@ -129,6 +129,47 @@ Mesh keep_triangles(const Mesh& mesh, const std::vector<bool>& keep) {
   return out;
 }
 
+void reverse_triangles(Mesh& mesh, const std::vector<char>& turn) {
+  assert(static_cast<int>(turn.size()) == mesh.triangle_count());
+  for (int t = 0; t < mesh.triangle_count(); ++t)
+    if (turn[t]) std::swap(mesh.F(t, 1), mesh.F(t, 2));
+  if (mesh.polygons.empty()) return;
+  const Polygons& P = mesh.polygons;
+  Polygons Q;
+  const bool uvs = P.has_uvs(), normals = P.has_normals();
+  auto add_corner = [&](int c) {
+    Q.vertices.push_back(P.vertices[c]);
+    if (uvs) Q.uvs.push_back(P.uvs[c]);
+    if (normals) Q.normals.push_back(P.normals[c]);
+  };
+  const bool grouped = !mesh.face_group.empty();
+  std::vector<int> groups;
+  int t = 0;
+  for (int p = 0; p < P.count(); ++p) {
+    const int n = P.size(p) - 2;
+    bool any = false;
+    for (int j = 0; j < n; ++j) any = any || turn[t + j];
+    const int c0 = P.offsets[p];
+    if (!any) {
+      for (int c = c0; c < P.offsets[p + 1]; ++c) add_corner(c);
+      Q.offsets.push_back(static_cast<int>(Q.vertices.size()));
+      if (grouped) groups.push_back(mesh.face_group[p]);
+    } else {
+      for (int j = 0; j < n; ++j) {  // the fan's triangles in their order, each as its F row now runs
+        add_corner(c0);
+        add_corner(turn[t + j] ? c0 + j + 2 : c0 + j + 1);
+        add_corner(turn[t + j] ? c0 + j + 1 : c0 + j + 2);
+        Q.offsets.push_back(static_cast<int>(Q.vertices.size()));
+        if (grouped) groups.push_back(mesh.face_group[p]);
+      }
+    }
+    t += n;
+  }
+  mesh.polygons = std::move(Q);
+  if (grouped) mesh.face_group = std::move(groups);
+  triangulate_polygons(mesh);
+}
+
 void remap_vertices(Mesh& mesh, const std::vector<int>& old_to_new, Eigen::MatrixX3d new_V) {
   for (int t = 0; t < mesh.triangle_count(); ++t)
     for (int k = 0; k < 3; ++k) {

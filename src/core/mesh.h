@@ -76,6 +76,11 @@ void validate(const Mesh& mesh, const std::string& what);
 //! Builds a triangle mesh from plain V/F (no polygons, UVs or groups). Not validated.
 Mesh make_mesh(Eigen::MatrixX3d V, Eigen::MatrixX3i F);
 
+//! Reverses the winding of the triangles with turn[t] (corners 1 and 2 swapped). Triangle order
+//! and count stay; a polygon with a turned triangle is replaced by its triangles (each with its
+//! UV and normal corners), the others stay polygons. Precondition: `turn` has one entry per triangle.
+void reverse_triangles(Mesh& mesh, const std::vector<char>& turn);
+
 //! Keeps the triangles with keep[t] true. Polygons whose triangles are all kept stay polygons;
 //! a polygon that lost some triangles is replaced by its surviving triangles (with their UV and
 //! normal corners). Vertices are left as they are (see `remove_unreferenced_vertices`).

@@ -7,6 +7,21 @@
 
 namespace fx {
 
+namespace {
+
+// Winds the pieces cleaning keeps (every piece when it keeps them all) consistently and outward.
+void orient(Mesh& m, const Components& comps, CleanReport& rep, const CleanParams& params) {
+  std::vector<char> kept(comps.count, 1);
+  for (const Piece& p : rep.pieces) kept[p.component] = p.fate == PieceFate::Skin;
+  const OrientResult o = orient_outward(m.V, m.F, comps, kept, params.orient_params);
+  rep.turned_for_consistency = o.turned_for_consistency;
+  rep.turned_outward = o.turned_outward;
+  rep.pieces_turned_outward = o.pieces_turned_outward;
+  if (o.turned_for_consistency + o.turned_outward > 0) reverse_triangles(m, o.turned);
+}
+
+}  // namespace
+
 CleanResult clean_mesh(const Mesh& input, const CleanParams& params, const std::string& what) {
   CleanResult r;
   CleanReport& rep = r.report;
@@ -53,7 +68,10 @@ CleanResult clean_mesh(const Mesh& input, const CleanParams& params, const std::
         rep.removed_piece_area += p.area;
       }
     rep.pieces = std::move(pieces.pieces);
+    if (params.orient) orient(m, comps, rep, params);
     if (rep.removed_piece_count > 0) keep(pieces.keep_triangle);
+  } else if (params.orient && comps.count > 0) {
+    orient(m, comps, rep, params);
   }
 
   const int before = m.vertex_count();

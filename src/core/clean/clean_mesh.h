@@ -3,6 +3,7 @@
 
 #include "core/clean/degenerate_triangles.h"
 #include "core/clean/inner_pieces.h"
+#include "core/clean/orient_faces.h"
 #include "core/clean/weld_vertices.h"
 #include "core/mesh.h"
 
@@ -13,6 +14,9 @@ namespace fx {
 struct CleanParams {
   bool weld = true;           //!< merge coincident vertices first (polygon soup → mesh)
   bool remove_pieces = true;  //!< drop components that are not outer skin
+  //! Wind every kept piece consistently and outward (orient_outward): a scan exported inward, or
+  //! a soup half of whose triangles are turned, is fitted like any other.
+  bool orient = true;
   //! How components are told apart. ManifoldEdge separates pieces that only touch the skin
   //! (after welding, lashes and eye shells share rim vertices with the eyelids).
   Connectivity connectivity = Connectivity::ManifoldEdge;
@@ -22,6 +26,8 @@ struct CleanParams {
   DegenerateParams degenerate_params;
   //! Size and openness tests (used when `remove_pieces`).
   PieceParams piece_params;
+  //! The outward test of open pieces (used when `orient`).
+  OrientParams orient_params;
 };
 
 struct CleanReport {
@@ -39,6 +45,11 @@ struct CleanReport {
   int removed_piece_triangles = 0;
   int removed_piece_vertices = 0;
   double removed_piece_area = 0;
+  //! Kept triangles whose winding was reversed: to agree with their neighbours, and as whole
+  //! pieces wound inward (OrientResult); pieces_turned_outward counts those pieces.
+  int turned_for_consistency = 0;
+  int turned_outward = 0;
+  int pieces_turned_outward = 0;
   int unreferenced_vertices = 0;  //!< vertices no kept triangle uses, dropped at the end
   //! Counts of CleanResult::mesh.
   int output_vertices = 0;

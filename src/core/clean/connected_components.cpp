@@ -1,5 +1,7 @@
 #include "core/clean/connected_components.h"
 
+#include "core/geometry/adjacency.h"
+
 #include <algorithm>
 #include <numeric>
 
@@ -31,23 +33,9 @@ Components connected_components(const Eigen::MatrixX3i& F, int vertex_count, Con
     for (int f = 0; f < nf; ++f) uf.unite(F(f, 0), F(f, 1)), uf.unite(F(f, 0), F(f, 2));
     for (int f = 0; f < nf; ++f) root_of_face[f] = uf.find(F(f, 0));
   } else {
-    // Sort undirected edges; an edge with exactly two triangles joins them.
-    std::vector<std::pair<std::uint64_t, int>> edges;
-    edges.reserve(static_cast<std::size_t>(nf) * 3);
-    for (int f = 0; f < nf; ++f)
-      for (int k = 0; k < 3; ++k) {
-        const int a = F(f, k), b = F(f, (k + 1) % 3);
-        if (a == b) continue;
-        edges.emplace_back((std::uint64_t(std::min(a, b)) << 32) | std::uint32_t(std::max(a, b)), f);
-      }
-    std::sort(edges.begin(), edges.end());
+    // An edge with exactly two triangles joins them.
     UnionFind uf(nf);
-    for (std::size_t i = 0; i < edges.size();) {
-      std::size_t j = i;
-      while (j < edges.size() && edges[j].first == edges[i].first) ++j;
-      if (j - i == 2) uf.unite(edges[i].second, edges[i + 1].second);
-      i = j;
-    }
+    for (const ManifoldEdge& e : manifold_edges(F)) uf.unite(e.t, e.u);
     for (int f = 0; f < nf; ++f) root_of_face[f] = uf.find(f);
   }
   std::vector<int> id(std::max(vertex_count, nf), -1);

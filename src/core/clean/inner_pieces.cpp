@@ -2,6 +2,7 @@
 
 #include "core/geometry/bounding_box.h"
 #include "core/geometry/measures.h"
+#include "core/geometry/sphere_directions.h"
 #include "core/geometry/triangle_bvh.h"
 
 #include <algorithm>
@@ -20,19 +21,6 @@ const char* to_string(PieceFate fate) {
   }
   return "?";
 }
-
-namespace {
-std::vector<Eigen::Vector3d> fibonacci_sphere(int n) {
-  std::vector<Eigen::Vector3d> d(n);
-  const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
-  for (int i = 0; i < n; ++i) {
-    const double z = 1.0 - (2.0 * i + 1.0) / n;
-    const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
-    d[i] = Eigen::Vector3d(r * std::cos(golden * i), r * std::sin(golden * i), z);
-  }
-  return d;
-}
-}  // namespace
 
 PieceResult classify_pieces(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const Components& components,
                             const PieceParams& params) {

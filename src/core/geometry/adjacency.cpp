@@ -1,6 +1,7 @@
 #include "core/geometry/adjacency.h"
 
 #include <algorithm>
+#include <cstdint>
 
 namespace fx {
 
@@ -61,6 +62,33 @@ Adjacency vertex_vertex_adjacency(const Eigen::MatrixX3i& F, int vertex_count) {
     adj.offsets[v + 1] = static_cast<int>(adj.indices.size());
   }
   return adj;
+}
+
+std::vector<ManifoldEdge> manifold_edges(const Eigen::MatrixX3i& F) {
+  // Sort the undirected edges (vertex pair, then triangle); a run of exactly two is manifold.
+  struct Entry {
+    std::uint64_t key;
+    int face;
+    bool ascending;  // the triangle runs from the lower vertex to the higher
+  };
+  std::vector<Entry> entries;
+  entries.reserve(static_cast<std::size_t>(F.rows()) * 3);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = F(f, k), b = F(f, (k + 1) % 3);
+      if (a == b) continue;
+      entries.push_back({(std::uint64_t(std::min(a, b)) << 32) | std::uint32_t(std::max(a, b)), static_cast<int>(f), a < b});
+    }
+  std::sort(entries.begin(), entries.end(),
+            [](const Entry& x, const Entry& y) { return x.key != y.key ? x.key < y.key : x.face < y.face; });
+  std::vector<ManifoldEdge> out;
+  for (std::size_t i = 0; i < entries.size();) {
+    std::size_t j = i;
+    while (j < entries.size() && entries[j].key == entries[i].key) ++j;
+    if (j - i == 2) out.push_back({entries[i].face, entries[i + 1].face, entries[i].ascending == entries[i + 1].ascending});
+    i = j;
+  }
+  return out;
 }
 
 }  // namespace fx

@@ -24,6 +24,18 @@ Adjacency vertex_face_adjacency(const Eigen::MatrixX3i& F, int vertex_count);
 //! vertex itself). Precondition: F's indices lie in [0, vertex_count).
 Adjacency vertex_vertex_adjacency(const Eigen::MatrixX3i& F, int vertex_count);
 
+//! An edge that exactly two triangles use: `t` and `u` (t < u), and whether both run along it in
+//! the same direction — consistently wound neighbours run along their shared edge in opposite
+//! directions.
+struct ManifoldEdge {
+  int t = -1, u = -1;
+  bool same_direction = false;
+};
+
+//! Every manifold edge of F, ordered by their vertex pair. Edges of a single triangle (borders)
+//! or of three or more (non-manifold) are left out; so are degenerate edges (a == b).
+std::vector<ManifoldEdge> manifold_edges(const Eigen::MatrixX3i& F);
+
 //! Breadth-first growth by `rings` rings around `front` (the k-ring of a vertex set): every
 //! neighbour w of the current front for which `join(w)` returns true — it records and marks w,
 //! and refuses vertices already marked or not wanted — forms the next front, in order.
