@@ -6,7 +6,10 @@
 
 #include <tiny_gltf.h>
 
+#include <Eigen/Geometry>
+
 #include <cstring>
+#include <filesystem>
 #include <map>
 #include <sstream>
 
@@ -388,6 +391,159 @@ GlbContents read_glb(const std::string& path) {
       anim.weights = as_matrix<Eigen::MatrixXd>(w, static_cast<int>(targets));
       out.animations.push_back(std::move(anim));
     }
+  return out;
+}
+
+}  // namespace fx
+
+namespace fx {
+
+namespace {
+
+// Texture images are not needed to fit a surface: accept them undecoded.
+bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
+  return true;
+}
+
+Eigen::Matrix4d node_transform(const tinygltf::Node& node) {
+  Eigen::Matrix4d local = Eigen::Matrix4d::Identity();
+  if (node.matrix.size() == 16) {
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) local(r, c) = node.matrix[c * 4 + r];  // glTF stores columns
+    return local;
+  }
+  Eigen::Affine3d t = Eigen::Affine3d::Identity();
+  if (node.translation.size() == 3) t.translate(Eigen::Vector3d(node.translation[0], node.translation[1], node.translation[2]));
+  if (node.rotation.size() == 4)  // x, y, z, w
+    t.rotate(Eigen::Quaterniond(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]).normalized());
+  if (node.scale.size() == 3) t.scale(Eigen::Vector3d(node.scale[0], node.scale[1], node.scale[2]));
+  return t.matrix();
+}
+
+// Triangles of a primitive as vertex-id triples (indices absent: consecutive vertices).
+std::vector<Eigen::Vector3i> primitive_triangles(const tinygltf::Model& m, const tinygltf::Primitive& prim, int vertices,
+                                                 const std::string& path) {
+  std::vector<int> ids;
+  if (prim.indices >= 0) {
+    for (double i : accessor_values(m, prim.indices, path)) ids.push_back(static_cast<int>(i));
+  } else {
+    for (int i = 0; i < vertices; ++i) ids.push_back(i);
+  }
+  for (int i : ids)
+    if (i < 0 || i >= vertices) throw ParseError(path, "a primitive's index runs past its vertices", std::nullopt);
+  std::vector<Eigen::Vector3i> out;
+  const auto n = static_cast<int>(ids.size());
+  if (prim.mode == TINYGLTF_MODE_TRIANGLES || prim.mode == -1) {
+    for (int i = 0; i + 2 < n; i += 3) out.emplace_back(ids[i], ids[i + 1], ids[i + 2]);
+  } else if (prim.mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+    for (int i = 0; i + 2 < n; ++i)
+      out.emplace_back(i % 2 ? Eigen::Vector3i(ids[i + 1], ids[i], ids[i + 2]) : Eigen::Vector3i(ids[i], ids[i + 1], ids[i + 2]));
+  } else if (prim.mode == TINYGLTF_MODE_TRIANGLE_FAN) {
+    for (int i = 1; i + 1 < n; ++i) out.emplace_back(ids[0], ids[i], ids[i + 1]);
+  }
+  return out;  // points and lines carry no surface
+}
+
+struct SceneMesh {
+  std::vector<Eigen::Vector3d> V;
+  std::vector<Eigen::Vector2d> UV;
+  std::vector<Eigen::Vector3i> F;
+  std::vector<int> face_group;
+  std::vector<FaceGroup> groups;
+  bool all_uvs = true;
+};
+
+void add_primitive(const tinygltf::Model& m, const tinygltf::Primitive& prim, const Eigen::Matrix4d& world,
+                   const std::string& path, SceneMesh& out) {
+  const auto pos = prim.attributes.find("POSITION");
+  if (pos == prim.attributes.end()) return;
+  const auto P = as_matrix<Eigen::MatrixX3d>(accessor_values(m, pos->second, path), 3);
+  const std::vector<Eigen::Vector3i> tris = primitive_triangles(m, prim, static_cast<int>(P.rows()), path);
+  if (tris.empty()) return;
+  const int base = static_cast<int>(out.V.size());
+  for (Eigen::Index i = 0; i < P.rows(); ++i) out.V.push_back((world * P.row(i).transpose().homogeneous()).hnormalized());
+  const auto uv = prim.attributes.find("TEXCOORD_0");
+  if (uv == prim.attributes.end()) {
+    out.all_uvs = false;
+  } else {
+    const auto T = as_matrix<Eigen::MatrixX2d>(accessor_values(m, uv->second, path), 2);
+    if (T.rows() != P.rows()) throw ParseError(path, "TEXCOORD_0 and POSITION differ in count", std::nullopt);
+    for (Eigen::Index i = 0; i < T.rows(); ++i) out.UV.emplace_back(T(i, 0), 1.0 - T(i, 1));  // glTF's v runs down
+  }
+  // A mirroring node transform turns the triangles' winding; undo it so outward stays outward.
+  const bool mirrored = world.topLeftCorner<3, 3>().determinant() < 0;
+  const std::string material = prim.material >= 0 && prim.material < static_cast<int>(m.materials.size())
+                                   ? m.materials[prim.material].name
+                                   : std::string();
+  out.groups.push_back({.object = "", .group = "", .material = material});
+  for (const Eigen::Vector3i& t : tris) {
+    out.F.push_back(mirrored ? Eigen::Vector3i(t(0), t(2), t(1)) + Eigen::Vector3i::Constant(base)
+                             : t + Eigen::Vector3i::Constant(base));
+    out.face_group.push_back(static_cast<int>(out.groups.size()) - 1);
+  }
+}
+
+void add_node(const tinygltf::Model& m, int index, const Eigen::Matrix4d& parent, int depth, const std::string& path,
+              SceneMesh& out) {
+  if (index < 0 || index >= static_cast<int>(m.nodes.size()) || depth > 64)
+    throw ParseError(path, "the scene's node hierarchy is malformed", std::nullopt);
+  const tinygltf::Node& node = m.nodes[index];
+  const Eigen::Matrix4d world = parent * node_transform(node);
+  if (node.mesh >= 0 && node.mesh < static_cast<int>(m.meshes.size()))
+    for (const tinygltf::Primitive& prim : m.meshes[node.mesh].primitives) add_primitive(m, prim, world, path, out);
+  for (int child : node.children) add_node(m, child, world, depth + 1, path, out);
+}
+
+}  // namespace
+
+Mesh parse_gltf(const std::string& bytes, const std::string& path, const ReadParams& params) {
+  tinygltf::Model m;
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(skip_image, nullptr);
+  std::string err, warn;
+  const bool binary = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;
+  const std::string base_dir = std::filesystem::path(path).parent_path().string();
+  const bool ok = binary ? loader.LoadBinaryFromMemory(&m, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
+                                                       static_cast<unsigned>(bytes.size()), base_dir)
+                         : loader.LoadASCIIFromString(&m, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size()),
+                                                      base_dir);
+  if (!ok) throw ParseError(path, "not a readable glTF file: " + (err.empty() ? warn : err), std::nullopt);
+  SceneMesh scene;
+  const int s = m.defaultScene >= 0 && m.defaultScene < static_cast<int>(m.scenes.size()) ? m.defaultScene : 0;
+  if (!m.scenes.empty()) {
+    for (int node : m.scenes[s].nodes) add_node(m, node, Eigen::Matrix4d::Identity(), 0, path, scene);
+  } else {  // no scene: every mesh as it stands
+    for (const tinygltf::Mesh& mesh : m.meshes)
+      for (const tinygltf::Primitive& prim : mesh.primitives) add_primitive(m, prim, Eigen::Matrix4d::Identity(), path, scene);
+  }
+  if (scene.F.empty()) throw ParseError(path, "no triangles in the file's scene", std::nullopt);
+  if (static_cast<std::int64_t>(scene.V.size()) > params.max_elements)
+    throw ParseError(path, "more vertices than the reader accepts", std::nullopt);
+  Mesh out;
+  out.V.resize(static_cast<Eigen::Index>(scene.V.size()), 3);
+  for (std::size_t i = 0; i < scene.V.size(); ++i) {
+    out.V.row(static_cast<Eigen::Index>(i)) = scene.V[i].transpose();
+    if (!params.allow_non_finite && !scene.V[i].allFinite())
+      throw ParseError(path, "vertex " + std::to_string(i) + " has a non-finite coordinate", std::nullopt);
+  }
+  out.F.resize(static_cast<Eigen::Index>(scene.F.size()), 3);
+  for (std::size_t t = 0; t < scene.F.size(); ++t) out.F.row(static_cast<Eigen::Index>(t)) = scene.F[t].transpose();
+  // One triangle polygon each, so the UVs (one per glTF vertex) have their corners.
+  const bool uvs = scene.all_uvs && scene.UV.size() == scene.V.size();
+  if (uvs) {
+    out.UV.resize(static_cast<Eigen::Index>(scene.UV.size()), 2);
+    for (std::size_t i = 0; i < scene.UV.size(); ++i) out.UV.row(static_cast<Eigen::Index>(i)) = scene.UV[i].transpose();
+  }
+  for (std::size_t t = 0; t < scene.F.size(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      out.polygons.vertices.push_back(scene.F[t](k));
+      if (uvs) out.polygons.uvs.push_back(scene.F[t](k));
+    }
+    out.polygons.offsets.push_back(static_cast<int>(out.polygons.vertices.size()));
+    out.triangle_polygon.push_back(static_cast<int>(t));
+  }
+  out.face_group = std::move(scene.face_group);
+  out.groups = std::move(scene.groups);
   return out;
 }
 

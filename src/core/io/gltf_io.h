@@ -1,6 +1,7 @@
 // facexfer — glTF 2.0 binary (.glb) with blendshapes as named morph targets.
 #pragma once
 
+#include "core/io/io_params.h"
 #include "core/mesh.h"
 
 #include <Eigen/Core>
@@ -51,5 +52,13 @@ struct GlbContents {
 //! when the file cannot be read, ParseError naming the file when it is not a glTF binary, has no
 //! mesh or POSITION, or its accessors or animations are malformed.
 GlbContents read_glb(const std::string& path);
+
+//! The surfaces of a glTF 2.0 file (binary .glb, or .gltf with its buffers embedded or in files
+//! beside it) as one mesh, for fitting: every triangle primitive (triangles, strips, fans) of
+//! every mesh node of the file's default scene (else its first), in world coordinates (node
+//! matrices or translation/rotation/scale composed down the hierarchy), with TEXCOORD_0 when every
+//! primitive has it, and one face group per primitive named by its material. Throws ParseError
+//! naming `path` when the file is not glTF, has no triangles, or its accessors are malformed.
+Mesh parse_gltf(const std::string& bytes, const std::string& path, const ReadParams& params = {});
 
 }  // namespace fx

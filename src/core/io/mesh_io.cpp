@@ -2,6 +2,7 @@
 
 #include "core/errors.h"
 #include "core/io/file_bytes.h"
+#include "core/io/gltf_io.h"
 #include "core/io/obj_io.h"
 #include "core/io/ply_io.h"
 
@@ -20,7 +21,7 @@ std::string lower_extension(const std::string& path) {
 
 bool is_mesh_path(const std::string& path) {
   const std::string ext = lower_extension(path);
-  return ext == ".obj" || ext == ".ply";
+  return ext == ".obj" || ext == ".ply" || ext == ".glb" || ext == ".gltf";
 }
 
 Mesh read_mesh(const std::string& path, const ReadParams& params) {
@@ -29,8 +30,10 @@ Mesh read_mesh(const std::string& path, const ReadParams& params) {
   if (bytes.size() >= 4 && bytes.compare(0, 3, "ply") == 0 && (bytes[3] == '\n' || bytes[3] == '\r'))
     return parse_ply(bytes, path, params);
   if (ext == ".ply") return parse_ply(bytes, path, params);
+  if (bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0) return parse_gltf(bytes, path, params);
   if (ext == ".obj") return parse_obj(bytes, path, params);
-  throw ParseError(path, "unsupported mesh format '" + ext + "' (facexfer reads .obj and .ply)", std::nullopt);
+  if (ext == ".glb" || ext == ".gltf") return parse_gltf(bytes, path, params);
+  throw ParseError(path, "unsupported mesh format '" + ext + "' (facexfer reads .obj, .ply, .glb and .gltf)", std::nullopt);
 }
 
 void write_mesh(const Mesh& mesh, const std::string& path, const WriteParams& params) {

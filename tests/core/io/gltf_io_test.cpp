@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <filesystem>
 
 namespace fx {
@@ -90,6 +92,80 @@ TEST(Glb, ReadingGarbageIsAParseErrorNamingTheFile) {
   } catch (const ParseError& e) {
     EXPECT_NE(std::string(e.what()).find("junk.glb"), std::string::npos);
   }
+}
+
+// A .gltf with its buffer embedded: one triangle (normal +z), no indices, under a node that
+// translates, mirrors x and scales, itself the child of a node that translates again.
+constexpr const char* kMirroredTriangleGltf = R"({
+  "asset": {"version": "2.0"}, "scene": 1,
+  "scenes": [{"nodes": []}, {"nodes": [1]}],
+  "nodes": [{"mesh": 0, "translation": [1, 2, 3], "scale": [-1, 2, 1]}, {"children": [0], "translation": [10, 0, 0]}],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "material": 0}]}],
+  "materials": [{"name": "skin"}],
+  "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}],
+  "bufferViews": [{"buffer": 0, "byteLength": 36}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}]
+})";
+
+TEST(GltfTarget, DefaultSceneInWorldCoordinatesWithMirroringUndoneInTheWinding) {
+  test::TempDir dir;
+  test::write_text(dir.file("tri.gltf"), kMirroredTriangleGltf);
+  const Mesh m = read_mesh(dir.file("tri.gltf"));
+  ASSERT_EQ(m.V.rows(), 3);
+  ASSERT_EQ(m.F.rows(), 1);
+  // world = translate(10,0,0) · translate(1,2,3) · scale(-1,2,1)
+  EXPECT_TRUE(m.V.row(0).isApprox(Eigen::RowVector3d(11, 2, 3)));
+  EXPECT_TRUE(m.V.row(1).isApprox(Eigen::RowVector3d(10, 2, 3)));
+  EXPECT_TRUE(m.V.row(2).isApprox(Eigen::RowVector3d(11, 4, 3)));
+  const Eigen::Vector3d a = m.V.row(m.F(0, 0)), b = m.V.row(m.F(0, 1)), c = m.V.row(m.F(0, 2));
+  EXPECT_GT((b - a).cross(c - a).z(), 0) << "a mirroring node must not turn the surface inside-out";
+  ASSERT_EQ(m.groups.size(), 1u);
+  EXPECT_EQ(m.groups[0].material, "skin");
+  EXPECT_NO_THROW(validate(m, "tri.gltf"));
+}
+
+TEST(GltfTarget, GlbWrittenByFacexferReadsBackAsTheSameSurface) {
+  test::TempDir dir;
+  const Mesh m = seamed_mesh(dir);
+  write_glb(dir.file("seam.glb"), m, {}, {});
+  const Mesh back = read_mesh(dir.file("seam.glb"));
+  ASSERT_GE(back.V.rows(), m.V.rows());  // seam copies come after the mesh's own vertices
+  EXPECT_TRUE(back.V.topRows(m.V.rows()).isApprox(m.V, 1e-6));
+  ASSERT_EQ(back.F.rows(), m.F.rows());
+  for (Eigen::Index t = 0; t < m.F.rows(); ++t)
+    for (int k = 0; k < 3; ++k) EXPECT_TRUE(back.V.row(back.F(t, k)).isApprox(m.V.row(m.F(t, k)), 1e-6));
+  EXPECT_EQ(back.UV.rows(), back.V.rows());
+  EXPECT_TRUE(is_mesh_path("a/B.GLB") && is_mesh_path("c.gltf"));
+}
+
+TEST(GltfTarget, NoTrianglesOrNotGltfIsAParseErrorNamingTheFile) {
+  test::TempDir dir;
+  std::string points = kMirroredTriangleGltf;
+  points.replace(points.find(R"("material": 0)"), 13, R"("mode": 0)");  // points carry no surface
+  test::write_text(dir.file("points.gltf"), points);
+  test::write_text(dir.file("junk.gltf"), "{ not json");
+  for (const char* name : {"points.gltf", "junk.gltf"}) {
+    try {
+      read_mesh(dir.file(name));
+      FAIL() << name;
+    } catch (const ParseError& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(GltfTarget, RealScanGlbMatchesItsObj) {
+  FX_REQUIRE_SHARED(shared);
+  const fs::path dir = shared / "data" / "lee-perry-smith";
+  const Mesh glb = read_mesh((dir / "LeePerrySmith.glb").string());
+  const Mesh obj = read_mesh((dir / "LeePerrySmith.obj").string());
+  EXPECT_GT(glb.F.rows(), 10000);
+  // The same head: equal bounding boxes (the default scene holds only the head, not the camera).
+  const Eigen::RowVector3d lo_g = glb.V.colwise().minCoeff(), hi_g = glb.V.colwise().maxCoeff();
+  const Eigen::RowVector3d lo_o = obj.V.colwise().minCoeff(), hi_o = obj.V.colwise().maxCoeff();
+  const double diagonal = (hi_o - lo_o).norm();
+  EXPECT_LT((lo_g - lo_o).norm(), 1e-3 * diagonal);
+  EXPECT_LT((hi_g - hi_o).norm(), 1e-3 * diagonal);
 }
 
 }  // namespace
