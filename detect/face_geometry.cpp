@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <span>
 
 namespace fx::detect::internal {
 
@@ -91,8 +92,36 @@ render::Render DetectionScene::view(const ViewRecord& v, int size) const {
   return renderer.render(render::frame_sphere(center, radius, v.view_direction, v.up, {.width = size, .height = size}));
 }
 
-ViewRecord DetectionScene::search(int size, const ViewScore& score, const std::string& what,
-                                  std::vector<ViewRecord>& views) const {
+namespace {
+
+// The candidate views lie 90° apart: a face turned 45° between two of them is seen from three
+// quarters, where a 2D detector still finds it but places its points badly. Turns the view about
+// the image's up axis (yaw), then its right axis (pitch), keeping each turn that scores higher
+// (coordinate ascent): the detector trusts a frontal face most. Not the roll: detectors score
+// rolled faces unreliably, and the face frame read from the points corrects the roll anyway.
+template <class TryView>
+ViewRecord refine_view(ViewRecord best, TryView& try_view, std::vector<ViewRecord>& views) {
+  constexpr double kDeg = std::numbers::pi / 180.0;
+  const double yaws[] = {-45, -30, -15, 15, 30, 45}, tilts[] = {-30, -15, 15, 30};
+  auto consider = [&](const Eigen::Vector3d& dir, const Eigen::Vector3d& up, ViewRecord& next) {
+    try_view(dir, up);
+    if (!std::isnan(views.back().score) && views.back().score > next.score) next = views.back();
+  };
+  for (int axis = 0; axis < 2; ++axis) {
+    const ViewRecord from = best;
+    const Eigen::Vector3d right = from.view_direction.cross(from.up).normalized();
+    for (double a : axis == 0 ? std::span<const double>(yaws) : std::span<const double>(tilts)) {
+      const Eigen::AngleAxisd turn(a * kDeg, axis == 0 ? from.up : right);
+      consider(turn * from.view_direction, turn * from.up, best);
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+ViewRecord DetectionScene::search(int size, const ViewScore& score, const std::string& what, std::vector<ViewRecord>& views,
+                                  bool refine) const {
   const render::OffscreenRenderer& search_renderer = stand_in ? *stand_in : renderer;
   auto try_view = [&](const Eigen::Vector3d& dir, const Eigen::Vector3d& up) {
     const render::Camera cam = render::frame_sphere(center, radius, dir, up, {.width = size, .height = size});
@@ -114,7 +143,7 @@ ViewRecord DetectionScene::search(int size, const ViewScore& score, const std::s
   }
   const ViewRecord* best = best_of(views);
   if (!best) throw NoFaceError("no face found in " + what + " after " + std::to_string(views.size()) + " views");
-  return *best;
+  return refine ? refine_view(*best, try_view, views) : *best;
 }
 
 // Geometric median (Weiszfeld), started from the component-wise median.

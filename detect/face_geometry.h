@@ -45,10 +45,13 @@ struct DetectionScene {
 
   //! The orientation search: renders (colour only, `size` px, framing the bounding sphere) from
   //! the 6 axis directions with 4 image-up vectors each and, when no view scores, from all 26
-  //! directions with 8 (those not tried yet); appends every view to `views` and returns the
-  //! best-scoring one (the first of equals). Throws NoFaceError ("no face found in <what> after
-  //! N views") when none scores.
-  ViewRecord search(int size, const ViewScore& score, const std::string& what, std::vector<ViewRecord>& views) const;
+  //! directions with 8 (those not tried yet); then, with `refine`, turns the best view by up to
+  //! 45° of yaw and 30° of pitch while that scores higher (for a score that peaks at the frontal
+  //! view, as dlib's does). Appends every view to `views` and returns the best-scoring one (the
+  //! first of equals). Throws NoFaceError ("no face found in <what> after N views") when none
+  //! scores.
+  ViewRecord search(int size, const ViewScore& score, const std::string& what, std::vector<ViewRecord>& views,
+                    bool refine) const;
   //! A colour + id render of the mesh itself from `view`, framing the bounding sphere.
   render::Render view(const ViewRecord& view, int size) const;
 };

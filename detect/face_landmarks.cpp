@@ -255,7 +255,7 @@ LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
   const ViewRecord best = scene.search(
       params.search_size,
       [&](const Render& r) { return model.face_score(r.rgb.data(), r.width, r.height, params.min_score); }, what,
-      result.views);
+      result.views, /*refine=*/true);
   const FaceFrame frame = settle_frame(scene, V, F, model, best, params, what, result);
   const auto samples = sample_views(scene.renderer, V, F, model, frame, params, result);
   int fused_views = 0;

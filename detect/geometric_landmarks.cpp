@@ -396,7 +396,9 @@ LandmarkResult detect_landmarks_geometric(const Eigen::MatrixX3d& V, const Eigen
         const auto face = detector.detect(r);
         return face ? std::optional<double>(face->second) : std::nullopt;
       },
-      what, result.views);
+      // Not refined: the cascade's score does not peak at the frontal view (refining turned the
+      // Z-up template away from it: chin 16 mm off, against under 12 without).
+      what, result.views, /*refine=*/false);
   Render r = scene.view(best, params.final_size);
   const Camera cam = r.camera;
   const RoughFace rough = rough_face(detector, r, what, result.views.size());

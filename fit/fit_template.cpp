@@ -2,7 +2,10 @@
 
 #include "core/deform/laplacian.h"
 #include "core/errors.h"
+#include "core/geometry/adjacency.h"
+#include "core/geometry/bounding_box.h"
 #include "core/geometry/closest_point.h"
+#include "core/geometry/exposure.h"
 #include "core/geometry/measures.h"
 
 #include <chrono>
@@ -23,6 +26,9 @@ constexpr std::size_t kMinLandmarkPairs = 4;  // a similarity needs them (3 coul
 constexpr double kLandmarkHuberIod = 0.05, kIcpHuberIod = 0.02;
 constexpr double kIcpGateIod = 0.15;                        // farthest accepted closest point in an ICP round
 constexpr std::size_t kMinIcpPairs = 10, kMinRbfPairs = 8;  // fewer: the round or level stops
+constexpr double kPartNormalDot = 0.5;                      // normals within 60° agree (as in projection)
+constexpr std::size_t kPartSamples = 64;                    // vertices of a hidden part whose counterpart is looked for
+constexpr int kPartRays = 32;                               // rays per counterpart to tell a cavity from a surface
 
 struct Timer {
   std::vector<StageTime>& out;
@@ -130,7 +136,7 @@ void fit_similarity(const FitInput& in, const LandmarkPairs& lm, const TargetSur
     Eigen::VectorXd w(p.index.size() + nl);
     for (std::size_t i = 0; i < p.index.size(); ++i) from.row(i) = TV.row(p.index[i]), to.row(i) = p.to.row(i), w(i) = 1.0;
     from.bottomRows(nl) = lm.from, to.bottomRows(nl) = lm.to;
-    w.tail(nl).setConstant(static_cast<double>(p.index.size()) / nl);
+    w.tail(nl).setConstant(params.icp_landmark_weight * static_cast<double>(p.index.size()) / nl);
     const Similarity next = refine_similarity(from, to, S, w, {.huber_scale = kIcpHuberIod * iod}).similarity;
     double motion = 0;
     for (int v : sample) motion += (next.apply(Eigen::Vector3d(TV.row(v).transpose())) - X.row(v).transpose()).norm();
@@ -140,6 +146,54 @@ void fit_similarity(const FitInput& in, const LandmarkPairs& lm, const TargetSur
   }
   r.similarity = S;
   r.interocular = S.scale * template_iod;
+}
+
+// Hidden template parts (FitInput::hidden) the target lacks: the connected pieces of hidden skin
+// vertices of which too few find, on the similarity-placed template X, a target point within the
+// gate whose normal agrees with theirs.
+std::vector<char> find_absent_parts(const Eigen::MatrixX3d& X, const FitInput& in, const TargetSurface& target, double iod,
+                                    const FitParams& params, FitResult& r) {
+  const Eigen::Index n = X.rows();
+  std::vector<char> absent(n, 0);
+  if (!in.hidden) return absent;
+  const std::vector<char>& hidden = *in.hidden;
+  const std::vector<char>& skin = *in.skin;
+  const Adjacency vv = vertex_vertex_adjacency(*in.template_F, static_cast<int>(n));
+  const Eigen::MatrixX3d N = vertex_normals(X, *in.template_F);
+  const double gate = params.part_gate_iod * iod;
+  const ExposureCone cone({.directions = kPartRays});
+  const double eps = 1e-9 * bounding_box(*in.target_V).diagonal();
+  std::vector<char> seen(n, 0);
+  for (Eigen::Index seed = 0; seed < n; ++seed) {
+    if (seen[seed] || !hidden[seed] || !skin[seed]) continue;
+    std::vector<int> part{static_cast<int>(seed)};
+    seen[seed] = 1;
+    grow_rings(vv, {static_cast<int>(seed)}, static_cast<int>(n), [&](int w) {
+      if (seen[w] || !hidden[w] || !skin[w]) return false;
+      seen[w] = 1;
+      part.push_back(w);
+      return true;
+    });
+    // The target has the part where its surface near the part's vertices faces their way and is
+    // itself hidden: a cavity, not a surface closing over one.
+    int present = 0, samples = 0;
+    const std::size_t stride = std::max<std::size_t>(1, part.size() / kPartSamples);
+    for (std::size_t i = 0; i < part.size(); i += stride, ++samples) {
+      const int v = part[i];
+      const ClosestPoint c = target.index.closest(X.row(v).transpose());
+      if (c.triangle < 0 || c.distance > gate) continue;
+      const Eigen::Vector3d tn = target.normals.row(c.triangle).transpose();
+      if (tn.dot(N.row(v).transpose()) < kPartNormalDot) continue;
+      const double own = in.hidden_skin_exposure ? std::max(0.0, (*in.hidden_skin_exposure)[v]) : 0.0;
+      const double e = cone.exposure(target.index.bvh(), c.point, tn, eps);
+      present += e >= 0 && e <= own + params.part_exposure_margin;
+    }
+    if (present >= params.part_presence * samples) continue;
+    for (int v : part) absent[v] = 1;
+    ++r.absent_parts;
+    r.absent_vertices += static_cast<int>(part.size());
+  }
+  return absent;
 }
 
 // 2. The landmark RBF on the similarity-placed template X (local Gaussian for few landmarks).
@@ -181,11 +235,14 @@ void warp_densely(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, const std::ve
 // 4. Skin vertices onto the target where a trustworthy closest point exists; the rest of the
 // skin follows their displacement harmonically.
 ProjectionResult project_skin(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, const std::vector<char>& skin,
-                              const TargetSurface& target, double iod, const FitParams& params) {
+                              const std::vector<char>& absent, const TargetSurface& target, double iod,
+                              const FitParams& params) {
   ProjectionParams pp = params.projection;
   pp.max_distance = params.projection_gate_iod * iod;
+  std::vector<char> movable = skin;  // absent parts are not snapped
+  for (std::size_t v = 0; v < movable.size(); ++v) movable[v] = movable[v] && !absent[v];
   ProjectionResult proj =
-      project_to_surface(X, vertex_normals(X, TF), skin, target.index, target.normals, target.border, pp);
+      project_to_surface(X, vertex_normals(X, TF), movable, target.index, target.normals, target.border, pp);
   const Eigen::Index nv = X.rows();
   Eigen::MatrixX3d delta = Eigen::MatrixX3d::Zero(nv, 3);
   std::vector<char> known(nv, 1);
@@ -199,6 +256,25 @@ ProjectionResult project_skin(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, c
   for (Eigen::Index v = 0; v < nv; ++v)
     if (skin[v]) X.row(v) += filled.row(v);
   return proj;
+}
+
+// 8. Triangles lying on the target inside-out go behind it; what that folds is relaxed with the
+// tucked vertices off the target; again for what the relaxation turned back.
+void tuck(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, const Eigen::MatrixX3d& rest,
+          const Eigen::MatrixX3d& reference_normals, const std::vector<char>& checked, const std::vector<char>& skin,
+          const std::vector<char>& snapped, const TargetSurface& target, const FitParams& params, FitResult& r) {
+  TuckParams tp = params.tuck_params;
+  tp.on_surface *= r.interocular, tp.margin *= r.interocular, tp.other_layer *= r.interocular;
+  std::vector<char> held = snapped;
+  for (int cycle = 0; cycle < params.tuck_cycles; ++cycle) {
+    TuckResult tucked = tuck_behind_target(X, TF, rest, checked, skin, target.index, target.normals, tp);
+    r.tucked += tucked.moved;
+    X = std::move(tucked.V);
+    for (int v : tucked.freed) held[v] = 0;
+    if (params.relax && !folded_triangles(X, TF, reference_normals, checked).empty())
+      X = relax_folds(X, TF, rest, reference_normals, checked, skin, held, &target.index, params.relax_params).V;
+    if (tucked.moved == 0) break;
+  }
 }
 
 // 6. Fold relaxation, 7. bilateral-normal smoothing, both keeping snapped vertices on the target
@@ -221,8 +297,17 @@ void relax_and_smooth(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, const Eig
       if (snapped[v]) X.row(v) = target.index.closest(X.row(v).transpose(), on_triangle[v]).point.transpose();
     if (params.relax) relax();
   }
-  r.folded_after = static_cast<int>(folded_triangles(X, TF, reference_normals, checked).size());
   timer.lap("smoothing");
+  const double on_surface = params.inside_out_on_surface_iod * r.interocular;
+  auto inside_out = [&] {
+    return static_cast<int>(inside_out_on_target(X, TF, checked, target.index, target.normals, on_surface).size());
+  };
+  r.inside_out_before_tuck = inside_out();
+  if (params.tuck && r.inside_out_before_tuck > 0)
+    tuck(X, TF, rest, reference_normals, checked, skin, snapped, target, params, r);
+  r.folded_after = static_cast<int>(folded_triangles(X, TF, reference_normals, checked).size());
+  r.inside_out = inside_out();
+  timer.lap("tuck");
 }
 
 // The skin's distances to the target, and each landmark's residual: where the template
@@ -231,13 +316,15 @@ void measure(const Eigen::MatrixX3d& X, const FitInput& in, const LandmarkPairs&
              const std::vector<int>& on_triangle, const TargetSurface& target, FitResult& r) {
   double sum = 0;
   r.distance = Eigen::VectorXd::Constant(X.rows(), std::numeric_limits<double>::quiet_NaN());
+  int counted = 0;
   for (int v : skin_ids) {
     const double d = target.index.closest(X.row(v).transpose(), on_triangle[v]).distance;
     r.distance(v) = d;
-    sum += d;
+    if (r.absent[v]) continue;  // behind the target's surface on purpose
+    sum += d, ++counted;
     r.max_distance = std::max(r.max_distance, d);
   }
-  r.mean_distance = skin_ids.empty() ? 0 : sum / skin_ids.size();
+  r.mean_distance = counted == 0 ? 0 : sum / counted;
   const LandmarkSet carried = carry_landmarks(*in.template_landmarks, *in.template_F, X);
   for (std::size_t i = 0; i < lm.names.size(); ++i) {
     const Landmark* c = carried.find(lm.names[i]);
@@ -262,21 +349,26 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
   for (int v = 0; v < static_cast<int>(TV.rows()); ++v)
     if (skin[v]) skin_ids.push_back(v);
 
+  std::vector<int> shown;  // skin every target shows: what dense correspondences are sought for
+  for (int v : skin_ids)
+    if (!in.hidden || !(*in.hidden)[v]) shown.push_back(v);
   fit_similarity(in, lm, target, skin_ids, template_interocular(*in.template_landmarks, lm.from), params, r);
   const double iod = r.interocular;
   timer.lap("similarity");
   Eigen::MatrixX3d X = r.similarity.apply(TV);
+  const std::vector<int>& pulling = shown;  // what pulls the dense warp
   if (params.landmark_rbf) warp_by_landmarks(X, lm, r.similarity, iod, params);
   timer.lap("rbf_landmarks");
   // The rest shape the slide restores and folds are judged against (see rest_before_dense_warp).
   Eigen::MatrixX3d rest;
   if (params.rest_before_dense_warp) rest = X;
-  warp_densely(X, TF, skin_ids, target, iod, params);
+  warp_densely(X, TF, pulling, target, iod, params);
+  r.absent = find_absent_parts(X, in, target, iod, params, r);
   timer.lap("rbf_dense");
   if (!params.rest_before_dense_warp) rest = X;
-  const ProjectionResult proj = project_skin(X, TF, skin, target, iod, params);
+  const ProjectionResult proj = project_skin(X, TF, skin, r.absent, target, iod, params);
   r.snapped = proj.snapped_count;
-  r.unsnapped = static_cast<int>(skin_ids.size()) - proj.snapped_count;
+  r.unsnapped = static_cast<int>(skin_ids.size()) - r.absent_vertices - proj.snapped_count;
   timer.lap("projection");
 
   // 5. Even spacing: the snapped skin slides along the target towards the rest shape's spacing.
@@ -288,6 +380,12 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
     r.slide_energy_before = slid.energy_before;
     r.slide_energy_after = slid.energy_after;
     r.slide_rounds = slid.rounds;
+  }
+  if (r.absent_vertices > 0) {
+    // Absent parts in the rest shape's own form, hanging from the fitted skin around them.
+    std::vector<char> known(TV.rows(), 1);
+    for (Eigen::Index v = 0; v < TV.rows(); ++v) known[v] = !r.absent[v];
+    X = laplacian_edit(TF, X, known, rest);
   }
   timer.lap("slide");
   relax_and_smooth(X, TF, rest, skin, proj.snapped, on_triangle, target, params, r, timer);

@@ -7,6 +7,7 @@
 #include "core/deform/relax_folds.h"
 #include "core/deform/similarity.h"
 #include "core/deform/slide_on_surface.h"
+#include "core/deform/tuck_behind_target.h"
 #include "core/landmarks.h"
 #include "fit/refine_similarity.h"
 
@@ -36,6 +37,8 @@ struct FitParams {
   //! IOD: the mean sample motion that ends the ICP rounds.
   double icp_tolerance_iod = 0.002;
   int icp_samples = 1500;  //!< template skin points used per ICP round
+  //! The landmarks' weight in each ICP round, relative to all the dense pairs together.
+  double icp_landmark_weight = 1.0;
   //! Warp the template by an RBF through the landmark pairs. Off for detected landmarks: their
   //! few millimetres of inconsistent noise bend the template more than they help
   //! (docs/algorithms.md#measured-reasons-for-the-defaults).
@@ -87,6 +90,29 @@ struct FitParams {
   //! its starting points.
   bool rest_before_dense_warp = false;
   //! Relax folds (relax_folds) after the slide, and again after smoothing.
+  //! A hidden part (FitInput::hidden) counts as present on the target when at least this
+  //! fraction of its vertices, on the densely warped template, find a target point within
+  //! `part_gate_iod` inter-ocular distances whose normal agrees with theirs (within 60°): a scan's
+  //! surface closing over a nostril or between the lips faces another way than the walls behind it.
+  //! Measured (docs/algorithms.md#measured-reasons-for-the-defaults): on ict-dev's targets, which
+  //! have every part, 0.47–0.79 of the sampled vertices of each large part find it; on
+  //! scan-dev's, at most 0.15.
+  double part_presence = 0.25;
+  double part_gate_iod = 0.03;
+  //! ... and whose exposure (core/geometry/exposure.h) exceeds the template's own there
+  //! (FitInput::hidden_skin_exposure) by at most this: the target's surface there is as hidden as
+  //! the template's, a cavity like it, not a surface closing over one.
+  double part_exposure_margin = 0.25;
+  //! Finally let every fitted triangle that lies on the target inside-out go behind it
+  //! (tuck_behind_target; distances of `tuck_params` are in inter-ocular distances here), then
+  //! relax what that folded with the tucked vertices off the target; up to `tuck_cycles` times
+  //! (each cycle catches what the relaxation turned back).
+  bool tuck = true;
+  TuckParams tuck_params;
+  int tuck_cycles = 3;
+  //! FitResult::inside_out counts triangles with every corner within this many IODs of the
+  //! target (0.5 mm at a typical 90 mm between the outer eye corners, as score_foreign.py does).
+  double inside_out_on_surface_iod = 0.0055;
   bool relax = true;
   //! The relaxation's rounds and solves.
   RelaxParams relax_params;
@@ -108,6 +134,15 @@ struct FitInput {
   const Eigen::MatrixX3i* target_F = nullptr;
   //! Target frame; paired with the template's by name.
   const LandmarkSet* target_landmarks = nullptr;
+  //! #V, optional: skin vertices no camera sees on the template (nostril walls, inner lips, the
+  //! lids' inner margins), which a target may lack — a scan closes them over. Each connected part
+  //! of them is fitted to the target only if the target has its counterpart there (FitParams::
+  //! part_presence); otherwise it keeps its own shape behind the target's surface.
+  const std::vector<char>* hidden = nullptr;
+  //! #V, optional with `hidden`: each hidden vertex's exposure (core/geometry/exposure.h) on the
+  //! template's skin alone — what a target that has the part shows there (FitParams::
+  //! part_exposure_margin). Without it, 0 is assumed.
+  const std::vector<double>* hidden_skin_exposure = nullptr;
 };
 
 struct StageTime {
@@ -129,7 +164,11 @@ struct FitResult {
   int landmark_pairs = 0;
   int similarity_icp_rounds = 0;  //!< ICP rounds run (they end on convergence)
   int snapped = 0;                //!< skin vertices on the target
-  int unsnapped = 0;              //!< skin vertices that followed the warp (no trustworthy target)
+  //! Hidden template parts (FitInput::hidden) the target has no counterpart of, and their skin
+  //! vertices: not snapped, rebuilt in the template's shape behind the target's surface.
+  int absent_parts = 0, absent_vertices = 0;
+  std::vector<char> absent;  //!< #V: vertices of those parts
+  int unsnapped = 0;         //!< skin vertices that followed the warp (no trustworthy target)
   //! Dirichlet energy of the skin's displacement from the rest shape (the warped template) before
   //! and after the slide (squared target units; 0 when the slide is off).
   double slide_energy_before = 0, slide_energy_after = 0;
@@ -138,6 +177,10 @@ struct FitResult {
   //! relaxation and at the end.
   int folded_before_relax = 0;
   int folded_after = 0;
+  //! Skin triangles lying on the target inside-out (inside_out_on_target: every corner within
+  //! `inside_out_on_surface_iod`, facing against it) before the tuck and at the end, and the
+  //! vertices the tuck moved behind the target's surface.
+  int inside_out_before_tuck = 0, inside_out = 0, tucked = 0;
   double mean_distance = 0;  //!< skin vertices to the target surface, target units
   Eigen::VectorXd distance;  //!< per vertex: that distance for skin vertices, NaN for the rest
   //! Largest of those distances, target units.

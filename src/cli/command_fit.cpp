@@ -17,6 +17,8 @@ void apply_fit_options(const FitOptions& o, fit::FitParams& p, bool detected) {
   p.slide = !o.no_slide;
   p.relax = !o.no_relax;
   p.smooth = !o.no_smooth;
+  p.tuck = !o.no_tuck;
+  if (o.snap_hidden_parts) p.part_presence = 0;
   p.projection.mode = o.projection;
   if (o.rbf_levels) {
     p.rbf_levels.clear();

@@ -88,6 +88,8 @@ struct FitOptions {
   bool no_slide = false;
   bool no_relax = false;
   bool no_smooth = false;
+  bool no_tuck = false;
+  bool snap_hidden_parts = false;
   bool quiet = false;
   OutputOptions output;
   std::string cache_dir;  //!< empty: cache_dir_or_default

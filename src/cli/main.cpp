@@ -63,6 +63,9 @@ void add_fit_stage_options(CLI::App* cmd, fx::cli::FitOptions& fit) {
   cmd->add_flag("--no-slide", fit.no_slide, "Skip sliding the projected skin along the target (even spacing)");
   cmd->add_flag("--no-relax", fit.no_relax, "Skip fold relaxation");
   cmd->add_flag("--no-smooth", fit.no_smooth, "Skip bilateral-normal smoothing");
+  cmd->add_flag("--no-tuck", fit.no_tuck, "Leave triangles lying on the target inside-out where they are");
+  cmd->add_flag("--snap-hidden-parts", fit.snap_hidden_parts,
+                "Fit the template's hidden walls (nostrils, inner lips, lid margins) to the target even where it has none");
   add_backend(cmd, fit.backend);
   cmd->add_option("--cache-dir", fit.cache_dir,
                   "Where the template's detected landmarks are kept between runs (default: $FACEXFER_CACHE, "
@@ -96,7 +99,7 @@ void add_fit_options(CLI::App* cmd, fx::cli::FitOptions& fit) {
 // One function per command: its options into its options struct.
 CLI::App* add_info(CLI::App& app, fx::cli::InfoOptions& info) {
   auto* cmd = app.add_subcommand("info", "Counts, bounding box, components and what cleaning would remove from MESH");
-  cmd->add_option("MESH", info.mesh, "OBJ or PLY file (default: the ICT-FaceKit neutral)");
+  cmd->add_option("MESH", info.mesh, "OBJ, PLY or glTF (.glb/.gltf) file (default: the ICT-FaceKit neutral)");
   cmd->add_flag("--json", info.json, "Print JSON instead of text");
   cmd->add_flag("--allow-nonfinite", info.allow_non_finite,
                 "Accept NaN/Inf coordinates (their faces are dropped) instead of rejecting");
@@ -105,7 +108,7 @@ CLI::App* add_info(CLI::App& app, fx::cli::InfoOptions& info) {
 
 CLI::App* add_clean(CLI::App& app, fx::cli::CleanOptions& clean) {
   auto* cmd = app.add_subcommand("clean", "Weld, drop degenerate faces and inner pieces; write the surface to fit");
-  cmd->add_option("MESH", clean.mesh, "OBJ or PLY file (default: the ICT-FaceKit neutral)");
+  cmd->add_option("MESH", clean.mesh, "OBJ, PLY or glTF (.glb/.gltf) file (default: the ICT-FaceKit neutral)");
   cmd->add_option("-o,--out", clean.out, "Output mesh (.obj or .ply)")->required();
   cmd->add_option("--report", clean.report, "Also write the cleaning report as JSON");
   cmd->add_flag("--no-weld", clean.no_weld, "Do not merge coincident vertices");
@@ -117,7 +120,7 @@ CLI::App* add_clean(CLI::App& app, fx::cli::CleanOptions& clean) {
 
 CLI::App* add_landmarks(CLI::App& app, fx::cli::LandmarksOptions& lm) {
   auto* cmd = app.add_subcommand("landmarks", "Find 3D facial landmarks automatically (render, detect, back-project, fuse)");
-  cmd->add_option("MESH", lm.mesh, "OBJ or PLY file (default: the ICT-FaceKit neutral)");
+  cmd->add_option("MESH", lm.mesh, "OBJ, PLY or glTF (.glb/.gltf) file (default: the ICT-FaceKit neutral)");
   cmd->add_option("-o,--out", lm.out, "Landmarks JSON to write")->required();
   cmd->add_option("--overlay", lm.overlay, "Also write the frontal render with the points (PNG)");
   cmd->add_option("--depth-png", lm.depth_png, "Also write the frontal depth image (PNG)");
@@ -139,7 +142,7 @@ CLI::App* add_landmarks(CLI::App& app, fx::cli::LandmarksOptions& lm) {
 
 CLI::App* add_fit(CLI::App& app, fx::cli::FitOptions& fit) {
   auto* cmd = app.add_subcommand("fit", "Fit the template onto one target: template topology on the target's surface");
-  cmd->add_option("--target", fit.target, "Target mesh (OBJ or PLY)")->required();
+  cmd->add_option("--target", fit.target, "Target mesh (OBJ, PLY, .glb or .gltf)")->required();
   cmd->add_option("--out", fit.out, "Output folder (replaced if it holds an earlier output)")->required();
   cmd->add_option("--target-landmarks", fit.target_landmarks, "Target landmarks (JSON or .pp); default: detect");
   add_fit_options(cmd, fit);
@@ -149,7 +152,7 @@ CLI::App* add_fit(CLI::App& app, fx::cli::FitOptions& fit) {
 CLI::App* add_batch(CLI::App& app, fx::cli::BatchOptions& batch) {
   auto* cmd = app.add_subcommand("batch",
                                  "Fit and transfer every target of a folder or CSV list; resumable, in parallel, shardable");
-  cmd->add_option("--targets", batch.targets, "Folder of OBJ/PLY targets, or CSV: mesh[,landmarks[,name]]")->required();
+  cmd->add_option("--targets", batch.targets, "Folder of OBJ/PLY/glTF targets, or CSV: mesh[,landmarks[,name]]")->required();
   cmd->add_option("--out", batch.out, "Output folder: OUT/<name>/..., OUT/summary.json, OUT/summary.csv")->required();
   cmd->add_option("-j,--jobs", batch.threads, "Targets processed in parallel")
       ->capture_default_str()
@@ -164,7 +167,7 @@ CLI::App* add_compare(CLI::App& app, fx::cli::CompareOptions& compare) {
   auto* cmd = app.add_subcommand(
       "compare",
       "Fit with automatic and with manual landmarks; report how far apart landmarks, neutrals and expressions are");
-  cmd->add_option("--target", compare.target, "Target mesh (OBJ or PLY)");
+  cmd->add_option("--target", compare.target, "Target mesh (OBJ, PLY, .glb or .gltf)");
   cmd->add_option("--manual", compare.manual, "Manual landmarks of the target (JSON or MeshLab .pp)");
   cmd->add_option("--targets", compare.targets, "Or a CSV list: mesh,manual_landmarks[,name]");
   cmd->add_option("--out", compare.out, "Output folder: auto/, manual/, compare.json (per target)")->required();

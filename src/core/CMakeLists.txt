@@ -21,6 +21,7 @@ add_library(facexfer_core STATIC
   geometry/triangle_bvh.cpp
   geometry/closest_point.cpp
   geometry/sphere_directions.cpp
+  geometry/exposure.cpp
   clean/weld_vertices.cpp
   clean/degenerate_triangles.cpp
   clean/connected_components.cpp
@@ -33,6 +34,7 @@ add_library(facexfer_core STATIC
   deform/laplacian.cpp
   deform/slide_on_surface.cpp
   deform/relax_folds.cpp
+  deform/tuck_behind_target.cpp
   deform/bilateral_smoothing.cpp
   deform/expression_transfer.cpp
 )
@@ -42,4 +44,5 @@ target_include_directories(facexfer_core PUBLIC $<BUILD_INTERFACE:${FACEXFER_GEN
 find_package(nlohmann_json 3 REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(TinyGLTF REQUIRED)
-target_link_libraries(facexfer_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json nanoflann::nanoflann TinyGLTF::TinyGLTF $<BUILD_INTERFACE:facexfer_warnings>)
+find_package(Threads REQUIRED)
+target_link_libraries(facexfer_core PUBLIC Eigen3::Eigen PRIVATE Threads::Threads PRIVATE nlohmann_json::nlohmann_json nanoflann::nanoflann TinyGLTF::TinyGLTF $<BUILD_INTERFACE:facexfer_warnings>)

@@ -86,6 +86,7 @@ TargetOutcome outcome_of(const BatchTarget& t, const TargetResult& r) {
   o.surface_distance_mean_iod = r.fit.mean_distance / iod;
   o.landmark_residual_median_iod = r.landmark_residual_median_iod;
   o.folded_triangles = r.fit.folded_after;
+  o.inside_out_triangles = r.fit.inside_out;
   o.snapped_fraction = r.snapped_fraction;
   return o;
 }
@@ -102,6 +103,7 @@ TargetOutcome outcome_from_report(const BatchTarget& t, const fs::path& dir, int
     const double iod = r.value("interocular", 1.0);
     o.surface_distance_mean_iod = r.at("surface_distance").value("mean", 0.0) / (iod > 0 ? iod : 1);
     o.folded_triangles = r.at("folded_triangles").value("after", 0);
+    o.inside_out_triangles = r.contains("inside_out_triangles") ? r["inside_out_triangles"].value("after", 0) : 0;
     o.snapped_fraction = skin_count ? r.at("skin_vertices").value("snapped", 0) / static_cast<double>(skin_count) : 0;
     o.landmark_residual_median_iod = r.value("landmark_residual_median_iod", 0.0);
     if (r.value("status", "done") == "flagged") {
@@ -142,12 +144,12 @@ TargetStatus status_named(const std::string& s, const std::string& path) {
 std::string summary_csv(const BatchResult& result) {
   std::ostringstream csv;
   csv << "name,status,reason,mesh,landmarks_source,landmark_confidence,surface_distance_mean_iod,"
-         "landmark_residual_median_iod,folded_triangles,snapped_fraction,seconds\n";
+         "landmark_residual_median_iod,folded_triangles,inside_out_triangles,snapped_fraction,seconds\n";
   for (const TargetOutcome& o : result.outcomes)
     csv << csv_quoted(o.target.name) << ',' << to_string(o.status) << ',' << csv_quoted(o.reason) << ','
         << csv_quoted(o.target.mesh) << ',' << o.landmarks_source << ',' << o.landmark_confidence << ','
         << o.surface_distance_mean_iod << ',' << o.landmark_residual_median_iod << ',' << o.folded_triangles << ','
-        << o.snapped_fraction << ',' << o.seconds << '\n';
+        << o.inside_out_triangles << ',' << o.snapped_fraction << ',' << o.seconds << '\n';
   return csv.str();
 }
 
@@ -165,6 +167,7 @@ nlohmann::json summary_json(const BatchResult& result) {
                     {"surface_distance_mean_iod", o.surface_distance_mean_iod},
                     {"landmark_residual_median_iod", o.landmark_residual_median_iod},
                     {"folded_triangles", o.folded_triangles},
+                    {"inside_out_triangles", o.inside_out_triangles},
                     {"snapped_fraction", o.snapped_fraction},
                     {"seconds", o.seconds}});
   return {{"targets", result.outcomes.size()},
@@ -189,7 +192,7 @@ std::vector<BatchTarget> list_targets(const std::string& folder_or_csv) {
     if (ec) throw IoError(folder_or_csv, "cannot list the folder: " + ec.message());
     std::sort(files.begin(), files.end());
     for (const fs::path& f : files) out.push_back({"", f.string(), ""});
-    if (out.empty()) throw InvalidInputError(folder_or_csv + ": no .obj or .ply files in the folder");
+    if (out.empty()) throw InvalidInputError(folder_or_csv + ": no mesh files (.obj, .ply, .glb, .gltf) in the folder");
   } else {
     if (!fs::exists(folder_or_csv, ec)) throw IoError(folder_or_csv, "no such folder or target list");
     out = read_target_csv(folder_or_csv);
@@ -314,6 +317,7 @@ BatchResult read_batch_summary(const std::string& path) {
       o.surface_distance_mean_iod = row.at("surface_distance_mean_iod").get<double>();
       o.landmark_residual_median_iod = row.at("landmark_residual_median_iod").get<double>();
       o.folded_triangles = row.at("folded_triangles").get<int>();
+      o.inside_out_triangles = row.value("inside_out_triangles", 0);
       o.snapped_fraction = row.at("snapped_fraction").get<double>();
       o.seconds = row.at("seconds").get<double>();
       r.outcomes.push_back(std::move(o));

@@ -19,11 +19,10 @@ struct BatchTarget {
   int index = 0;          //!< position in the whole target list (0-based), kept across shards
 };
 
-//! The targets of a batch: every .obj/.ply file in a folder (sorted; not recursive), or the
-//! rows of a CSV list `mesh[,landmarks[,name]]` (header `mesh,landmarks,name` optional; relative
-//! paths are relative to the CSV's folder). Names are the file stems (unless the CSV names
-//! them), made unique with the extension ("head_ply") when two files share one, then with a
-//! number. Throws IoError naming the folder or file when it is missing or cannot be listed,
+//! The targets of a batch: every mesh file (is_mesh_path: .obj, .ply, .glb, .gltf) in a folder (sorted; not recursive), or
+//! the rows of a CSV list `mesh[,landmarks[,name]]` (header `mesh,landmarks,name` optional; relative paths are relative to
+//! the CSV's folder). Names are the file stems (unless the CSV names them), made unique with the extension ("head_ply") when
+//! two files share one, then with a number. Throws IoError naming the folder or file when it is missing or cannot be listed,
 //! ParseError for a malformed row (more than 3 cells, empty mesh, a name that is not a plain
 //! folder name), InvalidInputError for an empty list.
 std::vector<BatchTarget> list_targets(const std::string& folder_or_csv);
@@ -66,6 +65,8 @@ struct TargetOutcome {
   double landmark_residual_median_iod = 0;
   //! Folded triangles left after relaxation.
   int folded_triangles = 0;
+  //! Fitted skin triangles left lying on the target inside-out.
+  int inside_out_triangles = 0;
   //! Fraction of the template's skin vertices on the target.
   double snapped_fraction = 0;
   //! Wall time of this target.

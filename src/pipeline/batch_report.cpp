@@ -170,6 +170,7 @@ void write_row(std::ostringstream& html, const TargetOutcome& o, const std::stri
   num(o.surface_distance_mean_iod, 4, ok);
   num(o.landmark_residual_median_iod, 4, ok);
   num(o.folded_triangles, 0, ok);
+  num(o.inside_out_triangles, 0, ok);
   num(o.snapped_fraction, 3, ok);
   num(o.seconds, 1, true);
   html << "<td>";
@@ -197,7 +198,8 @@ ReportResult write_batch_report(const BatchResult& result, const std::string& ou
   std::ostringstream html;
   write_head(html, result, rows, rr);
   html << "<table id=\"targets\"><thead><tr><th>preview</th><th>target</th><th>status</th><th>reason</th><th>landmarks</th>"
-          "<th>confidence</th><th>surface distance (IOD)</th><th>landmark residual (IOD)</th><th>folds</th>"
+          "<th>confidence</th><th>surface distance (IOD)</th><th>landmark residual "
+          "(IOD)</th><th>folds</th><th>inside-out</th>"
           "<th>on target</th><th>seconds</th><th>files</th></tr></thead><tbody>\n";
   for (const TargetOutcome* o : rows) write_row(html, *o, out_dir, rr.viewer);
   html << "</tbody></table>\n<script>" << kReportScript << "</script>\n</body></html>\n";

@@ -1,7 +1,10 @@
 #include "pipeline/face_template.h"
 
 #include "core/clean/clean_mesh.h"
+#include "core/clean/connected_components.h"
+#include "core/clean/inner_pieces.h"
 #include "core/errors.h"
+#include "core/geometry/exposure.h"
 #include "core/io/landmark_io.h"
 #include "core/io/mesh_io.h"
 #include "detect/face_landmarks.h"
@@ -29,6 +32,27 @@ std::string find_mesh(const fs::path& dir, const std::string& stem) {
 }
 }  // namespace
 
+namespace {
+
+// The triangles that stop a camera's rays: the skin and the template's solid inner pieces
+// (eyeballs, gums and tongue: those cleaning calls "inside"), so that no camera sees the eye
+// sockets behind the eyeballs; not the thin pieces ("small": eye shells, lashes, teeth), which
+// are see-through render helpers or too small to hide skin.
+Eigen::MatrixX3i occluders(const Mesh& m) {
+  const Components comps = connected_components(m.F, m.vertex_count(), Connectivity::ManifoldEdge);
+  const PieceResult pieces = classify_pieces(m.V, m.F, comps);
+  std::vector<char> solid(comps.count, 0);
+  for (const Piece& p : pieces.pieces) solid[p.component] = p.fate != PieceFate::Small;
+  std::vector<int> rows;
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+    if (solid[comps.face_component[f]]) rows.push_back(static_cast<int>(f));
+  Eigen::MatrixX3i out(static_cast<Eigen::Index>(rows.size()), 3);
+  for (std::size_t i = 0; i < rows.size(); ++i) out.row(static_cast<Eigen::Index>(i)) = m.F.row(rows[i]);
+  return out;
+}
+
+}  // namespace
+
 FaceTemplate load_template(const std::string& dir, const TemplateParams& params) {
   FaceTemplate t;
   t.dir = dir;
@@ -41,6 +65,18 @@ FaceTemplate load_template(const std::string& dir, const TemplateParams& params)
   const CleanResult skin = clean_mesh(t.neutral, {.weld = false}, neutral);
   t.skin.assign(t.neutral.vertex_count(), 0);
   for (int v : skin.vertex_origin) t.skin[v] = 1;
+  const std::vector<double> exposure = vertex_exposure(t.neutral.V, occluders(t.neutral), t.skin);
+  t.hidden.assign(t.neutral.vertex_count(), 0);
+  for (std::size_t v = 0; v < exposure.size(); ++v)
+    t.hidden[v] = t.skin[v] && exposure[v] >= 0 && exposure[v] < params.hidden_below_exposure;
+  // ... and how exposed those are on the skin alone, as a target from which cleaning took the
+  // eyes and teeth: what a target that has the part shows there.
+  std::vector<char> hidden_skin(skin.vertex_origin.size(), 0);
+  for (std::size_t i = 0; i < hidden_skin.size(); ++i) hidden_skin[i] = t.hidden[skin.vertex_origin[i]];
+  const std::vector<double> on_skin = vertex_exposure(skin.mesh.V, skin.mesh.F, hidden_skin);
+  t.hidden_skin_exposure.assign(t.neutral.vertex_count(), -1.0);
+  for (std::size_t i = 0; i < on_skin.size(); ++i)
+    if (hidden_skin[i]) t.hidden_skin_exposure[skin.vertex_origin[i]] = on_skin[i];
 
   if (params.load_expressions && fs::is_directory(fs::path(dir) / "expressions")) {
     std::vector<fs::path> files;

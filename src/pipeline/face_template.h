@@ -16,6 +16,10 @@ struct TemplateParams {
   //! `landmarks.json` in the template folder, else the ICT layout's
   //! `../FaceXModel/vertex_indices.json`.
   std::string landmarks_file;
+  //! Skin vertices whose exposure (vertex_exposure: the fraction of rays within 75° of the normal
+  //! that escape the template, its inner pieces included) is below this are hidden: no camera of a
+  //! scanner sees them.
+  double hidden_below_exposure = 0.1;
 };
 
 struct FaceTemplate {
@@ -26,7 +30,13 @@ struct FaceTemplate {
   std::vector<std::string> expression_names;  //!< file stems, sorted
   std::vector<Mesh> expressions;              //!< same topology as `neutral`
   std::vector<char> skin;                     //!< per vertex: on the outer skin (what gets fitted)
-  LandmarkSet landmarks;                      //!< given (vertex ids / file): pair with manual target landmarks
+  //! Per vertex: skin a scanner cannot see (nostril walls, inner lips, the lids' inner margins),
+  //! which a target may lack (fit::FitInput::hidden).
+  std::vector<char> hidden;
+  //! Per vertex: for hidden ones, their exposure against the skin alone (the inner pieces taken
+  //! away, as cleaning takes them from a target); -1 for the others.
+  std::vector<double> hidden_skin_exposure;
+  LandmarkSet landmarks;  //!< given (vertex ids / file): pair with manual target landmarks
   //! The file `landmarks` came from.
   std::string landmarks_source;
   //! Detected on the template's skin like a target's (triangle ids refer to `neutral.F`): pair

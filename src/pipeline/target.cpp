@@ -40,6 +40,9 @@ std::vector<std::string> quality_flags(const TargetResult& r, const QualityGate&
     flags.push_back("only " + std::to_string(r.snapped_fraction) + " of the skin on the target < " +
                     std::to_string(q.min_snapped_fraction));
   if (f.folded_after > q.max_folded_triangles) flags.push_back(std::to_string(f.folded_after) + " folded triangles left");
+  if (f.inside_out > q.max_inside_out_triangles)
+    flags.push_back(std::to_string(f.inside_out) + " triangles inside-out on the target > " +
+                    std::to_string(q.max_inside_out_triangles));
   return flags;
 }
 
@@ -125,6 +128,8 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
   in.target_V = &r.cleaned.mesh.V;
   in.target_F = &r.cleaned.mesh.F;
   in.target_landmarks = &r.landmarks;
+  in.hidden = &tmpl.hidden;
+  in.hidden_skin_exposure = &tmpl.hidden_skin_exposure;
   r.fit = fit::fit_template(in, automatic ? params.fit_detected : params.fit_given);
   r.fitted_landmarks = landmarks_on_target(tmpl, r.fit, params.fitted_landmark_gate_iod);
   for (const auto& s : r.fit.timings) r.seconds.emplace_back(s.stage, s.seconds);

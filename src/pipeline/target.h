@@ -22,7 +22,7 @@ namespace fx::pipeline {
 //! Which target, and where its landmarks come from.
 struct TargetInput {
   std::string name;       //!< names the target in its outputs (`<name>.glb`, the preview's title)
-  std::string mesh;       //!< mesh file (OBJ or PLY)
+  std::string mesh;       //!< mesh file (OBJ, PLY, .glb or .gltf)
   std::string landmarks;  //!< landmark file (JSON, .pp, vertex ids); empty: detect them
 };
 
@@ -36,6 +36,9 @@ struct QualityGate {
   double max_mean_surface_distance_iod = 0.05;     //!< skin left off the target (crops, holes)
   double min_snapped_fraction = 0.5;               //!< skin vertices placed on the target
   int max_folded_triangles = 0;                    //!< left after relaxation
+  //! Fitted skin triangles lying on the target inside-out (fit::FitResult::inside_out): dark
+  //! patches in any viewer, e.g. two template walls pressed onto one layer of a scan.
+  int max_inside_out_triangles = 5;
 };
 
 //! The fit for landmarks found by the detector rather than picked by a person: they carry a few

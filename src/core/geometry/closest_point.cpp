@@ -43,6 +43,7 @@ SurfaceIndex::SurfaceIndex(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F)
 
 SurfaceIndex::~SurfaceIndex() = default;
 
+const TriangleBvh& SurfaceIndex::bvh() const { return impl_->triangles; }
 const Eigen::MatrixX3d& SurfaceIndex::V() const { return impl_->triangles.V(); }
 const Eigen::MatrixX3i& SurfaceIndex::F() const { return impl_->triangles.F(); }
 

@@ -43,6 +43,8 @@ public:
   ClosestPoint closest_vertex(const Eigen::Vector3d& p) const;
 
   //! The indexed vertices.
+  //! The hierarchy behind the closest-point queries (for ray casts against the same surface).
+  const TriangleBvh& bvh() const;
   const Eigen::MatrixX3d& V() const;
   //! The indexed triangles.
   const Eigen::MatrixX3i& F() const;

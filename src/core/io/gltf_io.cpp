@@ -413,7 +413,8 @@ Eigen::Matrix4d node_transform(const tinygltf::Node& node) {
     return local;
   }
   Eigen::Affine3d t = Eigen::Affine3d::Identity();
-  if (node.translation.size() == 3) t.translate(Eigen::Vector3d(node.translation[0], node.translation[1], node.translation[2]));
+  if (node.translation.size() == 3)
+    t.translate(Eigen::Vector3d(node.translation[0], node.translation[1], node.translation[2]));
   if (node.rotation.size() == 4)  // x, y, z, w
     t.rotate(Eigen::Quaterniond(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]).normalized());
   if (node.scale.size() == 3) t.scale(Eigen::Vector3d(node.scale[0], node.scale[1], node.scale[2]));
@@ -437,7 +438,8 @@ std::vector<Eigen::Vector3i> primitive_triangles(const tinygltf::Model& m, const
     for (int i = 0; i + 2 < n; i += 3) out.emplace_back(ids[i], ids[i + 1], ids[i + 2]);
   } else if (prim.mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
     for (int i = 0; i + 2 < n; ++i)
-      out.emplace_back(i % 2 ? Eigen::Vector3i(ids[i + 1], ids[i], ids[i + 2]) : Eigen::Vector3i(ids[i], ids[i + 1], ids[i + 2]));
+      out.emplace_back(i % 2 ? Eigen::Vector3i(ids[i + 1], ids[i], ids[i + 2])
+                             : Eigen::Vector3i(ids[i], ids[i + 1], ids[i + 2]));
   } else if (prim.mode == TINYGLTF_MODE_TRIANGLE_FAN) {
     for (int i = 1; i + 1 < n; ++i) out.emplace_back(ids[0], ids[i], ids[i + 1]);
   }
@@ -503,10 +505,10 @@ Mesh parse_gltf(const std::string& bytes, const std::string& path, const ReadPar
   std::string err, warn;
   const bool binary = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;
   const std::string base_dir = std::filesystem::path(path).parent_path().string();
-  const bool ok = binary ? loader.LoadBinaryFromMemory(&m, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
-                                                       static_cast<unsigned>(bytes.size()), base_dir)
-                         : loader.LoadASCIIFromString(&m, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size()),
-                                                      base_dir);
+  const bool ok =
+      binary ? loader.LoadBinaryFromMemory(&m, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
+                                           static_cast<unsigned>(bytes.size()), base_dir)
+             : loader.LoadASCIIFromString(&m, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size()), base_dir);
   if (!ok) throw ParseError(path, "not a readable glTF file: " + (err.empty() ? warn : err), std::nullopt);
   SceneMesh scene;
   const int s = m.defaultScene >= 0 && m.defaultScene < static_cast<int>(m.scenes.size()) ? m.defaultScene : 0;
@@ -514,7 +516,8 @@ Mesh parse_gltf(const std::string& bytes, const std::string& path, const ReadPar
     for (int node : m.scenes[s].nodes) add_node(m, node, Eigen::Matrix4d::Identity(), 0, path, scene);
   } else {  // no scene: every mesh as it stands
     for (const tinygltf::Mesh& mesh : m.meshes)
-      for (const tinygltf::Primitive& prim : mesh.primitives) add_primitive(m, prim, Eigen::Matrix4d::Identity(), path, scene);
+      for (const tinygltf::Primitive& prim : mesh.primitives)
+        add_primitive(m, prim, Eigen::Matrix4d::Identity(), path, scene);
   }
   if (scene.F.empty()) throw ParseError(path, "no triangles in the file's scene", std::nullopt);
   if (static_cast<std::int64_t>(scene.V.size()) > params.max_elements)

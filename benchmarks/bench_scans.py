@@ -1,0 +1,112 @@
+#!/usr/bin/python3
+"""Accuracy on scans and heads of other origins: runs `facexfer batch` (automatic landmarks, all
+expressions) over ../shared/bench/scan-dev, foreign-dev and ict-dev, scores scan-dev and ict-dev
+with ../shared/tools/score.py (ground truth; fit_visible / fit_hidden for scan-like cases) and
+every bench with ../shared/tools/score_foreign.py (inside-out triangles, surface distance, jaw).
+Prints one markdown table per bench.
+
+usage: bench_scans.py [--benches scan-dev foreign-dev ict-dev] [--out DIR] [--binary PATH]
+                      [--template DIR] [-j N] [-- EXTRA FIT OPTIONS]
+"""
+import argparse, json, os, subprocess, sys, time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+SHARED = os.path.join(ROOT, '..', 'shared')
+SCORE = os.path.join(SHARED, 'tools', 'score.py')
+SCORE_FOREIGN = os.path.join(SHARED, 'tools', 'score_foreign.py')
+GROUND_TRUTH = {'scan-dev', 'ict-dev'}
+
+
+def cases_of(bench_dir):
+    """(name, target mesh) of every case folder (case.json names the target; default target.obj)."""
+    out = []
+    for d in sorted(os.listdir(bench_dir)):
+        cj = os.path.join(bench_dir, d, 'case.json')
+        if os.path.isfile(cj):
+            out.append((d, os.path.join(bench_dir, d, json.load(open(cj)).get('target', 'target.obj'))))
+    return out
+
+
+def run_batch(binary, template, bench_dir, out, jobs, extra):
+    os.makedirs(out, exist_ok=True)
+    targets = os.path.join(out, 'targets.csv')
+    with open(targets, 'w') as f:
+        for name, mesh in cases_of(bench_dir):
+            f.write('%s,,%s\n' % (os.path.abspath(mesh), name))
+    t0 = time.time()
+    p = subprocess.run([binary, 'batch', '--targets', targets, '--out', out, '--template', template, '-j', str(jobs),
+                        '--no-resume', '--no-glb', '--no-previews', '-q'] + extra, capture_output=True, text=True)
+    seconds = time.time() - t0
+    if p.returncode not in (0, 3):  # 3: some target flagged or failed (the summary says which)
+        sys.exit('batch on %s failed (%d): %s' % (bench_dir, p.returncode, p.stderr.strip()))
+    summary = json.load(open(os.path.join(out, 'summary.json')))
+    return seconds, {t['name']: t for t in summary['rows']}
+
+
+def score(script, bench_dir, template, out):
+    js = os.path.join(out, os.path.basename(script).replace('.py', '.json'))
+    p = subprocess.run(['/usr/bin/python3', script, bench_dir, template, out, '--json', js], capture_output=True, text=True)
+    if p.returncode != 0 or not os.path.isfile(js):
+        sys.exit('%s failed: %s' % (script, p.stderr.strip()))
+    return {c['case']: c for c in json.load(open(js))['cases']}, json.load(open(js)).get('summary', {})
+
+
+def fmt(x, spec='%.2f'):
+    return '-' if x is None else spec % x
+
+
+def table(bench, gt, foreign, statuses):
+    rows = []
+    if gt is not None:
+        rows.append('| case | status | fit mean / p95 | visible | hidden | 68 lm | flips | blink excess | expr. | inside-out | surf. mean / p95 | jaw gap |')
+        rows.append('|---|---|---|---|---|---|---|---|---|---|---|---|')
+    else:
+        rows.append('| case | status | inside-out | surf. mean / p95 | folds | nose tip | jaw gap |')
+        rows.append('|---|---|---|---|---|---|---|')
+    for name in sorted(foreign):
+        f = foreign[name]
+        st = statuses.get(name, {}).get('status', '?')
+        surf = f.get('surf_mm') or {}
+        inv = f.get('inverted_on_target', {})
+        inv = inv.get('total', inv) if isinstance(inv, dict) else inv
+        if gt is not None:
+            g = gt.get(name, {})
+            fit, vis, hid = g.get('fit_mm', {}), g.get('fit_visible_mm'), g.get('fit_hidden_mm')
+            rows.append('| %s | %s | %s / %s | %s | %s | %s | %s | %s | %s | %s | %s / %s | %s |' % (
+                name, st, fmt(fit.get('mean')), fmt(fit.get('p95')), fmt(vis and vis['mean']), fmt(hid and hid['mean']),
+                fmt(g.get('landmark_mean_mm')), g.get('flipped_face_triangles', '-'), fmt(g.get('blink_lid_gap_excess_mm')),
+                '%s/%s' % (g.get('expressions_found', '-'), g.get('expressions_total', '-')), inv,
+                fmt(surf.get('mean')), fmt(surf.get('p95')), fmt(f.get('jaw_gap_ratio'))))
+        else:
+            rows.append('| %s | %s | %s | %s / %s | %s | %s | %s |' % (
+                name, st, inv, fmt(surf.get('mean')), fmt(surf.get('p95')), f.get('folds', '-'), fmt(f.get('nose_tip_mm')),
+                fmt(f.get('jaw_gap_ratio'))))
+    return '\n'.join(rows)
+
+
+def main():
+    argv = sys.argv[1:]
+    extra = argv[argv.index('--') + 1:] if '--' in argv else []
+    argv = argv[:argv.index('--')] if '--' in argv else argv
+    ap = argparse.ArgumentParser()
+    ap.add_argument('--benches', nargs='*', default=['scan-dev', 'foreign-dev', 'ict-dev'])
+    ap.add_argument('--out', default=os.path.join(ROOT, 'out', 'scan-bench'))
+    ap.add_argument('--binary', default=os.path.join(ROOT, 'build', 'facexfer'))
+    ap.add_argument('--template', default=os.path.join(SHARED, 'data', 'ict-facekit', 'template'))
+    ap.add_argument('-j', type=int, default=2)
+    a = ap.parse_args(argv)
+    for bench in a.benches:
+        bench_dir = os.path.join(SHARED, 'bench', bench)
+        out = os.path.join(a.out, bench)
+        seconds, statuses = run_batch(a.binary, a.template, bench_dir, out, a.j, extra)
+        gt, summary = score(SCORE, bench_dir, a.template, out) if bench in GROUND_TRUTH else (None, {})
+        foreign, _ = score(SCORE_FOREIGN, bench_dir, a.template, out)
+        print('\n### %s (%d cases, %.0f s with -j %d)\n' % (bench, len(foreign), seconds, a.j))
+        print(table(bench, gt, foreign, statuses))
+        if summary:
+            print('\nsummary: ' + json.dumps({k: round(v, 3) if isinstance(v, float) else v for k, v in summary.items()}))
+        sys.stdout.flush()
+
+
+if __name__ == '__main__':
+    main()
