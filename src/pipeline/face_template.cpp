@@ -65,7 +65,8 @@ FaceTemplate load_template(const std::string& dir, const TemplateParams& params)
   const CleanResult skin = clean_mesh(t.neutral, {.weld = false}, neutral);
   t.skin.assign(t.neutral.vertex_count(), 0);
   for (int v : skin.vertex_origin) t.skin[v] = 1;
-  const std::vector<double> exposure = vertex_exposure(t.neutral.V, occluders(t.neutral), t.skin);
+  const std::vector<double> exposure =
+      vertex_exposure(t.neutral.V, occluders(t.neutral), t.skin, {.decided_at = params.hidden_below_exposure});
   t.hidden.assign(t.neutral.vertex_count(), 0);
   for (std::size_t v = 0; v < exposure.size(); ++v)
     t.hidden[v] = t.skin[v] && exposure[v] >= 0 && exposure[v] < params.hidden_below_exposure;

@@ -14,26 +14,36 @@ Eigen::Vector3d triangle_normal(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
   return (b - a).cross(c - a);
 }
 
+// inside_out_on_target over the triangles `candidates` yields (ascending ids).
+template <class Candidates>
+std::vector<int> inside_out_among(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const std::vector<char>& checked,
+                                  const SurfaceIndex& target, const Eigen::MatrixX3d& target_normals, double on_surface,
+                                  const Candidates& candidates) {
+  // Each vertex's distance once (a search bounded by `on_surface`), then the triangles whose
+  // corners are all on the surface.
+  std::vector<signed char> near_state(V.rows(), -1);
+  auto near = [&](int v) {
+    if (near_state[v] < 0) near_state[v] = target.closest(V.row(v).transpose(), on_surface, {}).triangle >= 0;
+    return near_state[v] == 1;
+  };
+  std::vector<int> out;
+  candidates([&](int t) {
+    if (!checked[t] || !near(F(t, 0)) || !near(F(t, 1)) || !near(F(t, 2))) return;
+    const Eigen::Vector3d centroid = (V.row(F(t, 0)) + V.row(F(t, 1)) + V.row(F(t, 2))).transpose() / 3.0;
+    const ClosestPoint cp = target.closest(centroid);
+    if (cp.triangle >= 0 && triangle_normal(V, F, t).dot(target_normals.row(cp.triangle).transpose()) < 0) out.push_back(t);
+  });
+  return out;
+}
+
 }  // namespace
 
 std::vector<int> inside_out_on_target(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const std::vector<char>& checked,
                                       const SurfaceIndex& target, const Eigen::MatrixX3d& target_normals,
                                       double on_surface) {
-  // Each vertex's distance once, then the triangles whose corners are all on the surface.
-  std::vector<double> distance(V.rows(), -1.0);
-  auto near = [&](int v) {
-    if (distance[v] < 0) distance[v] = target.closest(V.row(v).transpose()).distance;
-    return distance[v] <= on_surface;
-  };
-  std::vector<int> out;
-  for (Eigen::Index t = 0; t < F.rows(); ++t) {
-    if (!checked[t] || !near(F(t, 0)) || !near(F(t, 1)) || !near(F(t, 2))) continue;
-    const Eigen::Vector3d centroid = (V.row(F(t, 0)) + V.row(F(t, 1)) + V.row(F(t, 2))).transpose() / 3.0;
-    const ClosestPoint cp = target.closest(centroid);
-    if (cp.triangle >= 0 && triangle_normal(V, F, static_cast<int>(t)).dot(target_normals.row(cp.triangle).transpose()) < 0)
-      out.push_back(static_cast<int>(t));
-  }
-  return out;
+  return inside_out_among(V, F, checked, target, target_normals, on_surface, [&](const auto& visit) {
+    for (int t = 0; t < static_cast<int>(F.rows()); ++t) visit(t);
+  });
 }
 
 TuckResult tuck_behind_target(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& rest,
@@ -44,12 +54,13 @@ TuckResult tuck_behind_target(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i&
   std::vector<int> bad = inside_out_on_target(r.V, F, checked, target, target_normals, params.on_surface);
   r.inside_out_before = static_cast<int>(bad.size());
   const Adjacency vv = vertex_vertex_adjacency(F, static_cast<int>(V.rows()));
+  const Adjacency vf = vertex_face_adjacency(F, static_cast<int>(V.rows()));
   std::vector<char> freed(V.rows(), 0);
   std::vector<int> free_list;
   for (int round = 0; round < params.rounds && !bad.empty(); ++round) {
     // Where the target has a layer facing the triangle's way close by (the other lip, the lid over
     // the eyeball), its corners belong there; elsewhere they go behind the surface.
-    std::vector<int> front;
+    std::vector<int> front, layer_moved;
     for (int t : bad) {
       const Eigen::Vector3d normal = triangle_normal(r.V, F, t);
       for (int k = 0; k < 3; ++k) {
@@ -60,6 +71,7 @@ TuckResult tuck_behind_target(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i&
         });
         if (same_way.triangle >= 0) {
           r.V.row(v) = same_way.point.transpose();
+          layer_moved.push_back(v);
           ++r.moved_to_layer;
         } else {
           freed[v] = 1, front.push_back(v), free_list.push_back(v);
@@ -84,7 +96,15 @@ TuckResult tuck_behind_target(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i&
       const double depth = (r.V.row(v).transpose() - c.point).dot(n);  // > 0: in front of the surface
       if (depth > -params.margin) r.V.row(v) -= (depth + params.margin) * n.transpose();
     }
-    bad = inside_out_on_target(r.V, F, checked, target, target_normals, params.on_surface);
+    // Only the triangles around what moved can have changed.
+    std::vector<char> touched(F.rows(), 0);
+    for (const std::vector<int>* moved : {&free_list, &layer_moved})
+      for (int v : *moved)
+        for (int t : vf[v]) touched[t] = 1;
+    bad = inside_out_among(r.V, F, checked, target, target_normals, params.on_surface, [&](const auto& visit) {
+      for (int t = 0; t < static_cast<int>(F.rows()); ++t)
+        if (touched[t]) visit(t);
+    });
   }
   r.inside_out_after = static_cast<int>(bad.size());
   r.moved = static_cast<int>(free_list.size());

@@ -11,20 +11,25 @@
 
 namespace fx {
 
-ExposureCone::ExposureCone(const ExposureParams& params) : cos_cone_(std::cos(params.cone_deg * std::numbers::pi / 180)) {
+ExposureCone::ExposureCone(const ExposureParams& params)
+    : cos_cone_(std::cos(params.cone_deg * std::numbers::pi / 180)), decided_at_(params.decided_at) {
   // A sphere dense enough that about `directions` of its directions fall in the cone.
   dirs_ = fibonacci_sphere(static_cast<int>(std::ceil(params.directions * 2.0 / (1.0 - cos_cone_))));
 }
 
 double ExposureCone::exposure(const TriangleBvh& bvh, const Eigen::Vector3d& p, const Eigen::Vector3d& normal,
                               double eps) const {
-  int cast = 0, escaped = 0;
-  for (const Eigen::Vector3d& d : dirs_) {
-    if (d.dot(normal) < cos_cone_) continue;
-    ++cast;
-    escaped += !bvh.occluded(p + eps * normal, d, eps);
+  std::vector<const Eigen::Vector3d*> in_cone;
+  for (const Eigen::Vector3d& d : dirs_)
+    if (d.dot(normal) >= cos_cone_) in_cone.push_back(&d);
+  if (in_cone.empty()) return -1.0;
+  const double total = static_cast<double>(in_cone.size());
+  int escaped = 0;
+  for (const Eigen::Vector3d* d : in_cone) {
+    escaped += !bvh.occluded(p + eps * normal, *d, eps);
+    if (decided_at_ >= 0 && escaped >= decided_at_ * total) break;
   }
-  return cast > 0 ? static_cast<double>(escaped) / cast : -1.0;
+  return escaped / total;
 }
 
 std::vector<double> vertex_exposure(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const std::vector<char>& which,

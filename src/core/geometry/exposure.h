@@ -14,6 +14,10 @@ struct ExposureParams {
   //! in that cone; fewer for a narrow cone).
   int directions = 96;
   double cone_deg = 75;
+  //! When ≥ 0: a point stops casting once at least this fraction of all its rays has escaped and
+  //! gets the fraction counted so far — exact for telling exposures below this value from the
+  //! rest, and far fewer rays for the exposed majority of a surface.
+  double decided_at = -1;
 };
 
 //! Per vertex with `which[v]` (all when empty): the fraction of rays leaving it within the cone
@@ -36,6 +40,7 @@ public:
 private:
   std::vector<Eigen::Vector3d> dirs_;
   double cos_cone_;
+  double decided_at_;
 };
 
 }  // namespace fx

@@ -35,5 +35,25 @@ TEST(Exposure, FloorUnderARoofIsHiddenAndOnlyTheAskedVerticesAreMeasured) {
   EXPECT_DOUBLE_EQ(e[1], -1.0);           // not asked for
 }
 
+// Stopping once a point is known to be exposed above a threshold tells the same points below it.
+TEST(Exposure, DecidedAtAThresholdClassifiesExactly) {
+  Mesh floor = test::grid_mesh(12);
+  Mesh roof = test::grid_mesh(4);
+  roof.V.leftCols(2) = roof.V.leftCols(2) * 0.6 + Eigen::MatrixX2d::Constant(roof.V.rows(), 2, 0.2);
+  roof.V.col(2).setConstant(0.03);
+  const Mesh both = test::concatenate(floor, roof);
+  const std::vector<double> full = vertex_exposure(both.V, both.F);
+  int below = 0;
+  for (double threshold : {0.1, 0.3, 0.6}) {
+    const std::vector<double> quick = vertex_exposure(both.V, both.F, {}, {.decided_at = threshold});
+    for (std::size_t v = 0; v < full.size(); ++v) {
+      EXPECT_EQ(quick[v] < threshold, full[v] < threshold) << v;
+      if (full[v] < threshold) EXPECT_DOUBLE_EQ(quick[v], full[v]);  // not stopped: exact
+      below += full[v] < threshold;
+    }
+  }
+  EXPECT_GT(below, 0);  // the threshold splits the vertices
+}
+
 }  // namespace
 }  // namespace fx
