@@ -89,7 +89,6 @@ struct FitParams {
   //! they are not (docs/algorithms.md#the-rest-shape). The dense warp still gives the projection
   //! its starting points.
   bool rest_before_dense_warp = false;
-  //! Relax folds (relax_folds) after the slide, and again after smoothing.
   //! A hidden part (FitInput::hidden) counts as present on the target when at least this
   //! fraction of its vertices, on the densely warped template, find a target point within
   //! `part_gate_iod` inter-ocular distances whose normal agrees with theirs (within 60°): a scan's
@@ -113,6 +112,7 @@ struct FitParams {
   //! FitResult::inside_out counts triangles with every corner within this many IODs of the
   //! target (0.5 mm at a typical 90 mm between the outer eye corners, as score_foreign.py does).
   double inside_out_on_surface_iod = 0.0055;
+  //! Relax folds (relax_folds) after the slide, and again after smoothing.
   bool relax = true;
   //! The relaxation's rounds and solves.
   RelaxParams relax_params;
