@@ -42,9 +42,9 @@ public:
   //! triangle uses, and on a mesh without vertices).
   ClosestPoint closest_vertex(const Eigen::Vector3d& p) const;
 
-  //! The indexed vertices.
   //! The hierarchy behind the closest-point queries (for ray casts against the same surface).
   const TriangleBvh& bvh() const;
+  //! The indexed vertices.
   const Eigen::MatrixX3d& V() const;
   //! The indexed triangles.
   const Eigen::MatrixX3i& F() const;
