@@ -136,7 +136,7 @@ void fit_similarity(const FitInput& in, const LandmarkPairs& lm, const TargetSur
     Eigen::VectorXd w(p.index.size() + nl);
     for (std::size_t i = 0; i < p.index.size(); ++i) from.row(i) = TV.row(p.index[i]), to.row(i) = p.to.row(i), w(i) = 1.0;
     from.bottomRows(nl) = lm.from, to.bottomRows(nl) = lm.to;
-    w.tail(nl).setConstant(params.icp_landmark_weight * static_cast<double>(p.index.size()) / nl);
+    w.tail(nl).setConstant(static_cast<double>(p.index.size()) / nl);
     const Similarity next = refine_similarity(from, to, S, w, {.huber_scale = kIcpHuberIod * iod}).similarity;
     double motion = 0;
     for (int v : sample) motion += (next.apply(Eigen::Vector3d(TV.row(v).transpose())) - X.row(v).transpose()).norm();
@@ -149,8 +149,9 @@ void fit_similarity(const FitInput& in, const LandmarkPairs& lm, const TargetSur
 }
 
 // Hidden template parts (FitInput::hidden) the target lacks: the connected pieces of hidden skin
-// vertices of which too few find, on the similarity-placed template X, a target point within the
-// gate whose normal agrees with theirs.
+// vertices of which too few find, on the densely warped template X, a target point within the
+// gate whose normal agrees with theirs and which is no more exposed than the template's own skin
+// there (plus a margin).
 std::vector<char> find_absent_parts(const Eigen::MatrixX3d& X, const FitInput& in, const TargetSurface& target, double iod,
                                     const FitParams& params, FitResult& r) {
   const Eigen::Index n = X.rows();

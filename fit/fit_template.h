@@ -37,8 +37,6 @@ struct FitParams {
   //! IOD: the mean sample motion that ends the ICP rounds.
   double icp_tolerance_iod = 0.002;
   int icp_samples = 1500;  //!< template skin points used per ICP round
-  //! The landmarks' weight in each ICP round, relative to all the dense pairs together.
-  double icp_landmark_weight = 1.0;
   //! Warp the template by an RBF through the landmark pairs. Off for detected landmarks: their
   //! few millimetres of inconsistent noise bend the template more than they help
   //! (docs/algorithms.md#measured-reasons-for-the-defaults).

@@ -48,7 +48,9 @@ TEST(Exposure, DecidedAtAThresholdClassifiesExactly) {
     const std::vector<double> quick = vertex_exposure(both.V, both.F, {}, {.decided_at = threshold});
     for (std::size_t v = 0; v < full.size(); ++v) {
       EXPECT_EQ(quick[v] < threshold, full[v] < threshold) << v;
-      if (full[v] < threshold) EXPECT_DOUBLE_EQ(quick[v], full[v]);  // not stopped: exact
+      if (full[v] < threshold) {
+        EXPECT_DOUBLE_EQ(quick[v], full[v]);  // not stopped: exact
+      }
       below += full[v] < threshold;
     }
   }
