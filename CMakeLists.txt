@@ -34,6 +34,11 @@ get_filename_component(FACEXFER_SHARED_DIR "${FACEXFER_SHARED_DIR}" ABSOLUTE)
 
 set(FACEXFER_GENERATED_INCLUDE "${PROJECT_BINARY_DIR}/include")
 configure_file(src/core/config.h.in "${FACEXFER_GENERATED_INCLUDE}/core/config.h" @ONLY)
+# The built-in template look file, compiled in (so an installed or moved binary has it).
+file(READ data/template_materials.json FACEXFER_TEMPLATE_MATERIALS_JSON)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS data/template_materials.json)
+configure_file(src/pipeline/builtin_template_materials.h.in
+               "${FACEXFER_GENERATED_INCLUDE}/pipeline/builtin_template_materials.h" @ONLY)
 
 add_library(facexfer_warnings INTERFACE)
 target_compile_options(facexfer_warnings INTERFACE -Wall -Wextra -Wshadow -Wno-unused-parameter

@@ -41,15 +41,41 @@ std::string number(double v) {
   return buf;
 }
 
-// Only the skin is drawn, like the cleaned target: the template's inner shells (eye occlusion,
-// lacrimal fluid) would cover the eyes.
-Eigen::MatrixX3i skin_triangles(const Eigen::MatrixX3i& F, const std::vector<char>& skin) {
+// The fitted triangles drawn, as ids into fitted_F: with materials the drawn ones, else only the
+// skin, like the cleaned target (the template's inner shells would cover the eyes).
+std::vector<int> drawn_triangles(const PreviewInput& in) {
+  const Eigen::MatrixX3i& F = *in.fitted_F;
+  const std::vector<char>& skin = *in.skin;
   std::vector<int> kept;
   for (Eigen::Index t = 0; t < F.rows(); ++t)
-    if (skin[F(t, 0)] && skin[F(t, 1)] && skin[F(t, 2)]) kept.push_back(static_cast<int>(t));
-  Eigen::MatrixX3i out(kept.size(), 3);
-  for (std::size_t i = 0; i < kept.size(); ++i) out.row(i) = F.row(kept[i]);
+    if (in.triangle_colour ? (*in.triangle_drawn)[t] != 0 : skin[F(t, 0)] && skin[F(t, 1)] && skin[F(t, 2)])
+      kept.push_back(static_cast<int>(t));
+  return kept;
+}
+
+Eigen::MatrixX3i rows_of(const Eigen::MatrixX3i& F, const std::vector<int>& ids) {
+  Eigen::MatrixX3i out(ids.size(), 3);
+  for (std::size_t i = 0; i < ids.size(); ++i) out.row(i) = F.row(ids[i]);
   return out;
+}
+
+// Each pixel of a render in its triangle's material colour (sRGB-encoded for the picture),
+// keeping the render's shading: its brightness relative to the renderer's albedo.
+void recolour(cv::Mat& img, const render::Render& r, const std::vector<int>& source, const Eigen::MatrixX3d& colour) {
+  const Eigen::Vector3f albedo = render::RenderParams{}.albedo;
+  const double albedo_luma = 0.299 * albedo.x() + 0.587 * albedo.y() + 0.114 * albedo.z();
+  for (int y = 0; y < r.height; ++y)
+    for (int x = 0; x < r.width; ++x) {
+      const int t = r.triangle_at(x, y);
+      if (t < 0) continue;
+      cv::Vec3b& px = img.at<cv::Vec3b>(y, x);
+      const double shade = (0.114 * px[0] + 0.587 * px[1] + 0.299 * px[2]) / 255.0 / albedo_luma;
+      for (int k = 0; k < 3; ++k) {  // BGR
+        const double linear = colour(source[t], 2 - k);
+        const double srgb = linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1 / 2.4) - 0.055;
+        px[k] = static_cast<unsigned char>(std::clamp(255.0 * srgb * shade, 0.0, 255.0));
+      }
+    }
 }
 
 // One camera for every panel: the face sphere when given, else the fitted skin.
@@ -115,14 +141,16 @@ cv::Mat heat_map(const PreviewInput& in, const render::Render& r, const cv::Mat&
 }
 
 // The fitted neutral and, on the same render, its distance to the target with a colour scale.
-void fitted_panels(const PreviewInput& in, const Eigen::MatrixX3i& F, const render::Camera& camera, const PreviewParams& p,
-                   cv::Mat& sheet) {
+void fitted_panels(const PreviewInput& in, const Eigen::MatrixX3i& F, const std::vector<int>& source,
+                   const render::Camera& camera, const PreviewParams& p, cv::Mat& sheet) {
   const render::OffscreenRenderer renderer(*in.fitted_V, F);
   const render::Render r = renderer.render(camera);
   cv::Mat img = to_bgr(r);
+  cv::Mat shaded = img.clone();  // the heat map's shading: the render's own
+  if (in.triangle_colour) recolour(img, r, source, *in.triangle_colour);
   const HeatColours heat_colour;
   const double scale = in.distance_scale > 0 ? in.distance_scale : 1;
-  cv::Mat heat = heat_map(in, r, img, F, heat_colour, scale);
+  cv::Mat heat = heat_map(in, r, shaded, F, heat_colour, scale);
   outlined_text(img, "fitted neutral", {6, p.panel - 8}, 0.45);
   img.copyTo(sheet(cv::Rect(p.panel, kHeaderHeight, p.panel, p.panel)));
   const int bar_y = p.panel - 44, bar_x = 10, bar_w = p.panel - 20;
@@ -137,12 +165,14 @@ void fitted_panels(const PreviewInput& in, const Eigen::MatrixX3i& F, const rend
 
 // A contact sheet of the expressions under the panels, with the panels' framing so they compare
 // (fresh normals per expression).
-void expression_thumbnails(const PreviewInput& in, const Eigen::MatrixX3i& F, render::Camera small, const PreviewParams& p,
-                           cv::Mat& sheet) {
+void expression_thumbnails(const PreviewInput& in, const Eigen::MatrixX3i& F, const std::vector<int>& source,
+                           render::Camera small, const PreviewParams& p, cv::Mat& sheet) {
   small.width = small.height = p.thumb;
   for (std::size_t k = 0; k < in.expressions.size(); ++k) {
     const render::OffscreenRenderer renderer(*in.expressions[k], F);
-    const cv::Mat img = to_bgr(renderer.render(small, {.ids = false}));
+    const render::Render r = renderer.render(small, {.ids = in.triangle_colour != nullptr});
+    cv::Mat img = to_bgr(r);
+    if (in.triangle_colour) recolour(img, r, source, *in.triangle_colour);
     const int col = static_cast<int>(k) % p.columns, row = static_cast<int>(k) / p.columns;
     const cv::Rect cell(col * p.thumb, kHeaderHeight + p.panel + row * (p.thumb + kThumbLabelHeight), p.thumb, p.thumb);
     img.copyTo(sheet(cell));
@@ -156,7 +186,11 @@ void expression_thumbnails(const PreviewInput& in, const Eigen::MatrixX3i& F, re
 void write_preview_png(const PreviewInput& in, const std::string& path, const PreviewParams& p) {
   if (!in.target_V || !in.target_F || !in.fitted_V || !in.fitted_F || !in.skin)
     throw InvalidInputError(path + ": preview needs the target and the fitted mesh");
-  const Eigen::MatrixX3i F = skin_triangles(*in.fitted_F, *in.skin);
+  if (in.triangle_colour && (!in.triangle_drawn || in.triangle_colour->rows() != in.fitted_F->rows() ||
+                             static_cast<Eigen::Index>(in.triangle_drawn->size()) != in.fitted_F->rows()))
+    throw InvalidInputError(path + ": preview needs one material colour and drawn flag per fitted triangle");
+  const std::vector<int> source = drawn_triangles(in);
+  const Eigen::MatrixX3i F = rows_of(*in.fitted_F, source);
   const render::Camera camera = panel_camera(in, p.panel);
   const int count = static_cast<int>(in.expressions.size());
   const int thumb_rows = (count + p.columns - 1) / p.columns;
@@ -165,8 +199,8 @@ void write_preview_png(const PreviewInput& in, const std::string& path, const Pr
                 cv::Scalar(40, 40, 40));
   outlined_text(sheet, in.title, {8, 19}, 0.5);
   target_panel(in, camera, p).copyTo(sheet(cv::Rect(0, kHeaderHeight, p.panel, p.panel)));
-  fitted_panels(in, F, camera, p, sheet);
-  expression_thumbnails(in, F, camera, p, sheet);
+  fitted_panels(in, F, source, camera, p, sheet);
+  expression_thumbnails(in, F, source, camera, p, sheet);
   internal::write_png(sheet, path);
 }
 

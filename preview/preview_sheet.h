@@ -23,8 +23,13 @@ struct PreviewInput {
   //! The template's triangles.
   const Eigen::MatrixX3i* fitted_F = nullptr;
   const std::vector<char>* skin = nullptr;  //!< per fitted vertex: framed and heat-mapped
-  Eigen::VectorXd distance;                 //!< per fitted vertex: distance to the target (target units); NaN: none
-  double distance_scale = 1;                //!< distance shown as the top of the colour scale (target units)
+  //! Per fitted triangle: the linear RGB of its material (sclera, iris, teeth, …). Null: only the
+  //! skin is drawn, in the renderer's skin tone.
+  const Eigen::MatrixX3d* triangle_colour = nullptr;
+  //! With triangle_colour, per fitted triangle: drawn or not (see-through shells, dropped groups).
+  const std::vector<char>* triangle_drawn = nullptr;
+  Eigen::VectorXd distance;   //!< per fitted vertex: distance to the target (target units); NaN: none
+  double distance_scale = 1;  //!< distance shown as the top of the colour scale (target units)
   //! Thumbnail labels.
   std::vector<std::string> expression_names;
   std::vector<const Eigen::MatrixX3d*> expressions;  //!< fitted topology, one per name
@@ -43,7 +48,8 @@ struct PreviewParams {
 //! Renders the sheet (OSMesa) and writes it as PNG atomically: top row the target with its
 //! landmarks and names, the fitted neutral, and a heat map of the fitted skin's distance to the
 //! target with a colour scale in the target's units; then a contact sheet of the expressions.
-//! Throws InvalidInputError when target_V, target_F, fitted_V, fitted_F or skin is null,
+//! Throws InvalidInputError when target_V, target_F, fitted_V, fitted_F or skin is null, or
+//! triangle_colour / triangle_drawn do not have one row per fitted triangle,
 //! RenderError when rendering fails, IoError when writing fails.
 void write_preview_png(const PreviewInput& in, const std::string& path, const PreviewParams& params = {});
 

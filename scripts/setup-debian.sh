@@ -12,6 +12,7 @@ PACKAGES=(
   python3-numpy python3-scipy python3-open3d  # Debian's python3 for ../shared/tools/score.py and score_foreign.py
   parallel dpkg-dev clang-format clang-tidy   # the shard test (GNU parallel), the .deb test, the layout and tidy checks
   libjs-three chromium python3-pil  # the batch report's 3D viewer (three.js, copied next to it) and its browser test
+  nodejs npm                        # the Khronos glTF validator the tests run on every .glb (tests/validator)
 )
 if [[ "${1:-}" == "--fuzz" ]]; then PACKAGES+=(clang libclang-rt-14-dev); fi
 
@@ -23,11 +24,19 @@ for p in "${PACKAGES[@]}"; do
 done
 if [[ ${#missing[@]} -eq 0 ]]; then
   echo "setup: all ${#PACKAGES[@]} packages present"
-  exit 0
+else
+  SUDO=""
+  if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+  echo "setup: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -q
+  $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
-SUDO=""
-if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
-echo "setup: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -q
-$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+
+# The glTF validator, at the version package-lock.json pins (npm registry; an install step, never
+# a build or run step).
+validator="$(dirname "$0")/../tests/validator"
+if [[ ! -f "$validator/node_modules/gltf-validator/package.json" ]]; then
+  echo "setup: installing the glTF validator (npm ci in tests/validator)"
+  (cd "$validator" && npm ci --no-audit --no-fund --loglevel=error)
+fi

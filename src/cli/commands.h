@@ -7,6 +7,7 @@
 #include "core/deform/project_to_surface.h"
 #include "core/deform/rbf_warp.h"
 #include "detect/landmark_backend.h"
+#include "pipeline/template_materials.h"
 
 #include <memory>
 #include <optional>
@@ -79,6 +80,9 @@ struct FitOptions {
   std::string out;
   std::string target_landmarks;
   std::string template_landmarks;
+  std::string template_mtl;   //!< --mtl: the template's material library
+  std::string template_look;  //!< --materials: the template's look file
+  pipeline::ShellMode shells = pipeline::ShellMode::Transparent;
   ProjectionMode projection = ProjectionMode::ClosestPoint;
   std::optional<std::vector<int>> rbf_levels;
   std::optional<int> icp_rounds;

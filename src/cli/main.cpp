@@ -39,6 +39,18 @@ const CLI::Validator kShard(
 void add_fit_stage_options(CLI::App* cmd, fx::cli::FitOptions& fit) {
   cmd->add_option("--template", fit.template_dir, "Template folder (neutral.obj, expressions/; default: ICT-FaceKit)");
   cmd->add_option("--template-landmarks", fit.template_landmarks, "Template landmarks (vertex ids, JSON or .pp)");
+  cmd->add_option("--mtl", fit.template_mtl,
+                  "The template's material library (default: its mtllib, found beside it, above it or in a folder "
+                  "beside that)");
+  cmd->add_option("--materials", fit.template_look,
+                  "Look file naming the template's see-through shells, their opacity and display colours (default: "
+                  "materials.json in the template folder, else the built-in one)");
+  cmd->add_option("--shells", fit.shells, "The template's see-through shells in the .glb: transparent, drop or opaque")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, fx::pipeline::ShellMode>{{"transparent", fx::pipeline::ShellMode::Transparent},
+                                                         {"drop", fx::pipeline::ShellMode::Drop},
+                                                         {"opaque", fx::pipeline::ShellMode::Opaque}}))
+      ->default_str("transparent");
   cmd->add_option("--projection", fit.projection, "closest (surface point) or vertex (seed paper)")
       ->transform(CLI::CheckedTransformer(std::map<std::string, fx::ProjectionMode>{
           {"closest", fx::ProjectionMode::ClosestPoint}, {"vertex", fx::ProjectionMode::NearestVertex}}))

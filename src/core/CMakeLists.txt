@@ -10,6 +10,7 @@ add_library(facexfer_core STATIC
   io/mesh_io.cpp
   io/landmark_io.cpp
   io/gltf_io.cpp
+  io/mtl_io.cpp
   io/csv_rows.cpp
   io/weights_csv.cpp
   geometry/bounding_box.cpp
@@ -22,6 +23,7 @@ add_library(facexfer_core STATIC
   geometry/closest_point.cpp
   geometry/sphere_directions.cpp
   geometry/exposure.cpp
+  geometry/layer_gaps.cpp
   clean/weld_vertices.cpp
   clean/degenerate_triangles.cpp
   clean/connected_components.cpp

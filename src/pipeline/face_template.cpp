@@ -109,6 +109,7 @@ FaceTemplate load_template(const std::string& dir, const TemplateParams& params)
                             ": no template landmarks (give --template-landmarks, or put landmarks.json in the folder)");
   t.landmarks = read_landmarks(lm, &t.neutral);
   t.landmarks_source = lm;
+  t.materials = load_template_materials(t.neutral, dir, params.materials);
   return t;
 }
 

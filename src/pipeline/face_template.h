@@ -3,6 +3,7 @@
 
 #include "core/landmarks.h"
 #include "core/mesh.h"
+#include "pipeline/template_materials.h"
 
 #include <string>
 #include <vector>
@@ -20,6 +21,8 @@ struct TemplateParams {
   //! that escape the template, its inner pieces included) is below this are hidden: no camera of a
   //! scanner sees them.
   double hidden_below_exposure = 0.1;
+  //! Where the material groups' looks come from and how shells are written.
+  MaterialParams materials;
 };
 
 struct FaceTemplate {
@@ -36,6 +39,8 @@ struct FaceTemplate {
   //! Per vertex: for hidden ones, their exposure against the skin alone (the inner pieces taken
   //! away, as cleaning takes them from a target); -1 for the others.
   std::vector<double> hidden_skin_exposure;
+  //! The look of each material group in the outputs (load_template_materials).
+  TemplateMaterials materials;
   LandmarkSet landmarks;  //!< given (vertex ids / file): pair with manual target landmarks
   //! The file `landmarks` came from.
   std::string landmarks_source;
@@ -46,11 +51,12 @@ struct FaceTemplate {
 };
 
 //! Loads `dir/neutral.(obj|ply)` and `dir/expressions/*.(obj|ply)` (sorted by file name), marks
-//! the skin (the neutral as cleaning keeps it, without welding) and reads the landmarks. Every
+//! the skin (the neutral as cleaning keeps it, without welding), reads the landmarks and resolves
+//! the materials (load_template_materials). Every
 //! expression must have the neutral's vertex count and faces: InvalidInputError naming the file
 //! otherwise. Throws IoError when `dir` is not a folder, InvalidInputError when it has no
 //! neutral or no template landmarks are found (pass landmarks_file), and what read_mesh,
-//! clean_mesh and read_landmarks throw.
+//! clean_mesh, read_landmarks and load_template_materials throw.
 FaceTemplate load_template(const std::string& dir, const TemplateParams& params = {});
 
 }  // namespace fx::pipeline

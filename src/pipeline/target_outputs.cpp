@@ -40,6 +40,18 @@ nlohmann::json similarity_json(const fit::FitResult& f) {
           {"icp_rounds", f.similarity_icp_rounds}};
 }
 
+nlohmann::json materials_json(const TemplateMaterials& m) {
+  nlohmann::json blended = nlohmann::json::array(), dropped = nlohmann::json::array();
+  for (const GlbMaterial& g : m.materials) {
+    if (g.drop)
+      dropped.push_back(g.name);
+    else if (g.opacity < 1)
+      blended.push_back(g.name);
+  }
+  return {{"groups", m.materials.size()}, {"library", m.mtl_path}, {"look", m.look_source}, {"shells", m.shells},
+          {"blended", blended},           {"dropped", dropped},    {"warnings", m.warnings}};
+}
+
 // report.json (docs/formats.md has the schema).
 nlohmann::json report_json(const FaceTemplate& tmpl, const TargetResult& r, int expressions, const render::FaceView& view) {
   using nlohmann::json;
@@ -73,6 +85,7 @@ nlohmann::json report_json(const FaceTemplate& tmpl, const TargetResult& r, int 
         {"removed_triangles", cleaning.removed_piece_triangles + cleaning.degenerate.dropped()},
         {"turned_triangles", {{"for_consistency", cleaning.turned_for_consistency}, {"outward", cleaning.turned_outward}}}}},
       {"expressions", expressions},
+      {"materials", materials_json(tmpl.materials)},
       {"transfer", r.transfer_mode == TransferMode::Similarity ? "similarity" : "local-frames"},
       {"view",
        {{"direction", vec(view.direction)}, {"up", vec(view.up)}, {"center", vec(view.center)}, {"radius", view.radius}}},
@@ -104,6 +117,12 @@ void write_preview(const FaceTemplate& tmpl, const TargetResult& r, const std::v
   in.fitted_V = &r.fit.V;
   in.fitted_F = &tmpl.neutral.F;
   in.skin = &tmpl.skin;
+  TriangleLooks looks;
+  if (!tmpl.materials.materials.empty()) {
+    looks = triangle_looks(tmpl.materials, tmpl.neutral.F.rows(), GlbMaterial{}.base_color);
+    in.triangle_colour = &looks.colour;
+    in.triangle_drawn = &looks.drawn;
+  }
   std::vector<Eigen::MatrixX3d> shapes;
   shapes.reserve(motions.size());
   for (const Eigen::MatrixX3d& m : motions) shapes.push_back(r.fit.V + m);
@@ -115,20 +134,45 @@ void write_preview(const FaceTemplate& tmpl, const TargetResult& r, const std::v
   preview::write_preview_png(in, path);
 }
 
+// The template's .mtl and its maps beside neutral.obj, where its `mtllib` line points.
+void ship_material_files(const FaceTemplate& tmpl, const fs::path& dir) {
+  for (const TemplateMaterials::ShippedFile& f : tmpl.materials.shipped) {
+    const fs::path to = dir / fs::path(f.as).lexically_normal();
+    if (!to.lexically_relative(dir).empty() && to.lexically_relative(dir).begin()->string() == "..")
+      continue;  // a map outside the template's own tree: the .mtl names it, we do not copy it
+    fs::create_directories(to.parent_path());
+    std::error_code ec;
+    fs::copy_file(f.from, to, fs::copy_options::overwrite_existing, ec);
+    if (ec) throw IoError(to.string(), "cannot copy " + f.from + ": " + ec.message());
+  }
+}
+
+// The mesh as OBJ files one folder down (expressions/, frames/) write it: `mtllib` up one level
+// when the material library is shipped beside neutral.obj.
+Mesh one_folder_down(const FaceTemplate& tmpl, const Mesh& out) {
+  Mesh down = out;
+  if (!tmpl.materials.shipped.empty())
+    for (std::string& lib : down.material_libraries) lib = "../" + lib;
+  return down;
+}
+
 // neutral.obj and expressions/<name>.obj (and .ply); returns the expressions' target-frame motions.
 std::vector<Eigen::MatrixX3d> write_meshes(const FaceTemplate& tmpl, const TargetResult& r, const fs::path& dir,
                                            const OutputParams& o, Mesh& out) {
   const ObjFormatter obj(out, {.significant_digits = o.significant_digits});  // faces, UVs, groups formatted once
   obj.write(r.fit.V, (dir / "neutral.obj").string());
+  ship_material_files(tmpl, dir);
   if (o.ply) write_mesh(out, (dir / "neutral.ply").string());
   const std::size_t count = o.expressions ? tmpl.expressions.size() : 0;
   std::vector<Eigen::MatrixX3d> motions;
-  if (count > 0) fs::create_directory(dir / "expressions");
+  if (count == 0) return motions;
+  fs::create_directory(dir / "expressions");
+  const ObjFormatter down(one_folder_down(tmpl, out), {.significant_digits = o.significant_digits});
   for (std::size_t k = 0; k < count; ++k) {
     motions.push_back(transfer_motion(r.transfer, tmpl.expressions[k].V - tmpl.neutral.V));
     out.V = r.fit.V + motions.back();
     const fs::path stem = dir / "expressions" / tmpl.expression_names[k];
-    obj.write(out.V, stem.string() + ".obj");
+    down.write(out.V, stem.string() + ".obj");
     if (o.ply) write_mesh(out, stem.string() + ".ply");
   }
   return motions;
@@ -146,7 +190,8 @@ void write_glbs(const FaceTemplate& tmpl, const TargetResult& r, const fs::path&
                 const std::vector<Eigen::MatrixX3d>& motions, const MorphAnimation& animation) {
   const std::vector<std::string> names(tmpl.expression_names.begin(), tmpl.expression_names.begin() + motions.size());
   out.V = r.fit.V;
-  write_glb((dir / (r.name + ".glb")).string(), out, names, motions, animation.times.empty() ? nullptr : &animation);
+  write_glb((dir / (r.name + ".glb")).string(), out, names, motions, animation.times.empty() ? nullptr : &animation,
+            tmpl.materials.materials, tmpl.materials.triangle_material);
   const Mesh& target = r.cleaned.mesh;
   if (target.F.rows() > o.overlay_triangles) {
     const ClusteredMesh coarse = cluster_vertices(target.V, target.F, {.target_triangles = o.overlay_triangles});
@@ -156,9 +201,9 @@ void write_glbs(const FaceTemplate& tmpl, const TargetResult& r, const fs::path&
   }
 }
 
-void write_frames(const TargetResult& r, const fs::path& dir, const OutputParams& o, Mesh& out,
+void write_frames(const FaceTemplate& tmpl, const TargetResult& r, const fs::path& dir, const OutputParams& o, Mesh& out,
                   const std::vector<Eigen::MatrixX3d>& motions, const MorphAnimation& animation) {
-  const ObjFormatter obj(out, {.significant_digits = o.significant_digits});
+  const ObjFormatter obj(one_folder_down(tmpl, out), {.significant_digits = o.significant_digits});
   fs::create_directory(dir / "frames");
   for (Eigen::Index f = 0; f < animation.weights.rows(); ++f) {
     const Eigen::RowVectorXd w = animation.weights.row(f);
@@ -197,7 +242,7 @@ void write_target(const FaceTemplate& tmpl, TargetResult& r, const std::string& 
   const auto t_glb = Clock::now();
   const MorphAnimation animation = animation_of(tmpl, o, motions.size());
   if (o.glb) write_glbs(tmpl, r, dir, o, out, motions, animation);
-  if (o.frames && !animation.times.empty()) write_frames(r, dir, o, out, motions, animation);
+  if (o.frames && !animation.times.empty()) write_frames(tmpl, r, dir, o, out, motions, animation);
   write_landmarks_json(r.fitted_landmarks, (dir / "landmarks.json").string());
   write_landmarks_json(r.landmarks, (dir / "target_landmarks.json").string());
   r.seconds.emplace_back("write_glb_landmarks", since(t_glb));

@@ -81,10 +81,12 @@ function frame(object, info) {
 
 function show(gltf, info) {
   scene.add(gltf.scene);
-  gltf.scene.traverse(o => { if (o.isMesh && o.morphTargetDictionary) face = o; });
-  if (!face) { report_error('no mesh with morph targets in the file'); return; }
-  face.material = new THREE.MeshStandardMaterial({ color: 0xe3bca5, roughness: 0.65, metalness: 0,
-                                                  side: THREE.DoubleSide, morphTargets: true, morphNormals: true });
+  // One three.js mesh per glTF primitive (material group), all sharing the morph targets; each
+  // keeps the material the file gives it (see-through shells blended).
+  const faces = [];
+  gltf.scene.traverse(o => { if (o.isMesh && o.morphTargetDictionary) faces.push(o); });
+  if (!faces.length) { report_error('no mesh with morph targets in the file'); return; }
+  face = faces[0];
   frame(gltf.scene, info);
   const sliders = document.getElementById('sliders');
   const names = Object.keys(face.morphTargetDictionary).sort((a, b) => face.morphTargetDictionary[a] - face.morphTargetDictionary[b]);
@@ -94,7 +96,7 @@ function show(gltf, info) {
     const input = document.createElement('input');
     Object.assign(input, { type: 'range', min: 0, max: 1, step: 0.01, value: 0 });
     input.dataset.name = n;
-    input.addEventListener('input', () => { face.morphTargetInfluences[face.morphTargetDictionary[n]] = parseFloat(input.value); });
+    input.addEventListener('input', () => { for (const f of faces) f.morphTargetInfluences[f.morphTargetDictionary[n]] = parseFloat(input.value); });
     label.appendChild(input);
     sliders.appendChild(label);
   }
@@ -116,6 +118,8 @@ function show(gltf, info) {
     input.dispatchEvent(new Event('input'));
   }
   status.textContent = 'ready: ' + names.length + ' expressions' + (gltf.animations.length ? ', animation' : '');
+  document.body.dataset.materials = faces.map(f => f.material.name).join(',');
+  if (params.get('probe') === '1') probe_landmarks();
   document.body.dataset.ready = names.length;
   // The target as a translucent overlay, when its surface was written beside the fit.
   new THREE.GLTFLoader().load(name + '/target.glb', t => {
@@ -128,6 +132,21 @@ function show(gltf, info) {
     button.disabled = false;
     button.onclick = () => { overlay.visible = !overlay.visible; };
   }, undefined, () => {});
+}
+
+// probe=1: the fitted landmarks (landmarks.json beside the .glb) where the camera sees them, in
+// data-landmark-view as [x, y] in half view heights from the view's centre, y up (so they do
+// not depend on the window's size or shape): the browser test finds the eyes on a screenshot.
+function probe_landmarks() {
+  new THREE.FileLoader().setResponseType('json').load(name + '/landmarks.json', doc => {
+    camera.updateMatrixWorld();  // the camera's pose as frame() set it, before the first render
+    const pixels = {};
+    for (const [n, v] of Object.entries(doc.landmarks || {})) {
+      const p = new THREE.Vector3().fromArray(Array.isArray(v) ? v : v.xyz).project(camera);
+      pixels[n] = [p.x * camera.aspect, p.y];
+    }
+    document.body.dataset.landmarkView = JSON.stringify(pixels);
+  }, undefined, () => report_error('cannot load landmarks.json'));
 }
 
 function load_from_file() {

@@ -5,11 +5,13 @@ A small batch (ict-dev's coarse case with its manual landmarks, and a broken tar
 the facexfer binary; then Chromium, with no network, opens report.html and viewer.html from
 file:// and the test checks: no console errors, one table row per target, the viewer loads the
 .glb and its 53 expressions, the head is drawn (non-background pixels where the face is), and
-moving an expression slider (viewer.html?weights=jawOpen:1) changes the picture.
+moving an expression slider (viewer.html?weights=jawOpen:1) changes the picture, the template's
+material groups arrive as the .glb's primitives, and the eyes show sclera-white pixels (the
+see-through shells blended over them, not opaque flaps), which the cheek does not.
 
 usage: browser_test.py FACEXFER_BINARY SHARED_DIR
 """
-import os, re, shutil, subprocess, sys, tempfile
+import html, json, os, re, shutil, subprocess, sys, tempfile
 
 import numpy as np
 from PIL import Image
@@ -19,6 +21,7 @@ CHROMIUM_FLAGS = ['--headless', '--no-sandbox', '--disable-gpu', '--use-angle=sw
                   '--proxy-server=127.0.0.1:9', '--window-size=1000,700', '--virtual-time-budget=30000',
                   '--enable-logging=stderr', '--v=0']
 BACKGROUND = np.array([0x30, 0x30, 0x30])
+VIEW = 700  # px: the 3D view of a 1000 x 700 window (the panel takes 300 on the right)
 SKIPPED = 77  # ctest's SKIP_RETURN_CODE for this test
 
 
@@ -28,6 +31,27 @@ def chromium(extra, url, profile):
     errors = [l for l in p.stderr.splitlines() if 'CONSOLE' in l and re.search(r'Uncaught|Error|error', l)
               and 'GL Driver Message' not in l]
     return p.stdout, errors
+
+
+# Landmarks bounding each eye's opening and a patch of cheek (names as landmarks.json has them).
+EYES = (['right_eye_outer', 'ibug68_37', 'ibug68_38', 'right_eye_inner', 'ibug68_40', 'ibug68_41'],
+        ['left_eye_inner', 'ibug68_43', 'ibug68_44', 'left_eye_outer', 'ibug68_46', 'ibug68_47'])
+CHEEK = ['ibug68_02', 'ibug68_03', 'ibug68_31', 'ibug68_29']
+
+
+def whitish_fraction(shot, points):
+    """Share of the pixels in the points' bounding box that are bright and nearly grey (sclera),
+    where lit skin is clearly reddish (its red exceeds its blue by far more)."""
+    if len(points) < 3:
+        return 0.0
+    xs, ys = [p[0] for p in points], [p[1] for p in points]
+    x0, x1 = int(max(0, min(xs))), int(min(shot.shape[1] - 1, max(xs)))
+    y0, y1 = int(max(0, min(ys))), int(min(shot.shape[0] - 1, max(ys)))
+    if x1 <= x0 or y1 <= y0:
+        return 0.0
+    box = shot[y0:y1 + 1, x0:x1 + 1].astype(float)
+    top, bottom = box.max(axis=2), box.min(axis=2)
+    return float(((top > 130) & (top - bottom < 0.12 * top)).mean())
 
 
 def main():
@@ -73,6 +97,19 @@ def main():
         check('data-ready="53"' in dom, 'viewer.html: the .glb and its 53 expressions loaded')
         check('data-errors' not in dom, 'viewer.html: no error reported by the page')
 
+        materials = re.search(r'data-materials="([^"]*)"', dom)
+        materials = materials.group(1).split(',') if materials else []
+        check(len(materials) == 14 and 'M_ScleraLeft' in materials and 'M_ScleraLeft.clear' in materials,
+              'viewer.html: one mesh per template material group and clear cornea (%d: %s)' % (len(materials), materials))
+
+        # Where the fitted eyes and a cheek are on the picture (the page projects landmarks.json).
+        dom, errors = chromium(['--dump-dom'], viewer + '&probe=1', profile)
+        probe = re.search(r'data-landmark-view="([^"]*)"', dom)
+        check(probe is not None and not errors, 'viewer.html?probe=1: landmark positions reported %s' % errors)
+        view = json.loads(html.unescape(probe.group(1))) if probe else {}
+        # Half view heights from the centre, y up -> pixels of the screenshot's 700 x 700 view.
+        pixels = {n: (VIEW / 2 + x * VIEW / 2, VIEW / 2 - y * VIEW / 2) for n, (x, y) in view.items()}
+
         shots = []
         for i, query in enumerate(('', '&weights=jawOpen:1')):
             png = os.path.join(tmp, 'shot%d.png' % i)
@@ -80,13 +117,21 @@ def main():
             check(os.path.exists(png), 'screenshot %d taken' % i)
             shots.append(np.asarray(Image.open(png).convert('RGB')).astype(int) if os.path.exists(png) else None)
         if all(s is not None for s in shots):
-            canvas = shots[0][:, :700]  # the 3D view (the panel is on the right)
+            canvas = shots[0][:, :VIEW]  # the 3D view (the panel is on the right)
             head = np.abs(canvas - BACKGROUND).sum(axis=2) > 30
             check(head.mean() > 0.2, 'the head is drawn: %.0f %% of the view is not background' % (100 * head.mean()))
             centre = head[250:450, 250:450].mean()
             check(centre > 0.9, 'the face fills the middle of the view (%.0f %%)' % (100 * centre))
             changed = (np.abs(shots[1][:, :700] - shots[0][:, :700]).sum(axis=2) > 30).mean()
             check(changed > 0.005, 'moving the jawOpen slider changes the picture (%.2f %% of pixels)' % (100 * changed))
+            if pixels:
+                for eye in EYES:
+                    # measured: 40-41 % here; 5 % with --shells opaque, whose grey flaps cover the eyes
+                    white = whitish_fraction(shots[0], [pixels[n] for n in eye if n in pixels])
+                    check(white > 0.15, 'sclera-white pixels in the eye around %s (%.0f %%)' % (eye[0], 100 * white))
+                cheek = [pixels[n] for n in CHEEK if n in pixels]
+                white = whitish_fraction(shots[0], cheek)
+                check(len(cheek) == len(CHEEK) and white < 0.02, 'the cheek is skin, not white (%.1f %%)' % (100 * white))
     print('%d failure(s)' % len(failures))
     return 1 if failures else 0
 

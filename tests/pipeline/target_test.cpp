@@ -1,6 +1,7 @@
 // One target computed and written: given landmarks on real data, crops, and the template as a
 // target in another unit, pose and layout with automatic landmarks.
 #include "core/errors.h"
+#include "core/io/gltf_io.h"
 #include "core/io/landmark_io.h"
 #include "core/io/mesh_io.h"
 #include "core/landmarks.h"
@@ -51,6 +52,17 @@ TEST(TargetRealData, ManualLandmarksFitLiesOnTheTargetInTemplateTopology) {
   EXPECT_EQ(fitted.groups, tmpl.neutral.groups);
   EXPECT_TRUE(fs::exists(dir.file("out/report.json")));
   EXPECT_TRUE(fs::exists(dir.file("out/landmarks.json")));
+  // The template's materials: its .mtl shipped where neutral.obj's mtllib points, one .glb
+  // primitive per material group (and the clear corneas over the irises) with the see-through
+  // shells, the corneas and the lashes blended.
+  ASSERT_EQ(fitted.material_libraries, std::vector<std::string>{"ICTFaceModelMaterial.mtl"});
+  EXPECT_TRUE(fs::is_regular_file(dir.file("out/ICTFaceModelMaterial.mtl")));
+  const GlbContents glb = read_glb(dir.file("out/ict-01.glb"));
+  ASSERT_EQ(glb.primitives.size(), 14u);
+  int blended = 0;
+  for (const GlbPrimitive& p : glb.primitives) blended += p.blend;
+  EXPECT_EQ(blended, 3 + 2 + 1);  // shells, corneas, lashes
+  EXPECT_EQ(glb.F.rows(), tmpl.neutral.F.rows());
   // Fit error over the narrow face (vertices 0-6705) against the ground truth, in mm (cm x 10).
   double sum = 0;
   for (int v = 0; v < 6706; ++v) sum += (fitted.V.row(v) - gt.V.row(v)).norm() * 10;

@@ -107,5 +107,40 @@ TEST(PreviewSheet, LayoutFollowsTheParametersAndMissingInputsAreRefused) {
   EXPECT_FALSE(fs::exists(dir.file("q.png")));
 }
 
+TEST(PreviewSheet, MaterialColoursAreDrawnAndHiddenGroupsLeftOut) {
+  test::TempDir dir;
+  const Mesh sphere = test::sphere_mesh(1.0, 2);
+  const std::vector<char> skin(sphere.vertex_count(), 1);
+  PreviewInput in;
+  in.target_V = &sphere.V;
+  in.target_F = &sphere.F;
+  in.fitted_V = &sphere.V;
+  in.fitted_F = &sphere.F;
+  in.skin = &skin;
+  in.distance = Eigen::VectorXd::Zero(sphere.vertex_count());
+  // Every triangle blue: the fitted panel (the middle one) is blue where the sphere is.
+  Eigen::MatrixX3d colour = Eigen::MatrixX3d::Zero(sphere.F.rows(), 3);
+  colour.col(2).setConstant(0.8);
+  std::vector<char> drawn(sphere.F.rows(), 1);
+  in.triangle_colour = &colour;
+  in.triangle_drawn = &drawn;
+  const PreviewParams p{.panel = 100, .thumb = 40, .columns = 4};
+  write_preview_png(in, dir.file("blue.png"), p);
+  const cv::Mat blue = cv::imread(dir.file("blue.png"), cv::IMREAD_COLOR);
+  const cv::Vec3b centre = blue.at<cv::Vec3b>(28 + 50, 150);  // BGR
+  EXPECT_GT(centre[0], 100);
+  EXPECT_LT(centre[2], 20);
+  // No triangle drawn: the middle panel's centre is background.
+  std::fill(drawn.begin(), drawn.end(), 0);
+  drawn[0] = 1;  // (one, so the panel is not empty; far from the centre)
+  write_preview_png(in, dir.file("none.png"), p);
+  const cv::Mat none = cv::imread(dir.file("none.png"), cv::IMREAD_COLOR);
+  const cv::Vec3b bg = none.at<cv::Vec3b>(28 + 50, 150);
+  EXPECT_LT(std::abs(bg[0] - bg[2]), 10);  // grey, not blue
+  drawn.pop_back();
+  EXPECT_THROW(write_preview_png(in, dir.file("bad.png"), p), InvalidInputError);
+  EXPECT_FALSE(fs::exists(dir.file("bad.png")));
+}
+
 }  // namespace
 }  // namespace fx::preview

@@ -8,6 +8,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -167,9 +168,10 @@ GlbVertices split_uv_seams(const Mesh& base) {
   return g;
 }
 
-// POSITION, NORMAL, TEXCOORD_0, the indices and one POSITION morph target per delta.
-tinygltf::Primitive face_primitive(tinygltf::Model& m, const Mesh& base, const GlbVertices& g,
-                                   const std::vector<Eigen::MatrixX3d>& deltas) {
+// POSITION, NORMAL, TEXCOORD_0 and one POSITION morph target per delta: what every primitive
+// of the face shares (glTF lets primitives share accessors), without indices or material.
+tinygltf::Primitive shared_attributes(tinygltf::Model& m, const Mesh& base, const GlbVertices& g,
+                                      const std::vector<Eigen::MatrixX3d>& deltas) {
   const int count = static_cast<int>(g.source.size());
   tinygltf::Primitive prim;
   prim.mode = TINYGLTF_MODE_TRIANGLES;
@@ -187,21 +189,65 @@ tinygltf::Primitive face_primitive(tinygltf::Model& m, const Mesh& base, const G
     prim.attributes["TEXCOORD_0"] =
         add_accessor(m, uv, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, count, kArrayBuffer, false, 2);
   }
-  prim.indices = add_accessor(m, g.indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
-                              static_cast<int>(g.indices.size()), kElementArrayBuffer, false, 1);
   for (const Eigen::MatrixX3d& d : deltas)
     prim.targets.push_back({{"POSITION", add_morph_accessor(m, rows_as_floats(d, g.source), count)}});
   return prim;
 }
 
-// A plain skin-like, non-metallic material (glTF's default is fully metallic: dark in viewers).
-tinygltf::Material skin_material() {
+// The glTF vertex ids of each material's triangles, materials in order of first use (a triangle
+// without a group counts as the first material, or as "skin" when no group names one).
+std::vector<std::pair<std::string, std::vector<std::uint32_t>>> indices_by_material(const Mesh& base, const GlbVertices& g) {
+  const bool grouped = !base.face_group.empty() && !base.groups.empty();
+  auto material_of = [&](Eigen::Index t) -> const std::string* {
+    if (!grouped) return nullptr;
+    const std::size_t face = base.polygons.empty() ? static_cast<std::size_t>(t) : base.triangle_polygon[t];
+    const int group = face < base.face_group.size() ? base.face_group[face] : -1;
+    return group >= 0 && !base.groups[group].material.empty() ? &base.groups[group].material : nullptr;
+  };
+  std::vector<std::pair<std::string, std::vector<std::uint32_t>>> out;
+  std::map<std::string, std::size_t> slot;
+  std::string first;
+  for (Eigen::Index t = 0; t < base.F.rows() && first.empty(); ++t)
+    if (const std::string* name = material_of(t)) first = *name;
+  if (first.empty()) first = "skin";
+  for (Eigen::Index t = 0; t < base.F.rows(); ++t) {
+    const std::string* name = material_of(t);
+    const std::string& key = name ? *name : first;
+    auto [it, fresh] = slot.try_emplace(key, out.size());
+    if (fresh) out.emplace_back(key, std::vector<std::uint32_t>{});
+    for (int j = 0; j < 3; ++j) out[it->second].second.push_back(g.indices[static_cast<std::size_t>(t) * 3 + j]);
+  }
+  return out;
+}
+
+// A non-metallic material (glTF's default is fully metallic: dark in viewers), its image embedded.
+tinygltf::Material glb_material(tinygltf::Model& m, const GlbMaterial& look) {
   tinygltf::Material material;
-  material.name = "skin";
-  material.pbrMetallicRoughness.baseColorFactor = {0.89, 0.74, 0.65, 1.0};
+  material.name = look.name;
+  material.pbrMetallicRoughness.baseColorFactor = {look.base_color.x(), look.base_color.y(), look.base_color.z(),
+                                                   look.opacity};
   material.pbrMetallicRoughness.metallicFactor = 0.0;
-  material.pbrMetallicRoughness.roughnessFactor = 0.65;
+  material.pbrMetallicRoughness.roughnessFactor = look.roughness;
   material.doubleSided = true;
+  if (look.opacity < 1.0) material.alphaMode = "BLEND";
+  if (!look.base_color_image.empty()) {
+    const std::string ext = std::filesystem::path(look.base_color_image).extension().string();
+    const bool png = ext == ".png" || ext == ".PNG";
+    if (!png && ext != ".jpg" && ext != ".jpeg" && ext != ".JPG" && ext != ".JPEG")
+      throw IoError(look.base_color_image, "a glTF texture must be a PNG or JPEG file");
+    const std::string bytes = read_file_bytes(look.base_color_image);
+    tinygltf::Image image;
+    image.name = std::filesystem::path(look.base_color_image).stem().string();
+    image.mimeType = png ? "image/png" : "image/jpeg";
+    image.bufferView = add_view(m, std::vector<unsigned char>(bytes.begin(), bytes.end()), 0);
+    m.images.push_back(image);
+    if (m.samplers.empty()) m.samplers.emplace_back();  // linear filtering, repeat: glTF's defaults
+    tinygltf::Texture texture;
+    texture.source = static_cast<int>(m.images.size()) - 1;
+    texture.sampler = 0;
+    m.textures.push_back(texture);
+    material.pbrMetallicRoughness.baseColorTexture.index = static_cast<int>(m.textures.size()) - 1;
+  }
   return material;
 }
 
@@ -232,19 +278,57 @@ void add_animation(tinygltf::Model& m, const MorphAnimation& animation) {
 }  // namespace
 
 void write_glb(const std::string& path, const Mesh& base, const std::vector<std::string>& names,
-               const std::vector<Eigen::MatrixX3d>& deltas, const MorphAnimation* animation) {
+               const std::vector<Eigen::MatrixX3d>& deltas, const MorphAnimation* animation,
+               const std::vector<GlbMaterial>& materials, const std::vector<int>& triangle_material) {
   const int nv = base.vertex_count();
   check_morphs(path, nv, names, deltas, animation);
+  if (!triangle_material.empty()) {
+    if (static_cast<Eigen::Index>(triangle_material.size()) != base.F.rows())
+      throw InvalidInputError(path + ": " + std::to_string(triangle_material.size()) + " triangle materials for " +
+                              std::to_string(base.F.rows()) + " triangles");
+    for (int k : triangle_material)
+      if (k >= static_cast<int>(materials.size()))
+        throw InvalidInputError(path + ": triangle material " + std::to_string(k) + " of " +
+                                std::to_string(materials.size()));
+  }
   tinygltf::Model m;
   m.asset.version = "2.0";
   m.asset.generator = "facexfer";
   m.buffers.emplace_back();
-  tinygltf::Primitive prim = face_primitive(m, base, split_uv_seams(base), deltas);
-  m.materials.push_back(skin_material());
-  prim.material = 0;
+  const GlbVertices g = split_uv_seams(base);
+  const tinygltf::Primitive shared = shared_attributes(m, base, g, deltas);
   tinygltf::Mesh mesh;
   mesh.name = "face";
-  mesh.primitives.push_back(prim);
+  auto add_primitive = [&](const GlbMaterial& look, const std::vector<std::uint32_t>& indices) {
+    tinygltf::Primitive prim = shared;
+    prim.indices = add_accessor(m, indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
+                                static_cast<int>(indices.size()), kElementArrayBuffer, false, 1);
+    m.materials.push_back(glb_material(m, look));
+    prim.material = static_cast<int>(m.materials.size()) - 1;
+    mesh.primitives.push_back(prim);
+  };
+  if (materials.empty()) {
+    add_primitive({.name = "skin"}, g.indices);
+  } else if (!triangle_material.empty()) {
+    std::vector<std::vector<std::uint32_t>> indices(materials.size());
+    for (Eigen::Index t = 0; t < base.F.rows(); ++t) {
+      const std::size_t k = triangle_material[t] < 0 ? 0 : static_cast<std::size_t>(triangle_material[t]);
+      for (int j = 0; j < 3; ++j) indices[k].push_back(g.indices[static_cast<std::size_t>(t) * 3 + j]);
+    }
+    for (std::size_t k = 0; k < materials.size(); ++k)
+      if (!materials[k].drop && !indices[k].empty()) add_primitive(materials[k], indices[k]);
+    if (mesh.primitives.empty()) throw InvalidInputError(path + ": every material of the mesh is dropped");
+  } else {
+    for (const auto& [name, indices] : indices_by_material(base, g)) {
+      const auto look =
+          std::find_if(materials.begin(), materials.end(), [&](const GlbMaterial& x) { return x.name == name; });
+      if (look == materials.end())
+        add_primitive({.name = name}, indices);
+      else if (!look->drop)
+        add_primitive(*look, indices);
+    }
+    if (mesh.primitives.empty()) throw InvalidInputError(path + ": every material of the mesh is dropped");
+  }
   mesh.weights.assign(deltas.size(), 0.0);
   tinygltf::Value::Array target_names;
   for (const std::string& n : names) target_names.emplace_back(n);
@@ -366,7 +450,30 @@ GlbContents read_glb(const std::string& path) {
   out.V = as_matrix<Eigen::MatrixX3d>(accessor_values(m, pos->second, path), 3);
   if (const auto uv = prim.attributes.find("TEXCOORD_0"); uv != prim.attributes.end())
     out.UV = as_matrix<Eigen::MatrixX2d>(accessor_values(m, uv->second, path), 2);
-  out.F = as_matrix<Eigen::MatrixX3i>(accessor_values(m, prim.indices, path), 3);
+  std::vector<Eigen::MatrixX3i> parts;
+  for (const tinygltf::Primitive& p : m.meshes[0].primitives) {
+    GlbPrimitive info;
+    if (p.material >= 0 && p.material < static_cast<int>(m.materials.size())) {
+      const tinygltf::Material& mat = m.materials[p.material];
+      info.material = mat.name;
+      info.blend = mat.alphaMode == "BLEND";
+      const std::vector<double>& c = mat.pbrMetallicRoughness.baseColorFactor;
+      if (c.size() == 4) info.base_color = Eigen::Vector4d(c[0], c[1], c[2], c[3]);
+      info.textured = mat.pbrMetallicRoughness.baseColorTexture.index >= 0;
+    }
+    info.targets = static_cast<int>(p.targets.size());
+    const auto p_pos = p.attributes.find("POSITION");
+    if (p_pos != p.attributes.end() && p_pos->second == pos->second) {
+      parts.push_back(as_matrix<Eigen::MatrixX3i>(accessor_values(m, p.indices, path), 3));
+      info.triangles = static_cast<int>(parts.back().rows());
+    }
+    out.primitives.push_back(std::move(info));
+  }
+  Eigen::Index rows = 0;
+  for (const Eigen::MatrixX3i& part : parts) rows += part.rows();
+  out.F.resize(rows, 3);
+  rows = 0;
+  for (const Eigen::MatrixX3i& part : parts) out.F.middleRows(rows, part.rows()) = part, rows += part.rows();
   for (const auto& target : prim.targets) {
     const auto p = target.find("POSITION");
     out.deltas.push_back(p == target.end() ? Eigen::MatrixX3d::Zero(out.V.rows(), 3)

@@ -60,6 +60,84 @@ TEST(Glb, RoundTripsMeshMorphTargetsNamesAndAnimation) {
   EXPECT_LT((g.animations[0].weights - anim.weights).cwiseAbs().maxCoeff(), 1e-7);
 }
 
+// Three groups by material (two quads each in their own group, one triangle without a group).
+Mesh grouped_mesh(const test::TempDir& dir) {
+  test::write_text(dir.file("groups.obj"),
+                   "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\nv 3 0 0\n"
+                   "f 5 7 6\n"
+                   "usemtl skin\nf 1 2 3 4\nusemtl shell\nf 2 5 6 3\nusemtl sclera\nf 5 7 6\nusemtl skin\nf 1 3 4\n");
+  return read_mesh(dir.file("groups.obj"));
+}
+
+TEST(Glb, OnePrimitivePerMaterialSharingVerticesAndMorphTargets) {
+  test::TempDir dir;
+  const Mesh m = grouped_mesh(dir);
+  ASSERT_EQ(m.F.rows(), 7);
+  std::vector<Eigen::MatrixX3d> deltas = {Eigen::MatrixX3d::Zero(7, 3)};
+  deltas[0](4, 2) = 1.0;
+  const std::vector<GlbMaterial> looks = {{.name = "sclera", .base_color = {0.9, 0.9, 0.85}, .roughness = 0.3},
+                                          {.name = "shell", .opacity = 0.1}};
+  write_glb(dir.file("groups.glb"), m, {"lift"}, deltas, nullptr, looks);
+  const GlbContents g = read_glb(dir.file("groups.glb"));
+  // Order of first use; the ungrouped first triangle counts as the first named material (skin).
+  ASSERT_EQ(g.primitives.size(), 3u);
+  EXPECT_EQ(g.primitives[0].material, "skin");
+  EXPECT_EQ(g.primitives[1].material, "shell");
+  EXPECT_EQ(g.primitives[2].material, "sclera");
+  EXPECT_EQ(g.primitives[0].triangles, 1 + 2 + 1);
+  EXPECT_EQ(g.primitives[1].triangles, 2);
+  EXPECT_EQ(g.primitives[2].triangles, 1);
+  EXPECT_FALSE(g.primitives[0].blend);  // named nowhere in `looks`: a default, opaque skin
+  EXPECT_TRUE(g.primitives[1].blend);
+  EXPECT_NEAR(g.primitives[1].base_color[3], 0.1, 1e-9);
+  EXPECT_NEAR(g.primitives[2].base_color[0], 0.9, 1e-9);
+  for (const GlbPrimitive& p : g.primitives) EXPECT_EQ(p.targets, 1) << p.material;
+  EXPECT_EQ(g.F.rows(), 7);  // every primitive reads the one shared vertex set
+  EXPECT_EQ(g.target_names, (std::vector<std::string>{"lift"}));
+  EXPECT_NEAR(g.deltas[0](4, 2), 1.0, 1e-7);
+}
+
+TEST(Glb, DroppedMaterialsLeaveTheFile) {
+  test::TempDir dir;
+  const Mesh m = grouped_mesh(dir);
+  write_glb(dir.file("dropped.glb"), m, {}, {}, nullptr, {{.name = "shell", .drop = true}});
+  const GlbContents g = read_glb(dir.file("dropped.glb"));
+  ASSERT_EQ(g.primitives.size(), 2u);
+  for (const GlbPrimitive& p : g.primitives) EXPECT_NE(p.material, "shell");
+  EXPECT_EQ(g.F.rows(), 5);
+  EXPECT_EQ(g.V.rows(), 7);  // the vertices stay: the first #V glTF vertices are the mesh's
+  EXPECT_THROW(
+      write_glb(dir.file("none.glb"), m, {}, {}, nullptr,
+                {{.name = "skin", .drop = true}, {.name = "shell", .drop = true}, {.name = "sclera", .drop = true}}),
+      InvalidInputError);
+}
+
+TEST(Glb, EmbedsAMaterialImageAndNamesAMissingOne) {
+  test::TempDir dir;
+  const Mesh m = seamed_mesh(dir);
+  // The smallest valid PNG: 1 × 1, one grey pixel.
+  const unsigned char png[] = {0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48,
+                               0x44, 0x52, 0x00, 0x00, 0x00, 0x01, 0x00, 0x00, 0x00, 0x01, 0x08, 0x00, 0x00, 0x00,
+                               0x00, 0x3a, 0x7e, 0x9b, 0x55, 0x00, 0x00, 0x00, 0x0a, 0x49, 0x44, 0x41, 0x54, 0x78,
+                               0x9c, 0x63, 0x68, 0x00, 0x00, 0x00, 0x82, 0x00, 0x81, 0x77, 0xcd, 0x72, 0xb6, 0x00,
+                               0x00, 0x00, 0x00, 0x49, 0x45, 0x4e, 0x44, 0xae, 0x42, 0x60, 0x82};
+  test::write_text(dir.file("grey.png"), std::string(reinterpret_cast<const char*>(png), sizeof png));
+  Mesh named = m;
+  named.groups = {{.material = "skin"}};
+  named.face_group.assign(named.polygons.empty() ? named.F.rows() : named.polygons.count(), 0);
+  write_glb(dir.file("tex.glb"), named, {}, {}, nullptr, {{.name = "skin", .base_color_image = dir.file("grey.png")}});
+  const GlbContents g = read_glb(dir.file("tex.glb"));
+  ASSERT_EQ(g.primitives.size(), 1u);
+  EXPECT_TRUE(g.primitives[0].textured);
+  try {
+    write_glb(dir.file("tex2.glb"), named, {}, {}, nullptr, {{.name = "skin", .base_color_image = dir.file("gone.png")}});
+    FAIL();
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("gone.png"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir.file("tex2.glb")));
+}
+
 TEST(Glb, WithoutTargetsOrUvsIsStillValid) {
   test::TempDir dir;
   const Mesh m = test::sphere_mesh(1, 1);
