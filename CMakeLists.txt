@@ -77,10 +77,10 @@ endfunction()
 add_subdirectory(src/core)
 if(NOT FACEXFER_CORE_ONLY)
   # Each module is one CMake target around one heavy dependency; dependencies point one way:
-  # core <- render <- detect, preview; core <- fit; pipeline uses them all; the CLI uses pipeline.
+  # core <- render <- detect (landmarks and every review picture: the OpenCV module); core <- fit;
+  # pipeline uses them all; the CLI uses pipeline.
   add_subdirectory(render)
   add_subdirectory(detect)
-  add_subdirectory(preview)
   add_subdirectory(fit)
   add_subdirectory(src/pipeline)
   add_subdirectory(src/cli)

@@ -5,8 +5,12 @@ with ../shared/tools/score.py (ground truth; fit_visible / fit_hidden for scan-l
 every bench with ../shared/tools/score_foreign.py (inside-out triangles, surface distance, jaw).
 Prints one markdown table per bench.
 
+With --validate the batches also write every .glb (fitted neutral with morph targets and
+materials, target.glb) and each is run through the Khronos glTF validator
+(tests/validator/validate.mjs); the counts are printed per bench.
+
 usage: bench_scans.py [--benches scan-dev foreign-dev ict-dev] [--out DIR] [--binary PATH]
-                      [--template DIR] [-j N] [-- EXTRA FIT OPTIONS]
+                      [--template DIR] [-j N] [--validate] [-- EXTRA FIT OPTIONS]
 """
 import argparse, json, os, subprocess, sys, time
 
@@ -27,7 +31,7 @@ def cases_of(bench_dir):
     return out
 
 
-def run_batch(binary, template, bench_dir, out, jobs, extra):
+def run_batch(binary, template, bench_dir, out, jobs, extra, glb):
     os.makedirs(out, exist_ok=True)
     targets = os.path.join(out, 'targets.csv')
     with open(targets, 'w') as f:
@@ -35,7 +39,8 @@ def run_batch(binary, template, bench_dir, out, jobs, extra):
             f.write('%s,,%s\n' % (os.path.abspath(mesh), name))
     t0 = time.time()
     p = subprocess.run([binary, 'batch', '--targets', targets, '--out', out, '--template', template, '-j', str(jobs),
-                        '--no-resume', '--no-glb', '--no-previews', '-q'] + extra, capture_output=True, text=True)
+                        '--no-resume', '-q'] + ([] if glb else ['--no-glb', '--no-previews']) + extra,
+                       capture_output=True, text=True)
     seconds = time.time() - t0
     if p.returncode not in (0, 3):  # 3: some target flagged or failed (the summary says which)
         sys.exit('batch on %s failed (%d): %s' % (bench_dir, p.returncode, p.stderr.strip()))
@@ -49,6 +54,22 @@ def score(script, bench_dir, template, out):
     if p.returncode != 0 or not os.path.isfile(js):
         sys.exit('%s failed: %s' % (script, p.stderr.strip()))
     return {c['case']: c for c in json.load(open(js))['cases']}, json.load(open(js)).get('summary', {})
+
+
+def validate(out, names):
+    """Khronos validator counts over every .glb of the batch: (files, errors, warnings, infos, lines)."""
+    files = [f for n in names for f in (os.path.join(out, n, n + '.glb'), os.path.join(out, n, 'target.glb'))
+             if os.path.isfile(f)]
+    p = subprocess.run(['node', os.path.join(ROOT, 'tests', 'validator', 'validate.mjs')] + files,
+                       capture_output=True, text=True)
+    counts = [0, 0, 0]
+    for line in p.stdout.splitlines():
+        parts = line.rsplit(': ', 1)
+        if len(parts) == 2 and parts[1].endswith('hints'):
+            nums = [int(x.split()[0]) for x in parts[1].split(', ')]
+            for k in range(3):
+                counts[k] += nums[k]
+    return len(files), counts, p.stdout.strip()
 
 
 def fmt(x, spec='%.2f'):
@@ -94,15 +115,19 @@ def main():
     ap.add_argument('--binary', default=os.path.join(ROOT, 'build', 'facexfer'))
     ap.add_argument('--template', default=os.path.join(SHARED, 'data', 'ict-facekit', 'template'))
     ap.add_argument('-j', type=int, default=2)
+    ap.add_argument('--validate', action='store_true', help='write every .glb and run the Khronos glTF validator')
     a = ap.parse_args(argv)
     for bench in a.benches:
         bench_dir = os.path.join(SHARED, 'bench', bench)
         out = os.path.join(a.out, bench)
-        seconds, statuses = run_batch(a.binary, a.template, bench_dir, out, a.j, extra)
+        seconds, statuses = run_batch(a.binary, a.template, bench_dir, out, a.j, extra, a.validate)
         gt, summary = score(SCORE, bench_dir, a.template, out) if bench in GROUND_TRUTH else (None, {})
         foreign, _ = score(SCORE_FOREIGN, bench_dir, a.template, out)
         print('\n### %s (%d cases, %.0f s with -j %d)\n' % (bench, len(foreign), seconds, a.j))
         print(table(bench, gt, foreign, statuses))
+        if a.validate:
+            files, (errors, warnings, infos), _ = validate(out, sorted(statuses))
+            print('\nglTF validator: %d .glb files, %d errors, %d warnings, %d infos' % (files, errors, warnings, infos))
         if summary:
             print('\nsummary: ' + json.dumps({k: round(v, 3) if isinstance(v, float) else v for k, v in summary.items()}))
         sys.stdout.flush()

@@ -1,6 +1,6 @@
 # Installation: `cmake --install build --prefix P` puts bin/facexfer, the libraries, the headers
 # (P/include/facexfer/<module>/...) and lib/cmake/facexfer/ (facexferConfig.cmake with the targets
-# facexfer::core, ::render, ::detect, ::preview, ::fit, ::pipeline) under P. `cpack -G DEB` in the
+# facexfer::core, ::render, ::detect, ::fit, ::pipeline) under P. `cpack -G DEB` in the
 # build folder makes a Debian package of the same.
 include(CMakePackageConfigHelpers)
 
@@ -9,7 +9,7 @@ install(TARGETS facexfer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # Public headers, in the layout the sources include them by ("core/mesh.h", "fit/fit_template.h").
 # Headers that expose a heavy third-party type are internal and stay out.
 install(DIRECTORY src/core src/pipeline DESTINATION ${FACEXFER_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
-install(DIRECTORY render detect preview fit DESTINATION ${FACEXFER_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h"
+install(DIRECTORY render detect fit DESTINATION ${FACEXFER_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h"
         PATTERN "drawing.h" EXCLUDE PATTERN "face_geometry.h" EXCLUDE)
 install(FILES "${FACEXFER_GENERATED_INCLUDE}/core/config.h" DESTINATION ${FACEXFER_INSTALL_INCLUDEDIR}/core)
 

@@ -21,17 +21,20 @@ namespace {
 const char* kVertexShader = R"(#version 330 core
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
+layout(location = 2) in vec3 albedo;  // per vertex, or one constant value (RenderParams)
 uniform mat4 mvp;
 uniform mat3 view_rotation;
 out vec3 camera_normal;
+out vec3 surface_albedo;
 void main() {
   camera_normal = view_rotation * normal;
+  surface_albedo = albedo;
   gl_Position = mvp * vec4(position, 1.0);
 })";
 
 const char* kShadedFragment = R"(#version 330 core
 in vec3 camera_normal;
-uniform vec3 albedo;
+in vec3 surface_albedo;
 uniform vec3 key_direction;
 uniform vec3 fill_direction;
 uniform float key_intensity, fill_intensity, ambient, specular;
@@ -43,7 +46,7 @@ void main() {
             fill_intensity * max(dot(n, fill_direction), 0.0) + ambient;
   vec3 h = normalize(key_direction + vec3(0.0, 0.0, 1.0));
   float s = specular * pow(max(dot(n, h), 0.0), 24.0);
-  color = vec4(min(albedo * d + vec3(s), vec3(1.0)), 1.0);
+  color = vec4(min(surface_albedo * d + vec3(s), vec3(1.0)), 1.0);
 })";
 
 // The triangle id + 1 in the four 8-bit channels (exact: no dithering, no blending).
@@ -159,7 +162,6 @@ void shaded_pass(const ThreadContext& ctx, const DrawCall& draw, const RenderPar
   glClearColor(params.background.x(), params.background.y(), params.background.z(), 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glUseProgram(ctx.shaded);
-  glUniform3fv(glGetUniformLocation(ctx.shaded, "albedo"), 1, params.albedo.data());
   const Eigen::Vector3f key = params.key_direction.normalized(), fill = params.fill_direction.normalized();
   glUniform3fv(glGetUniformLocation(ctx.shaded, "key_direction"), 1, key.data());
   glUniform3fv(glGetUniformLocation(ctx.shaded, "fill_direction"), 1, fill.data());
@@ -214,6 +216,9 @@ void exact_depth(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, Render& o
 }  // namespace
 
 Render OffscreenRenderer::render(const Camera& camera, const RenderParams& params) const {
+  if (params.vertex_albedo && params.vertex_albedo->rows() != impl_->V.rows())
+    throw RenderError("render: " + std::to_string(params.vertex_albedo->rows()) + " vertex colours for " +
+                      std::to_string(impl_->V.rows()) + " vertices");
   const int w = camera.width, h = camera.height;
   ThreadContext& ctx = thread_context();
   ctx.make_current(w, h);
@@ -241,6 +246,15 @@ Render OffscreenRenderer::render(const Camera& camera, const RenderParams& param
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, P.data());
   glEnableVertexAttribArray(1);
   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, N.data());
+  Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor> A;
+  if (params.vertex_albedo) {
+    A = *params.vertex_albedo;
+    glEnableVertexAttribArray(2);
+    glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, 0, A.data());
+  } else {
+    glDisableVertexAttribArray(2);
+    glVertexAttrib3fv(2, params.albedo.data());
+  }
 
   Render out;
   out.camera = camera;
@@ -249,10 +263,11 @@ Render OffscreenRenderer::render(const Camera& camera, const RenderParams& param
   if (params.shaded) shaded_pass(ctx, draw, params, out);
   if (params.ids) {
     id_pass(ctx, draw, impl_->F.rows(), out);
-    exact_depth(impl_->V, impl_->F, out);
+    if (params.depth) exact_depth(impl_->V, impl_->F, out);
   }
   glDisableVertexAttribArray(0);
   glDisableVertexAttribArray(1);
+  glDisableVertexAttribArray(2);
   return out;
 }
 

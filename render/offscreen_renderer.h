@@ -18,6 +18,9 @@ struct RenderParams {
   //! detectors recognise (see ../shared/docs/field-notes.md).
   //! RGB, 0..1.
   Eigen::Vector3f albedo{0.9f, 0.75f, 0.65f};
+  //! Per vertex of the renderer's mesh, RGB 0..1, instead of `albedo` (e.g. a template's
+  //! material colours); null: `albedo` everywhere. Must outlive the render() call.
+  const Eigen::MatrixX3f* vertex_albedo = nullptr;
   //! RGB, 0..1.
   Eigen::Vector3f background{0.25f, 0.25f, 0.25f};
   //! Lights in camera space (x right, y up, z towards the viewer), directions towards the light
@@ -35,6 +38,9 @@ struct RenderParams {
   //! Produce the triangle-id and depth images (a second pass and an exact ray per pixel); off for
   //! views that only a 2D detector looks at.
   bool ids = true;
+  //! With ids: also the exact depth image (a ray per pixel: most of the id pass's cost); off for
+  //! pictures that only need to know which triangle a pixel shows.
+  bool depth = true;
 };
 
 //! What one render produces. Images are row-major with the top row first, `width × height`.
@@ -47,7 +53,8 @@ struct Render {
   std::vector<std::uint8_t> rgb;  //!< 3 bytes per pixel (empty when !shaded)
   std::vector<int> triangle;      //!< triangle id under each pixel centre, -1 for background (empty when !ids)
   //! Distance along the camera's forward axis to the surface at the pixel centre (world
-  //! units), exact (ray/triangle in double precision); +inf for background.
+  //! units), exact (ray/triangle in double precision); +inf for background (empty without
+  //! RenderParams::depth).
   std::vector<float> depth;
 
   //! Pixel (x, y)'s entries; preconditions: the id pass ran, 0 ≤ x < width, 0 ≤ y < height.
@@ -76,7 +83,8 @@ public:
 
   //! One render of `camera.width` × `camera.height` px: the colour image when params.shaded,
   //! the triangle-id and depth images when params.ids. Throws RenderError when the thread's OSMesa
-  //! context cannot be created or made current, a shader fails or OpenGL reports an error.
+  //! context cannot be created or made current, a shader fails, OpenGL reports an error or
+  //! params.vertex_albedo does not have one row per vertex.
   Render render(const Camera& camera, const RenderParams& params = {}) const;
 
 private:

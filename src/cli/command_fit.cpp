@@ -66,16 +66,17 @@ std::unique_ptr<detect::DlibFaceModel> load_model_if_needed(detect::LandmarkBack
 
 pipeline::FaceTemplate prepare_template(const FitOptions& o, bool expressions, const detect::DlibFaceModel* model,
                                         bool detect_landmarks) {
+  // The template's detected landmarks and its hidden parts are kept between runs.
+  const std::string cache = o.no_cache ? std::string() : cache_dir_or_default(o.cache_dir);
   pipeline::FaceTemplate tmpl =
       pipeline::load_template(template_or_default(o.template_dir),
                               {.load_expressions = expressions,
                                .landmarks_file = o.template_landmarks,
+                               .cache_dir = cache,
                                .materials = {.mtl_file = o.template_mtl, .look_file = o.template_look, .shells = o.shells}});
   if (!o.quiet)
     for (const std::string& w : tmpl.materials.warnings) std::fprintf(stderr, "warning: template: %s\n", w.c_str());
-  if (detect_landmarks)
-    pipeline::detect_template_landmarks(tmpl, o.backend, model,
-                                        o.no_cache ? std::string() : cache_dir_or_default(o.cache_dir));
+  if (detect_landmarks) pipeline::detect_template_landmarks(tmpl, o.backend, model, cache);
   return tmpl;
 }
 

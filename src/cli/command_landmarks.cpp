@@ -4,8 +4,8 @@
 #include "cli/exit_codes.h"
 #include "core/io/landmark_io.h"
 #include "detect/dlib_face_model.h"
+#include "detect/overlay.h"
 #include "pipeline/target_landmarks.h"
-#include "preview/overlay.h"
 
 #include <chrono>
 #include <cstdio>
@@ -35,7 +35,7 @@ int run_landmarks(const LandmarksOptions& o) {
   const pipeline::TargetLandmarks r = pipeline::detect_target_landmarks(path, tmpl ? &*tmpl : nullptr, model.get(), params);
   write_landmarks_json(r.landmarks, o.out);
   if (!o.overlay.empty()) pipeline::write_landmark_overlay(r, o.overlay);
-  if (!o.depth_png.empty()) preview::write_depth_png(r.detection.frontal, o.depth_png);
+  if (!o.depth_png.empty()) detect::write_depth_png(r.detection.frontal, o.depth_png);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!o.quiet) {
     int fused = 0;

@@ -79,10 +79,11 @@ void add_fit_stage_options(CLI::App* cmd, fx::cli::FitOptions& fit) {
   cmd->add_flag("--snap-hidden-parts", fit.snap_hidden_parts,
                 "Fit the template's hidden walls (nostrils, inner lips, lid margins) to the target even where it has none");
   add_backend(cmd, fit.backend);
-  cmd->add_option("--cache-dir", fit.cache_dir,
-                  "Where the template's detected landmarks are kept between runs (default: $FACEXFER_CACHE, "
-                  "$XDG_CACHE_HOME/facexfer or ~/.cache/facexfer)");
-  cmd->add_flag("--no-cache", fit.no_cache, "Detect the template's landmarks again and keep nothing");
+  cmd->add_option(
+      "--cache-dir", fit.cache_dir,
+      "Where the template's detected landmarks and hidden parts are kept between runs (default: $FACEXFER_CACHE, "
+      "$XDG_CACHE_HOME/facexfer or ~/.cache/facexfer)");
+  cmd->add_flag("--no-cache", fit.no_cache, "Detect the template's landmarks and hidden parts again and keep nothing");
   cmd->add_flag("-q,--quiet", fit.quiet, "Print nothing on success");
 }
 

@@ -3,7 +3,7 @@
 #include "core/errors.h"
 #include "core/io/csv_rows.h"
 #include "core/io/file_bytes.h"
-#include "preview/comparison.h"
+#include "detect/comparison.h"
 
 #include <nlohmann/json.hpp>
 
@@ -54,7 +54,7 @@ FitComparison compare_fits(const FaceTemplate& tmpl, const TargetResult& automat
 
 void write_comparison_png(const FaceTemplate& tmpl, const TargetResult& automatic, const TargetResult& manual,
                           const FitComparison& c, const std::string& path, double mm_per_unit) {
-  std::vector<preview::LandmarkPair> pairs;
+  std::vector<detect::LandmarkPair> pairs;
   for (const LandmarkDifference& d : c.landmarks) {
     const Landmark* a = automatic.landmarks.find(d.name);
     const Landmark* m = manual.landmarks.find(d.name);
@@ -66,7 +66,7 @@ void write_comparison_png(const FaceTemplate& tmpl, const TargetResult& automati
       std::snprintf(text, sizeof text, "%s %.1f%%", d.name.c_str(), d.percent_iod);
     pairs.push_back({is_named_landmark(d.name) ? text : "", a->xyz, m->xyz});
   }
-  preview::write_landmark_pairs_png(manual.cleaned.mesh.V, manual.cleaned.mesh.F, face_view(tmpl, manual), pairs, path);
+  detect::write_landmark_pairs_png(manual.cleaned.mesh.V, manual.cleaned.mesh.F, face_view(tmpl, manual), pairs, path);
 }
 
 void write_comparison(const FitComparison& c, const std::string& path, double mm_per_unit) {

@@ -51,6 +51,81 @@ Eigen::MatrixX3i occluders(const Mesh& m) {
   return out;
 }
 
+// The skin no camera sees (FaceTemplate::hidden, by ray-cast exposure) and how exposed it is on
+// the skin alone (FaceTemplate::hidden_skin_exposure).
+void hidden_parts(FaceTemplate& t, const CleanResult& skin, const TemplateParams& params) {
+  const std::vector<double> exposure =
+      vertex_exposure(t.neutral.V, occluders(t.neutral), t.skin, {.decided_at = params.hidden_below_exposure});
+  t.hidden.assign(t.neutral.vertex_count(), 0);
+  for (std::size_t v = 0; v < exposure.size(); ++v)
+    t.hidden[v] = t.skin[v] && exposure[v] >= 0 && exposure[v] < params.hidden_below_exposure;
+  // ... and how exposed those are on the skin alone, as a target from which cleaning took the
+  // eyes and teeth: what a target that has the part shows there.
+  std::vector<char> hidden_skin(skin.vertex_origin.size(), 0);
+  for (std::size_t i = 0; i < hidden_skin.size(); ++i) hidden_skin[i] = t.hidden[skin.vertex_origin[i]];
+  const std::vector<double> on_skin = vertex_exposure(skin.mesh.V, skin.mesh.F, hidden_skin);
+  t.hidden_skin_exposure.assign(t.neutral.vertex_count(), -1.0);
+  for (std::size_t i = 0; i < on_skin.size(); ++i)
+    if (hidden_skin[i]) t.hidden_skin_exposure[skin.vertex_origin[i]] = on_skin[i];
+}
+
+// Bump when the exposure or the hidden-part rule changes, so cached ones are recomputed.
+constexpr const char* kTemplateExposureVersion = "facexfer-template-exposure-1";
+
+// A hash of what the hidden parts depend on: the geometry to the bit, the faces, the threshold.
+std::string exposure_key(const FaceTemplate& t, const TemplateParams& params) {
+  const std::uint64_t h = Fnv1a()
+                              .add(kTemplateExposureVersion)
+                              .add(t.neutral.V.data(), sizeof(double) * t.neutral.V.size())
+                              .add(t.neutral.F.data(), sizeof(int) * t.neutral.F.size())
+                              .add(&params.hidden_below_exposure, sizeof params.hidden_below_exposure)
+                              .value();
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+// {"version", "vertices", "hidden": [[vertex, skin-only exposure], ...]}; false when absent,
+// unreadable or of another version or size (then computed again).
+bool read_cached_exposure(const fs::path& file, FaceTemplate& t) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return false;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(read_file_bytes(file.string()));
+    const int n = t.neutral.vertex_count();
+    if (j.at("version").get<std::string>() != kTemplateExposureVersion || j.at("vertices").get<int>() != n) return false;
+    std::vector<char> hidden(n, 0);
+    std::vector<double> exposure(n, -1.0);
+    for (const auto& e : j.at("hidden")) {
+      const int v = e.at(0).get<int>();
+      if (v < 0 || v >= n || !t.skin[v]) return false;
+      hidden[v] = 1;
+      exposure[v] = e.at(1).get<double>();
+    }
+    t.hidden = std::move(hidden);
+    t.hidden_skin_exposure = std::move(exposure);
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+void write_cached_exposure(const fs::path& file, const FaceTemplate& t) {
+  nlohmann::json hidden = nlohmann::json::array();
+  for (std::size_t v = 0; v < t.hidden.size(); ++v)
+    if (t.hidden[v]) hidden.push_back({v, t.hidden_skin_exposure[v]});
+  try {
+    fs::create_directories(file.parent_path());
+    write_file_atomic(
+        file.string(),
+        nlohmann::json{{"version", kTemplateExposureVersion}, {"vertices", t.neutral.vertex_count()}, {"hidden", hidden}}
+                .dump() +
+            "\n");
+  } catch (const std::exception&) {
+    // A read-only or full cache only costs the exposure next time.
+  }
+}
+
 }  // namespace
 
 FaceTemplate load_template(const std::string& dir, const TemplateParams& params) {
@@ -65,19 +140,13 @@ FaceTemplate load_template(const std::string& dir, const TemplateParams& params)
   const CleanResult skin = clean_mesh(t.neutral, {.weld = false}, neutral);
   t.skin.assign(t.neutral.vertex_count(), 0);
   for (int v : skin.vertex_origin) t.skin[v] = 1;
-  const std::vector<double> exposure =
-      vertex_exposure(t.neutral.V, occluders(t.neutral), t.skin, {.decided_at = params.hidden_below_exposure});
-  t.hidden.assign(t.neutral.vertex_count(), 0);
-  for (std::size_t v = 0; v < exposure.size(); ++v)
-    t.hidden[v] = t.skin[v] && exposure[v] >= 0 && exposure[v] < params.hidden_below_exposure;
-  // ... and how exposed those are on the skin alone, as a target from which cleaning took the
-  // eyes and teeth: what a target that has the part shows there.
-  std::vector<char> hidden_skin(skin.vertex_origin.size(), 0);
-  for (std::size_t i = 0; i < hidden_skin.size(); ++i) hidden_skin[i] = t.hidden[skin.vertex_origin[i]];
-  const std::vector<double> on_skin = vertex_exposure(skin.mesh.V, skin.mesh.F, hidden_skin);
-  t.hidden_skin_exposure.assign(t.neutral.vertex_count(), -1.0);
-  for (std::size_t i = 0; i < on_skin.size(); ++i)
-    if (hidden_skin[i]) t.hidden_skin_exposure[skin.vertex_origin[i]] = on_skin[i];
+  const fs::path cached = params.cache_dir.empty()
+                              ? fs::path()
+                              : fs::path(params.cache_dir) / ("template-exposure-" + exposure_key(t, params) + ".json");
+  if (cached.empty() || !read_cached_exposure(cached, t)) {
+    hidden_parts(t, skin, params);
+    if (!cached.empty()) write_cached_exposure(cached, t);
+  }
 
   if (params.load_expressions && fs::is_directory(fs::path(dir) / "expressions")) {
     std::vector<fs::path> files;

@@ -21,6 +21,9 @@ struct TemplateParams {
   //! that escape the template, its inner pieces included) is below this are hidden: no camera of a
   //! scanner sees them.
   double hidden_below_exposure = 0.1;
+  //! Where the hidden parts (2–3 s of ray casting for ICT-FaceKit) are kept between runs, keyed by
+  //! the template's geometry and the threshold; empty: computed every time.
+  std::string cache_dir;
   //! Where the material groups' looks come from and how shells are written.
   MaterialParams materials;
 };

@@ -2,7 +2,7 @@
 
 #include "core/io/landmark_io.h"
 #include "core/io/mesh_io.h"
-#include "preview/overlay.h"
+#include "detect/overlay.h"
 
 #include <numeric>
 
@@ -52,7 +52,7 @@ TargetLandmarks detect_target_landmarks(const std::string& mesh_path, const Face
 
 void write_landmark_overlay(const TargetLandmarks& t, const std::string& path) {
   const render::Camera& camera = t.detection.frontal.camera;
-  std::vector<preview::OverlayPoint> points;
+  std::vector<detect::OverlayPoint> points;
   for (const Landmark& l : t.landmarks.points) {
     const bool named = is_named_landmark(l.name);
     points.push_back({camera.project(l.xyz).head<2>(), named ? l.name : "",
@@ -60,7 +60,7 @@ void write_landmark_overlay(const TargetLandmarks& t, const std::string& path) {
   }
   for (const Landmark& l : t.reference.points)
     points.push_back({camera.project(l.xyz).head<2>(), "", Eigen::Vector3i(255, 40, 40)});
-  preview::write_overlay_png(t.detection.frontal, points, path);
+  detect::write_overlay_png(t.detection.frontal, points, path);
 }
 
 }  // namespace fx::pipeline

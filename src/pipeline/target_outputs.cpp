@@ -8,7 +8,7 @@
 #include "core/io/mesh_io.h"
 #include "core/io/obj_io.h"
 #include "core/io/weights_csv.h"
-#include "preview/preview_sheet.h"
+#include "detect/preview_sheet.h"
 
 #include <nlohmann/json.hpp>
 
@@ -103,7 +103,7 @@ Mesh fitted_mesh(const FaceTemplate& tmpl, const Eigen::MatrixX3d& V) {
 
 void write_preview(const FaceTemplate& tmpl, const TargetResult& r, const std::vector<Eigen::MatrixX3d>& motions,
                    const render::FaceView& view, const std::string& path) {
-  preview::PreviewInput in;
+  detect::PreviewInput in;
   in.distance = r.fit.distance;              // the fit's own skin-to-target distances
   in.distance_scale = 0.02 * r.interocular;  // 2 % of the eye distance: about 2 mm on a person
   char title[256];
@@ -131,7 +131,7 @@ void write_preview(const FaceTemplate& tmpl, const TargetResult& r, const std::v
     in.expressions.push_back(&shapes[k]);
   }
   in.view = view;
-  preview::write_preview_png(in, path);
+  detect::write_preview_png(in, path);
 }
 
 // The template's .mtl and its maps beside neutral.obj, where its `mtllib` line points.

@@ -12,11 +12,11 @@ cmake --install "$build" --prefix "$work/prefix" > "$work/install.log" || { cat 
 for f in bin/facexfer lib/cmake/facexfer/facexferConfig.cmake lib/cmake/facexfer/facexferConfigVersion.cmake \
          lib/cmake/facexfer/facexferTargets.cmake include/facexfer/core/config.h include/facexfer/core/mesh.h \
          include/facexfer/pipeline/target.h include/facexfer/fit/fit_template.h include/facexfer/render/camera.h \
-         include/facexfer/preview/overlay.h include/facexfer/detect/face_landmarks.h \
+         include/facexfer/detect/overlay.h include/facexfer/detect/face_landmarks.h \
          lib/libfacexfer_core.a lib/libfacexfer_pipeline.a share/doc/facexfer/LICENSE; do
   [[ -e "$work/prefix/$f" ]] || fail "not installed: $f"
 done
-for f in preview/drawing.h detect/face_geometry.h; do  # internal: expose OpenCV / internals
+for f in detect/drawing.h detect/face_geometry.h; do  # internal: expose OpenCV / internals
   [[ ! -e "$work/prefix/include/facexfer/$f" ]] || fail "internal header installed: $f"
 done
 version=$("$work/prefix/bin/facexfer" --version)

@@ -7,8 +7,11 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 
 namespace fx::pipeline {
 namespace {
@@ -71,6 +74,41 @@ TEST(TemplateCache, DetectedTemplateLandmarksAreKeptAndReadBackExactly) {
   for (const fs::path& f : files) test::write_text(f.string(), "{not json");
   EXPECT_FALSE(detect_template_landmarks(b, detect::LandmarkBackend::Dlib, &model, cache.path().string()));
   EXPECT_EQ(b.auto_landmarks.points.size(), a.auto_landmarks.points.size());
+}
+
+TEST(TemplateCache, HiddenPartsAreKeptReadBackAndRecomputedWhenSpoilt) {
+  FX_REQUIRE_SHARED(shared);
+  test::TempDir cache;
+  const std::string dir = (shared / "data/ict-facekit/template").string();
+  const FaceTemplate fresh = load_template(dir, {.load_expressions = false, .cache_dir = cache.path().string()});
+  const auto hidden = std::count(fresh.hidden.begin(), fresh.hidden.end(), 1);
+  EXPECT_GT(hidden, 1160);  // 1,160 on the face alone (scan_test.cpp), more behind the ears and neck
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(cache.path()))
+    if (e.path().filename().string().rfind("template-exposure-", 0) == 0) files.push_back(e.path());
+  ASSERT_EQ(files.size(), 1u);
+  const FaceTemplate again = load_template(dir, {.load_expressions = false, .cache_dir = cache.path().string()});
+  EXPECT_EQ(again.hidden, fresh.hidden);
+  EXPECT_EQ(again.hidden_skin_exposure, fresh.hidden_skin_exposure);
+  // The file is what the second load used: a vertex taken out of it is not hidden then.
+  auto j = nlohmann::json::parse(std::ifstream(files[0]));
+  const int dropped = j["hidden"][0][0].get<int>();
+  j["hidden"].erase(0);
+  test::write_text(files[0].string(), j.dump());
+  const FaceTemplate edited = load_template(dir, {.load_expressions = false, .cache_dir = cache.path().string()});
+  EXPECT_FALSE(edited.hidden[dropped]);
+  EXPECT_EQ(std::count(edited.hidden.begin(), edited.hidden.end(), 1), hidden - 1);
+  // A spoilt file is computed again (and rewritten).
+  test::write_text(files[0].string(), "{ not json");
+  const FaceTemplate spoilt = load_template(dir, {.load_expressions = false, .cache_dir = cache.path().string()});
+  EXPECT_EQ(spoilt.hidden, fresh.hidden);
+  EXPECT_NO_THROW(nlohmann::json::parse(std::ifstream(files[0])));
+  // Another threshold is another entry.
+  load_template(dir, {.load_expressions = false, .hidden_below_exposure = 0.2, .cache_dir = cache.path().string()});
+  int entries = 0;
+  for (const auto& e : fs::directory_iterator(cache.path()))
+    entries += e.path().filename().string().rfind("template-exposure-", 0) == 0;
+  EXPECT_EQ(entries, 2);
 }
 
 }  // namespace

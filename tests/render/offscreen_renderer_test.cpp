@@ -1,5 +1,6 @@
 // Tests of render/offscreen_renderer.cpp: OSMesa renders, exact depth and triangle ids, back-projection.
 #include "render/offscreen_renderer.h"
+#include "core/errors.h"
 #include "render/camera.h"
 #include "test_support.h"
 
@@ -40,6 +41,10 @@ TEST(Render, CubeFrontFaceDepthAndIdsAreExact) {
       ++front;
     }
   EXPECT_EQ(front, 32 * 32);
+  // Ids without the depth image: the same ids, no depth.
+  const Render ids_only = renderer.render(c, {.depth = false});
+  EXPECT_EQ(ids_only.triangle, r.triangle);
+  EXPECT_TRUE(ids_only.depth.empty());
 }
 
 TEST(Render, SphereDepthMatchesAnalyticAndBackProjectionLiesOnTheMesh) {
@@ -92,6 +97,18 @@ TEST(Render, ShadedImageShowsTheObjectOnTheBackground) {
   EXPECT_GT(px(32, 32, 0), px(32, 32, 2));
   // Key light from upper left: the upper-left of the sphere is brighter than the lower right.
   EXPECT_GT(px(24, 24, 0), px(44, 44, 0));
+  // Per-vertex colours replace the albedo: the vertices with x > 0 blue, the others the default,
+  // so one half of the picture is blue and the other skin.
+  Eigen::MatrixX3f colours = RenderParams{}.albedo.transpose().replicate(s.V.rows(), 1);
+  for (Eigen::Index v = 0; v < s.V.rows(); ++v)
+    if (s.V(v, 0) > 0) colours.row(v) << 0.1f, 0.2f, 0.9f;
+  const Render blue = OffscreenRenderer(s.V, s.F).render(c, {.vertex_albedo = &colours});
+  const auto bpx = [&](int x, int y, int ch) { return blue.rgb[(y * 64 + x) * 3 + ch]; };
+  const bool left_blue = bpx(16, 32, 2) > bpx(16, 32, 0);
+  EXPECT_NE(left_blue, bpx(48, 32, 2) > bpx(48, 32, 0));  // one half blue, the other skin
+  EXPECT_EQ(bpx(0, 0, 0), px(0, 0, 0));                   // the background unchanged
+  Eigen::MatrixX3f too_few = colours.topRows(3);
+  EXPECT_THROW(OffscreenRenderer(s.V, s.F).render(c, {.vertex_albedo = &too_few}), fx::RenderError);
 }
 
 TEST(Render, ContextIsPerThreadAndReusableAcrossSizes) {

@@ -177,8 +177,13 @@ tinygltf::Primitive shared_attributes(tinygltf::Model& m, const Mesh& base, cons
   prim.mode = TINYGLTF_MODE_TRIANGLES;
   prim.attributes["POSITION"] = add_accessor(m, rows_as_floats(base.V, g.source), TINYGLTF_COMPONENT_TYPE_FLOAT,
                                              TINYGLTF_TYPE_VEC3, count, kArrayBuffer, true, 3);
-  prim.attributes["NORMAL"] = add_accessor(m, rows_as_floats(vertex_normals(base.V, base.F), g.source),
-                                           TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, count, kArrayBuffer, false, 3);
+  // glTF requires unit normals: a vertex without one (no triangle with area uses it, as in a
+  // clustered stand-in, or its triangles' normals cancel) gets +z.
+  Eigen::MatrixX3d normals = vertex_normals(base.V, base.F);
+  for (Eigen::Index v = 0; v < normals.rows(); ++v)
+    if (normals.row(v).squaredNorm() < 0.5) normals.row(v) = Eigen::RowVector3d::UnitZ();
+  prim.attributes["NORMAL"] = add_accessor(m, rows_as_floats(normals, g.source), TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                           TINYGLTF_TYPE_VEC3, count, kArrayBuffer, false, 3);
   if (g.has_uv) {
     std::vector<float> uv(static_cast<std::size_t>(count) * 2, 0.f);
     for (std::size_t i = 0; i < static_cast<std::size_t>(count); ++i)
@@ -448,6 +453,8 @@ GlbContents read_glb(const std::string& path) {
   const auto pos = prim.attributes.find("POSITION");
   if (pos == prim.attributes.end()) throw ParseError(path, "mesh has no POSITION", std::nullopt);
   out.V = as_matrix<Eigen::MatrixX3d>(accessor_values(m, pos->second, path), 3);
+  if (const auto n = prim.attributes.find("NORMAL"); n != prim.attributes.end())
+    out.N = as_matrix<Eigen::MatrixX3d>(accessor_values(m, n->second, path), 3);
   if (const auto uv = prim.attributes.find("TEXCOORD_0"); uv != prim.attributes.end())
     out.UV = as_matrix<Eigen::MatrixX2d>(accessor_values(m, uv->second, path), 2);
   std::vector<Eigen::MatrixX3i> parts;

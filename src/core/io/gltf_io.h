@@ -74,6 +74,7 @@ struct GlbContents {
   //! Every primitive of the mesh, in order.
   std::vector<GlbPrimitive> primitives;
   Eigen::MatrixX2d UV;  //!< empty without TEXCOORD_0
+  Eigen::MatrixX3d N;   //!< empty without NORMAL
   //! From `mesh.extras.targetNames`; empty when absent.
   std::vector<std::string> target_names;
   //! Per morph target: per-vertex position offsets.

@@ -97,6 +97,18 @@ TEST(Glb, OnePrimitivePerMaterialSharingVerticesAndMorphTargets) {
   EXPECT_NEAR(g.deltas[0](4, 2), 1.0, 1e-7);
 }
 
+TEST(Glb, EveryNormalIsUnitAlsoWithoutATriangle) {
+  test::TempDir dir;
+  // Vertex 3 is in no triangle and vertices 4-6 only in a degenerate one: glTF still needs unit normals.
+  Mesh m = make_mesh((Eigen::MatrixX3d(7, 3) << 0, 0, 0, 1, 0, 0, 0, 1, 0, 5, 5, 5, 2, 0, 0, 3, 0, 0, 4, 0, 0).finished(),
+                     (Eigen::MatrixX3i(2, 3) << 0, 1, 2, 4, 5, 6).finished());
+  write_glb(dir.file("n.glb"), m, {}, {});
+  const GlbContents g = read_glb(dir.file("n.glb"));
+  ASSERT_EQ(g.N.rows(), 7);
+  for (Eigen::Index v = 0; v < g.N.rows(); ++v) EXPECT_NEAR(g.N.row(v).norm(), 1.0, 1e-6) << v;
+  EXPECT_NEAR(g.N(0, 2), 1.0, 1e-6);  // the real triangle's normal
+}
+
 TEST(Glb, DroppedMaterialsLeaveTheFile) {
   test::TempDir dir;
   const Mesh m = grouped_mesh(dir);

@@ -1,9 +1,9 @@
 // Review pictures: what is drawn lands where it should, sizes follow the parameters, bad input
 // writes nothing. PNGs are decoded back with OpenCV.
 #include "core/errors.h"
-#include "preview/comparison.h"
-#include "preview/overlay.h"
-#include "preview/preview_sheet.h"
+#include "detect/comparison.h"
+#include "detect/overlay.h"
+#include "detect/preview_sheet.h"
 #include "render/offscreen_renderer.h"
 #include "test_support.h"
 
@@ -13,7 +13,7 @@
 
 #include <filesystem>
 
-namespace fx::preview {
+namespace fx::detect {
 namespace {
 
 namespace fs = std::filesystem;
@@ -143,4 +143,4 @@ TEST(PreviewSheet, MaterialColoursAreDrawnAndHiddenGroupsLeftOut) {
 }
 
 }  // namespace
-}  // namespace fx::preview
+}  // namespace fx::detect

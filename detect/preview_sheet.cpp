@@ -1,8 +1,8 @@
-#include "preview/preview_sheet.h"
+#include "detect/preview_sheet.h"
 
 #include "core/errors.h"
 #include "core/geometry/vertex_clustering.h"
-#include "preview/drawing.h"
+#include "detect/drawing.h"
 #include "render/offscreen_renderer.h"
 
 #include <opencv2/imgproc.hpp>
@@ -12,7 +12,7 @@
 #include <cstdio>
 #include <optional>
 
-namespace fx::preview {
+namespace fx::detect {
 
 namespace {
 
@@ -59,23 +59,16 @@ Eigen::MatrixX3i rows_of(const Eigen::MatrixX3i& F, const std::vector<int>& ids)
   return out;
 }
 
-// Each pixel of a render in its triangle's material colour (sRGB-encoded for the picture),
-// keeping the render's shading: its brightness relative to the renderer's albedo.
-void recolour(cv::Mat& img, const render::Render& r, const std::vector<int>& source, const Eigen::MatrixX3d& colour) {
-  const Eigen::Vector3f albedo = render::RenderParams{}.albedo;
-  const double albedo_luma = 0.299 * albedo.x() + 0.587 * albedo.y() + 0.114 * albedo.z();
-  for (int y = 0; y < r.height; ++y)
-    for (int x = 0; x < r.width; ++x) {
-      const int t = r.triangle_at(x, y);
-      if (t < 0) continue;
-      cv::Vec3b& px = img.at<cv::Vec3b>(y, x);
-      const double shade = (0.114 * px[0] + 0.587 * px[1] + 0.299 * px[2]) / 255.0 / albedo_luma;
-      for (int k = 0; k < 3; ++k) {  // BGR
-        const double linear = colour(source[t], 2 - k);
-        const double srgb = linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1 / 2.4) - 0.055;
-        px[k] = static_cast<unsigned char>(std::clamp(255.0 * srgb * shade, 0.0, 255.0));
-      }
-    }
+// Per fitted vertex, the colour of a drawn triangle using it (a template's material groups share
+// no vertices but between groups of one colour, such as ICT's face and back of the head), for the
+// renderer; the others (not drawn) the renderer's skin albedo. The values are shown as they are,
+// as the batch viewer (three.js, linear output) shows them, so the skin material looks as the
+// renderer's own skin does.
+Eigen::MatrixX3f vertex_colours(const PreviewInput& in, const std::vector<int>& drawn) {
+  Eigen::MatrixX3f out = render::RenderParams{}.albedo.transpose().replicate(in.fitted_V->rows(), 1);
+  for (int t : drawn)
+    for (int k = 0; k < 3; ++k) out.row((*in.fitted_F)(t, k)) = in.triangle_colour->row(t).cast<float>();
+  return out;
 }
 
 // One camera for every panel: the face sphere when given, else the fitted skin.
@@ -141,13 +134,12 @@ cv::Mat heat_map(const PreviewInput& in, const render::Render& r, const cv::Mat&
 }
 
 // The fitted neutral and, on the same render, its distance to the target with a colour scale.
-void fitted_panels(const PreviewInput& in, const Eigen::MatrixX3i& F, const std::vector<int>& source,
+void fitted_panels(const PreviewInput& in, const Eigen::MatrixX3i& F, const Eigen::MatrixX3f* colours,
                    const render::Camera& camera, const PreviewParams& p, cv::Mat& sheet) {
   const render::OffscreenRenderer renderer(*in.fitted_V, F);
-  const render::Render r = renderer.render(camera);
+  const render::Render r = renderer.render(camera, {.vertex_albedo = colours, .depth = false});  // ids: the heat map
   cv::Mat img = to_bgr(r);
-  cv::Mat shaded = img.clone();  // the heat map's shading: the render's own
-  if (in.triangle_colour) recolour(img, r, source, *in.triangle_colour);
+  const cv::Mat& shaded = img;  // the heat map's shading
   const HeatColours heat_colour;
   const double scale = in.distance_scale > 0 ? in.distance_scale : 1;
   cv::Mat heat = heat_map(in, r, shaded, F, heat_colour, scale);
@@ -165,14 +157,12 @@ void fitted_panels(const PreviewInput& in, const Eigen::MatrixX3i& F, const std:
 
 // A contact sheet of the expressions under the panels, with the panels' framing so they compare
 // (fresh normals per expression).
-void expression_thumbnails(const PreviewInput& in, const Eigen::MatrixX3i& F, const std::vector<int>& source,
+void expression_thumbnails(const PreviewInput& in, const Eigen::MatrixX3i& F, const Eigen::MatrixX3f* colours,
                            render::Camera small, const PreviewParams& p, cv::Mat& sheet) {
   small.width = small.height = p.thumb;
   for (std::size_t k = 0; k < in.expressions.size(); ++k) {
     const render::OffscreenRenderer renderer(*in.expressions[k], F);
-    const render::Render r = renderer.render(small, {.ids = in.triangle_colour != nullptr});
-    cv::Mat img = to_bgr(r);
-    if (in.triangle_colour) recolour(img, r, source, *in.triangle_colour);
+    const cv::Mat img = to_bgr(renderer.render(small, {.vertex_albedo = colours, .ids = false}));
     const int col = static_cast<int>(k) % p.columns, row = static_cast<int>(k) / p.columns;
     const cv::Rect cell(col * p.thumb, kHeaderHeight + p.panel + row * (p.thumb + kThumbLabelHeight), p.thumb, p.thumb);
     img.copyTo(sheet(cell));
@@ -189,8 +179,9 @@ void write_preview_png(const PreviewInput& in, const std::string& path, const Pr
   if (in.triangle_colour && (!in.triangle_drawn || in.triangle_colour->rows() != in.fitted_F->rows() ||
                              static_cast<Eigen::Index>(in.triangle_drawn->size()) != in.fitted_F->rows()))
     throw InvalidInputError(path + ": preview needs one material colour and drawn flag per fitted triangle");
-  const std::vector<int> source = drawn_triangles(in);
-  const Eigen::MatrixX3i F = rows_of(*in.fitted_F, source);
+  const std::vector<int> drawn = drawn_triangles(in);
+  const Eigen::MatrixX3i F = rows_of(*in.fitted_F, drawn);
+  const Eigen::MatrixX3f colours = in.triangle_colour ? vertex_colours(in, drawn) : Eigen::MatrixX3f();
   const render::Camera camera = panel_camera(in, p.panel);
   const int count = static_cast<int>(in.expressions.size());
   const int thumb_rows = (count + p.columns - 1) / p.columns;
@@ -199,9 +190,10 @@ void write_preview_png(const PreviewInput& in, const std::string& path, const Pr
                 cv::Scalar(40, 40, 40));
   outlined_text(sheet, in.title, {8, 19}, 0.5);
   target_panel(in, camera, p).copyTo(sheet(cv::Rect(0, kHeaderHeight, p.panel, p.panel)));
-  fitted_panels(in, F, source, camera, p, sheet);
-  expression_thumbnails(in, F, source, camera, p, sheet);
+  const Eigen::MatrixX3f* per_vertex = in.triangle_colour ? &colours : nullptr;
+  fitted_panels(in, F, per_vertex, camera, p, sheet);
+  expression_thumbnails(in, F, per_vertex, camera, p, sheet);
   internal::write_png(sheet, path);
 }
 
-}  // namespace fx::preview
+}  // namespace fx::detect

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace fx::preview {
+namespace fx::detect {
 
 struct LandmarkPair {
   std::string label;  //!< drawn beside the automatic point when non-empty
@@ -24,4 +24,4 @@ struct LandmarkPair {
 void write_landmark_pairs_png(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const render::FaceView& view,
                               const std::vector<LandmarkPair>& pairs, const std::string& path, int size = 768);
 
-}  // namespace fx::preview
+}  // namespace fx::detect

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace fx::preview {
+namespace fx::detect {
 
 struct PreviewInput {
   std::string title;                           //!< first line of the sheet (target name, key metrics)
@@ -53,4 +53,4 @@ struct PreviewParams {
 //! RenderError when rendering fails, IoError when writing fails.
 void write_preview_png(const PreviewInput& in, const std::string& path, const PreviewParams& params = {});
 
-}  // namespace fx::preview
+}  // namespace fx::detect

@@ -1,9 +1,9 @@
-#include "preview/comparison.h"
+#include "detect/comparison.h"
 
-#include "preview/overlay.h"
+#include "detect/overlay.h"
 #include "render/offscreen_renderer.h"
 
-namespace fx::preview {
+namespace fx::detect {
 
 void write_landmark_pairs_png(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const render::FaceView& view,
                               const std::vector<LandmarkPair>& pairs, const std::string& path, int size) {
@@ -21,4 +21,4 @@ void write_landmark_pairs_png(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i&
   write_overlay_png(image, points, path);
 }
 
-}  // namespace fx::preview
+}  // namespace fx::detect

@@ -1,7 +1,7 @@
-#include "preview/overlay.h"
+#include "detect/overlay.h"
 
 #include "core/errors.h"
-#include "preview/drawing.h"
+#include "detect/drawing.h"
 
 #include <opencv2/imgproc.hpp>
 
@@ -9,7 +9,7 @@
 #include <cmath>
 #include <limits>
 
-namespace fx::preview {
+namespace fx::detect {
 
 void write_overlay_png(const render::Render& r, const std::vector<OverlayPoint>& points, const std::string& path) {
   if (r.rgb.empty()) throw InvalidInputError(path + ": the render has no colour image to draw on");
@@ -42,4 +42,4 @@ void write_depth_png(const render::Render& r, const std::string& path) {
   internal::write_png(img, path);
 }
 
-}  // namespace fx::preview
+}  // namespace fx::detect

@@ -1,4 +1,4 @@
-// facexfer — drawing and PNG encoding shared by the review pictures (internal to preview/: it
+// facexfer — drawing and PNG encoding shared by the review pictures (internal to detect/: it
 // exposes OpenCV types, so it is not installed).
 #pragma once
 
@@ -9,7 +9,7 @@
 
 #include <string>
 
-namespace fx::preview::internal {
+namespace fx::detect::internal {
 
 //! The render's colour image as an OpenCV BGR image (a copy).
 cv::Mat to_bgr(const render::Render& r);
@@ -24,4 +24,4 @@ void outlined_text(cv::Mat& img, const std::string& text, cv::Point at, double s
 //! Encodes `img` (BGR or grey) as PNG and writes it atomically. Throws IoError naming `path`.
 void write_png(const cv::Mat& img, const std::string& path);
 
-}  // namespace fx::preview::internal
+}  // namespace fx::detect::internal

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace fx::preview {
+namespace fx::detect {
 
 struct OverlayPoint {
   Eigen::Vector2d pixel;              //!< x right, y down, pixel centres at .5
@@ -26,4 +26,4 @@ void write_overlay_png(const render::Render& render, const std::vector<OverlayPo
 //! Throws InvalidInputError when the render has no depth image, IoError when writing fails.
 void write_depth_png(const render::Render& render, const std::string& path);
 
-}  // namespace fx::preview
+}  // namespace fx::detect

@@ -1,4 +1,4 @@
-#include "preview/drawing.h"
+#include "detect/drawing.h"
 
 #include "core/errors.h"
 #include "core/io/file_bytes.h"
@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-namespace fx::preview::internal {
+namespace fx::detect::internal {
 
 cv::Mat to_bgr(const render::Render& r) {
   cv::Mat rgb(r.height, r.width, CV_8UC3, const_cast<std::uint8_t*>(r.rgb.data()));
@@ -34,4 +34,4 @@ void write_png(const cv::Mat& img, const std::string& path) {
   write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
 }
 
-}  // namespace fx::preview::internal
+}  // namespace fx::detect::internal
