@@ -152,7 +152,7 @@ void ship_material_files(const FaceTemplate& tmpl, const fs::path& dir) {
 Mesh one_folder_down(const FaceTemplate& tmpl, const Mesh& out) {
   Mesh down = out;
   if (!tmpl.materials.shipped.empty())
-    for (std::string& lib : down.material_libraries) lib = "../" + lib;
+    for (std::string& lib : down.material_libraries) lib.insert(0, "../");
   return down;
 }
 

@@ -56,12 +56,18 @@ std::map<std::string, Look> parse_looks(const std::string& text, const std::stri
   if (!j.is_object() || !j.contains("materials") || !j["materials"].is_object())
     throw ParseError(source, "expected {\"materials\": {name: {...}}}", std::nullopt);
   std::map<std::string, Look> out;
-  for (const auto& [name, entry] : j["materials"].items()) {
+  for (const auto& item : j["materials"].items()) {
+    const std::string& name = item.key();
+    const json& entry = item.value();
     if (!entry.is_object()) throw ParseError(source, "material " + name + ": expected an object", std::nullopt);
     Look look;
-    for (const auto& [key, value] : entry.items()) {
+    for (const auto& field : entry.items()) {
+      const std::string& key = field.key();
+      const json& value = field.value();
       auto bad = [&](const std::string& what) {
-        return ParseError(source, "material " + name + ": " + key + " " + what, std::nullopt);
+        std::string problem = "material ";
+        problem.append(name).append(": ").append(key).append(" ").append(what);
+        return ParseError(source, problem, std::nullopt);
       };
       if (key == "base_color") {
         if (!value.is_array() || value.size() != 3) throw bad("must be [r, g, b]");

@@ -324,13 +324,14 @@ void write_glb(const std::string& path, const Mesh& base, const std::vector<std:
       if (!materials[k].drop && !indices[k].empty()) add_primitive(materials[k], indices[k]);
     if (mesh.primitives.empty()) throw InvalidInputError(path + ": every material of the mesh is dropped");
   } else {
-    for (const auto& [name, indices] : indices_by_material(base, g)) {
+    for (const auto& group : indices_by_material(base, g)) {
+      const std::string& name = group.first;
       const auto look =
           std::find_if(materials.begin(), materials.end(), [&](const GlbMaterial& x) { return x.name == name; });
       if (look == materials.end())
-        add_primitive({.name = name}, indices);
+        add_primitive({.name = name}, group.second);
       else if (!look->drop)
-        add_primitive(*look, indices);
+        add_primitive(*look, group.second);
     }
     if (mesh.primitives.empty()) throw InvalidInputError(path + ": every material of the mesh is dropped");
   }
