@@ -38,5 +38,7 @@ fi
 validator="$(dirname "$0")/../tests/validator"
 if [[ ! -f "$validator/node_modules/gltf-validator/package.json" ]]; then
   echo "setup: installing the glTF validator (npm ci in tests/validator)"
-  (cd "$validator" && npm ci --no-audit --no-fund --loglevel=error)
+  # Not fatal: without it only the validator test fails (and says why), the rest still runs.
+  (cd "$validator" && npm ci --no-audit --no-fund --loglevel=error) ||
+    echo "setup: npm ci in tests/validator failed; the glTF validator test will fail" >&2
 fi

@@ -126,7 +126,7 @@ def main():
             check(changed > 0.005, 'moving the jawOpen slider changes the picture (%.2f %% of pixels)' % (100 * changed))
             if pixels:
                 for eye in EYES:
-                    # measured: 40-41 % here; 5 % with --shells opaque, whose grey flaps cover the eyes
+                    # measured: 40-42 % here; 5 % with --shells opaque, whose grey flaps cover the eyes
                     white = whitish_fraction(shots[0], [pixels[n] for n in eye if n in pixels])
                     check(white > 0.15, 'sclera-white pixels in the eye around %s (%.0f %%)' % (eye[0], 100 * white))
                 cheek = [pixels[n] for n in CHEEK if n in pixels]
