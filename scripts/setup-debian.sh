@@ -12,7 +12,7 @@ PACKAGES=(
   python3-numpy python3-scipy python3-open3d  # Debian's python3 for ../shared/tools/score.py and score_foreign.py
   parallel dpkg-dev clang-format clang-tidy   # the shard test (GNU parallel), the .deb test, the layout and tidy checks
   libjs-three chromium python3-pil  # the batch report's 3D viewer (three.js, copied next to it) and its browser test
-  nodejs npm                        # the Khronos glTF validator the tests run on every .glb (tests/validator)
+  nodejs                            # the Khronos glTF validator the tests run on every .glb (tests/validator)
 )
 if [[ "${1:-}" == "--fuzz" ]]; then PACKAGES+=(clang libclang-rt-14-dev); fi
 
@@ -22,6 +22,11 @@ for p in "${PACKAGES[@]}"; do
     missing+=("$p")
   fi
 done
+# npm comes with some Node.js builds (which then conflict with Debian's npm package): only when
+# the command is missing.
+if ! command -v npm > /dev/null && ! dpkg-query -W -f='${Status}' npm 2>/dev/null | grep -q "install ok installed"; then
+  missing+=(npm)
+fi
 if [[ ${#missing[@]} -eq 0 ]]; then
   echo "setup: all ${#PACKAGES[@]} packages present"
 else
