@@ -1,5 +1,7 @@
 #include "core/mesh.h"
 
+#include <map>
+
 #include "core/errors.h"
 
 #include <cassert>
@@ -63,6 +65,23 @@ void validate(const Mesh& mesh, const std::string& what) {
     for (int g : mesh.face_group)
       if (g < 0 || g >= static_cast<int>(mesh.groups.size())) fail(what, "face group out of range");
   }
+}
+
+TriangleMaterials triangle_materials(const Mesh& mesh) {
+  TriangleMaterials out;
+  out.of_triangle.assign(mesh.F.rows(), -1);
+  if (mesh.face_group.empty()) return out;
+  std::map<std::string, int> index;
+  for (Eigen::Index t = 0; t < mesh.F.rows(); ++t) {
+    const std::size_t face = mesh.polygons.empty() ? static_cast<std::size_t>(t) : mesh.triangle_polygon[t];
+    const int group = face < mesh.face_group.size() ? mesh.face_group[face] : -1;
+    if (group < 0 || mesh.groups[group].material.empty()) continue;
+    const std::string& name = mesh.groups[group].material;
+    const auto [it, fresh] = index.try_emplace(name, static_cast<int>(out.names.size()));
+    if (fresh) out.names.push_back(name);
+    out.of_triangle[t] = it->second;
+  }
+  return out;
 }
 
 Mesh make_mesh(Eigen::MatrixX3d V, Eigen::MatrixX3i F) {

@@ -76,6 +76,14 @@ void validate(const Mesh& mesh, const std::string& what);
 //! Builds a triangle mesh from plain V/F (no polygons, UVs or groups). Not validated.
 Mesh make_mesh(Eigen::MatrixX3d V, Eigen::MatrixX3i F);
 
+//! The material names of a mesh's face groups (OBJ `usemtl`), in order of first use by its
+//! triangles, and each triangle's index into them (-1: its group names no material).
+struct TriangleMaterials {
+  std::vector<std::string> names;
+  std::vector<int> of_triangle;  //!< #F
+};
+TriangleMaterials triangle_materials(const Mesh& mesh);
+
 //! Reverses the winding of the triangles with turn[t] (corners 1 and 2 swapped). Triangle order
 //! and count stay; a polygon with a turned triangle is replaced by its triangles (each with its
 //! UV and normal corners), the others stay polygons. Precondition: `turn` has one entry per triangle.

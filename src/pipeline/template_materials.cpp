@@ -118,24 +118,6 @@ std::optional<fs::path> find_mtl(const Mesh& neutral, const fs::path& template_d
   return std::nullopt;
 }
 
-// Material names of the neutral's groups in order of first use, and each triangle's index.
-std::vector<std::string> used_materials(const Mesh& neutral, std::vector<int>& triangle_material) {
-  std::vector<std::string> names;
-  triangle_material.assign(neutral.F.rows(), -1);
-  if (neutral.face_group.empty()) return names;
-  std::map<std::string, int> index;
-  for (Eigen::Index t = 0; t < neutral.F.rows(); ++t) {
-    const std::size_t face = neutral.polygons.empty() ? static_cast<std::size_t>(t) : neutral.triangle_polygon[t];
-    const int group = face < neutral.face_group.size() ? neutral.face_group[face] : -1;
-    if (group < 0 || neutral.groups[group].material.empty()) continue;
-    const std::string& name = neutral.groups[group].material;
-    auto [it, fresh] = index.try_emplace(name, static_cast<int>(names.size()));
-    if (fresh) names.push_back(name);
-    triangle_material[t] = it->second;
-  }
-  return names;
-}
-
 // A group whose look says `clear_over: B`, a shell over B (ICT's sclera over its eyeball):
 // where it stands off B by more than kBulge times its median gap (layer_gaps: the cornea's bulge)
 // it becomes a clear, glossy material of its own, "<name>.clear", through which B shows.
@@ -199,7 +181,9 @@ ShellMode parse_shell_mode(const std::string& text) {
 TemplateMaterials load_template_materials(const Mesh& neutral, const std::string& template_dir,
                                           const MaterialParams& params) {
   TemplateMaterials out;
-  const std::vector<std::string> names = used_materials(neutral, out.triangle_material);
+  TriangleMaterials used = triangle_materials(neutral);
+  out.triangle_material = std::move(used.of_triangle);
+  const std::vector<std::string>& names = used.names;
   if (names.empty()) return out;
 
   std::map<std::string, MtlMaterial> mtl;

@@ -79,19 +79,25 @@ TEST(Comparison, ManualRedAndAutomaticYellowAtTheirPoints) {
   EXPECT_EQ(img.at<cv::Vec3b>(static_cast<int>(a.y()), static_cast<int>(a.x())), cv::Vec3b(0, 220, 255));
 }
 
-TEST(PreviewSheet, LayoutFollowsTheParametersAndMissingInputsAreRefused) {
-  test::TempDir dir;
-  const Mesh sphere = test::sphere_mesh(1.0, 2);
-  const std::vector<char> skin(sphere.vertex_count(), 1);
-  const Eigen::MatrixX3d moved = sphere.V * 1.1;
+// A sphere fitted onto itself, every vertex skin at distance 0.
+PreviewInput sphere_on_itself(const Mesh& sphere, const std::vector<char>& skin) {
   PreviewInput in;
-  in.title = "sphere";
   in.target_V = &sphere.V;
   in.target_F = &sphere.F;
   in.fitted_V = &sphere.V;
   in.fitted_F = &sphere.F;
   in.skin = &skin;
   in.distance = Eigen::VectorXd::Zero(sphere.vertex_count());
+  return in;
+}
+
+TEST(PreviewSheet, LayoutFollowsTheParametersAndMissingInputsAreRefused) {
+  test::TempDir dir;
+  const Mesh sphere = test::sphere_mesh(1.0, 2);
+  const std::vector<char> skin(sphere.vertex_count(), 1);
+  const Eigen::MatrixX3d moved = sphere.V * 1.1;
+  PreviewInput in = sphere_on_itself(sphere, skin);
+  in.title = "sphere";
   for (int k = 0; k < 10; ++k) in.expressions.push_back(&moved), in.expression_names.push_back("e" + std::to_string(k));
   const PreviewParams p{.panel = 100, .thumb = 40, .columns = 4};
   write_preview_png(in, dir.file("p.png"), p);
@@ -111,13 +117,7 @@ TEST(PreviewSheet, MaterialColoursAreDrawnAndHiddenGroupsLeftOut) {
   test::TempDir dir;
   const Mesh sphere = test::sphere_mesh(1.0, 2);
   const std::vector<char> skin(sphere.vertex_count(), 1);
-  PreviewInput in;
-  in.target_V = &sphere.V;
-  in.target_F = &sphere.F;
-  in.fitted_V = &sphere.V;
-  in.fitted_F = &sphere.F;
-  in.skin = &skin;
-  in.distance = Eigen::VectorXd::Zero(sphere.vertex_count());
+  PreviewInput in = sphere_on_itself(sphere, skin);
   // Every triangle blue: the fitted panel (the middle one) is blue where the sphere is.
   Eigen::MatrixX3d colour = Eigen::MatrixX3d::Zero(sphere.F.rows(), 3);
   colour.col(2).setConstant(0.8);

@@ -199,32 +199,6 @@ tinygltf::Primitive shared_attributes(tinygltf::Model& m, const Mesh& base, cons
   return prim;
 }
 
-// The glTF vertex ids of each material's triangles, materials in order of first use (a triangle
-// without a group counts as the first material, or as "skin" when no group names one).
-std::vector<std::pair<std::string, std::vector<std::uint32_t>>> indices_by_material(const Mesh& base, const GlbVertices& g) {
-  const bool grouped = !base.face_group.empty() && !base.groups.empty();
-  auto material_of = [&](Eigen::Index t) -> const std::string* {
-    if (!grouped) return nullptr;
-    const std::size_t face = base.polygons.empty() ? static_cast<std::size_t>(t) : base.triangle_polygon[t];
-    const int group = face < base.face_group.size() ? base.face_group[face] : -1;
-    return group >= 0 && !base.groups[group].material.empty() ? &base.groups[group].material : nullptr;
-  };
-  std::vector<std::pair<std::string, std::vector<std::uint32_t>>> out;
-  std::map<std::string, std::size_t> slot;
-  std::string first;
-  for (Eigen::Index t = 0; t < base.F.rows() && first.empty(); ++t)
-    if (const std::string* name = material_of(t)) first = *name;
-  if (first.empty()) first = "skin";
-  for (Eigen::Index t = 0; t < base.F.rows(); ++t) {
-    const std::string* name = material_of(t);
-    const std::string& key = name ? *name : first;
-    auto [it, fresh] = slot.try_emplace(key, out.size());
-    if (fresh) out.emplace_back(key, std::vector<std::uint32_t>{});
-    for (int j = 0; j < 3; ++j) out[it->second].second.push_back(g.indices[static_cast<std::size_t>(t) * 3 + j]);
-  }
-  return out;
-}
-
 // A non-metallic material (glTF's default is fully metallic: dark in viewers), its image embedded.
 tinygltf::Material glb_material(tinygltf::Model& m, const GlbMaterial& look) {
   tinygltf::Material material;
@@ -312,28 +286,31 @@ void write_glb(const std::string& path, const Mesh& base, const std::vector<std:
     prim.material = static_cast<int>(m.materials.size()) - 1;
     mesh.primitives.push_back(prim);
   };
+  // One primitive per material, its triangles by `triangle_material` (-1: the first material).
+  auto add_by_material = [&](const std::vector<GlbMaterial>& looks, const std::vector<int>& of_triangle) {
+    std::vector<std::vector<std::uint32_t>> indices(looks.size());
+    for (Eigen::Index t = 0; t < base.F.rows(); ++t) {
+      const std::size_t k = of_triangle[t] < 0 ? 0 : static_cast<std::size_t>(of_triangle[t]);
+      for (int j = 0; j < 3; ++j) indices[k].push_back(g.indices[static_cast<std::size_t>(t) * 3 + j]);
+    }
+    for (std::size_t k = 0; k < looks.size(); ++k)
+      if (!looks[k].drop && !indices[k].empty()) add_primitive(looks[k], indices[k]);
+    if (mesh.primitives.empty()) throw InvalidInputError(path + ": every material of the mesh is dropped");
+  };
   if (materials.empty()) {
     add_primitive({.name = "skin"}, g.indices);
   } else if (!triangle_material.empty()) {
-    std::vector<std::vector<std::uint32_t>> indices(materials.size());
-    for (Eigen::Index t = 0; t < base.F.rows(); ++t) {
-      const std::size_t k = triangle_material[t] < 0 ? 0 : static_cast<std::size_t>(triangle_material[t]);
-      for (int j = 0; j < 3; ++j) indices[k].push_back(g.indices[static_cast<std::size_t>(t) * 3 + j]);
-    }
-    for (std::size_t k = 0; k < materials.size(); ++k)
-      if (!materials[k].drop && !indices[k].empty()) add_primitive(materials[k], indices[k]);
-    if (mesh.primitives.empty()) throw InvalidInputError(path + ": every material of the mesh is dropped");
-  } else {
-    for (const auto& group : indices_by_material(base, g)) {
-      const std::string& name = group.first;
+    add_by_material(materials, triangle_material);
+  } else {  // by the groups' material names, each with its look from `materials` (a default one otherwise)
+    const TriangleMaterials named = triangle_materials(base);
+    std::vector<GlbMaterial> looks;
+    for (const std::string& name : named.names) {
       const auto look =
           std::find_if(materials.begin(), materials.end(), [&](const GlbMaterial& x) { return x.name == name; });
-      if (look == materials.end())
-        add_primitive({.name = name}, group.second);
-      else if (!look->drop)
-        add_primitive(*look, group.second);
+      looks.push_back(look == materials.end() ? GlbMaterial{.name = name} : *look);
     }
-    if (mesh.primitives.empty()) throw InvalidInputError(path + ": every material of the mesh is dropped");
+    if (looks.empty()) looks.push_back({.name = "skin"});  // no group names a material
+    add_by_material(looks, named.of_triangle);
   }
   mesh.weights.assign(deltas.size(), 0.0);
   tinygltf::Value::Array target_names;
