@@ -10,7 +10,7 @@ materials, target.glb) and each is run through the Khronos glTF validator
 (tests/validator/validate.mjs); the counts are printed per bench.
 
 usage: bench_scans.py [--benches scan-dev foreign-dev ict-dev] [--out DIR] [--binary PATH]
-                      [--template DIR] [-j N] [--validate] [-- EXTRA FIT OPTIONS]
+                      [--template DIR] [--bench-root DIR] [-j N] [--validate] [-- EXTRA FIT OPTIONS]
 """
 import argparse, json, os, subprocess, sys, time
 
@@ -114,11 +114,13 @@ def main():
     ap.add_argument('--out', default=os.path.join(ROOT, 'out', 'scan-bench'))
     ap.add_argument('--binary', default=os.path.join(ROOT, 'build', 'facexfer'))
     ap.add_argument('--template', default=os.path.join(SHARED, 'data', 'ict-facekit', 'template'))
+    ap.add_argument('--bench-root', default=os.path.join(SHARED, 'bench'),
+                    help='folder holding the bench folders (e.g. a rotated copy made by rotate_bench.py)')
     ap.add_argument('-j', type=int, default=2)
     ap.add_argument('--validate', action='store_true', help='write every .glb and run the Khronos glTF validator')
     a = ap.parse_args(argv)
     for bench in a.benches:
-        bench_dir = os.path.join(SHARED, 'bench', bench)
+        bench_dir = os.path.join(a.bench_root, bench)
         out = os.path.join(a.out, bench)
         seconds, statuses = run_batch(a.binary, a.template, bench_dir, out, a.j, extra, a.validate)
         gt, summary = score(SCORE, bench_dir, a.template, out) if bench in GROUND_TRUTH else (None, {})
