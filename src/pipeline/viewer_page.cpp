@@ -59,7 +59,12 @@ camera.add(key);
 key.position.set(-0.4, 0.5, 1);
 const controls = new THREE.OrbitControls(camera, renderer.domElement);
 const clock = new THREE.Clock();
-let mixer = null, face = null, overlay = null;
+let mixer = null, action = null, face = null, overlay = null;
+// Drawn only when something changed (a slider, the camera, the window, a playing animation):
+// an idle page costs nothing, also on software GL.
+let dirty = true, frames = 0;
+function redraw() { dirty = true; }
+controls.addEventListener('change', redraw);
 
 function frame(object, info) {
   const box = new THREE.Box3().setFromObject(object);
@@ -96,17 +101,17 @@ function show(gltf, info) {
     const input = document.createElement('input');
     Object.assign(input, { type: 'range', min: 0, max: 1, step: 0.01, value: 0 });
     input.dataset.name = n;
-    input.addEventListener('input', () => { for (const f of faces) f.morphTargetInfluences[f.morphTargetDictionary[n]] = parseFloat(input.value); });
+    input.addEventListener('input', () => { for (const f of faces) f.morphTargetInfluences[f.morphTargetDictionary[n]] = parseFloat(input.value); redraw(); });
     label.appendChild(input);
     sliders.appendChild(label);
   }
   document.getElementById('reset').onclick = () => sliders.querySelectorAll('input').forEach(i => { i.value = 0; i.dispatchEvent(new Event('input')); });
   if (gltf.animations.length) {
     mixer = new THREE.AnimationMixer(gltf.scene);
-    const action = mixer.clipAction(gltf.animations[0]);
+    action = mixer.clipAction(gltf.animations[0]);
     const play = document.getElementById('play');
     play.disabled = false;
-    play.onclick = () => { if (action.isRunning()) { action.stop(); } else { action.reset().play(); } };
+    play.onclick = () => { if (action.isRunning()) { action.stop(); } else { action.reset().play(); } redraw(); };
     if (params.get('play') === '1') action.play();
   }
   // weights=name:value,...: as if the sliders had been moved (used by the browser test).
@@ -121,6 +126,7 @@ function show(gltf, info) {
   document.body.dataset.materials = faces.map(f => f.material.name).join(',');
   if (params.get('probe') === '1') probe_landmarks();
   document.body.dataset.ready = names.length;
+  redraw();
   // The target as a translucent overlay, when its surface was written beside the fit.
   new THREE.GLTFLoader().load(name + '/target.glb', t => {
     overlay = t.scene;
@@ -128,9 +134,10 @@ function show(gltf, info) {
                                                                    polygonOffset: true, polygonOffsetFactor: -2 }); });
     overlay.visible = params.get('overlay') === '1';
     scene.add(overlay);
+    redraw();
     const button = document.getElementById('overlay');
     button.disabled = false;
-    button.onclick = () => { overlay.visible = !overlay.visible; };
+    button.onclick = () => { overlay.visible = !overlay.visible; redraw(); };
   }, undefined, () => {});
 }
 
@@ -177,14 +184,20 @@ if (!name) {
 
 function animate() {
   requestAnimationFrame(animate);
-  if (mixer) mixer.update(clock.getDelta());
+  const dt = clock.getDelta();
+  if (action && action.isRunning()) dirty = true;  // before the update, so the last pose is drawn too
+  if (mixer) mixer.update(dt);
+  if (!dirty) return;
+  dirty = false;
   renderer.render(scene, camera);
+  document.body.dataset.frames = ++frames;  // frames drawn (the browser test checks an idle page draws none)
 }
 animate();
 window.addEventListener('resize', () => {
   renderer.setSize(view.clientWidth, view.clientHeight);
   camera.aspect = view.clientWidth / view.clientHeight;
   camera.updateProjectionMatrix();
+  redraw();
 });
 </script></body></html>
 )html";
