@@ -115,7 +115,7 @@ def main():
     ap.add_argument('--binary', default=os.path.join(ROOT, 'build', 'facexfer'))
     ap.add_argument('--template', default=os.path.join(SHARED, 'data', 'ict-facekit', 'template'))
     ap.add_argument('--bench-root', default=os.path.join(SHARED, 'bench'),
-                    help='folder holding the bench folders (e.g. a rotated copy made by rotate_bench.py)')
+                    help='folder holding the bench folders (e.g. the turned copies rotation_bench.py makes)')
     ap.add_argument('-j', type=int, default=2)
     ap.add_argument('--validate', action='store_true', help='write every .glb and run the Khronos glTF validator')
     a = ap.parse_args(argv)

@@ -12,7 +12,8 @@ runs.
 
 usage: rotation_bench.py [--benches scan-dev foreign-dev] [--degrees 2] [--work DIR]
                          [-- EXTRA FIT OPTIONS]
-The rotated copies and both outputs go to --work (default: a new temporary folder).
+Both runs read copies (the first turned by the identity, so a PLY target is read as the same
+OBJ in both); the copies and both outputs go to --work (default: a new temporary folder).
 """
 import argparse, json, os, subprocess, sys, tempfile
 import numpy as np
@@ -73,6 +74,7 @@ def turn_bench(src, dst, Q):
             turn_obj(os.path.join(cd, target), os.path.join(od, target), Q, centre)
         if os.path.isfile(os.path.join(cd, 'gt_neutral.obj')):
             turn_obj(os.path.join(cd, 'gt_neutral.obj'), os.path.join(od, 'gt_neutral.obj'), Q, centre)
+        c['turned_about'] = centre.tolist()  # the centre of the turn, for comparing the runs
         turn = lambda p: (Q @ (np.array(p) - centre) + centre).tolist()
         if 'similarity' in c:
             s = c['similarity']
@@ -85,16 +87,15 @@ def turn_bench(src, dst, Q):
         json.dump(c, open(os.path.join(od, 'case.json'), 'w'), indent=1)
 
 
-def landmark_drift_mm(a, b, Q, mm):
-    """Mean distance of the fitted landmarks of run a and run b (b turned back; translation
-    removed by the mean, as the turning centre is each target's own)."""
+def landmark_drift_mm(a, b, Q, centre, mm):
+    """Mean distance of the fitted landmarks of run a and run b, b's turned back about `centre`."""
     A, B = json.load(open(a))['landmarks'], json.load(open(b))['landmarks']
     names = [n for n in A if A[n] and B.get(n)]
     if not names:
         return None
     PA = np.array([A[n]['xyz'] for n in names])
-    PB = np.array([B[n]['xyz'] for n in names]) @ Q
-    return float(np.linalg.norm(PA - (PB + (PA - PB).mean(0)), axis=1).mean() * mm)
+    PB = (np.array([B[n]['xyz'] for n in names]) - centre) @ Q + centre
+    return float(np.linalg.norm(PA - PB, axis=1).mean() * mm)
 
 
 def main():
@@ -108,9 +109,12 @@ def main():
     a = ap.parse_args(argv)
     work = a.work or tempfile.mkdtemp(prefix='facexfer-rotation-')
     Q = rotation(a.degrees)
+    # Both runs read copies made the same way (a PLY target becomes an OBJ in both), the first
+    # turned by the identity.
     for bench in a.benches:
+        turn_bench(os.path.join(SHARED, 'bench', bench), os.path.join(work, 'as-is', bench), np.eye(3))
         turn_bench(os.path.join(SHARED, 'bench', bench), os.path.join(work, 'turned', bench), Q)
-    runs = {'as is': (os.path.join(SHARED, 'bench'), os.path.join(work, 'out')),
+    runs = {'as is': (os.path.join(work, 'as-is'), os.path.join(work, 'out')),
             'turned': (os.path.join(work, 'turned'), os.path.join(work, 'out-turned'))}
     for label, (root, out) in runs.items():
         p = subprocess.run(['/usr/bin/python3', os.path.join(ROOT, 'benchmarks', 'bench_scans.py'), '--benches'] +
@@ -136,9 +140,10 @@ def main():
             Ra, Rb = np.array(A['similarity']['rotation']), Q.T @ np.array(B['similarity']['rotation'])
             angle = np.degrees(np.arccos(np.clip((np.trace(Ra.T @ Rb) - 1) / 2, -1, 1)))
             scale = 100 * (B['similarity']['scale'] / A['similarity']['scale'] - 1)
-            c = json.load(open(os.path.join(SHARED, 'bench', bench, case, 'case.json')))
+            c = json.load(open(os.path.join(work, 'turned', bench, case, 'case.json')))
             mm = c['unit_mm'] if 'unit_mm' in c else UNIT_MM[c['units']]
-            drift = landmark_drift_mm(*(os.path.join(out, bench, case, 'landmarks.json') for out in (base, turned)), Q, mm)
+            drift = landmark_drift_mm(*(os.path.join(out, bench, case, 'landmarks.json') for out in (base, turned)), Q,
+                                      np.array(c['turned_about']), mm)
             vis = lambda g: '%.2f' % g[case]['fit_visible_mm']['mean'] if case in g and 'fit_visible_mm' in g[case] else '-'
             inv = lambda f: str(f.get(case, {}).get('inverted_on_target', '-'))
             print('| %s | %.2f° / %+.2f %% | %s mm | %s / %s | %s / %s |' % (

@@ -90,7 +90,7 @@ function show(gltf, info) {
   // keeps the material the file gives it (see-through shells blended).
   const faces = [];
   gltf.scene.traverse(o => { if (o.isMesh && o.morphTargetDictionary) faces.push(o); });
-  if (!faces.length) { report_error('no mesh with morph targets in the file'); return; }
+  if (!faces.length) { report_error('no mesh with morph targets in the file'); redraw(); return; }
   face = faces[0];
   frame(gltf.scene, info);
   const sliders = document.getElementById('sliders');

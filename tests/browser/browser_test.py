@@ -96,11 +96,11 @@ def main():
         check(not errors, 'viewer.html: no console errors %s' % errors)
         check('data-ready="53"' in dom, 'viewer.html: the .glb and its 53 expressions loaded')
         check('data-errors' not in dom, 'viewer.html: no error reported by the page')
-        # Drawn on demand: over the 30 s of virtual time an idle page adds no frames (a page that
-        # drew continuously would have drawn about 1800).
+        # Drawn on demand: the empty page and the loaded head (at least 2 frames), then over the
+        # 30 s of virtual time an idle page adds none (drawing continuously: about 1800).
         frames = re.search(r'data-frames="(\d+)"', dom)
         frames = int(frames.group(1)) if frames else 0
-        check(1 <= frames <= 20, 'viewer.html: drawn when something changed, not continuously (%d frames)' % frames)
+        check(2 <= frames <= 20, 'viewer.html: drawn when something changed, not continuously (%d frames)' % frames)
 
         materials = re.search(r'data-materials="([^"]*)"', dom)
         materials = materials.group(1).split(',') if materials else []
