@@ -21,9 +21,9 @@ import numpy as np
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SHARED = os.path.join(ROOT, '..', 'shared')
 sys.path.insert(0, os.path.join(SHARED, 'tools'))
-from score_foreign import read_ply  # noqa: E402  (the benches' binary PLY)
-
-UNIT_MM = {'mm': 1, 'cm': 10, 'dm': 100, 'm': 1000}
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from score_foreign import UNIT_MM, read_ply  # noqa: E402  (the benches' units and binary PLY)
+from bench_common import read_obj_vertices  # noqa: E402
 
 
 def rotation(degrees):
@@ -32,10 +32,6 @@ def rotation(degrees):
     K = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
     t = np.radians(degrees)
     return np.eye(3) + np.sin(t) * K + (1 - np.cos(t)) * K @ K
-
-
-def obj_vertices(path):
-    return np.array([[float(x) for x in l.split()[1:4]] for l in open(path, errors='replace') if l.startswith('v ')])
 
 
 def turn_obj(src, dst, Q, c):
@@ -70,7 +66,7 @@ def turn_bench(src, dst, Q):
                 f.writelines('f %d %d %d\n' % tuple(t + 1) for t in F)
             c['target'] = 'target.obj'
         else:
-            centre = obj_vertices(os.path.join(cd, target)).mean(0)
+            centre = read_obj_vertices(os.path.join(cd, target)).mean(0)
             turn_obj(os.path.join(cd, target), os.path.join(od, target), Q, centre)
         if os.path.isfile(os.path.join(cd, 'gt_neutral.obj')):
             turn_obj(os.path.join(cd, 'gt_neutral.obj'), os.path.join(od, 'gt_neutral.obj'), Q, centre)

@@ -1,10 +1,9 @@
 #include "core/mesh.h"
 
-#include <map>
-
 #include "core/errors.h"
 
 #include <cassert>
+#include <map>
 
 namespace fx {
 
