@@ -178,6 +178,9 @@ double median(std::vector<double> v) {
 
 namespace {
 
+// A pocket more than this share of whose pixels show background is a hole, not an opening.
+constexpr double kMaxBackgroundShare = 0.5;
+
 // The eye's region of interest in the image: a box around the centre `c` of dlib's six points,
 // `half_u` along the eye's axis `u` and `half_v` across it (v points down in the image), with a
 // mask of the pixels deeper than the lids by more than a step (the opening).
@@ -244,6 +247,33 @@ public:
       }
     }
     return region;
+  }
+
+  // The share of the pocket's pixels that show no surface.
+  double background_share(const std::vector<std::pair<int, int>>& region) const {
+    int background = 0;
+    for (const auto& [x, y] : region) background += !std::isfinite(r_.depth_at(x, y));
+    return region.empty() ? 0.0 : static_cast<double>(background) / region.size();
+  }
+  // The share of the pocket's rim (pairs of a pocket pixel and a 4-neighbour outside it with a
+  // surface) across which the depth jumps by more than `jump` towards the viewer. An opening's
+  // rim is a silhouette: the lids stand in front of the socket floor. A closed-over eye (a scan's
+  // eyeball, a lid) has a pocket too when it sits deep in its orbit, but its edge is only where
+  // the rising surface crosses the depth threshold: no jump.
+  double rim_jump_share(const std::vector<std::pair<int, int>>& region, double jump) const {
+    std::vector<char> in(deep_.size(), 0);
+    for (const auto& [x, y] : region) in[static_cast<std::size_t>(y - y0) * width_ + (x - x0)] = 1;
+    int rim = 0, jumps = 0;
+    for (const auto& [x, y] : region)
+      for (const auto& [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+        const int nx = x + dx, ny = y + dy;
+        if (!in_box(nx, ny) || in[static_cast<std::size_t>(ny - y0) * width_ + (nx - x0)]) continue;
+        const double d = r_.depth_at(nx, ny);
+        if (!std::isfinite(d)) continue;
+        ++rim;
+        jumps += r_.depth_at(x, y) - d > jump;
+      }
+    return rim == 0 ? 0.0 : static_cast<double>(jumps) / rim;
   }
 
   const Eigen::Vector2d& centre() const { return c_; }
@@ -337,7 +367,9 @@ private:
 // where the lids really meet. Replaces the six points of one eye (corners `a`, `b`, upper lid
 // `up1`, `up2`, lower lid `lo1`, `lo2`, each pair ordered from a to b) by the pocket's ends and
 // its upper/lower rim at 1/3 and 2/3 of the way. Leaves them when no pocket of plausible size is
-// found near dlib's eye (eyes closed, eyeballs in place).
+// found near dlib's eye, when the pocket shows mostly background (a scan's hole), or when its rim
+// is not a silhouette (LandmarkParams::min_rim_jump_share: an eye closed over, a scanned eyeball
+// deep in its orbit).
 void snap_eye_to_opening(const Render& r, FaceDetection2D& d, std::array<int, 6> ids, double depth_step,
                          const LandmarkParams& params) {
   const auto [a, up1, up2, b, lo2, lo1] = ids;
@@ -355,6 +387,11 @@ void snap_eye_to_opening(const Render& r, FaceDetection2D& d, std::array<int, 6>
   if (region.empty()) return;
   const PocketOutline outline(window, region);
   if (region.size() < 12 || outline.width() < 0.5 * w || outline.width() > 1.8 * w) return;  // not an eye's opening
+  // An opening into a socket shows the socket's floor; a pocket that shows mostly background is
+  // a hole where a scanner missed the lids and the eyeball, its rim not where the lids meet.
+  if (window.background_share(region) > kMaxBackgroundShare) return;
+  if (window.rim_jump_share(region, params.pocket_smoothness * depth_step) < params.min_rim_jump_share)
+    return;  // closed over
   const auto [first, last] = outline.corners(params.corner_height_fraction);
   d.points.row(a) = outline.end_point(first, -1).transpose();
   d.points.row(b) = outline.end_point(last, +1).transpose();

@@ -61,6 +61,13 @@ struct LandmarkParams {
   double corner_height_fraction = 0.25;
   //! How far beyond dlib's eye the pocket is searched, in eye widths.
   double corner_search = 0.35;
+  //! An opening's rim is a silhouette: across at least this share of the pocket's rim the depth
+  //! jumps (by more than the pocket's smoothness step) to the lids in front. A scan's eye closed
+  //! over by the eyeball also lies deep in its orbit, but its "pocket" only ends where the rising
+  //! surface crosses the depth threshold; snapping to that contour put scan-dev's eye corners
+  //! 5–14 mm from the points corresponding to the template's (docs/accuracy.md). Measured
+  //! shares: open sockets 0.62–1.0, closed-over eyes 0.0–0.21.
+  double min_rim_jump_share = 0.5;
 };
 
 struct ViewRecord {
