@@ -8,7 +8,8 @@ Runs `facexfer landmarks --refine none` on the ICT template and on every case of
 carries each template point (its closest point on neutral.obj, as triangle and barycentric
 weights) onto the case's gt_neutral.obj, and prints per case the mean distance to the target's
 point of the same name, by group (jaw, brows, nose, eye corners, lids, mouth), in mm of the
-template frame. Needs numpy and Open3D (Debian: python3-numpy python3-open3d).
+template frame. Cases without ground truth (foreign-dev) are skipped; a case whose detection
+fails is reported as failed. Needs numpy and Open3D (Debian: python3-numpy python3-open3d).
 
 usage: landmark_consistency.py [--benches scan-dev ict-dev] [--out DIR] [--binary PATH]
 """
@@ -36,7 +37,9 @@ def read_obj_triangles(path):
 
 
 def detect(binary, mesh, out):
-    subprocess.run([binary, 'landmarks', mesh, '--refine', 'none', '-o', out, '-q'], check=True)
+    """The landmarks facexfer detects on `mesh` (written to `out`), or None when it fails."""
+    if subprocess.run([binary, 'landmarks', mesh, '--refine', 'none', '-o', out, '-q']).returncode != 0:
+        return None
     return json.load(open(out))['landmarks']
 
 
@@ -55,12 +58,15 @@ def main():
         bdir = os.path.join(SHARED, 'bench', bench)
         for c in sorted(os.listdir(bdir)):
             cj = os.path.join(bdir, c, 'case.json')
-            if os.path.isfile(cj):
+            if os.path.isfile(cj) and os.path.isfile(os.path.join(bdir, c, 'gt_neutral.obj')):
                 jobs.append(((bench, c), os.path.join(bdir, c, json.load(open(cj))['target'])))
     with ThreadPoolExecutor(2) as pool:
         found = dict(zip([j[0] for j in jobs], pool.map(
-            lambda j: detect(a.binary, j[1], os.path.join(a.out, (j[0] if j[0] == 'template' else j[0][1]) + '.json')), jobs)))
+            lambda j: detect(a.binary, j[1], os.path.join(a.out, (j[0] if j[0] == 'template' else '-'.join(j[0])) + '.json')),
+            jobs)))
     template = found.pop('template')
+    if template is None:
+        sys.exit('landmark_consistency: facexfer landmarks failed on the template')
     keys = [k for k in range(68) if name_of(k) in template]
     scene = o3d.t.geometry.RaycastingScene()
     scene.add_triangles(o3d.core.Tensor(N.astype(np.float32)), o3d.core.Tensor(F.astype(np.uint32)))
@@ -69,6 +75,9 @@ def main():
     bary = np.c_[1 - uv.sum(1), uv]
     print('%-26s %6s %6s  %s' % ('case', 'points', 'mean', '  '.join('%11s' % g for g in GROUPS)))
     for (bench, case), target in found.items():
+        if target is None:
+            print('%-26s failed' % case)
+            continue
         cj = json.load(open(os.path.join(SHARED, 'bench', bench, case, 'case.json')))
         gt = read_obj_vertices(os.path.join(SHARED, 'bench', bench, case, 'gt_neutral.obj'))
         mm = 10.0 / cj['similarity']['scale']  # target units -> template cm -> mm
@@ -79,7 +88,8 @@ def main():
                 err[k] = np.linalg.norm(np.array(target[name_of(k)]['xyz']) - truth) * mm
         by_group = ['%11s' % ('%.2f' % np.mean([err[k] for k in r if k in err]) if any(k in err for k in r) else '-')
                     for r in GROUPS.values()]
-        print('%-26s %6d %6.2f  %s' % (case, len(err), np.mean(list(err.values())), '  '.join(by_group)))
+        mean = '%6.2f' % np.mean(list(err.values())) if err else '%6s' % '-'
+        print('%-26s %6d %s  %s' % (case, len(err), mean, '  '.join(by_group)))
 
 
 if __name__ == '__main__':

@@ -178,9 +178,6 @@ double median(std::vector<double> v) {
 
 namespace {
 
-// A pocket more than this share of whose pixels show background is a hole, not an opening.
-constexpr double kMaxBackgroundShare = 0.5;
-
 // The eye's region of interest in the image: a box around the centre `c` of dlib's six points,
 // `half_u` along the eye's axis `u` and `half_v` across it (v points down in the image), with a
 // mask of the pixels deeper than the lids by more than a step (the opening).
@@ -221,13 +218,17 @@ public:
 
   // The pocket: grown from the deepest pixel near the eye centre (within `reach`) over deep
   // pixels whose depth changes by at most `smooth` (the socket floor); the lids rise by a jump,
-  // which stops the growth. Empty when no deep pixel is near.
+  // which stops the growth. The seed shows a surface: an opening into a socket shows its floor,
+  // while background (a scan's hole where the scanner saw neither lids nor eyeball) is no
+  // opening, and growth never crosses between the two (their depths differ by infinity). Empty
+  // when no such deep pixel is near.
   std::vector<std::pair<int, int>> pocket(double reach, double smooth) {
     int sx = -1, sy = -1;
     double deepest = -std::numeric_limits<double>::infinity();
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x)
-        if (deep(x, y) && (Eigen::Vector2d(x + 0.5, y + 0.5) - c_).norm() < reach && r_.depth_at(x, y) > deepest)
+        if (deep(x, y) && std::isfinite(r_.depth_at(x, y)) && (Eigen::Vector2d(x + 0.5, y + 0.5) - c_).norm() < reach &&
+            r_.depth_at(x, y) > deepest)
           deepest = r_.depth_at(x, y), sx = x, sy = y;
     std::vector<std::pair<int, int>> region;
     if (sx < 0) return region;
@@ -249,12 +250,6 @@ public:
     return region;
   }
 
-  // The share of the pocket's pixels that show no surface.
-  double background_share(const std::vector<std::pair<int, int>>& region) const {
-    int background = 0;
-    for (const auto& [x, y] : region) background += !std::isfinite(r_.depth_at(x, y));
-    return region.empty() ? 0.0 : static_cast<double>(background) / region.size();
-  }
   // The share of the pocket's rim (pairs of a pocket pixel and a 4-neighbour outside it with a
   // surface) across which the depth jumps by more than `jump` towards the viewer. An opening's
   // rim is a silhouette: the lids stand in front of the socket floor. A closed-over eye (a scan's
@@ -367,8 +362,8 @@ private:
 // where the lids really meet. Replaces the six points of one eye (corners `a`, `b`, upper lid
 // `up1`, `up2`, lower lid `lo1`, `lo2`, each pair ordered from a to b) by the pocket's ends and
 // its upper/lower rim at 1/3 and 2/3 of the way. Leaves them when no pocket of plausible size is
-// found near dlib's eye, when the pocket shows mostly background (a scan's hole), or when its rim
-// is not a silhouette (LandmarkParams::min_rim_jump_share: an eye closed over, a scanned eyeball
+// found near dlib's eye (a hole showing background is none: see EyeWindow::pocket), or when its
+// rim is not a silhouette (LandmarkParams::min_rim_jump_share: an eye closed over, a scanned eyeball
 // deep in its orbit).
 void snap_eye_to_opening(const Render& r, FaceDetection2D& d, std::array<int, 6> ids, double depth_step,
                          const LandmarkParams& params) {
@@ -387,9 +382,6 @@ void snap_eye_to_opening(const Render& r, FaceDetection2D& d, std::array<int, 6>
   if (region.empty()) return;
   const PocketOutline outline(window, region);
   if (region.size() < 12 || outline.width() < 0.5 * w || outline.width() > 1.8 * w) return;  // not an eye's opening
-  // An opening into a socket shows the socket's floor; a pocket that shows mostly background is
-  // a hole where a scanner missed the lids and the eyeball, its rim not where the lids meet.
-  if (window.background_share(region) > kMaxBackgroundShare) return;
   if (window.rim_jump_share(region, params.pocket_smoothness * depth_step) < params.min_rim_jump_share)
     return;  // closed over
   const auto [first, last] = outline.corners(params.corner_height_fraction);
