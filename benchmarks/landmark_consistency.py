@@ -19,21 +19,13 @@ import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SHARED = os.path.join(ROOT, '..', 'shared')
+sys.path.insert(0, os.path.join(SHARED, 'tools'))
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from score import read_obj  # noqa: E402  (the scorer's OBJ reader: positions, faces fanned into triangles)
 from bench_common import name_of, read_obj_vertices  # noqa: E402
 
 GROUPS = {'jaw': range(0, 17), 'brows': range(17, 27), 'nose': range(27, 36), 'eye corners': [36, 39, 42, 45],
           'lids': [37, 38, 40, 41, 43, 44, 46, 47], 'mouth': range(48, 68)}
-
-
-def read_obj_triangles(path):
-    """The `f` rows of an OBJ file, fanned into triangles (0-based vertex ids)."""
-    F = []
-    for line in open(path):
-        if line.startswith('f '):
-            ids = [int(w.split('/')[0]) - 1 for w in line.split()[1:]]
-            F += [[ids[0], ids[i], ids[i + 1]] for i in range(1, len(ids) - 1)]
-    return np.array(F)
 
 
 def detect(binary, mesh, out):
@@ -52,7 +44,7 @@ def main():
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     tdir = os.path.join(SHARED, 'data', 'ict-facekit', 'template')
-    N, F = read_obj_vertices(os.path.join(tdir, 'neutral.obj')), read_obj_triangles(os.path.join(tdir, 'neutral.obj'))
+    N, F = read_obj(os.path.join(tdir, 'neutral.obj'))
     jobs = [('template', os.path.join(tdir, 'neutral.obj'))]
     for bench in a.benches:
         bdir = os.path.join(SHARED, 'bench', bench)
