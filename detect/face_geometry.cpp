@@ -213,8 +213,8 @@ public:
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) deep(x, y) = inside(x, y) && r_.depth_at(x, y) > threshold;
   }
-  char& deep(int x, int y) { return deep_[static_cast<std::size_t>(y - y0) * width_ + (x - x0)]; }
-  bool is_deep(int x, int y) const { return in_box(x, y) && deep_[static_cast<std::size_t>(y - y0) * width_ + (x - x0)]; }
+  char& deep(int x, int y) { return deep_[pixel(x, y)]; }
+  bool is_deep(int x, int y) const { return in_box(x, y) && deep_[pixel(x, y)]; }
 
   // The pocket: grown from the deepest pixel near the eye centre (within `reach`) over deep
   // pixels whose depth changes by at most `smooth` (the socket floor); the lids rise by a jump,
@@ -233,7 +233,7 @@ public:
     std::vector<std::pair<int, int>> region;
     if (sx < 0) return region;
     std::vector<char> mark(deep_.size(), 0);
-    auto marked = [&](int x, int y) -> char& { return mark[static_cast<std::size_t>(y - y0) * width_ + (x - x0)]; };
+    auto marked = [&](int x, int y) -> char& { return mark[pixel(x, y)]; };
     std::vector<std::pair<int, int>> stack{{sx, sy}};
     marked(sx, sy) = 1;
     while (!stack.empty()) {
@@ -257,12 +257,12 @@ public:
   // the rising surface crosses the depth threshold: no jump.
   double rim_jump_share(const std::vector<std::pair<int, int>>& region, double jump) const {
     std::vector<char> in(deep_.size(), 0);
-    for (const auto& [x, y] : region) in[static_cast<std::size_t>(y - y0) * width_ + (x - x0)] = 1;
+    for (const auto& [x, y] : region) in[pixel(x, y)] = 1;
     int rim = 0, jumps = 0;
     for (const auto& [x, y] : region)
       for (const auto& [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
         const int nx = x + dx, ny = y + dy;
-        if (!in_box(nx, ny) || in[static_cast<std::size_t>(ny - y0) * width_ + (nx - x0)]) continue;
+        if (!in_box(nx, ny) || in[pixel(nx, ny)]) continue;
         const double d = r_.depth_at(nx, ny);
         if (!std::isfinite(d)) continue;
         ++rim;
@@ -278,6 +278,8 @@ public:
 
 private:
   static constexpr std::size_t kMinWindowPixels = 32;
+  // Index of pixel (x, y) of the box in the box's masks.
+  std::size_t pixel(int x, int y) const { return static_cast<std::size_t>(y - y0) * width_ + (x - x0); }
   const Render& r_;
   Eigen::Vector2d c_, u_, v_;
   double half_u_, half_v_;
