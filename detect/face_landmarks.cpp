@@ -3,6 +3,7 @@
 #include "detect/face_geometry.h"
 
 #include "core/errors.h"
+#include "core/geometry/mirror_symmetry.h"
 #include "core/geometry/triangle_bvh.h"
 
 #include <Eigen/Geometry>
@@ -11,7 +12,6 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <numbers>
 #include <optional>
 
@@ -33,6 +33,9 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kWeakDetection = 0.5;
 // Confidence falls to 1/e when the views spread by this many inter-ocular distances.
 constexpr double kConfidenceSpreadIod = 0.02;
+// Mirror symmetry (symmetric_frame): surface points closer to the plane than this (IOD) tell
+// nothing of its direction.
+constexpr double kSymmetryMidlineIod = 0.05;
 // The six iBUG points of each eye: corners a, b, upper lid, lower lid (see snap_eye_to_opening).
 constexpr std::array<int, 6> kRightEye = {36, 37, 38, 39, 40, 41}, kLeftEye = {42, 43, 44, 45, 46, 47};
 
@@ -138,6 +141,27 @@ FaceFrame settle_frame(const internal::DetectionScene& scene, const Eigen::Matri
     if (const auto next = frame_from_points(back_project_points(r, V, F, *det))) frame = next;
   }
   return *frame;
+}
+
+// The face frame turned onto the face's plane of left–right mirror symmetry: the detector's
+// eye-to-eye axis moves with its points from view to view, the plane only with the surface. Up
+// and out stay as close as they can to the detector's. A plane more than symmetry_max_turn_deg
+// from the start is not trusted (a face that is not symmetric): the detector's frame is kept.
+FaceFrame symmetric_frame(FaceFrame f, const Eigen::MatrixX3d& V, const TriangleBvh& bvh, const LandmarkParams& params) {
+  const MirrorPlane plane = mirror_symmetry_plane(V, bvh, f.center, f.axes.col(0),
+                                                  {.radius = params.symmetry_radius_iod * f.iod,
+                                                   .gate = params.symmetry_gate_iod * f.iod,
+                                                   .midline = kSymmetryMidlineIod * f.iod,
+                                                   .rounds = params.symmetry_rounds});
+  const Eigen::Vector3d& n = plane.normal;
+  if (plane.rounds == 0 || n.dot(f.axes.col(0)) < std::cos(params.symmetry_max_turn_deg * kDeg)) return f;
+  Eigen::Vector3d up = f.axes.col(1) - n * n.dot(f.axes.col(1));
+  up.normalize();
+  f.axes.col(0) = n;
+  f.axes.col(1) = up;
+  f.axes.col(2) = n.cross(up);
+  f.center -= (n.dot(f.center) - plane.offset) * n;
+  return f;
 }
 
 // 3. Views around the frontal one (±yaw, ±pitch): every point's back-projections, eyes redrawn on
@@ -256,7 +280,9 @@ LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
       params.search_size,
       [&](const Render& r) { return model.face_score(r.rgb.data(), r.width, r.height, params.min_score); }, what,
       result.views, /*refine=*/true);
-  const FaceFrame frame = settle_frame(scene, V, F, model, best, params, what, result);
+  const TriangleBvh bvh(V, F);
+  FaceFrame frame = settle_frame(scene, V, F, model, best, params, what, result);
+  if (params.symmetric_frame) frame = symmetric_frame(frame, V, bvh, params);
   const auto samples = sample_views(scene.renderer, V, F, model, frame, params, result);
   int fused_views = 0;
   for (const auto& v : result.views) fused_views += v.fused;
@@ -268,7 +294,6 @@ LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
   result.face_frame = lean * frame.axes;
   result.face_center = frame.center;
   result.interocular = frame.iod;
-  const TriangleBvh bvh(V, F);
   fuse_samples(samples, fused_views, frame, bvh, params, result);
   if (params.refine_nose_tip)
     for (Landmark& l : result.landmarks.points)

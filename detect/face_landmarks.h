@@ -28,7 +28,18 @@ struct LandmarkParams {
   //! Pitch of the extra views, degrees.
   double pitch_offset_deg = 8;
   int frame_iterations = 2;  //!< frontal re-renders to settle the face frame
-  double min_score = 0.0;    //!< HOG score a view needs to count as a face
+  //! Then turn the frame onto the face's plane of left–right mirror symmetry (ICP of the surface
+  //! within `symmetry_radius_iod` of the face centre against its mirror image, mirror pairs
+  //! within `symmetry_gate_iod`, `symmetry_rounds` rounds): the detector's eye axis moves with its
+  //! points from view to view, the plane only with the surface. On scan-dev the fitted
+  //! similarity of a target turned by 2° then differs by 0.02–1.8° instead of 0.1–4.7°
+  //! (docs/accuracy.md). A plane more than `symmetry_max_turn_deg` away is not trusted.
+  bool symmetric_frame = true;
+  double symmetry_radius_iod = 1.0;  //!< in IOD
+  double symmetry_gate_iod = 0.1;    //!< in IOD
+  int symmetry_rounds = 10;
+  double symmetry_max_turn_deg = 15;  //!< in degrees
+  double min_score = 0.0;             //!< HOG score a view needs to count as a face
   //! Points whose views disagree by more than this (in inter-ocular distances, median absolute
   //! deviation) are rejected instead of guessed.
   double max_spread_iod = 0.08;

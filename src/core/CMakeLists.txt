@@ -24,6 +24,7 @@ add_library(facexfer_core STATIC
   geometry/sphere_directions.cpp
   geometry/exposure.cpp
   geometry/layer_gaps.cpp
+  geometry/mirror_symmetry.cpp
   clean/weld_vertices.cpp
   clean/degenerate_triangles.cpp
   clean/connected_components.cpp
