@@ -199,16 +199,22 @@ std::array<std::vector<Eigen::Vector3d>, 68> sample_views(const OffscreenRendere
   return samples;
 }
 
-// Puts `l` on the surface where a ray from a quarter inter-ocular distance above `p` down `axis`
-// first meets it; false (l unchanged) when it meets nothing within half that distance.
+// Puts `l` on the surface where the line through `p` along `axis` meets it nearest `p`, within a
+// quarter inter-ocular distance either side; false (l unchanged) when it meets nothing there.
+// The nearest meeting, not the first from outside: below the nose a ray from in front meets the
+// columella before the subnasale behind it.
 bool drop_onto_surface(const TriangleBvh& bvh, double iod, Landmark& l, const Eigen::Vector3d& p,
                        const Eigen::Vector3d& axis) {
-  const Eigen::Vector3d origin = p + axis * (0.25 * iod);
-  const auto hit = bvh.intersect(origin, -axis, 0, 0.5 * iod);
-  if (!hit) return false;
-  l.xyz = origin - axis * hit->t;
-  l.triangle = hit->triangle;
-  l.barycentric = hit->barycentric;
+  std::optional<RayHit> nearest;
+  Eigen::Vector3d along = axis;
+  for (const double sign : {1.0, -1.0}) {
+    const auto hit = bvh.intersect(p, sign * axis, 0, nearest ? nearest->t : 0.25 * iod);
+    if (hit) nearest = hit, along = sign * axis;
+  }
+  if (!nearest) return false;
+  l.xyz = p + along * nearest->t;
+  l.triangle = nearest->triangle;
+  l.barycentric = nearest->barycentric;
   return true;
 }
 

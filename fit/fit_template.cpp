@@ -260,13 +260,20 @@ ProjectionResult project_skin(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, c
 }
 
 // 8. Triangles lying on the target inside-out go behind it; what that folds is relaxed with the
-// tucked vertices off the target; again for what the relaxation turned back.
+// tucked vertices off the target; again for what the relaxation turned back. A cycle is kept
+// only when it leaves fewer triangles inside-out or folded (`faults`) than the best before it:
+// the relaxation can turn more triangles back than the tuck moved away (on the real scan, 182
+// inside-out became 255 after a first cycle), and the fit must not end worse than it was.
+template <class Faults>
 void tuck(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, const Eigen::MatrixX3d& rest,
           const Eigen::MatrixX3d& reference_normals, const std::vector<char>& checked, const std::vector<char>& skin,
-          const std::vector<char>& snapped, const TargetSurface& target, const FitParams& params, FitResult& r) {
+          const std::vector<char>& snapped, const TargetSurface& target, const FitParams& params, const Faults& faults,
+          FitResult& r) {
   TuckParams tp = params.tuck_params;
   tp.on_surface *= r.interocular, tp.margin *= r.interocular, tp.other_layer *= r.interocular;
   std::vector<char> held = snapped;
+  Eigen::MatrixX3d best = X;
+  int fewest = faults(X), tucked_in_best = 0;
   for (int cycle = 0; cycle < params.tuck_cycles; ++cycle) {
     TuckResult tucked = tuck_behind_target(X, TF, rest, checked, skin, target.index, target.normals, tp);
     r.tucked += tucked.moved;
@@ -274,8 +281,12 @@ void tuck(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, const Eigen::MatrixX3
     for (int v : tucked.freed) held[v] = 0;
     if (params.relax && !folded_triangles(X, TF, reference_normals, checked).empty())
       X = relax_folds(X, TF, rest, reference_normals, checked, skin, held, &target.index, params.relax_params).V;
+    const int now = faults(X);
+    if (now < fewest) fewest = now, best = X, tucked_in_best = r.tucked;
     if (tucked.moved == 0) break;
   }
+  X = std::move(best);
+  r.tucked = tucked_in_best;
 }
 
 // 6. Fold relaxation, 7. bilateral-normal smoothing, both keeping snapped vertices on the target
@@ -305,7 +316,12 @@ void relax_and_smooth(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, const Eig
   };
   r.inside_out_before_tuck = inside_out();
   if (params.tuck && r.inside_out_before_tuck > 0)
-    tuck(X, TF, rest, reference_normals, checked, skin, snapped, target, params, r);
+    tuck(X, TF, rest, reference_normals, checked, skin, snapped, target, params,
+         [&](const Eigen::MatrixX3d& Y) {
+           return static_cast<int>(inside_out_on_target(Y, TF, checked, target.index, target.normals, on_surface).size() +
+                                   folded_triangles(Y, TF, reference_normals, checked).size());
+         },
+         r);
   r.folded_after = static_cast<int>(folded_triangles(X, TF, reference_normals, checked).size());
   r.inside_out = inside_out();
   timer.lap("tuck");
