@@ -316,12 +316,13 @@ void relax_and_smooth(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, const Eig
   };
   r.inside_out_before_tuck = inside_out();
   if (params.tuck && r.inside_out_before_tuck > 0)
-    tuck(X, TF, rest, reference_normals, checked, skin, snapped, target, params,
-         [&](const Eigen::MatrixX3d& Y) {
-           return static_cast<int>(inside_out_on_target(Y, TF, checked, target.index, target.normals, on_surface).size() +
-                                   folded_triangles(Y, TF, reference_normals, checked).size());
-         },
-         r);
+    tuck(
+        X, TF, rest, reference_normals, checked, skin, snapped, target, params,
+        [&](const Eigen::MatrixX3d& Y) {
+          return static_cast<int>(inside_out_on_target(Y, TF, checked, target.index, target.normals, on_surface).size() +
+                                  folded_triangles(Y, TF, reference_normals, checked).size());
+        },
+        r);
   r.folded_after = static_cast<int>(folded_triangles(X, TF, reference_normals, checked).size());
   r.inside_out = inside_out();
   timer.lap("tuck");
