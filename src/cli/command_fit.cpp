@@ -41,6 +41,7 @@ pipeline::TargetParams target_params(const FitOptions& o) {
   apply_fit_options(o, params.fit_detected, true);
   params.backend = o.backend;
   params.transfer.mode = o.output.transfer;
+  params.keep_contacts = !o.no_lid_contacts;
   return params;
 }
 

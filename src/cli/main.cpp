@@ -76,6 +76,9 @@ void add_fit_stage_options(CLI::App* cmd, fx::cli::FitOptions& fit) {
   cmd->add_flag("--no-relax", fit.no_relax, "Skip fold relaxation");
   cmd->add_flag("--no-smooth", fit.no_smooth, "Skip bilateral-normal smoothing");
   cmd->add_flag("--no-tuck", fit.no_tuck, "Leave triangles lying on the target inside-out where they are");
+  cmd->add_flag("--no-lid-contacts", fit.no_lid_contacts,
+                "Transfer expressions as they are, without keeping the template's lid contacts (a blink then stays "
+                "open where the fitted lids stand wider apart)");
   cmd->add_flag("--snap-hidden-parts", fit.snap_hidden_parts,
                 "Fit the template's hidden walls (nostrils, inner lips, lid margins) to the target even where it has none");
   add_backend(cmd, fit.backend);

@@ -39,6 +39,7 @@ add_library(facexfer_core STATIC
   deform/relax_folds.cpp
   deform/tuck_behind_target.cpp
   deform/bilateral_smoothing.cpp
+  deform/expression_contacts.cpp
   deform/expression_transfer.cpp
 )
 facexfer_module(core ${PROJECT_SOURCE_DIR}/src)

@@ -169,7 +169,7 @@ std::vector<Eigen::MatrixX3d> write_meshes(const FaceTemplate& tmpl, const Targe
   fs::create_directory(dir / "expressions");
   const ObjFormatter down(one_folder_down(tmpl, out), {.significant_digits = o.significant_digits});
   for (std::size_t k = 0; k < count; ++k) {
-    motions.push_back(transfer_motion(r.transfer, tmpl.expressions[k].V - tmpl.neutral.V));
+    motions.push_back(transferred_motion(tmpl, r, k));
     out.V = r.fit.V + motions.back();
     const fs::path stem = dir / "expressions" / tmpl.expression_names[k];
     down.write(out.V, stem.string() + ".obj");

@@ -11,4 +11,4 @@ facexfer_add_test(core_tests LABELS "core"
           clean/inner_pieces_test.cpp clean/orient_faces_test.cpp clean/clean_mesh_test.cpp
           deform/similarity_test.cpp deform/rbf_warp_test.cpp deform/project_to_surface_test.cpp deform/laplacian_test.cpp
           deform/slide_on_surface_test.cpp deform/relax_folds_test.cpp deform/bilateral_smoothing_test.cpp
-          deform/expression_transfer_test.cpp deform/tuck_behind_target_test.cpp)
+          deform/expression_transfer_test.cpp deform/expression_contacts_test.cpp deform/tuck_behind_target_test.cpp)

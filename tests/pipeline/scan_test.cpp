@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <filesystem>
 #include <fstream>
 
@@ -98,6 +99,31 @@ TEST_F(ScanRealData, AutomaticFitOfAScanFollowsTheVisibleSurfaceAndKeepsHiddenWa
   EXPECT_LT(hid_sum / hid_n, 3.5);  // measured 2.9 (fit_hidden): the walls kept in shape, not crushed
   EXPECT_GT(r.fit.absent_parts, 0) << "a scan closes the nostrils and lips over: those parts are absent";
   EXPECT_LE(r.fit.inside_out, 10);
+
+  // The blinks close the fitted lids as far as the template's close (the gap between the upper
+  // and lower lid points, as score.py measures it), though the fitted lids stand wider apart
+  // than the template's: the lid contacts are kept. Without them the blink stays open (measured
+  // 2.4 and 1.5 mm against 1.0 with them).
+  FaceTemplate blinking = tmpl;
+  for (const char* name : {"eyeBlink_R", "eyeBlink_L"}) {
+    blinking.expressions.push_back(
+        read_mesh((shared / "data/ict-facekit/template/expressions" / (std::string(name) + ".obj")).string()));
+    blinking.expression_names.emplace_back(name);
+  }
+  const auto lid = [&](int k) { return static_cast<int>(c["landmarks68_template_vertices"][k]); };
+  const std::array<std::array<int, 4>, 2> lids = {{{37, 41, 38, 40}, {43, 47, 44, 46}}};
+  TargetResult plain = r;
+  plain.contacts = {};
+  for (std::size_t e = 0; e < 2; ++e) {
+    const auto gap = [&](const Eigen::MatrixX3d& X) {
+      const auto& p = lids[e];
+      return 0.5 * ((X.row(lid(p[0])) - X.row(lid(p[1]))).norm() + (X.row(lid(p[2])) - X.row(lid(p[3]))).norm());
+    };
+    const double on_template = gap(blinking.expressions[e].V) * r.fit.similarity.scale;
+    const double kept = gap(transferred_expression(blinking, r, e)), open = gap(transferred_expression(blinking, plain, e));
+    EXPECT_LT(kept, on_template + 0.03) << blinking.expression_names[e] << " (cm)";
+    EXPECT_GT(open, kept + 0.03) << blinking.expression_names[e] << ": the plain transfer closes as far";
+  }
 }
 
 // The real scan as its .glb (default scene: the head only), automatic landmarks: on the surface,

@@ -1,0 +1,44 @@
+// facexfer — an expression's contacts (lids that close, lips that press) kept on the target.
+#pragma once
+
+#include "core/deform/expression_transfer.h"
+
+#include <Eigen/Core>
+
+#include <utility>
+#include <vector>
+
+namespace fx {
+
+struct ContactParams {
+  //! Template units: two vertices touch in an expression when they come this close…
+  double touching = 0;
+  //! … having been at least this far apart in the neutral (lids that close on a blink, not
+  //! neighbours on the same lid). Both must be set (> 0) for any contact to be found.
+  double apart = 0;
+  //! Template units: vertices that move less than this in the expression stay where the transfer
+  //! put them (the correction fades out towards them).
+  double still = 0;
+};
+
+//! Vertex pairs (i < j, both with `movable`) that an expression brings into contact on the
+//! template: within `touching` of each other in `expression`, farther than `apart` in `neutral`.
+//! Preconditions: `neutral` and `expression` have the same rows, `movable` one entry per row.
+std::vector<std::pair<int, int>> expression_contacts(const Eigen::MatrixX3d& neutral, const Eigen::MatrixX3d& expression,
+                                                     const std::vector<char>& movable, const ContactParams& params);
+
+//! A transferred motion (transfer_motion of `template_motion`) corrected so that every contact
+//! pair ends at the offset the template has between them in the expression, carried by the
+//! transfer: where the fitted neutral's lids stand wider apart than the template's, the plain
+//! transfer of a blink leaves them open by the difference. Each pair's mismatch is shared in
+//! proportion to how far each vertex moves on the template (the upper lid closes a blink, the
+//! lower barely moves); the corrections are spread smoothly (harmonic_fill) over the vertices
+//! that move by more than `still`, and are zero at those that do not. Returns `motion` as it is
+//! without contacts. Preconditions: F indexes the rows of all matrices, which agree in count;
+//! `transfer` was prepared for this template and fitted neutral.
+Eigen::MatrixX3d keep_contacts(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& fitted, const Eigen::MatrixX3d& motion,
+                               const Eigen::MatrixX3d& template_neutral, const Eigen::MatrixX3d& template_motion,
+                               const std::vector<std::pair<int, int>>& contacts, const ExpressionTransfer& transfer,
+                               const ContactParams& params);
+
+}  // namespace fx
