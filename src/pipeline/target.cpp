@@ -202,7 +202,7 @@ render::FaceView face_view(const FaceTemplate& tmpl, const TargetResult& r) {
 Eigen::MatrixX3d transferred_motion(const FaceTemplate& tmpl, const TargetResult& r, std::size_t k) {
   const Eigen::MatrixX3d& expression = tmpl.expressions.at(k).V;
   const Eigen::MatrixX3d template_motion = expression - tmpl.neutral.V;
-  const Eigen::MatrixX3d motion = transfer_motion(r.transfer, template_motion);
+  Eigen::MatrixX3d motion = transfer_motion(r.transfer, template_motion);
   if (r.contacts.touching <= 0) return motion;
   const auto contacts = expression_contacts(tmpl.neutral.V, expression, r.contact_region, r.contacts);
   return keep_contacts(tmpl.neutral.F, r.fit.V, motion, tmpl.neutral.V, template_motion, contacts, r.transfer, r.contacts);
