@@ -205,7 +205,8 @@ Eigen::MatrixX3d transferred_motion(const FaceTemplate& tmpl, const TargetResult
   Eigen::MatrixX3d motion = transfer_motion(r.transfer, template_motion);
   if (r.contacts.touching <= 0) return motion;
   const auto contacts = expression_contacts(tmpl.neutral.V, expression, r.contact_region, r.contacts);
-  return keep_contacts(tmpl.neutral.F, r.fit.V, motion, tmpl.neutral.V, template_motion, contacts, r.transfer, r.contacts);
+  return keep_contacts(tmpl.neutral.F, r.fit.V, motion, tmpl.neutral.V, template_motion, contacts, r.transfer,
+                       r.contact_region, tmpl.skin, r.contacts);
 }
 
 Eigen::MatrixX3d transferred_expression(const FaceTemplate& tmpl, const TargetResult& r, std::size_t k) {

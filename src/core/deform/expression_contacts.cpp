@@ -6,6 +6,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <unordered_map>
 
 namespace fx {
@@ -58,12 +59,13 @@ std::vector<std::pair<int, int>> expression_contacts(const Eigen::MatrixX3d& neu
 Eigen::MatrixX3d keep_contacts(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& fitted, const Eigen::MatrixX3d& motion,
                                const Eigen::MatrixX3d& template_neutral, const Eigen::MatrixX3d& template_motion,
                                const std::vector<std::pair<int, int>>& contacts, const ExpressionTransfer& transfer,
-                               const ContactParams& params) {
+                               const std::vector<char>& region, const std::vector<char>& skin, const ContactParams& params) {
   if (contacts.empty()) return motion;
   const Eigen::Index n = motion.rows();
   Eigen::MatrixX3d correction = Eigen::MatrixX3d::Zero(n, 3);
   Eigen::VectorXd shares = Eigen::VectorXd::Zero(n);  // pairs each vertex is in: corrections averaged
   for (const auto& [i, j] : contacts) {
+    assert(region[i] && region[j]);
     const Eigen::Vector3d template_offset =
         (template_neutral.row(j) + template_motion.row(j) - template_neutral.row(i) - template_motion.row(i)).transpose();
     const Eigen::Vector3d wanted = 0.5 * (transfer.map[i] + transfer.map[j]) * template_offset;
@@ -75,17 +77,32 @@ Eigen::MatrixX3d keep_contacts(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d
     correction.row(j) += (1 - wi) * mismatch.transpose();
     shares(i) += 1, shares(j) += 1;
   }
-  // Known: the contacts (their averaged corrections) and every vertex that does not move (zero);
-  // the rest of the moving region is filled in smoothly.
+  // Known: the contacts (their averaged corrections) and everything outside the moving part of
+  // the region (zero); the moving region is filled in smoothly.
   std::vector<char> known(n, 1);
   const double still2 = params.still * params.still;
+  const auto moves = [&](Eigen::Index v) { return template_motion.row(v).squaredNorm() > still2; };
   for (Eigen::Index v = 0; v < n; ++v) {
     if (shares(v) > 0)
       correction.row(v) /= shares(v);
-    else if (template_motion.row(v).squaredNorm() > still2)
+    else if (region[v] && moves(v))
       known[v] = 0;
   }
-  return motion + harmonic_fill(F, correction, known);
+  correction = harmonic_fill(F, correction, known);
+  // Pieces riding on the lids (lashes) move as the region vertex nearest them does.
+  std::vector<int> region_ids;
+  for (Eigen::Index v = 0; v < n; ++v)
+    if (region[v]) region_ids.push_back(static_cast<int>(v));
+  for (Eigen::Index v = 0; v < n; ++v) {
+    if (skin[v] || region[v] || !moves(v)) continue;
+    int nearest = -1;
+    double best = std::numeric_limits<double>::infinity();
+    for (int u : region_ids)
+      if (const double d = (template_neutral.row(u) - template_neutral.row(v)).squaredNorm(); d < best)
+        best = d, nearest = u;
+    if (nearest >= 0) correction.row(v) = correction.row(nearest);
+  }
+  return motion + correction;
 }
 
 }  // namespace fx

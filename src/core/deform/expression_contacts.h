@@ -21,24 +21,29 @@ struct ContactParams {
   double still = 0;
 };
 
-//! Vertex pairs (i < j, both with `movable`) that an expression brings into contact on the
-//! template: within `touching` of each other in `expression`, farther than `apart` in `neutral`.
+//! Vertex pairs (i < j, sorted, both with `movable`, at least one moving by more than `still`)
+//! that an expression brings into contact on the template: within `touching` of each other in
+//! `expression`, farther than `apart` in `neutral`.
 //! Preconditions: `neutral` and `expression` have the same rows, `movable` one entry per row.
 std::vector<std::pair<int, int>> expression_contacts(const Eigen::MatrixX3d& neutral, const Eigen::MatrixX3d& expression,
                                                      const std::vector<char>& movable, const ContactParams& params);
 
 //! A transferred motion (transfer_motion of `template_motion`) corrected so that every contact
-//! pair ends at the offset the template has between them in the expression, carried by the
-//! transfer: where the fitted neutral's lids stand wider apart than the template's, the plain
-//! transfer of a blink leaves them open by the difference. Each pair's mismatch is shared in
-//! proportion to how far each vertex moves on the template (the upper lid closes a blink, the
-//! lower barely moves); the corrections are spread smoothly (harmonic_fill) over the vertices
-//! that move by more than `still`, and are zero at those that do not. Returns `motion` as it is
-//! without contacts. Preconditions: F indexes the rows of all matrices, which agree in count;
+//! pair ends at about the offset the template has between them in the expression, carried by the
+//! transfer (a vertex in several pairs gets the mean of their corrections): where the fitted
+//! neutral's lids stand wider apart than the template's, the plain transfer of a blink leaves them
+//! open by the difference. Each pair's mismatch is shared in proportion to how far each vertex
+//! moves on the template (the upper lid closes a blink, the lower barely moves). The corrections
+//! are spread smoothly (harmonic_fill) over the vertices of `region` that move by more than
+//! `still`; they are zero on the rest of `region`, on the skin outside it and on still vertices,
+//! and each moving vertex that is no skin (lashes and other pieces riding on the lids) takes the
+//! correction of the nearest vertex of `region` in the neutral, so it stays on its lid. Returns
+//! `motion` as it is without contacts. Preconditions: F indexes the rows of all matrices, which
+//! agree in count; `region` and `skin` have one entry per row and every contact lies in `region`;
 //! `transfer` was prepared for this template and fitted neutral.
 Eigen::MatrixX3d keep_contacts(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& fitted, const Eigen::MatrixX3d& motion,
                                const Eigen::MatrixX3d& template_neutral, const Eigen::MatrixX3d& template_motion,
                                const std::vector<std::pair<int, int>>& contacts, const ExpressionTransfer& transfer,
-                               const ContactParams& params);
+                               const std::vector<char>& region, const std::vector<char>& skin, const ContactParams& params);
 
 }  // namespace fx

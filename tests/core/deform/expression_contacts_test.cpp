@@ -3,37 +3,55 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 namespace fx {
 namespace {
 
 // Two lids as flat strips of unit squares (11 columns, 3 rows each): the upper one at y = 1…3,
-// the lower one at y = −3…−1, their margins (y = ±1) 2 apart. On the "blink" the upper margin
-// comes down to 0.1 above the lower one, its middle row half as far, its top row and the lower
-// lid stay still.
+// the lower one at y = −3…−1 (shifted by 0.25 in x and −0.1 in z, so that each contact pair lies
+// in neighbouring cells of the search grid in every axis), their margins (y = ±1) 2 apart. On the
+// "blink" the upper margin comes down to 0.1 above the lower one, its middle row half as far, its
+// top row and the lower lid stay still. A lash (a strip of two rows, no skin) rides just in front
+// of the upper margin and moves with it.
 struct Lids {
-  static constexpr int kColumns = 11, kRows = 3;
+  static constexpr int kColumns = 11, kRows = 3, kLidVertices = 2 * kColumns * kRows;
   Eigen::MatrixX3d neutral, blink;
   Eigen::MatrixX3i F;
-  Lids() : neutral(2 * kColumns * kRows, 3), F(2 * 2 * (kColumns - 1) * (kRows - 1), 3) {
+  std::vector<char> skin;
+  Lids() : neutral(kLidVertices + 2 * kColumns, 3), F(2 * 2 * (kColumns - 1) * (kRows - 1) + 2 * (kColumns - 1), 3) {
     int t = 0;
-    for (int lid = 0; lid < 2; ++lid) {
-      const int base = lid * kColumns * kRows;
-      for (int r = 0; r < kRows; ++r)
-        for (int c = 0; c < kColumns; ++c) neutral.row(base + r * kColumns + c) << c, lid == 0 ? 1 + r : -1 - r, 0;
-      for (int r = 0; r + 1 < kRows; ++r)
+    const auto quads = [&](int base, int rows) {
+      for (int r = 0; r + 1 < rows; ++r)
         for (int c = 0; c + 1 < kColumns; ++c) {
           const int a = base + r * kColumns + c, b = a + 1, d = a + kColumns, e = d + 1;
           F.row(t++) << a, b, e;
           F.row(t++) << a, e, d;
         }
+    };
+    for (int lid = 0; lid < 2; ++lid) {
+      const int base = lid * kColumns * kRows;
+      for (int r = 0; r < kRows; ++r)
+        for (int c = 0; c < kColumns; ++c)
+          neutral.row(base + r * kColumns + c) << c + (lid == 0 ? 0.0 : 0.25), lid == 0 ? 1 + r : -1 - r,
+              lid == 0 ? 0.0 : -0.1;
+      quads(base, kRows);
     }
+    for (int r = 0; r < 2; ++r)
+      for (int c = 0; c < kColumns; ++c) neutral.row(lash(r, c)) << c, 1.2 + 0.2 * r, 0.5;
+    quads(kLidVertices, 2);
     blink = neutral;
-    for (int c = 0; c < kColumns; ++c) blink(margin(0, c), 1) -= 1.9, blink(kColumns + c, 1) -= 0.95;
+    for (int c = 0; c < kColumns; ++c) {
+      blink(margin(0, c), 1) -= 1.9, blink(kColumns + c, 1) -= 0.95;
+      blink(lash(0, c), 1) -= 1.9, blink(lash(1, c), 1) -= 1.9;
+    }
+    skin.assign(neutral.rows(), 0);
+    std::fill(skin.begin(), skin.begin() + kLidVertices, 1);
   }
   static int margin(int lid, int column) { return lid * kColumns * kRows + column; }
-  std::vector<char> all() const { return std::vector<char>(neutral.rows(), 1); }
+  static int lash(int row, int column) { return kLidVertices + row * kColumns + column; }
+  std::vector<char> lids() const { return skin; }  // the region: both lids
 };
 
 constexpr ContactParams kParams{.touching = 0.3, .apart = 1.0, .still = 0.01};
@@ -44,7 +62,7 @@ ExpressionTransfer identity_transfer(Eigen::Index rows) {
 
 TEST(ExpressionContacts, FindsTheMarginsThatCloseAndNothingElse) {
   const Lids lids;
-  const auto pairs = expression_contacts(lids.neutral, lids.blink, lids.all(), kParams);
+  const auto pairs = expression_contacts(lids.neutral, lids.blink, lids.lids(), kParams);
   ASSERT_EQ(pairs.size(), static_cast<std::size_t>(Lids::kColumns));
   for (const auto& [i, j] : pairs) {
     EXPECT_LT(i, j);
@@ -56,10 +74,10 @@ TEST(ExpressionContacts, FindsTheMarginsThatCloseAndNothingElse) {
 
 TEST(ExpressionContacts, NoneWithoutThresholdsOrWhereTheVerticesWereCloseAlready) {
   const Lids lids;
-  EXPECT_TRUE(expression_contacts(lids.neutral, lids.blink, lids.all(), {}).empty());
+  EXPECT_TRUE(expression_contacts(lids.neutral, lids.blink, lids.lids(), {}).empty());
   ContactParams far = kParams;
   far.apart = 2.5;  // the margins were only 2 apart: neighbours, not a contact the blink makes
-  EXPECT_TRUE(expression_contacts(lids.neutral, lids.blink, lids.all(), far).empty());
+  EXPECT_TRUE(expression_contacts(lids.neutral, lids.blink, lids.lids(), far).empty());
   std::vector<char> none(lids.neutral.rows(), 0);
   EXPECT_TRUE(expression_contacts(lids.neutral, lids.blink, none, kParams).empty());
 }
@@ -67,9 +85,9 @@ TEST(ExpressionContacts, NoneWithoutThresholdsOrWhereTheVerticesWereCloseAlready
 TEST(ExpressionContacts, AFitLikeTheTemplateIsLeftAsTheTransferMadeIt) {
   const Lids lids;
   const Eigen::MatrixX3d motion = lids.blink - lids.neutral;
-  const auto pairs = expression_contacts(lids.neutral, lids.blink, lids.all(), kParams);
-  const Eigen::MatrixX3d kept =
-      keep_contacts(lids.F, lids.neutral, motion, lids.neutral, motion, pairs, identity_transfer(motion.rows()), kParams);
+  const auto pairs = expression_contacts(lids.neutral, lids.blink, lids.lids(), kParams);
+  const Eigen::MatrixX3d kept = keep_contacts(lids.F, lids.neutral, motion, lids.neutral, motion, pairs,
+                                              identity_transfer(motion.rows()), lids.lids(), lids.skin, kParams);
   EXPECT_LT((kept - motion).cwiseAbs().maxCoeff(), 1e-9);
 }
 
@@ -79,9 +97,9 @@ TEST(ExpressionContacts, LidsFittedWiderApartStillClose) {
   Eigen::MatrixX3d fitted = lids.neutral;
   for (int v = 0; v < Lids::kColumns * Lids::kRows; ++v) fitted(v, 1) += 0.5;
   const Eigen::MatrixX3d template_motion = lids.blink - lids.neutral;
-  const auto pairs = expression_contacts(lids.neutral, lids.blink, lids.all(), kParams);
+  const auto pairs = expression_contacts(lids.neutral, lids.blink, lids.lids(), kParams);
   const Eigen::MatrixX3d kept = keep_contacts(lids.F, fitted, template_motion, lids.neutral, template_motion, pairs,
-                                              identity_transfer(fitted.rows()), kParams);
+                                              identity_transfer(fitted.rows()), lids.lids(), lids.skin, kParams);
   const Eigen::MatrixX3d closed = fitted + kept;
   for (int c = 0; c < Lids::kColumns; ++c) {
     EXPECT_NEAR(closed(Lids::margin(0, c), 1) - closed(Lids::margin(1, c), 1), 0.1, 1e-9);
@@ -94,7 +112,29 @@ TEST(ExpressionContacts, LidsFittedWiderApartStillClose) {
     const double plain = fitted(middle, 1) + template_motion(middle, 1);
     EXPECT_LT(closed(middle, 1), plain - 1e-3);
     EXPECT_GT(closed(middle, 1), plain - 0.5);
+    // The lash rides on the margin: it takes the margin's correction.
+    for (int r = 0; r < 2; ++r)
+      EXPECT_LT((kept.row(Lids::lash(r, c)) - template_motion.row(Lids::lash(r, c)) -
+                 (kept.row(Lids::margin(0, c)) - template_motion.row(Lids::margin(0, c))))
+                    .norm(),
+                1e-12);
   }
+}
+
+TEST(ExpressionContacts, TheTemplatesOffsetIsCarriedByTheTransfer) {
+  // A target twice the template's size, its upper lid 1 higher than twice the template's: the
+  // blink must close to twice the template's gap (0.2).
+  const Lids lids;
+  Eigen::MatrixX3d fitted = 2 * lids.neutral;
+  for (int v = 0; v < Lids::kColumns * Lids::kRows; ++v) fitted(v, 1) += 1.0;
+  const Eigen::MatrixX3d template_motion = lids.blink - lids.neutral;
+  const ExpressionTransfer twice{std::vector<Eigen::Matrix3d>(fitted.rows(), 2 * Eigen::Matrix3d::Identity())};
+  const auto pairs = expression_contacts(lids.neutral, lids.blink, lids.lids(), kParams);
+  const Eigen::MatrixX3d kept = keep_contacts(lids.F, fitted, transfer_motion(twice, template_motion), lids.neutral,
+                                              template_motion, pairs, twice, lids.lids(), lids.skin, kParams);
+  const Eigen::MatrixX3d closed = fitted + kept;
+  for (int c = 0; c < Lids::kColumns; ++c)
+    EXPECT_NEAR(closed(Lids::margin(0, c), 1) - closed(Lids::margin(1, c), 1), 0.2, 1e-9);
 }
 
 }  // namespace
