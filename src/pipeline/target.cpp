@@ -157,10 +157,13 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
   if (params.keep_contacts && r.fit.similarity.scale > 0) {
     const double template_iod = r.fit.interocular / r.fit.similarity.scale;
     r.contact_region = eye_region(tmpl, params.contact_eye_radius_iod * template_iod);
-    if (std::find(r.contact_region.begin(), r.contact_region.end(), 1) != r.contact_region.end())
+    if (std::find(r.contact_region.begin(), r.contact_region.end(), 1) != r.contact_region.end()) {
       r.contacts = {.touching = params.contact_touching_iod * template_iod,
                     .apart = params.contact_apart_iod * template_iod,
                     .still = params.contact_still_iod * template_iod};
+      for (const Mesh& e : tmpl.expressions)
+        r.expression_contacts.push_back(expression_contacts(tmpl.neutral.V, e.V, r.contact_region, r.contacts));
+    }
   }
   r.seconds.emplace_back("transfer", since(t_transfer));
   r.interocular = r.fit.interocular;
@@ -204,9 +207,8 @@ Eigen::MatrixX3d transferred_motion(const FaceTemplate& tmpl, const TargetResult
   const Eigen::MatrixX3d template_motion = expression - tmpl.neutral.V;
   Eigen::MatrixX3d motion = transfer_motion(r.transfer, template_motion);
   if (r.contacts.touching <= 0) return motion;
-  const auto contacts = expression_contacts(tmpl.neutral.V, expression, r.contact_region, r.contacts);
-  return keep_contacts(tmpl.neutral.F, r.fit.V, motion, tmpl.neutral.V, template_motion, contacts, r.transfer,
-                       r.contact_region, tmpl.skin, r.contacts);
+  return keep_contacts(tmpl.neutral.F, r.fit.V, motion, tmpl.neutral.V, template_motion, r.expression_contacts.at(k),
+                       r.transfer, r.contact_region, tmpl.skin, r.contacts);
 }
 
 Eigen::MatrixX3d transferred_expression(const FaceTemplate& tmpl, const TargetResult& r, std::size_t k) {

@@ -109,6 +109,8 @@ struct TargetResult {
   ContactParams contacts;
   //! #V of the template: the vertices whose contacts are kept (the skin around the eyes).
   std::vector<char> contact_region;
+  //! Per template expression, its contact pairs in `contact_region` (found once per target).
+  std::vector<std::vector<std::pair<int, int>>> expression_contacts;
   //! The mode `transfer` was prepared with.
   TransferMode transfer_mode = TransferMode::Similarity;
   std::vector<std::string> review_flags;                //!< quality-gate findings; empty: passed
@@ -145,7 +147,7 @@ render::FaceView face_view(const FaceTemplate& tmpl, const TargetResult& r);
 
 //! Template expression k's motion carried onto the fitted neutral (target frame and units), its
 //! contacts kept (TargetResult::contacts). Precondition: k < tmpl.expressions.size()
-//! (std::out_of_range otherwise).
+//! (std::out_of_range otherwise); `r` was fitted with this template.
 Eigen::MatrixX3d transferred_motion(const FaceTemplate& tmpl, const TargetResult& r, std::size_t k);
 
 //! The fitted neutral plus transferred_motion(tmpl, r, k).

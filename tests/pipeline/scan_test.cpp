@@ -83,7 +83,14 @@ TEST_F(ScanRealData, AutomaticFitOfAScanFollowsTheVisibleSurfaceAndKeepsHiddenWa
   const fs::path cdir = shared / "bench/scan-dev/scan-01-allround-cm";
   const nlohmann::json c = read_json(cdir / "case.json");
   const TargetParams params;
-  TargetResult r = compute_target(tmpl, {"scan-01", (cdir / "target.obj").string(), ""}, model_, params);
+  // The template with its two blinks (for the lid contacts below).
+  FaceTemplate blinking = tmpl;
+  for (const char* name : {"eyeBlink_R", "eyeBlink_L"}) {
+    blinking.expressions.push_back(
+        read_mesh((shared / "data/ict-facekit/template/expressions" / (std::string(name) + ".obj")).string()));
+    blinking.expression_names.emplace_back(name);
+  }
+  TargetResult r = compute_target(blinking, {"scan-01", (cdir / "target.obj").string(), ""}, model_, params);
   const Mesh gt = read_mesh((cdir / "gt_neutral.obj").string());
   ASSERT_EQ(r.fit.V.rows(), gt.V.rows());
   std::vector<char> visible(6706, 0);
@@ -104,12 +111,6 @@ TEST_F(ScanRealData, AutomaticFitOfAScanFollowsTheVisibleSurfaceAndKeepsHiddenWa
   // and lower lid points, as score.py measures it), though the fitted lids stand wider apart
   // than the template's: the lid contacts are kept. Without them the blink stays open (measured
   // 2.4 and 1.5 mm against 1.0 with them).
-  FaceTemplate blinking = tmpl;
-  for (const char* name : {"eyeBlink_R", "eyeBlink_L"}) {
-    blinking.expressions.push_back(
-        read_mesh((shared / "data/ict-facekit/template/expressions" / (std::string(name) + ".obj")).string()));
-    blinking.expression_names.emplace_back(name);
-  }
   const auto lid = [&](int k) { return static_cast<int>(c["landmarks68_template_vertices"][k]); };
   const std::array<std::array<int, 4>, 2> lids = {{{37, 41, 38, 40}, {43, 47, 44, 46}}};
   TargetResult plain = r;
