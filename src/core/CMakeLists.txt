@@ -25,6 +25,7 @@ add_library(facexfer_core STATIC
   geometry/exposure.cpp
   geometry/layer_gaps.cpp
   geometry/mirror_symmetry.cpp
+  geometry/close_pairs.cpp
   clean/weld_vertices.cpp
   clean/degenerate_triangles.cpp
   clean/connected_components.cpp

@@ -1,26 +1,12 @@
 #include "core/deform/expression_contacts.h"
 
 #include "core/deform/laplacian.h"
+#include "core/geometry/close_pairs.h"
 
-#include <algorithm>
 #include <cassert>
-#include <cmath>
-#include <cstdint>
 #include <limits>
-#include <unordered_map>
 
 namespace fx {
-
-namespace {
-
-// Integer cell of a uniform grid with cells of size `cell`, packed into one key.
-std::int64_t cell_key(const Eigen::Vector3d& p, double cell, int dx = 0, int dy = 0, int dz = 0) {
-  const auto c = [&](int k, int d) { return static_cast<std::int64_t>(std::floor(p(k) / cell)) + d; };
-  constexpr std::int64_t kSpan = 1 << 20;  // ±2^19 cells per axis: far beyond a face
-  return ((c(0, dx) + kSpan / 2) * kSpan + (c(1, dy) + kSpan / 2)) * kSpan + (c(2, dz) + kSpan / 2);
-}
-
-}  // namespace
 
 std::vector<std::pair<int, int>> expression_contacts(const Eigen::MatrixX3d& neutral, const Eigen::MatrixX3d& expression,
                                                      const std::vector<char>& movable, const ContactParams& params) {
@@ -29,30 +15,10 @@ std::vector<std::pair<int, int>> expression_contacts(const Eigen::MatrixX3d& neu
   if (params.touching <= 0 || params.apart <= 0) return out;
   // A pair that comes into contact has a vertex that moves (two still ones stay as far apart):
   // search around the moving ones among all.
-  const double moved2 = params.still * params.still;
-  std::unordered_map<std::int64_t, std::vector<int>> grid;
-  std::vector<char> moves(neutral.rows(), 0);
-  for (Eigen::Index v = 0; v < neutral.rows(); ++v) {
-    if (!movable[v]) continue;
-    moves[v] = (expression.row(v) - neutral.row(v)).squaredNorm() > moved2;
-    grid[cell_key(expression.row(v).transpose(), params.touching)].push_back(static_cast<int>(v));
-  }
-  const double touching2 = params.touching * params.touching, apart2 = params.apart * params.apart;
-  for (Eigen::Index i = 0; i < neutral.rows(); ++i) {
-    if (!moves[i]) continue;
-    const Eigen::Vector3d p = expression.row(i).transpose();
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          const auto cell = grid.find(cell_key(p, params.touching, dx, dy, dz));
-          if (cell == grid.end()) continue;
-          for (int j : cell->second)
-            if ((moves[j] ? i < j : i != j) && (expression.row(j).transpose() - p).squaredNorm() < touching2 &&
-                (neutral.row(j) - neutral.row(i)).squaredNorm() > apart2)
-              out.emplace_back(std::min<int>(static_cast<int>(i), j), std::max<int>(static_cast<int>(i), j));
-        }
-  }
-  std::sort(out.begin(), out.end());
+  const double moved2 = params.still * params.still, apart2 = params.apart * params.apart;
+  const auto moves = [&](int v) { return (expression.row(v) - neutral.row(v)).squaredNorm() > moved2; };
+  for (const auto& [i, j] : close_pairs(expression, params.touching, movable))
+    if ((moves(i) || moves(j)) && (neutral.row(j) - neutral.row(i)).squaredNorm() > apart2) out.emplace_back(i, j);
   return out;
 }
 
