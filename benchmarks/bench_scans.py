@@ -5,12 +5,18 @@ with ../shared/tools/score.py (ground truth; fit_visible / fit_hidden for scan-l
 every bench with ../shared/tools/score_foreign.py (inside-out triangles, surface distance, jaw).
 Prints one markdown table per bench.
 
+With --landmarks manual (the case's manual_landmarks.pp) or true68 (the ground truth's 68 iBUG
+points: gt_neutral.obj at the case's landmarks68_template_vertices, in the target's frame;
+--true-ids picks some of them, e.g. 17-67) the ground-truth benches are fitted with given
+landmarks instead of detected ones: how far the fit gets with better landmarks.
+
 With --validate the batches also write every .glb (fitted neutral with morph targets and
 materials, target.glb) and each is run through the Khronos glTF validator
 (tests/validator/validate.mjs); the counts are printed per bench.
 
 usage: bench_scans.py [--benches scan-dev foreign-dev ict-dev] [--out DIR] [--binary PATH]
-                      [--template DIR] [--bench-root DIR] [-j N] [--validate] [-- EXTRA FIT OPTIONS]
+                      [--template DIR] [--bench-root DIR] [-j N] [--validate]
+                      [--landmarks auto|manual|true68 [--true-ids A-B,C,...]] [-- EXTRA FIT OPTIONS]
 """
 import argparse, json, os, subprocess, sys, time
 
@@ -31,12 +37,42 @@ def cases_of(bench_dir):
     return out
 
 
-def run_batch(binary, template, bench_dir, out, jobs, extra, glb):
+def parse_ids(spec):
+    """'0-16,30' -> [0, …, 16, 30]."""
+    ids = []
+    for part in spec.split(','):
+        lo, _, hi = part.partition('-')
+        ids += list(range(int(lo), int(hi or lo) + 1))
+    return ids
+
+
+def given_landmarks(bench_dir, name, kind, ids, out):
+    """The landmark file a case is fitted with: '' (detect), its manual picks, or true points."""
+    case_dir = os.path.join(bench_dir, name)
+    if kind == 'auto':
+        return ''
+    if kind == 'manual':
+        pp = os.path.join(case_dir, 'manual_landmarks.pp')
+        return os.path.abspath(pp) if os.path.isfile(pp) else ''
+    case = json.load(open(os.path.join(case_dir, 'case.json')))
+    if 'landmarks68_template_vertices' not in case:
+        return ''
+    gt = [list(map(float, line.split()[1:4])) for line in open(os.path.join(case_dir, 'gt_neutral.obj'))
+          if line.startswith('v ')]
+    vertices = case['landmarks68_template_vertices']
+    points = {'ibug68_%02d' % k: gt[vertices[k]] for k in (ids if ids is not None else range(len(vertices)))}
+    path = os.path.join(out, 'true_landmarks', name + '.json')
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    json.dump({'landmarks': points}, open(path, 'w'))
+    return path
+
+
+def run_batch(binary, template, bench_dir, out, jobs, extra, glb, landmarks='auto', ids=None):
     os.makedirs(out, exist_ok=True)
     targets = os.path.join(out, 'targets.csv')
     with open(targets, 'w') as f:
         for name, mesh in cases_of(bench_dir):
-            f.write('%s,,%s\n' % (os.path.abspath(mesh), name))
+            f.write('%s,%s,%s\n' % (os.path.abspath(mesh), given_landmarks(bench_dir, name, landmarks, ids, out), name))
     t0 = time.time()
     p = subprocess.run([binary, 'batch', '--targets', targets, '--out', out, '--template', template, '-j', str(jobs),
                         '--no-resume', '-q'] + ([] if glb else ['--no-glb', '--no-previews']) + extra,
@@ -118,11 +154,16 @@ def main():
                     help='folder holding the bench folders (e.g. the turned copies rotation_bench.py makes)')
     ap.add_argument('-j', type=int, default=2)
     ap.add_argument('--validate', action='store_true', help='write every .glb and run the Khronos glTF validator')
+    ap.add_argument('--landmarks', choices=['auto', 'manual', 'true68'], default='auto',
+                    help='detect landmarks, or fit the ground-truth benches with their manual or true ones')
+    ap.add_argument('--true-ids', help='with --landmarks true68: only these iBUG ids, e.g. 0-16,27-67')
     a = ap.parse_args(argv)
+    ids = parse_ids(a.true_ids) if a.true_ids else None
     for bench in a.benches:
         bench_dir = os.path.join(a.bench_root, bench)
         out = os.path.join(a.out, bench)
-        seconds, statuses = run_batch(a.binary, a.template, bench_dir, out, a.j, extra, a.validate)
+        seconds, statuses = run_batch(a.binary, a.template, bench_dir, out, a.j, extra, a.validate,
+                                     a.landmarks if bench in GROUND_TRUTH else 'auto', ids)
         gt, summary = score(SCORE, bench_dir, a.template, out) if bench in GROUND_TRUTH else (None, {})
         foreign, _ = score(SCORE_FOREIGN, bench_dir, a.template, out)
         print('\n### %s (%d cases, %.0f s with -j %d)\n' % (bench, len(foreign), seconds, a.j))

@@ -34,6 +34,21 @@ Eigen::Vector3d vec3(const json& j, const std::string& path, const std::string& 
   return v;
 }
 
+// iBUG points under their canonical names (ibug_name: "ibug68_36" is "right_eye_outer"), so that
+// files naming the same point either way pair up; a point given under both names is an error.
+LandmarkSet canonical(LandmarkSet set, const std::string& path) {
+  std::vector<std::string> given;
+  for (Landmark& l : set.points) {
+    given.push_back(l.name);
+    if (const auto k = ibug_index(l.name)) l.name = ibug_name(*k);
+    for (std::size_t j = 0; j + 1 < given.size(); ++j)
+      if (set.points[j].name == l.name)
+        throw ParseError(path, "landmark " + l.name + " is given twice (as " + given[j] + " and " + given.back() + ")",
+                         std::nullopt);
+  }
+  return set;
+}
+
 const json& landmark_object(const json& doc, const std::string& path) {
   const json& pts = doc.contains("landmarks") ? doc["landmarks"] : doc;
   if (!pts.is_object()) throw ParseError(path, "'landmarks' must be an object of named points", std::nullopt);
@@ -106,7 +121,9 @@ LandmarkSet coordinates_from(const json& doc, const std::string& path) {
 }
 }  // namespace
 
-LandmarkSet read_landmarks_json(const std::string& path) { return coordinates_from(parse_json(path), path); }
+LandmarkSet read_landmarks_json(const std::string& path) {
+  return canonical(coordinates_from(parse_json(path), path), path);
+}
 
 void write_landmarks_json(const LandmarkSet& set, const std::string& path) {
   json pts = json::object();
@@ -147,7 +164,7 @@ LandmarkSet read_picked_points(const std::string& path) {
     set.points.push_back(std::move(l));
   }
   if (set.points.empty()) throw ParseError(path, "no active points", std::nullopt);
-  return set;
+  return canonical(std::move(set), path);
 }
 
 namespace {
@@ -172,7 +189,7 @@ LandmarkSet vertices_from(const json& doc, const std::string& path, const Mesh& 
 }  // namespace
 
 LandmarkSet read_vertex_landmarks(const std::string& path, const Mesh& mesh) {
-  return vertices_from(parse_json(path), path, mesh);
+  return canonical(vertices_from(parse_json(path), path, mesh), path);
 }
 
 LandmarkSet read_landmarks(const std::string& path, const Mesh* mesh) {
@@ -182,9 +199,9 @@ LandmarkSet read_landmarks(const std::string& path, const Mesh* mesh) {
   const json doc = parse_json(path);
   if (is_vertex_file(doc)) {
     if (!mesh) throw InvalidInputError(path + ": landmarks given as vertex ids need their mesh");
-    return vertices_from(doc, path, *mesh);
+    return canonical(vertices_from(doc, path, *mesh), path);
   }
-  return coordinates_from(doc, path);
+  return canonical(coordinates_from(doc, path), path);
 }
 
 }  // namespace fx

@@ -38,6 +38,35 @@ TEST(LandmarkJson, PlainArraysAndErrors) {
   EXPECT_THROW(read_landmarks(dir.file("empty.json")), ParseError);
 }
 
+// A file naming an iBUG point by number pairs with a template naming it by its semantic name: the
+// readers give every point its canonical name (a fit once dropped 9 of 68 given points for this).
+TEST(LandmarkNames, NumberedIbugPointsTakeTheirSemanticNames) {
+  test::TempDir dir;
+  test::write_text(dir.file("n.json"),
+                   R"({"landmarks": {"ibug68_36": [1, 2, 3], "ibug68_37": [4, 5, 6], "own": [0, 0, 1]}})");
+  const LandmarkSet j = read_landmarks(dir.file("n.json"));
+  ASSERT_NE(j.find("right_eye_outer"), nullptr);
+  EXPECT_EQ(j.find("right_eye_outer")->xyz, Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(j.find("ibug68_36"), nullptr);
+  EXPECT_NE(j.find("ibug68_37"), nullptr);  // no semantic name: stays numbered
+  EXPECT_NE(j.find("own"), nullptr);        // not an iBUG point: kept as given
+  test::write_text(dir.file("n.pp"),
+                   R"(<PickedPoints><point x="1" y="2" z="3" active="1" name="ibug68_30"/></PickedPoints>)");
+  EXPECT_NE(read_landmarks(dir.file("n.pp")).find("nose_tip"), nullptr);
+  const Mesh cube = test::cube_mesh();
+  test::write_text(dir.file("v.json"), R"({"landmarks": {"ibug68_08": 6}})");
+  EXPECT_NE(read_landmarks(dir.file("v.json"), &cube).find("chin"), nullptr);
+  // The same point under both names is an error naming the point.
+  test::write_text(dir.file("twice.json"), R"({"landmarks": {"nose_tip": [1, 2, 3], "ibug68_30": [1, 2, 3]}})");
+  try {
+    read_landmarks(dir.file("twice.json"));
+    ADD_FAILURE() << "no error for a point given twice";
+  } catch (const ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find("nose_tip"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("twice.json"), std::string::npos) << e.what();
+  }
+}
+
 TEST(LandmarkVertices, IdsPlacedOnTheMeshAndRangeChecked) {
   test::TempDir dir;
   const Mesh cube = test::cube_mesh();
