@@ -20,6 +20,9 @@ usage: bench_scans.py [--benches scan-dev foreign-dev ict-dev] [--out DIR] [--bi
 """
 import argparse, json, os, subprocess, sys, time
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_common import name_of, read_obj_vertices  # noqa: E402
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SHARED = os.path.join(ROOT, '..', 'shared')
 SCORE = os.path.join(SHARED, 'tools', 'score.py')
@@ -57,10 +60,9 @@ def given_landmarks(bench_dir, name, kind, ids, out):
     case = json.load(open(os.path.join(case_dir, 'case.json')))
     if 'landmarks68_template_vertices' not in case:
         return ''
-    gt = [list(map(float, line.split()[1:4])) for line in open(os.path.join(case_dir, 'gt_neutral.obj'))
-          if line.startswith('v ')]
+    gt = read_obj_vertices(os.path.join(case_dir, 'gt_neutral.obj'))
     vertices = case['landmarks68_template_vertices']
-    points = {'ibug68_%02d' % k: gt[vertices[k]] for k in (ids if ids is not None else range(len(vertices)))}
+    points = {name_of(k): gt[vertices[k]].tolist() for k in (ids if ids is not None else range(len(vertices)))}
     path = os.path.join(out, 'true_landmarks', name + '.json')
     os.makedirs(os.path.dirname(path), exist_ok=True)
     json.dump({'landmarks': points}, open(path, 'w'))
