@@ -80,7 +80,7 @@ def run_batch(binary, template, bench_dir, out, jobs, extra, glb, landmarks='aut
                         '--no-resume', '-q'] + ([] if glb else ['--no-glb', '--no-previews']) + extra,
                        capture_output=True, text=True)
     seconds = time.time() - t0
-    if p.returncode not in (0, 3):  # 3: some target flagged or failed (the summary says which)
+    if p.returncode not in (0, 3, 6):  # 3: some target flagged, 6: some failed (the summary says which)
         sys.exit('batch on %s failed (%d): %s' % (bench_dir, p.returncode, p.stderr.strip()))
     summary = json.load(open(os.path.join(out, 'summary.json')))
     return seconds, {t['name']: t for t in summary['rows']}

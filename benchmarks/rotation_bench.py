@@ -26,9 +26,9 @@ from score_foreign import UNIT_MM, read_ply  # noqa: E402  (the benches' units a
 from bench_common import read_obj_vertices  # noqa: E402
 
 
-def rotation(degrees):
-    """Rotation by `degrees` about the unit (1, 1, 1) axis (Rodrigues)."""
-    a = np.ones(3) / np.sqrt(3)
+def rotation(degrees, axis=(1, 1, 1)):
+    """Rotation by `degrees` about `axis` (default (1, 1, 1); Rodrigues)."""
+    a = np.array(axis, float) / np.linalg.norm(axis)
     K = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
     t = np.radians(degrees)
     return np.eye(3) + np.sin(t) * K + (1 - np.cos(t)) * K @ K

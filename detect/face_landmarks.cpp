@@ -39,6 +39,11 @@ constexpr double kSymmetryMidlineIod = 0.05;
 // The six iBUG points of each eye: corners a, b, upper lid, lower lid (see snap_eye_to_opening).
 constexpr std::array<int, 6> kRightEye = {36, 37, 38, 39, 40, 41}, kLeftEye = {42, 43, 44, 45, 46, 47};
 
+// A back-projected point more than this many times the points' median distance from their
+// centroid (across the view) behind their median depth is seen through a hole.
+constexpr double kBehindFaceSizes = 1.0;
+constexpr int kFirstInnerPoint = 17;  // iBUG 0–16 are the jaw line
+
 struct FaceFrame {
   Eigen::Matrix3d axes;  // left, up, out
   Eigen::Vector3d center;
@@ -61,6 +66,29 @@ ViewPoints back_project_points(const Render& r, const Eigen::MatrixX3d& V, const
     const auto sp = render::back_project(r, V, F, p.x(), p.y());
     vp.valid[k] = sp.has_value();
     vp.xyz.row(k) = sp ? Eigen::RowVector3d(sp->position.transpose()) : Eigen::RowVector3d::Zero();
+  }
+  // A pixel in a scanner's hole (at an eye, a nostril, the mouth) shows the inside of the head
+  // far behind the face: a point back-projected there is not on the face. Such points lie more
+  // than the face's own size behind the median depth of the inner points (brows, nose, eyes,
+  // mouth: their depth range is well within it). The jaw line is left alone: it is drawn on
+  // the outline, which may lie far back on the cheeks.
+  const Eigen::Vector3d forward = r.camera.axes().col(2);
+  std::vector<int> on;
+  for (int k = kFirstInnerPoint; k < 68; ++k)
+    if (vp.valid[k]) on.push_back(k);
+  if (on.size() >= 3) {
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (int k : on) centroid += vp.xyz.row(k).transpose();
+    centroid /= static_cast<double>(on.size());
+    std::vector<double> depth, lateral;
+    for (int k : on) {
+      const Eigen::Vector3d offset = vp.xyz.row(k).transpose() - centroid;
+      depth.push_back(offset.dot(forward));
+      lateral.push_back((offset - forward * offset.dot(forward)).norm());
+    }
+    const double behind = median(depth) + kBehindFaceSizes * median(lateral);
+    for (std::size_t i = 0; i < on.size(); ++i)
+      if (depth[i] > behind) vp.valid[on[i]] = false;
   }
   return vp;
 }

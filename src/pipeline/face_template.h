@@ -69,7 +69,7 @@ FaceTemplate load_template(const std::string& dir, const TemplateParams& params 
 namespace fx::pipeline {
 
 //! Bump when the detector's results change, so cached template landmarks are recomputed.
-inline constexpr const char* kTemplateLandmarksVersion = "facexfer-template-landmarks-2";
+inline constexpr const char* kTemplateLandmarksVersion = "facexfer-template-landmarks-3";
 
 //! Fills `tmpl.auto_landmarks` by running the automatic detector on the template's skin (`model`
 //! is needed for dlib). With a `cache_dir`, the result is kept there (`template-<hash>.json`,

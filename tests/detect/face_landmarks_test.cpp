@@ -1,6 +1,8 @@
 // Tests of detect/face_landmarks.cpp and dlib_face_model.cpp: dlib's 68 points on renders, fused over views.
 #include "detect/face_landmarks.h"
+#include "core/clean/clean_mesh.h"
 #include "core/errors.h"
+#include "core/io/mesh_io.h"
 #include "detect/dlib_face_model.h"
 #include "detect/landmark_backend.h"
 #include "ict_skin.h"
@@ -65,6 +67,27 @@ INSTANTIATE_TEST_SUITE_P(Rotations, OrientationRecovery,
                                            std::tuple{"facing_x_rolled", Eigen::Vector3d(1, 1, 0.3), 75.0},
                                            std::tuple{"yaw_35", Eigen::Vector3d(0, 1, 0), 35.0}),
                          [](const auto& param_info) { return std::string(std::get<0>(param_info.param)); });
+
+// A scan with holes at its eyes, nostrils and mouth: pixels in the holes show the inside of the
+// head, and points back-projected there once broke the face frame (turned by 1.5°, scan-01 ended
+// in "no face found ... lost in the frontal views"; as it is, it was found). The frame found on
+// the turned scan is the frame found on it as it is, turned.
+TEST(FaceLandmarks, PointsSeenThroughAScansHolesDoNotBreakTheFaceFrame) {
+  FX_REQUIRE_SHARED(shared);
+  const Mesh scan = clean_mesh(read_mesh((shared / "bench/scan-dev/scan-01-allround-cm/target.obj").string())).mesh;
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(1.5 * std::numbers::pi / 180, Eigen::Vector3d(1, 1, 1).normalized()).toRotationMatrix();
+  const Eigen::RowVector3d centre = scan.V.colwise().mean();
+  const Eigen::MatrixX3d turned = ((scan.V.rowwise() - centre) * R.transpose()).rowwise() + centre;
+  const LandmarkResult as_is = detect_landmarks(scan.V, scan.F, model(), {}, "scan-01");
+  const LandmarkResult r = detect_landmarks(turned, scan.F, model(), {}, "scan-01 turned");
+  int fused = 0;
+  for (const auto& v : r.views) fused += v.fused;
+  EXPECT_GE(fused, 3);
+  EXPECT_LT(angle_deg(r.face_frame.col(2), R * as_is.face_frame.col(2)), 10.0);
+  EXPECT_LT(angle_deg(r.face_frame.col(1), R * as_is.face_frame.col(1)), 10.0);
+  EXPECT_GE(r.landmarks.points.size(), 40u);
+}
 
 TEST(FaceLandmarks, PointsLieOnTheSurfaceWithConfidence) {
   FX_REQUIRE_SHARED(shared);
