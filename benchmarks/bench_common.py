@@ -6,6 +6,13 @@ NAMED = [('right_eye_outer', 36), ('right_eye_inner', 39), ('left_eye_inner', 42
          ('nose_tip', 30), ('subnasale', 33), ('right_mouth_corner', 48), ('left_mouth_corner', 54), ('chin', 8)]
 
 
+def split_extra(argv):
+    """The script's own arguments and the fit options after a `--` (passed on to facexfer)."""
+    if '--' not in argv:
+        return argv, []
+    return argv[:argv.index('--')], argv[argv.index('--') + 1:]
+
+
 def name_of(k):
     """facexfer's name of iBUG point k: its semantic name, else ibug68_NN."""
     for n, i in NAMED:

@@ -21,7 +21,7 @@ usage: bench_scans.py [--benches scan-dev foreign-dev ict-dev] [--out DIR] [--bi
 import argparse, json, os, subprocess, sys, time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_common import name_of, read_obj_vertices  # noqa: E402
+from bench_common import name_of, read_obj_vertices, split_extra  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SHARED = os.path.join(ROOT, '..', 'shared')
@@ -144,9 +144,7 @@ def table(bench, gt, foreign, statuses):
 
 
 def main():
-    argv = sys.argv[1:]
-    extra = argv[argv.index('--') + 1:] if '--' in argv else []
-    argv = argv[:argv.index('--')] if '--' in argv else argv
+    argv, extra = split_extra(sys.argv[1:])
     ap = argparse.ArgumentParser()
     ap.add_argument('--benches', nargs='*', default=['scan-dev', 'foreign-dev', 'ict-dev'])
     ap.add_argument('--out', default=os.path.join(ROOT, 'out', 'scan-bench'))

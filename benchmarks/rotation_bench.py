@@ -23,7 +23,7 @@ SHARED = os.path.join(ROOT, '..', 'shared')
 sys.path.insert(0, os.path.join(SHARED, 'tools'))
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from score_foreign import UNIT_MM, read_ply  # noqa: E402  (the benches' units and binary PLY)
-from bench_common import read_obj_vertices  # noqa: E402
+from bench_common import read_obj_vertices, split_extra  # noqa: E402
 
 
 def rotation(degrees, axis=(1, 1, 1)):
@@ -95,9 +95,7 @@ def landmark_drift_mm(a, b, Q, centre, mm):
 
 
 def main():
-    argv = sys.argv[1:]
-    extra = argv[argv.index('--') + 1:] if '--' in argv else []
-    argv = argv[:argv.index('--')] if '--' in argv else argv
+    argv, extra = split_extra(sys.argv[1:])
     ap = argparse.ArgumentParser()
     ap.add_argument('--benches', nargs='*', default=['scan-dev', 'foreign-dev'])
     ap.add_argument('--degrees', type=float, default=2.0)

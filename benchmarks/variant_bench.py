@@ -23,6 +23,7 @@ import numpy as np
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SHARED = os.path.join(ROOT, '..', 'shared')
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_common import split_extra  # noqa: E402
 from rotation_bench import rotation, turn_bench  # noqa: E402
 
 AXES = [(1, 1, 1), (1, -1, 0), (0, 1, -1), (1, 0, 1), (-1, 1, 1), (0, 0, 1)]
@@ -60,9 +61,7 @@ def run(root, out, extra, env):
 
 
 def main():
-    argv = sys.argv[1:]
-    extra = argv[argv.index('--') + 1:] if '--' in argv else []
-    argv = argv[:argv.index('--')] if '--' in argv else argv
+    argv, extra = split_extra(sys.argv[1:])
     ap = argparse.ArgumentParser()
     ap.add_argument('--benches', nargs='*', default=['scan-dev', 'foreign-dev'])
     ap.add_argument('--turns', type=int, default=4, help='copies of each bench: as is and turned (at most %d)' % (len(AXES) + 1))
