@@ -134,8 +134,9 @@ TEST_F(ScanRealData, AutomaticFitOfAScanFollowsTheVisibleSurfaceAndKeepsHiddenWa
 
 // The real scan as its .glb (default scene: the head only), automatic landmarks: on the surface,
 // the tuck takes most triangles that lay on it inside-out behind it, and the gate counts the rest.
-// (Measured: 339 inside-out before the tuck, 124 after, at the mouth and the closed eyes; the
-// issue's goal of 0–5 is not reached, so the scan comes out flagged.)
+// (Measured 2026-12-18: 223 inside-out before the tuck, 94 after, at the mouth corners and the
+// eyes; the count moves from run to run. The goal of 0–5 is not reached, so the scan
+// comes out flagged.)
 TEST_F(ScanRealData, RealScanFromGlbLiesOnItAndTheGateCountsInsideOutTriangles) {
   FX_REQUIRE_SHARED(shared);
   const FaceTemplate& tmpl = *tmpl_;
@@ -144,7 +145,7 @@ TEST_F(ScanRealData, RealScanFromGlbLiesOnItAndTheGateCountsInsideOutTriangles) 
   TargetResult r = compute_target(tmpl, {"lee-perry-smith", glb, ""}, model_, params);
   EXPECT_EQ(r.fit.V.rows(), tmpl.neutral.V.rows());
   EXPECT_LT(r.fit.mean_distance / r.fit.interocular, 0.005);
-  EXPECT_LT(r.fit.inside_out, 3 * r.fit.inside_out_before_tuck / 4);  // measured 109 of 188
+  EXPECT_LT(r.fit.inside_out, 3 * r.fit.inside_out_before_tuck / 4);  // measured 94 of 223
   const bool flagged_for_it = std::any_of(r.review_flags.begin(), r.review_flags.end(),
                                           [](const std::string& f) { return f.find("inside-out") != std::string::npos; });
   EXPECT_EQ(flagged_for_it, r.fit.inside_out > params.quality.max_inside_out_triangles);
