@@ -179,7 +179,35 @@ FaceTemplate load_template(const std::string& dir, const TemplateParams& params)
   t.landmarks = read_landmarks(lm, &t.neutral);
   t.landmarks_source = lm;
   t.materials = load_template_materials(t.neutral, dir, params.materials);
+  t.contacts = find_template_contacts(t, params.contacts);
   return t;
+}
+
+TemplateContacts find_template_contacts(const FaceTemplate& tmpl, const ContactOptions& options) {
+  TemplateContacts c;
+  const Eigen::Index n = tmpl.neutral.V.rows();
+  c.region.assign(n, 0);
+  c.anchors.assign(n, -1);
+  const Landmark* right = tmpl.landmarks.find("right_eye_outer");
+  const Landmark* left = tmpl.landmarks.find("left_eye_outer");
+  if (!right || !left || tmpl.expressions.empty()) return c;
+  const double iod = (right->xyz - left->xyz).norm();
+  for (const int first : {36, 42}) {
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    int found = 0;
+    for (int k = first; k < first + 6; ++k)
+      if (const Landmark* l = tmpl.landmarks.find(ibug_name(k))) centre += l->xyz, ++found;
+    if (found < 6) continue;
+    centre /= found;
+    for (Eigen::Index v = 0; v < n; ++v)
+      if (tmpl.skin[v] && (tmpl.neutral.V.row(v).transpose() - centre).norm() < options.eye_radius_iod * iod)
+        c.region[v] = 1;
+  }
+  if (std::find(c.region.begin(), c.region.end(), 1) == c.region.end() || iod <= 0) return c;
+  c.params = {.touching = options.touching_iod * iod, .apart = options.apart_iod * iod, .still = options.still_iod * iod};
+  c.anchors = riding_anchors(tmpl.neutral.F, tmpl.neutral.V, c.region, tmpl.skin, options.riding_reach_iod * iod);
+  for (const Mesh& e : tmpl.expressions) c.pairs.push_back(expression_contacts(tmpl.neutral.V, e.V, c.region, c.params));
+  return c;
 }
 
 namespace {

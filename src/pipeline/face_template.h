@@ -1,14 +1,33 @@
 // facexfer — a template: neutral mesh, expressions in its topology, skin mask and landmarks.
 #pragma once
 
+#include "core/deform/expression_contacts.h"
 #include "core/landmarks.h"
 #include "core/mesh.h"
 #include "pipeline/template_materials.h"
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fx::pipeline {
+
+//! Which contacts of the template's expressions the transfer keeps (TargetParams::keep_contacts),
+//! all in the template's inter-ocular distances (its outer eye corners). Only the eyes: the
+//! lips' contacts in ICT's mouth shapes belong to corrective shapes (mouthClose alone presses the
+//! lips through each other), and keeping them measured worse (docs/algorithms.md#expression-transfer).
+struct ContactOptions {
+  //! The region: skin within this of an eye's centre (the mean of its six iBUG points).
+  double eye_radius_iod = 0.3;
+  //! Two region vertices touch in an expression when they come this close, having been
+  //! `apart_iod` apart in the neutral; the correction fades out towards vertices that move less
+  //! than `still_iod` (ContactParams).
+  double touching_iod = 0.015, apart_iod = 0.05, still_iod = 0.001;
+  //! A piece that is no skin rides on the region when it comes this close to it (riding_anchors).
+  //! On ICT-FaceKit the lashes and the tear line touch the lids (0.000–0.002); the nearest other
+  //! piece, the mouth socket, lies 0.24 away, and one of its vertices moves on a blink.
+  double riding_reach_iod = 0.01;
+};
 
 struct TemplateParams {
   //! Read `expressions/` (false: the neutral only).
@@ -26,6 +45,21 @@ struct TemplateParams {
   std::string cache_dir;
   //! Where the material groups' looks come from and how shells are written.
   MaterialParams materials;
+  //! The expressions' contacts the transfer keeps (FaceTemplate::contacts).
+  ContactOptions contacts;
+};
+
+//! The contacts of a template's expressions (find_template_contacts): found once per template,
+//! kept on every target (keep_contacts).
+struct TemplateContacts {
+  //! In template units; touching 0: none are kept (no eyes found, or no expressions).
+  ContactParams params;
+  //! Per vertex: the skin around the eyes, whose contacts are kept.
+  std::vector<char> region;
+  //! Per vertex: the region vertex a riding piece's vertex moves with (riding_anchors), or −1.
+  std::vector<int> anchors;
+  //! Per expression (as FaceTemplate::expressions): its contact pairs in `region`.
+  std::vector<std::vector<std::pair<int, int>>> pairs;
 };
 
 struct FaceTemplate {
@@ -51,11 +85,20 @@ struct FaceTemplate {
   //! with automatic target landmarks, so the detector's systematic offsets on untextured renders
   //! (brows, eye and mouth contours) cancel out. Empty until detect_template_landmarks().
   LandmarkSet auto_landmarks;
+  //! The expressions' contacts: load_template finds them; call find_template_contacts again after
+  //! changing `expressions`.
+  TemplateContacts contacts;
 };
+
+//! The contacts of `tmpl`'s expressions around its eyes (ContactOptions), with the template's
+//! given landmarks (`tmpl.landmarks`: six iBUG points per eye, the outer corners for the scale).
+//! Without them, or without expressions, params.touching is 0 and nothing is kept.
+TemplateContacts find_template_contacts(const FaceTemplate& tmpl, const ContactOptions& options = {});
 
 //! Loads `dir/neutral.(obj|ply)` and `dir/expressions/*.(obj|ply)` (sorted by file name), marks
 //! the skin (the neutral as cleaning keeps it, without welding), reads the landmarks and resolves
-//! the materials (load_template_materials). Every
+//! the materials (load_template_materials) and finds the expressions' contacts
+//! (find_template_contacts). Every
 //! expression must have the neutral's vertex count and faces: InvalidInputError naming the file
 //! otherwise. Throws IoError when `dir` is not a folder, InvalidInputError when it has no
 //! neutral or no template landmarks are found (pass landmarks_file), and what read_mesh,

@@ -18,23 +18,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-// The template's skin within `radius` of either eye's centre (the mean of its six iBUG points);
-// all zero when the template lacks them.
-std::vector<char> eye_region(const FaceTemplate& tmpl, double radius) {
-  std::vector<char> region(tmpl.neutral.vertex_count(), 0);
-  for (const int first : {36, 42}) {
-    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-    int found = 0;
-    for (int k = first; k < first + 6; ++k)
-      if (const Landmark* l = tmpl.landmarks.find(ibug_name(k))) centre += l->xyz, ++found;
-    if (found < 6) continue;
-    centre /= found;
-    for (Eigen::Index v = 0; v < tmpl.neutral.V.rows(); ++v)
-      if (tmpl.skin[v] && (tmpl.neutral.V.row(v).transpose() - centre).norm() < radius) region[v] = 1;
-  }
-  return region;
-}
-
 double median_residual_iod(const fit::FitResult& f) {
   std::vector<double> residuals;
   for (const auto& [name, d] : f.landmark_residuals) residuals.push_back(d);
@@ -154,17 +137,7 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
   const auto t_transfer = Clock::now();
   r.transfer = prepare_expression_transfer(tmpl.neutral.V, tmpl.neutral.F, r.fit.V, r.fit.similarity, params.transfer);
   r.transfer_mode = params.transfer.mode;
-  if (params.keep_contacts && r.fit.similarity.scale > 0) {
-    const double template_iod = r.fit.interocular / r.fit.similarity.scale;
-    r.contact_region = eye_region(tmpl, params.contact_eye_radius_iod * template_iod);
-    if (std::find(r.contact_region.begin(), r.contact_region.end(), 1) != r.contact_region.end()) {
-      r.contacts = {.touching = params.contact_touching_iod * template_iod,
-                    .apart = params.contact_apart_iod * template_iod,
-                    .still = params.contact_still_iod * template_iod};
-      for (const Mesh& e : tmpl.expressions)
-        r.expression_contacts.push_back(expression_contacts(tmpl.neutral.V, e.V, r.contact_region, r.contacts));
-    }
-  }
+  r.keep_contacts = params.keep_contacts;
   r.seconds.emplace_back("transfer", since(t_transfer));
   r.interocular = r.fit.interocular;
   const auto skin_count = std::count(tmpl.skin.begin(), tmpl.skin.end(), 1);
@@ -206,9 +179,10 @@ Eigen::MatrixX3d transferred_motion(const FaceTemplate& tmpl, const TargetResult
   const Eigen::MatrixX3d& expression = tmpl.expressions.at(k).V;
   const Eigen::MatrixX3d template_motion = expression - tmpl.neutral.V;
   Eigen::MatrixX3d motion = transfer_motion(r.transfer, template_motion);
-  if (r.contacts.touching <= 0) return motion;
-  return keep_contacts(tmpl.neutral.F, r.fit.V, motion, tmpl.neutral.V, template_motion, r.expression_contacts.at(k),
-                       r.transfer, r.contact_region, tmpl.skin, r.contacts);
+  const TemplateContacts& c = tmpl.contacts;
+  if (!r.keep_contacts || c.params.touching <= 0) return motion;
+  return keep_contacts(tmpl.neutral.F, r.fit.V, motion, tmpl.neutral.V, template_motion, c.pairs.at(k), r.transfer, c.region,
+                       c.anchors, c.params);
 }
 
 Eigen::MatrixX3d transferred_expression(const FaceTemplate& tmpl, const TargetResult& r, std::size_t k) {

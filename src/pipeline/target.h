@@ -3,7 +3,6 @@
 #pragma once
 
 #include "core/clean/clean_mesh.h"
-#include "core/deform/expression_contacts.h"
 #include "core/deform/expression_transfer.h"
 #include "detect/landmark_backend.h"
 #include "fit/fit_template.h"
@@ -60,17 +59,10 @@ struct TargetParams {
   double fitted_landmark_gate_iod = 0.05;
   //! How expressions are carried onto the fitted neutral.
   TransferParams transfer;
-  //! The lids' contacts on a blink are kept on the target (keep_contacts): template vertices
-  //! within `contact_eye_radius_iod` of an eye's centre (its six iBUG points) that an expression
-  //! brings within `contact_touching_iod` of each other, having been `contact_apart_iod` apart in
-  //! the neutral; the correction fades out towards vertices that move less than
-  //! `contact_still_iod` (all in template inter-ocular distances). Without it a blink stays open
-  //! by however much wider the fitted lids stand than the template's. Only the eyes: the lips'
-  //! contacts in ICT's mouth shapes belong to corrective shapes (mouthClose alone presses the lips
-  //! through each other), and keeping them measured worse (docs/algorithms.md#expression-transfer).
+  //! The template's expression contacts (FaceTemplate::contacts: the lids' on a blink) are kept
+  //! on the target (keep_contacts). Without it a blink stays open by however much wider the
+  //! fitted lids stand than the template's.
   bool keep_contacts = true;
-  double contact_eye_radius_iod = 0.3;
-  double contact_touching_iod = 0.015, contact_apart_iod = 0.05, contact_still_iod = 0.001;
   //! When a fit is flagged for review.
   QualityGate quality;
 };
@@ -105,12 +97,8 @@ struct TargetResult {
   LandmarkSet fitted_landmarks;
   std::string landmarks_source;  //!< "auto" or the landmark file
   ExpressionTransfer transfer;   //!< template-frame motion → target-frame motion
-  //! Expression contacts kept (TargetParams::keep_contacts), template units; touching 0: off.
-  ContactParams contacts;
-  //! #V of the template: the vertices whose contacts are kept (the skin around the eyes).
-  std::vector<char> contact_region;
-  //! Per template expression, its contact pairs in `contact_region` (found once per target).
-  std::vector<std::vector<std::pair<int, int>>> expression_contacts;
+  //! TargetParams::keep_contacts: the transfer keeps the template's expression contacts.
+  bool keep_contacts = false;
   //! The mode `transfer` was prepared with.
   TransferMode transfer_mode = TransferMode::Similarity;
   std::vector<std::string> review_flags;                //!< quality-gate findings; empty: passed
@@ -146,8 +134,9 @@ TargetResult compute_target(const FaceTemplate& tmpl, const TargetInput& input, 
 render::FaceView face_view(const FaceTemplate& tmpl, const TargetResult& r);
 
 //! Template expression k's motion carried onto the fitted neutral (target frame and units), its
-//! contacts kept (TargetResult::contacts). Precondition: k < tmpl.expressions.size()
-//! (std::out_of_range otherwise); `r` was fitted with this template.
+//! contacts (FaceTemplate::contacts) kept when r.keep_contacts. Preconditions: k <
+//! tmpl.expressions.size() and tmpl.contacts found for these expressions (std::out_of_range
+//! otherwise); `r` was fitted with this template.
 Eigen::MatrixX3d transferred_motion(const FaceTemplate& tmpl, const TargetResult& r, std::size_t k);
 
 //! The fitted neutral plus transferred_motion(tmpl, r, k).

@@ -44,6 +44,49 @@ TEST(Template, MissingNeutralOrLandmarksAreClearErrors) {
   EXPECT_THROW(load_template("/nonexistent/template"), IoError);
 }
 
+// The contacts ICT-FaceKit's expressions make, found once with the template: the blinks' lids
+// meet, the mouth's contacts are left out, the lashes ride on the lids and the mouth socket (one
+// of whose vertices moves on a blink) on nothing.
+TEST(TemplateContacts, TheBlinksCloseTheLidsAndOnlyPiecesTouchingThemRide) {
+  FX_REQUIRE_SHARED(shared);
+  const FaceTemplate t = load_template((shared / "data/ict-facekit/template").string());
+  const TemplateContacts& c = t.contacts;
+  ASSERT_GT(c.params.touching, 0);
+  ASSERT_EQ(c.pairs.size(), t.expressions.size());
+  const auto pairs_of = [&](const std::string& name) {
+    const auto it = std::find(t.expression_names.begin(), t.expression_names.end(), name);
+    EXPECT_NE(it, t.expression_names.end()) << name;
+    return c.pairs.at(static_cast<std::size_t>(it - t.expression_names.begin()));
+  };
+  EXPECT_GT(pairs_of("eyeBlink_L").size(), 20u);
+  EXPECT_GT(pairs_of("eyeBlink_R").size(), 20u);
+  EXPECT_TRUE(pairs_of("jawOpen").empty());
+  EXPECT_TRUE(pairs_of("mouthClose").empty());  // the lips' contacts are not kept
+
+  const Eigen::Vector3d mouth =
+      0.5 * (t.landmarks.find("right_mouth_corner")->xyz + t.landmarks.find("left_mouth_corner")->xyz);
+  const double iod = (t.landmarks.find("right_eye_outer")->xyz - t.landmarks.find("left_eye_outer")->xyz).norm();
+  int riding = 0;
+  for (Eigen::Index v = 0; v < t.neutral.V.rows(); ++v) {
+    if (c.anchors[v] < 0) continue;
+    ++riding;
+    ASSERT_FALSE(t.skin[v]) << v;
+    ASSERT_TRUE(c.region[c.anchors[v]]) << v;
+    // Within a lash's length of the lid it rides on.
+    EXPECT_LT((t.neutral.V.row(v) - t.neutral.V.row(c.anchors[v])).norm(), 0.15 * iod) << v;
+    EXPECT_GT((t.neutral.V.row(v).transpose() - mouth).norm(), 0.5 * iod) << v;
+  }
+  EXPECT_GT(riding, 1000);  // twelve lashes of 114 vertices, the tear lines and the occlusion shells
+
+  // Without the eyes' landmarks nothing is found, and a template without expressions has none.
+  FaceTemplate blind = t;
+  blind.landmarks = {};
+  EXPECT_EQ(find_template_contacts(blind).params.touching, 0);
+  FaceTemplate still = t;
+  still.expressions.clear();
+  EXPECT_TRUE(find_template_contacts(still).pairs.empty());
+}
+
 TEST(TemplateCache, DetectedTemplateLandmarksAreKeptAndReadBackExactly) {
   FX_REQUIRE_SHARED(shared);
   test::TempDir cache;

@@ -90,6 +90,7 @@ TEST_F(ScanRealData, AutomaticFitOfAScanFollowsTheVisibleSurfaceAndKeepsHiddenWa
         read_mesh((shared / "data/ict-facekit/template/expressions" / (std::string(name) + ".obj")).string()));
     blinking.expression_names.emplace_back(name);
   }
+  blinking.contacts = find_template_contacts(blinking);
   TargetResult r = compute_target(blinking, {"scan-01", (cdir / "target.obj").string(), ""}, model_, params);
   const Mesh gt = read_mesh((cdir / "gt_neutral.obj").string());
   ASSERT_EQ(r.fit.V.rows(), gt.V.rows());
@@ -119,7 +120,7 @@ TEST_F(ScanRealData, AutomaticFitOfAScanFollowsTheVisibleSurfaceAndKeepsHiddenWa
   const auto lid = [&](int k) { return static_cast<int>(c["landmarks68_template_vertices"][k]); };
   const std::array<std::array<int, 4>, 2> lids = {{{37, 41, 38, 40}, {43, 47, 44, 46}}};
   TargetResult plain = r;
-  plain.contacts = {};
+  plain.keep_contacts = false;
   for (std::size_t e = 0; e < 2; ++e) {
     const auto gap = [&](const Eigen::MatrixX3d& X) {
       const auto& p = lids[e];

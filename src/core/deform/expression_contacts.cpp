@@ -1,6 +1,7 @@
 #include "core/deform/expression_contacts.h"
 
 #include "core/deform/laplacian.h"
+#include "core/geometry/adjacency.h"
 #include "core/geometry/close_pairs.h"
 
 #include <cassert>
@@ -22,10 +23,52 @@ std::vector<std::pair<int, int>> expression_contacts(const Eigen::MatrixX3d& neu
   return out;
 }
 
+std::vector<int> riding_anchors(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V, const std::vector<char>& region,
+                                const std::vector<char>& skin, double reach) {
+  const auto n = static_cast<int>(V.rows());
+  assert(region.size() == static_cast<std::size_t>(n) && skin.size() == static_cast<std::size_t>(n));
+  std::vector<int> anchors(n, -1), region_ids;
+  for (int v = 0; v < n; ++v)
+    if (region[v]) region_ids.push_back(v);
+  if (region_ids.empty()) return anchors;
+  // Each vertex's nearest region vertex, once per template: a plain search (a few thousand
+  // non-skin vertices near the eyes against the region's) is fast enough for that.
+  const auto nearest = [&](int v) {
+    int best_u = -1;
+    double best = std::numeric_limits<double>::infinity();
+    for (int u : region_ids)
+      if (const double d = (V.row(u) - V.row(v)).squaredNorm(); d < best) best = d, best_u = u;
+    return std::pair{best_u, best};
+  };
+  const Adjacency vv = vertex_vertex_adjacency(F, n);
+  std::vector<char> seen(n, 0);
+  for (int seed = 0; seed < n; ++seed) {
+    if (seen[seed] || skin[seed]) continue;
+    std::vector<int> piece{seed};
+    seen[seed] = 1;
+    grow_rings(vv, {seed}, n, [&](int w) {
+      if (seen[w] || skin[w]) return false;
+      seen[w] = 1;
+      piece.push_back(w);
+      return true;
+    });
+    std::vector<std::pair<int, double>> near(piece.size());
+    bool rides = false;
+    for (std::size_t i = 0; i < piece.size(); ++i) {
+      near[i] = nearest(piece[i]);
+      rides = rides || near[i].second <= reach * reach;
+    }
+    if (rides)
+      for (std::size_t i = 0; i < piece.size(); ++i) anchors[piece[i]] = near[i].first;
+  }
+  return anchors;
+}
+
 Eigen::MatrixX3d keep_contacts(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& fitted, const Eigen::MatrixX3d& motion,
                                const Eigen::MatrixX3d& template_neutral, const Eigen::MatrixX3d& template_motion,
                                const std::vector<std::pair<int, int>>& contacts, const ExpressionTransfer& transfer,
-                               const std::vector<char>& region, const std::vector<char>& skin, const ContactParams& params) {
+                               const std::vector<char>& region, const std::vector<int>& anchors,
+                               const ContactParams& params) {
   if (contacts.empty()) return motion;
   const Eigen::Index n = motion.rows();
   Eigen::MatrixX3d correction = Eigen::MatrixX3d::Zero(n, 3);
@@ -55,19 +98,9 @@ Eigen::MatrixX3d keep_contacts(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d
       known[v] = 0;
   }
   correction = harmonic_fill(F, correction, known);
-  // Pieces riding on the lids (lashes) move as the region vertex nearest them does.
-  std::vector<int> region_ids;
+  // Pieces riding on the lids (lashes) move as the region vertex they ride on does.
   for (Eigen::Index v = 0; v < n; ++v)
-    if (region[v]) region_ids.push_back(static_cast<int>(v));
-  for (Eigen::Index v = 0; v < n; ++v) {
-    if (skin[v] || region[v] || !moves(v)) continue;
-    int nearest = -1;
-    double best = std::numeric_limits<double>::infinity();
-    for (int u : region_ids)
-      if (const double d = (template_neutral.row(u) - template_neutral.row(v)).squaredNorm(); d < best)
-        best = d, nearest = u;
-    if (nearest >= 0) correction.row(v) = correction.row(nearest);
-  }
+    if (anchors[v] >= 0 && !region[v] && moves(v)) correction.row(v) = correction.row(anchors[v]);
   return motion + correction;
 }
 

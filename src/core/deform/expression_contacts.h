@@ -28,6 +28,14 @@ struct ContactParams {
 std::vector<std::pair<int, int>> expression_contacts(const Eigen::MatrixX3d& neutral, const Eigen::MatrixX3d& expression,
                                                      const std::vector<char>& movable, const ContactParams& params);
 
+//! For pieces riding on `region` (lashes, the tear line on a lid): every vertex of each connected
+//! piece (by F) of non-`skin` vertices that comes within `reach` of a `region` vertex gets the
+//! `region` vertex nearest it; every other vertex −1. Pieces farther away (teeth, the mouth
+//! socket, the eyeballs' back) ride on nothing, though an expression may move them. Preconditions:
+//! F indexes the rows of V; `region` and `skin` one entry per row; reach ≥ 0.
+std::vector<int> riding_anchors(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& V, const std::vector<char>& region,
+                                const std::vector<char>& skin, double reach);
+
 //! A transferred motion (transfer_motion of `template_motion`) corrected so that every contact
 //! pair ends at about the offset the template has between them in the expression, carried by the
 //! transfer (a vertex in several pairs gets the mean of their corrections): where the fitted
@@ -36,14 +44,15 @@ std::vector<std::pair<int, int>> expression_contacts(const Eigen::MatrixX3d& neu
 //! moves on the template (the upper lid closes a blink, the lower barely moves). The corrections
 //! are spread smoothly (harmonic_fill) over the vertices of `region` that move by more than
 //! `still`; they are zero on the rest of `region`, on the skin outside it and on still vertices,
-//! and each moving vertex that is no skin (lashes and other pieces riding on the lids) takes the
-//! correction of the nearest vertex of `region` in the neutral, so it stays on its lid. Returns
-//! `motion` as it is without contacts. Preconditions: F indexes the rows of all matrices, which
-//! agree in count; `region` and `skin` have one entry per row and every contact lies in `region`;
-//! `transfer` was prepared for this template and fitted neutral.
+//! and each moving vertex v with anchors[v] ≥ 0 (riding_anchors: lashes and other pieces riding on
+//! the lids) takes its anchor's correction, so it stays on its lid. Returns `motion` as it is
+//! without contacts. Preconditions: F indexes the rows of all matrices, which agree in count;
+//! `region` and `anchors` have one entry per row, every contact lies in `region` and every anchor
+//! in it too; `transfer` was prepared for this template and fitted neutral.
 Eigen::MatrixX3d keep_contacts(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& fitted, const Eigen::MatrixX3d& motion,
                                const Eigen::MatrixX3d& template_neutral, const Eigen::MatrixX3d& template_motion,
                                const std::vector<std::pair<int, int>>& contacts, const ExpressionTransfer& transfer,
-                               const std::vector<char>& region, const std::vector<char>& skin, const ContactParams& params);
+                               const std::vector<char>& region, const std::vector<int>& anchors,
+                               const ContactParams& params);
 
 }  // namespace fx
