@@ -39,9 +39,6 @@ constexpr double kSymmetryMidlineIod = 0.05;
 // The six iBUG points of each eye: corners a, b, upper lid, lower lid (see snap_eye_to_opening).
 constexpr std::array<int, 6> kRightEye = {36, 37, 38, 39, 40, 41}, kLeftEye = {42, 43, 44, 45, 46, 47};
 
-// A back-projected point more than this many times the points' median distance from their
-// centroid (across the view) behind their median depth is seen through a hole.
-constexpr double kBehindFaceSizes = 1.0;
 constexpr int kFirstInnerPoint = 17;  // iBUG 0–16 are the jaw line
 
 struct FaceFrame {
@@ -55,8 +52,10 @@ struct ViewPoints {
   std::array<bool, 68> valid{};
 };
 
+// `hole_depth_spreads`: LandmarkParams::hole_depth_spreads.
 ViewPoints back_project_points(const Render& r, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
-                               const FaceDetection2D& d, int rim_radius = 0, double rim_step = 0) {
+                               const FaceDetection2D& d, double hole_depth_spreads, int rim_radius = 0,
+                               double rim_step = 0) {
   ViewPoints vp;
   for (int k = 0; k < 68; ++k) {
     Eigen::Vector2d p = d.points.row(k).transpose();
@@ -76,7 +75,7 @@ ViewPoints back_project_points(const Render& r, const Eigen::MatrixX3d& V, const
   std::vector<int> on;
   for (int k = kFirstInnerPoint; k < 68; ++k)
     if (vp.valid[k]) on.push_back(k);
-  if (on.size() >= 3) {
+  if (hole_depth_spreads > 0 && on.size() >= 3) {
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     for (int k : on) centroid += vp.xyz.row(k).transpose();
     centroid /= static_cast<double>(on.size());
@@ -86,7 +85,7 @@ ViewPoints back_project_points(const Render& r, const Eigen::MatrixX3d& V, const
       depth.push_back(offset.dot(forward));
       lateral.push_back((offset - forward * offset.dot(forward)).norm());
     }
-    const double behind = median(depth) + kBehindFaceSizes * median(lateral);
+    const double behind = median(depth) + hole_depth_spreads * median(lateral);
     for (std::size_t i = 0; i < on.size(); ++i)
       if (depth[i] > behind) vp.valid[on[i]] = false;
   }
@@ -154,7 +153,7 @@ FaceFrame settle_frame(const internal::DetectionScene& scene, const Eigen::Matri
   {
     const Render r = scene.view(best, params.final_size);
     if (const auto det = model.detect(r.rgb.data(), r.width, r.height, params.min_score - kWeakDetection))
-      frame = frame_from_points(back_project_points(r, V, F, *det));
+      frame = frame_from_points(back_project_points(r, V, F, *det, params.hole_depth_spreads));
   }
   if (!frame)
     throw NoFaceError("no face found in " + what + " after " + std::to_string(result.views.size()) +
@@ -166,7 +165,7 @@ FaceFrame settle_frame(const internal::DetectionScene& scene, const Eigen::Matri
     const auto det = model.detect(r.rgb.data(), r.width, r.height, params.min_score - kWeakDetection);
     if (!det) break;
     result.views.back().score = det->score;
-    if (const auto next = frame_from_points(back_project_points(r, V, F, *det))) frame = next;
+    if (const auto next = frame_from_points(back_project_points(r, V, F, *det, params.hole_depth_spreads))) frame = next;
   }
   return *frame;
 }
@@ -218,7 +217,7 @@ std::array<std::vector<Eigen::Vector3d>, 68> sample_views(const OffscreenRendere
     if (det) {
       result.views.back().score = det->score;
       result.views.back().fused = true;
-      const ViewPoints vp = back_project_points(r, V, F, *det, params.rim_radius_px, step);
+      const ViewPoints vp = back_project_points(r, V, F, *det, params.hole_depth_spreads, params.rim_radius_px, step);
       for (int k = 0; k < 68; ++k)
         if (vp.valid[k]) samples[k].push_back(vp.xyz.row(k).transpose());
     }

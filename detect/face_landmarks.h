@@ -40,6 +40,15 @@ struct LandmarkParams {
   int symmetry_rounds = 10;
   double symmetry_max_turn_deg = 15;  //!< in degrees
   double min_score = 0.0;             //!< HOG score a view needs to count as a face
+  //! A brow, nose, eye or mouth point (iBUG 17–67) back-projected more than this many times the
+  //! points' spread (their median distance across the view from their centroid) behind their
+  //! median depth is dropped from its view: its pixel shows the inside of the head through a
+  //! scanner's hole, or an open eye or mouth socket. Such points tilted the face frame into the
+  //! depth (scan-01 turned by 1.5°: "no face found"). Measured on the benches' views: points on
+  //! the face lie at most 0.9–1.1 spreads behind (a brow's end, eye corners on a side view),
+  //! points seen into an opening 1.2–4.7 (docs/accuracy.md, "Points seen through a scan's holes").
+  //! The jaw line (iBUG 0–16), drawn on the outline, is not tested. 0 or less turns it off.
+  double hole_depth_spreads = 1.0;
   //! Points whose views disagree by more than this (in inter-ocular distances, median absolute
   //! deviation) are rejected instead of guessed.
   double max_spread_iod = 0.08;

@@ -87,6 +87,10 @@ TEST(FaceLandmarks, PointsSeenThroughAScansHolesDoNotBreakTheFaceFrame) {
   EXPECT_LT(angle_deg(r.face_frame.col(2), R * as_is.face_frame.col(2)), 10.0);
   EXPECT_LT(angle_deg(r.face_frame.col(1), R * as_is.face_frame.col(1)), 10.0);
   EXPECT_GE(r.landmarks.points.size(), 40u);
+  // Without the test the same turned copy loses its face in the frontal views.
+  LandmarkParams unfiltered;
+  unfiltered.hole_depth_spreads = 0;
+  EXPECT_THROW(detect_landmarks(turned, scan.F, model(), unfiltered, "scan-01 turned"), NoFaceError);
 }
 
 TEST(FaceLandmarks, PointsLieOnTheSurfaceWithConfidence) {
