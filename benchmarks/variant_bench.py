@@ -11,11 +11,13 @@ variables (`--env NAME=VALUE`, repeatable; e.g. for a prototype switched on by o
 
 With --base-env NAME=VALUE the baseline runs get an environment variable instead (to compare
 against a prototype that is on unless switched off); --both OPTION passes a fit option to both
-(e.g. --both=--no-cache when the variant changes the template's detected landmarks).
+(e.g. --both=--no-cache when the variant changes the template's detected landmarks). With
+--base-binary and --binary the two runs use different builds (a change of code against the build
+before it; copy the binaries aside first so that a rebuild does not change them mid-run).
 
 usage: variant_bench.py [--benches scan-dev foreign-dev] [--turns 4] [--degrees 1.5] [--work DIR]
                         [--env NAME=VALUE ...] [--base-env NAME=VALUE ...] [--both OPTION ...]
-                        [-- EXTRA FIT OPTIONS]
+                        [--base-binary PATH] [--binary PATH] [-- EXTRA FIT OPTIONS]
 """
 import argparse, json, os, subprocess, sys, tempfile
 import numpy as np
@@ -52,9 +54,10 @@ def figures(out, bench):
     return f
 
 
-def run(root, out, extra, env):
+def run(root, out, extra, env, binary):
     p = subprocess.run(['/usr/bin/python3', os.path.join(ROOT, 'benchmarks', 'bench_scans.py'), '--benches'] +
-                       sorted(os.listdir(root)) + ['--bench-root', root, '--out', out, '--', '--no-expressions'] + extra,
+                       sorted(os.listdir(root)) + ['--bench-root', root, '--out', out, '--binary', binary, '--',
+                                                   '--no-expressions'] + extra,
                        capture_output=True, text=True, env=env)
     if p.returncode != 0:
         sys.exit('bench_scans.py failed on %s: %s' % (root, p.stderr.strip() or p.stdout.strip()[-400:]))
@@ -70,11 +73,14 @@ def main():
     ap.add_argument('--env', action='append', default=[], help='NAME=VALUE for the variant runs')
     ap.add_argument('--base-env', action='append', default=[], help='NAME=VALUE for the baseline runs')
     ap.add_argument('--both', action='append', default=[], help='a fit option for both runs')
+    default_binary = os.path.join(ROOT, 'build', 'facexfer')
+    ap.add_argument('--base-binary', default=default_binary, help='the baseline runs\' build')
+    ap.add_argument('--binary', default=default_binary, help='the variant runs\' build')
     a = ap.parse_args(argv)
     if not 1 <= a.turns <= len(AXES) + 1:
         sys.exit('--turns must be 1 to %d' % (len(AXES) + 1))
-    if not extra and not a.env and not a.base_env:
-        sys.exit('give the variant: extra fit options after --, --env or --base-env NAME=VALUE')
+    if not extra and not a.env and not a.base_env and a.binary == a.base_binary:
+        sys.exit('give the variant: extra fit options after --, --env, --base-env NAME=VALUE or --binary')
     work = a.work or tempfile.mkdtemp(prefix='facexfer-variant-')
     base_env = dict(os.environ, **dict(e.split('=', 1) for e in a.base_env))
     variant_env = dict(os.environ, **dict(e.split('=', 1) for e in a.env))
@@ -84,12 +90,13 @@ def main():
         root = os.path.join(work, 'turn-%d' % k)
         for bench in a.benches:
             turn_bench(os.path.join(SHARED, 'bench', bench), os.path.join(root, bench), Q)
-        for label, options, env in (('baseline', a.both, base_env), ('variant', a.both + extra, variant_env)):
+        for label, options, env, binary in (('baseline', a.both, base_env, a.base_binary),
+                                            ('variant', a.both + extra, variant_env, a.binary)):
             out = os.path.join(work, '%s-%d' % (label, k))
-            run(root, out, options, env)
+            run(root, out, options, env, binary)
             results[label].append({bench: figures(out, bench) for bench in a.benches})
-    print('baseline: %s; variant: %s; both: %s\n' % (' '.join(a.base_env) or '-', ' '.join(a.env + extra) or '-',
-                                                     ' '.join(a.both) or '-'))
+    print('baseline: %s %s; variant: %s %s; both: %s\n' % (a.base_binary, ' '.join(a.base_env) or '-', a.binary,
+                                                           ' '.join(a.env + extra) or '-', ' '.join(a.both) or '-'))
     for bench in a.benches:
         print('### %s, %d runs (as is and turned by %g°)\n' % (bench, a.turns, a.degrees))
         print('| figure | baseline mean (range) | variant mean (range) | variant − baseline, mean ± sd |')

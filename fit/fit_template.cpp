@@ -8,9 +8,11 @@
 #include "core/geometry/exposure.h"
 #include "core/geometry/measures.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 namespace fx::fit {
 
@@ -259,11 +261,32 @@ ProjectionResult project_skin(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, c
   return proj;
 }
 
+// Ids of the triangles touching any of `vertices`, ascending.
+std::vector<int> triangles_around(const Adjacency& vertex_faces, const std::vector<int>& vertices) {
+  std::vector<int> out;
+  for (int v : vertices) out.insert(out.end(), vertex_faces[v].begin(), vertex_faces[v].end());
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+// The vertices where A and B differ.
+std::vector<int> differing(const Eigen::MatrixX3d& A, const Eigen::MatrixX3d& B) {
+  std::vector<int> out;
+  for (Eigen::Index v = 0; v < A.rows(); ++v)
+    if (A.row(v) != B.row(v)) out.push_back(static_cast<int>(v));
+  return out;
+}
+
 // 8. Triangles lying on the target inside-out go behind it; what that folds is relaxed with the
-// tucked vertices off the target; again for what the relaxation turned back. A cycle is kept
-// only when it leaves fewer triangles inside-out or folded (`faults`) than the best before it:
-// the relaxation can turn more triangles back than the tuck moved away (on the real scan, 182
-// inside-out became 255 after a first cycle), and the fit must not end worse than it was.
+// tucked vertices off the target; again for what the relaxation turned back, up to tuck_cycles
+// times. The relaxation can turn more triangles back than the tuck moved away (on the real scan,
+// 182 inside-out became 255 after a first cycle), and the fit must not end worse than it was:
+// after each cycle, each connected piece of vertices where the cycle's mesh differs from the best
+// one is taken into the best only if it leaves fewer faults (`faults(Y, among)`: the triangles of
+// `among` inside-out or folded) among the triangles it touches. Deciding per piece keeps a change
+// at the eyes from undoing, or being undone by, one at the mouth; the cycles go on from the
+// cycle's mesh, not the best one (from the best, a cycle repeats the one before and stalls).
 template <class Faults>
 void tuck(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, const Eigen::MatrixX3d& rest,
           const Eigen::MatrixX3d& reference_normals, const std::vector<char>& checked, const std::vector<char>& skin,
@@ -271,22 +294,63 @@ void tuck(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, const Eigen::MatrixX3
           FitResult& r) {
   TuckParams tp = params.tuck_params;
   tp.on_surface *= r.interocular, tp.margin *= r.interocular, tp.other_layer *= r.interocular;
-  std::vector<char> held = snapped;
+  const int n = static_cast<int>(X.rows());
+  const Adjacency vv = vertex_vertex_adjacency(TF, n), vf = vertex_face_adjacency(TF, n);
+  std::vector<int> all(TF.rows());
+  std::iota(all.begin(), all.end(), 0);
+  std::vector<char> held = snapped, tucked_in_best(n, 0), best_faults(TF.rows(), 0);
+  for (int t : faults(X, all)) best_faults[t] = 1;
   Eigen::MatrixX3d best = X;
-  int fewest = faults(X), tucked_in_best = 0;
+  // What the tuck starts from: X's inside-out triangles (by the tuck's own distance), kept up to
+  // date around what each cycle moves instead of searched for over every triangle.
+  std::vector<int> inside_out = inside_out_on_target(X, TF, checked, target.index, target.normals, tp.on_surface);
   for (int cycle = 0; cycle < params.tuck_cycles; ++cycle) {
-    TuckResult tucked = tuck_behind_target(X, TF, rest, checked, skin, target.index, target.normals, tp);
-    r.tucked += tucked.moved;
+    const Eigen::MatrixX3d before_cycle = X;
+    TuckResult tucked = tuck_behind_target(X, TF, rest, checked, skin, target.index, target.normals, tp, &inside_out);
     X = std::move(tucked.V);
-    for (int v : tucked.freed) held[v] = 0;
+    std::vector<char> freed_now(n, 0);
+    for (int v : tucked.freed) held[v] = 0, freed_now[v] = 1;
     if (params.relax && !folded_triangles(X, TF, reference_normals, checked).empty())
       X = relax_folds(X, TF, rest, reference_normals, checked, skin, held, &target.index, params.relax_params).V;
-    const int now = faults(X);
-    if (now < fewest) fewest = now, best = X, tucked_in_best = r.tucked;
+    {
+      const std::vector<int> changed = triangles_around(vf, differing(X, before_cycle));
+      std::vector<char> is_bad(TF.rows(), 0);
+      for (int t : inside_out) is_bad[t] = 1;
+      for (int t : changed) is_bad[t] = 0;
+      for (int t : inside_out_on_target(X, TF, checked, target.index, target.normals, tp.on_surface, changed)) is_bad[t] = 1;
+      inside_out.clear();
+      for (int t = 0; t < static_cast<int>(TF.rows()); ++t)
+        if (is_bad[t]) inside_out.push_back(t);
+    }
+    // The cycle's faults where its mesh differs from the best; elsewhere they are the best's.
+    const std::vector<int> unlike_best = differing(X, best);
+    std::vector<char> now = best_faults;
+    const std::vector<int> judged = triangles_around(vf, unlike_best);
+    for (int t : judged) now[t] = 0;
+    for (int t : faults(X, judged)) now[t] = 1;
+    std::vector<char> in_piece(n, 0), seen(n, 0);
+    for (int v : unlike_best) in_piece[v] = 1;
+    for (int seed : unlike_best) {
+      if (seen[seed]) continue;
+      std::vector<int> piece{seed};
+      seen[seed] = 1;
+      grow_rings(vv, {seed}, n, [&](int w) {
+        if (seen[w] || !in_piece[w]) return false;
+        seen[w] = 1;
+        piece.push_back(w);
+        return true;
+      });
+      const std::vector<int> touched = triangles_around(vf, piece);
+      int faults_best = 0, faults_now = 0;
+      for (int t : touched) faults_best += best_faults[t], faults_now += now[t];
+      if (faults_now >= faults_best) continue;
+      for (int v : piece) best.row(v) = X.row(v), tucked_in_best[v] = tucked_in_best[v] || freed_now[v];
+      for (int t : touched) best_faults[t] = now[t];
+    }
     if (tucked.moved == 0) break;
   }
   X = std::move(best);
-  r.tucked = tucked_in_best;
+  r.tucked = static_cast<int>(std::count(tucked_in_best.begin(), tucked_in_best.end(), 1));
 }
 
 // 6. Fold relaxation, 7. bilateral-normal smoothing, both keeping snapped vertices on the target
@@ -318,9 +382,14 @@ void relax_and_smooth(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, const Eig
   if (params.tuck && r.inside_out_before_tuck > 0)
     tuck(
         X, TF, rest, reference_normals, checked, skin, snapped, target, params,
-        [&](const Eigen::MatrixX3d& Y) {
-          return static_cast<int>(inside_out_on_target(Y, TF, checked, target.index, target.normals, on_surface).size() +
-                                  folded_triangles(Y, TF, reference_normals, checked).size());
+        [&](const Eigen::MatrixX3d& Y, const std::vector<int>& among) {
+          std::vector<char> checked_among(TF.rows(), 0);
+          for (int t : among) checked_among[t] = checked[t];
+          std::vector<int> out = inside_out_on_target(Y, TF, checked, target.index, target.normals, on_surface, among);
+          const std::vector<int> folded =
+              folded_triangles(Y, TF, reference_normals, checked_among, params.relax_params.min_dot);
+          out.insert(out.end(), folded.begin(), folded.end());
+          return out;
         },
         r);
   r.folded_after = static_cast<int>(folded_triangles(X, TF, reference_normals, checked).size());

@@ -103,10 +103,17 @@ struct FitParams {
   //! Finally let every fitted triangle that lies on the target inside-out go behind it
   //! (tuck_behind_target; distances of `tuck_params` are in inter-ocular distances here), then
   //! relax what that folded with the tucked vertices off the target; up to `tuck_cycles` times
-  //! (each cycle catches what the relaxation turned back).
+  //! (each cycle catches what the relaxation turned back). What a cycle changes is kept piece by
+  //! connected piece, only where it leaves fewer triangles inside-out or folded, so more cycles
+  //! never add faults by the fit's own measure. Measured (score.py, score_foreign.py, one run
+  //! each): 3 / 6 / 10 cycles give scan-dev 19 / 12 / 12 inside-out triangles and foreign-dev
+  //! 176 / 149 / 143 (33 and 192 when a cycle was kept whole or not at all); ict-dev flips
+  //! against the ground truth, which the fit cannot see (tucked walls take the template's shape,
+  //! not the identity's), 82 with 6 cycles and 93 with 10, where its bound is 85
+  //! (docs/accuracy.md, "The tuck decided piece by piece").
   bool tuck = true;
   TuckParams tuck_params;
-  int tuck_cycles = 3;
+  int tuck_cycles = 6;
   //! FitResult::inside_out counts triangles with every corner within this many IODs of the
   //! target (0.5 mm at a typical 90 mm between the outer eye corners, as score_foreign.py does).
   double inside_out_on_surface_iod = 0.0055;

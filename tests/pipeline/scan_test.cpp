@@ -107,10 +107,10 @@ TEST_F(ScanRealData, AutomaticFitOfAScanFollowsTheVisibleSurfaceAndKeepsHiddenWa
   EXPECT_LT(hid_sum / hid_n, 3.5);  // measured 2.9 (fit_hidden): the walls kept in shape, not crushed
   EXPECT_GT(r.fit.absent_parts, 0) << "a scan closes the nostrils and lips over: those parts are absent";
   // Inside-out triangles left after the tuck: a count that moves with the detected points
-  // (benchmarks/variant_bench.py: 7-11 over the scan as it is and turned by 1.5 degrees about
-  // three axes; 9-10 before the hole filter on the runs that did not fail, two of four failing
-  // outright), so the bound leaves room for that spread, and the tuck must take most of them.
-  EXPECT_LE(r.fit.inside_out, 15);
+  // (benchmarks/variant_bench.py: 4-7 over the scan as it is and turned by 1.5 degrees about
+  // three axes since the tuck is decided piece by piece, 7-11 before), so the bound leaves room
+  // for that spread, and the tuck must take most of them.
+  EXPECT_LE(r.fit.inside_out, 10);
   EXPECT_LT(3 * r.fit.inside_out, r.fit.inside_out_before_tuck);
 
   // The blinks close the fitted lids as far as the template's close (the gap between the upper

@@ -5,6 +5,8 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
+
 namespace fx {
 
 namespace {
@@ -46,12 +48,24 @@ std::vector<int> inside_out_on_target(const Eigen::MatrixX3d& V, const Eigen::Ma
   });
 }
 
+std::vector<int> inside_out_on_target(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const std::vector<char>& checked,
+                                      const SurfaceIndex& target, const Eigen::MatrixX3d& target_normals, double on_surface,
+                                      const std::vector<int>& among) {
+  std::vector<int> out = inside_out_among(V, F, checked, target, target_normals, on_surface, [&](const auto& visit) {
+    for (int t : among) visit(t);
+  });
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 TuckResult tuck_behind_target(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& rest,
                               const std::vector<char>& checked, const std::vector<char>& movable, const SurfaceIndex& target,
-                              const Eigen::MatrixX3d& target_normals, const TuckParams& params) {
+                              const Eigen::MatrixX3d& target_normals, const TuckParams& params,
+                              const std::vector<int>* inside_out) {
   TuckResult r;
   r.V = V;
-  std::vector<int> bad = inside_out_on_target(r.V, F, checked, target, target_normals, params.on_surface);
+  std::vector<int> bad =
+      inside_out ? *inside_out : inside_out_on_target(r.V, F, checked, target, target_normals, params.on_surface);
   r.inside_out_before = static_cast<int>(bad.size());
   const Adjacency vv = vertex_vertex_adjacency(F, static_cast<int>(V.rows()));
   const Adjacency vf = vertex_face_adjacency(F, static_cast<int>(V.rows()));

@@ -17,6 +17,11 @@ namespace fx {
 std::vector<int> inside_out_on_target(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const std::vector<char>& checked,
                                       const SurfaceIndex& target, const Eigen::MatrixX3d& target_normals, double on_surface);
 
+//! inside_out_on_target among the triangles `among` only (ids into F; the result ascending).
+std::vector<int> inside_out_on_target(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const std::vector<char>& checked,
+                                      const SurfaceIndex& target, const Eigen::MatrixX3d& target_normals, double on_surface,
+                                      const std::vector<int>& among);
+
 struct TuckParams {
   double on_surface = 0.01;   //!< see inside_out_on_target (units of V)
   double other_layer = 0.01;  //!< how far a corner may move to a layer facing its way (units of V)
@@ -38,10 +43,13 @@ struct TuckResult {
 //! them in the local shape of `rest` (Laplacian editing, the other vertices fixed) and moves those
 //! that end in front of the target's surface, or less than `margin` behind it, to `margin` behind
 //! it; repeats with a ring more around what is still inside-out, up to `rounds` times. Only
-//! vertices with movable[v] move. Preconditions: V, rest have the rows F indexes; checked has one
-//! entry per triangle, movable one per vertex.
+//! vertices with movable[v] move. `inside_out`, when given, is what inside_out_on_target returns
+//! for V with params.on_surface (a caller that keeps it up to date saves the search over every
+//! triangle). Preconditions: V, rest have the rows F indexes; checked has one entry per triangle,
+//! movable one per vertex.
 TuckResult tuck_behind_target(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& rest,
                               const std::vector<char>& checked, const std::vector<char>& movable, const SurfaceIndex& target,
-                              const Eigen::MatrixX3d& target_normals, const TuckParams& params = {});
+                              const Eigen::MatrixX3d& target_normals, const TuckParams& params = {},
+                              const std::vector<int>* inside_out = nullptr);
 
 }  // namespace fx
