@@ -152,8 +152,14 @@ FaceFrame settle_frame(const internal::DetectionScene& scene, const Eigen::Matri
   std::optional<FaceFrame> frame;
   {
     const Render r = scene.view(best, params.final_size);
-    if (const auto det = model.detect(r.rgb.data(), r.width, r.height, params.min_score - kWeakDetection))
+    if (const auto det = model.detect(r.rgb.data(), r.width, r.height, params.min_score - kWeakDetection)) {
       frame = frame_from_points(back_project_points(r, V, F, *det, params.hole_depth_spreads));
+      // Where an open socket shows behind every point of an eye (a template-like target seen
+      // from the search's slant, before any rim is looked for), the points dropped as seen
+      // through a hole are all an eye has: the frame is then built from them as they are, and
+      // the frontal re-renders below settle it.
+      if (!frame) frame = frame_from_points(back_project_points(r, V, F, *det, 0));
+    }
   }
   if (!frame)
     throw NoFaceError("no face found in " + what + " after " + std::to_string(result.views.size()) +

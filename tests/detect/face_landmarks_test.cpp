@@ -93,6 +93,27 @@ TEST(FaceLandmarks, PointsSeenThroughAScansHolesDoNotBreakTheFaceFrame) {
   EXPECT_THROW(detect_landmarks(turned, scan.F, model(), unfiltered, "scan-01 turned"), NoFaceError);
 }
 
+// A face cropped to its front with open eye sockets (the template's anatomy), turned by 1.5° as
+// benchmarks/variant_bench.py turns it: from the orientation search's slant every point of an eye
+// showed the socket behind it, all were dropped as seen through a hole, and the fit failed with
+// "no face found ... its landmarks miss the surface". The frame is then built from the points as
+// they are; the frame found is the one found as it is, turned.
+TEST(FaceLandmarks, AnEyeSeenOnlyIntoItsSocketStillGivesAFaceFrame) {
+  FX_REQUIRE_SHARED(shared);
+  Mesh face = read_mesh((shared / "bench/ict-dev/ict-06-frontal-crop/target.obj").string());
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(1.5 * std::numbers::pi / 180, Eigen::Vector3d(0, 1, -1).normalized()).toRotationMatrix();
+  const Eigen::RowVector3d centre = face.V.colwise().mean();  // of the file's vertices, as the bench turns it
+  const Mesh as_is = clean_mesh(face).mesh;
+  face.V = ((face.V.rowwise() - centre) * R.transpose()).rowwise() + centre;
+  const Mesh turned = clean_mesh(face).mesh;
+  const LandmarkResult a = detect_landmarks(as_is.V, as_is.F, model(), {}, "ict-06");
+  const LandmarkResult r = detect_landmarks(turned.V, turned.F, model(), {}, "ict-06 turned");
+  EXPECT_LT(angle_deg(r.face_frame.col(2), R * a.face_frame.col(2)), 5.0);
+  EXPECT_LT(angle_deg(r.face_frame.col(1), R * a.face_frame.col(1)), 5.0);
+  EXPECT_GE(r.landmarks.points.size(), 50u);
+}
+
 TEST(FaceLandmarks, PointsLieOnTheSurfaceWithConfidence) {
   FX_REQUIRE_SHARED(shared);
   const Skin* skin = ict_skin();
