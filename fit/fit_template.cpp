@@ -9,6 +9,7 @@
 #include "core/geometry/measures.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -474,8 +475,20 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
     for (Eigen::Index v = 0; v < TV.rows(); ++v) known[v] = !r.absent[v];
     X = laplacian_edit(TF, X, known, rest);
   }
+  // The lips closed on a target whose lips are one surface; what that moves is let off the target.
+  std::vector<char> snapped = proj.snapped;
+  if (params.close_lips && in.inner_lip && in.inner_lip->size() == 8 && r.absent_vertices > 0) {
+    std::array<int, 8> lip{};
+    std::copy(in.inner_lip->begin(), in.inner_lip->end(), lip.begin());
+    LipClosureParams lp = params.lip_closure;
+    lp.depth = params.lip_depth_iod * iod;
+    LipClosure closure = close_lips(X, TF, rest, skin, r.absent, lip, target.index, target.normals, lp);
+    X = std::move(closure.V);
+    r.lips_closed = closure.closed;
+    for (int v : closure.moved) snapped[v] = 0;
+  }
   timer.lap("slide");
-  relax_and_smooth(X, TF, rest, skin, proj.snapped, on_triangle, target, params, r, timer);
+  relax_and_smooth(X, TF, rest, skin, snapped, on_triangle, target, params, r, timer);
   measure(X, in, lm, skin_ids, on_triangle, target, r);
   r.V = std::move(X);
   timer.lap("report");

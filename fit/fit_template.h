@@ -2,6 +2,7 @@
 #pragma once
 
 #include "core/deform/bilateral_smoothing.h"
+#include "core/deform/close_lips.h"
 #include "core/deform/project_to_surface.h"
 #include "core/deform/rbf_warp.h"
 #include "core/deform/relax_folds.h"
@@ -117,6 +118,16 @@ struct FitParams {
   //! FitResult::inside_out counts triangles with every corner within this many IODs of the
   //! target (0.5 mm at a typical 90 mm between the outer eye corners, as score_foreign.py does).
   double inside_out_on_surface_iod = 0.0055;
+  //! Where the target's lips are one surface (its inner lips judged absent: a scan), close the
+  //! template's lips on it (close_lips) through FitInput::inner_lip, after the slide and before
+  //! the relaxation: otherwise the absent inner lips keep the template's parted shape and the
+  //! fitted lips stand open over the scan's closed ones (the real scan: inner-lip gap 0.052 IOD,
+  //! its teeth showing; closed, 0.006).
+  bool close_lips = true;
+  //! The closure's rings; its depth is set from `lip_depth_iod`.
+  LipClosureParams lip_closure;
+  //! IOD: how far behind the target's surface the lips' contact lines meet.
+  double lip_depth_iod = 0.01;
   //! Relax folds (relax_folds) after the slide, and again after smoothing.
   bool relax = true;
   //! The relaxation's rounds and solves.
@@ -148,6 +159,9 @@ struct FitInput {
   //! template's skin alone — what a target that has the part shows there (FitParams::
   //! part_exposure_margin). Without it, 0 is assumed.
   const std::vector<double>* hidden_skin_exposure = nullptr;
+  //! Optional: 8 template vertices on the lips' contact line, iBUG 60–67 order (the inner mouth
+  //! contour: right corner, three upper, left corner, three lower), for FitParams::close_lips.
+  const std::vector<int>* inner_lip = nullptr;
 };
 
 struct StageTime {
@@ -174,6 +188,7 @@ struct FitResult {
   int absent_parts = 0, absent_vertices = 0;
   std::vector<char> absent;  //!< #V: vertices of those parts
   int unsnapped = 0;         //!< skin vertices that followed the warp (no trustworthy target)
+  bool lips_closed = false;  //!< FitParams::close_lips closed the lips on the target
   //! Dirichlet energy of the skin's displacement from the rest shape (the warped template) before
   //! and after the slide (squared target units; 0 when the slide is off).
   double slide_energy_before = 0, slide_energy_after = 0;

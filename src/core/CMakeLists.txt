@@ -26,6 +26,7 @@ add_library(facexfer_core STATIC
   geometry/layer_gaps.cpp
   geometry/mirror_symmetry.cpp
   geometry/close_pairs.cpp
+  geometry/edge_path.cpp
   clean/weld_vertices.cpp
   clean/degenerate_triangles.cpp
   clean/connected_components.cpp
@@ -39,6 +40,7 @@ add_library(facexfer_core STATIC
   deform/slide_on_surface.cpp
   deform/relax_folds.cpp
   deform/tuck_behind_target.cpp
+  deform/close_lips.cpp
   deform/bilateral_smoothing.cpp
   deform/expression_contacts.cpp
   deform/expression_transfer.cpp

@@ -179,6 +179,16 @@ FaceTemplate load_template(const std::string& dir, const TemplateParams& params)
   t.landmarks = read_landmarks(lm, &t.neutral);
   t.landmarks_source = lm;
   t.materials = load_template_materials(t.neutral, dir, params.materials);
+  for (int k = 60; k <= 67; ++k) {
+    const Landmark* l = t.landmarks.find(ibug_name(k));
+    if (!l || l->triangle < 0) {
+      t.inner_lip.clear();
+      break;
+    }
+    Eigen::Index corner = 0;
+    l->barycentric.maxCoeff(&corner);
+    t.inner_lip.push_back(t.neutral.F(l->triangle, static_cast<int>(corner)));
+  }
   t.contacts = find_template_contacts(t, params.contacts);
   return t;
 }

@@ -85,6 +85,10 @@ struct FaceTemplate {
   //! with automatic target landmarks, so the detector's systematic offsets on untextured renders
   //! (brows, eye and mouth contours) cancel out. Empty until detect_template_landmarks().
   LandmarkSet auto_landmarks;
+  //! The lips' contact line for the fit (fit::FitInput::inner_lip): the vertices of the given
+  //! landmarks' iBUG 60–67 (the inner mouth contour; each landmark's nearest triangle corner), or
+  //! empty when `landmarks` lacks one of them.
+  std::vector<int> inner_lip;
   //! The expressions' contacts: load_template finds them; call find_template_contacts again after
   //! changing `expressions`.
   TemplateContacts contacts;

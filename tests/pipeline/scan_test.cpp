@@ -135,9 +135,9 @@ TEST_F(ScanRealData, AutomaticFitOfAScanFollowsTheVisibleSurfaceAndKeepsHiddenWa
 
 // The real scan as its .glb (default scene: the head only), automatic landmarks: on the surface,
 // the tuck takes most triangles that lay on it inside-out behind it, and the gate counts the rest.
-// (Measured 2026-12-18: 223 inside-out before the tuck, 94 after, at the mouth corners and the
-// eyes; the count moves from run to run. The goal of 0–5 is not reached, so the scan
-// comes out flagged.)
+// (Measured 2026-12-18: 135 inside-out before the tuck with the lips closed, 43 after; 223 and 94
+// before they were; at the eyes and the mouth corners; the count moves from run to run. The
+// issue's goal of 0–5 is not reached, so the scan comes out flagged.)
 TEST_F(ScanRealData, RealScanFromGlbLiesOnItAndTheGateCountsInsideOutTriangles) {
   FX_REQUIRE_SHARED(shared);
   const FaceTemplate& tmpl = *tmpl_;
@@ -146,7 +146,7 @@ TEST_F(ScanRealData, RealScanFromGlbLiesOnItAndTheGateCountsInsideOutTriangles) 
   TargetResult r = compute_target(tmpl, {"lee-perry-smith", glb, ""}, model_, params);
   EXPECT_EQ(r.fit.V.rows(), tmpl.neutral.V.rows());
   EXPECT_LT(r.fit.mean_distance / r.fit.interocular, 0.005);
-  EXPECT_LT(r.fit.inside_out, 3 * r.fit.inside_out_before_tuck / 4);  // measured 94 of 223
+  EXPECT_LT(r.fit.inside_out, 3 * r.fit.inside_out_before_tuck / 4);  // measured 43 of 135
   const bool flagged_for_it = std::any_of(r.review_flags.begin(), r.review_flags.end(),
                                           [](const std::string& f) { return f.find("inside-out") != std::string::npos; });
   EXPECT_EQ(flagged_for_it, r.fit.inside_out > params.quality.max_inside_out_triangles);
@@ -156,6 +156,14 @@ TEST_F(ScanRealData, RealScanFromGlbLiesOnItAndTheGateCountsInsideOutTriangles) 
   EXPECT_EQ(report["inside_out_triangles"]["after"].get<int>(), r.fit.inside_out);
   EXPECT_EQ(report["inside_out_triangles"]["before_tuck"].get<int>(), r.fit.inside_out_before_tuck);
   EXPECT_EQ(report["status"], r.review_flags.empty() ? "done" : "flagged");
+  // The scan's lips are one surface and closed: the template's close on them (the inner-lip
+  // gap, iBUG 61-67, 62-66, 63-65, measured 0.006 IOD; 0.048 with the template's parted inner
+  // lips kept, its teeth showing between them).
+  EXPECT_TRUE(r.fit.lips_closed);
+  EXPECT_TRUE(report["lips_closed"].get<bool>());
+  double gap = 0;
+  for (int k = 1; k <= 3; ++k) gap += (r.fit.V.row(tmpl.inner_lip[k]) - r.fit.V.row(tmpl.inner_lip[8 - k])).norm() / 3;
+  EXPECT_LT(gap / r.fit.interocular, 0.015);
 }
 
 // MediaPipe's canonical masks (open boundaries, 468 vertices, cm): a batch over their folder

@@ -71,6 +71,9 @@ TEST(TargetRealData, ManualLandmarksFitLiesOnTheTargetInTemplateTopology) {
   EXPECT_NEAR(r.fit.similarity.scale, 1.0, 0.05);  // a new person: head size differs by a few %
   // Every template landmark lands on this whole target.
   EXPECT_EQ(r.fitted_landmarks.points.size(), 68u);
+  // Its inner lips are there (the template's anatomy): the lips are fitted, not closed.
+  ASSERT_EQ(tmpl.inner_lip.size(), 8u);
+  EXPECT_FALSE(r.fit.lips_closed);
 }
 
 TEST(TargetRealData, FittedLandmarksBeyondACropAreLeftOut) {
