@@ -121,7 +121,7 @@ struct FitParams {
   //! Where the target's lips are one surface (its inner lips judged absent: a scan), close the
   //! template's lips on it (close_lips) through FitInput::inner_lip, after the slide and before
   //! the relaxation: otherwise the absent inner lips keep the template's parted shape and the
-  //! fitted lips stand open over the scan's closed ones (the real scan: inner-lip gap 0.052 IOD,
+  //! fitted lips stand open over the scan's closed ones (the real scan: inner-lip gap 0.048 IOD,
   //! its teeth showing; closed, 0.006).
   bool close_lips = true;
   //! The closure's rings; its depth is set from `lip_depth_iod`.
