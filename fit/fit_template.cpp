@@ -482,6 +482,7 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
     std::copy(in.inner_lip->begin(), in.inner_lip->end(), lip.begin());
     LipClosureParams lp = params.lip_closure;
     lp.depth = params.lip_depth_iod * iod;
+    lp.max_seam_distance = params.lip_seam_gate_iod * iod;
     LipClosure closure = close_lips(X, TF, rest, skin, r.absent, lip, target.index, target.normals, lp);
     X = std::move(closure.V);
     r.lips_closed = closure.closed;

@@ -128,6 +128,11 @@ struct FitParams {
   LipClosureParams lip_closure;
   //! IOD: how far behind the target's surface the lips' contact lines meet.
   double lip_depth_iod = 0.01;
+  //! IOD: the lips close only where the target's surface passes this close to the midpoint of
+  //! the fitted contact lines (LipClosureParams::max_seam_distance): measured on the benches'
+  //! closed mouths 0.000–0.036 (scan-01's mouth has a scanner's hole), while a mouth open by
+  //! a jaw's drop leaves it a tenth of an IOD or more in the air.
+  double lip_seam_gate_iod = 0.05;
   //! Relax folds (relax_folds) after the slide, and again after smoothing.
   bool relax = true;
   //! The relaxation's rounds and solves.

@@ -50,14 +50,17 @@ LipClosure close_lips(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, cons
   // the target's surface point nearest their midpoint, `depth` behind it.
   Eigen::MatrixX3d goal = Eigen::MatrixX3d::Zero(n, 3);
   Eigen::VectorXd count = Eigen::VectorXd::Zero(n);
+  int pairs = 0, meeting = 0;
   const auto meet = [&](const std::vector<int>& from, const std::vector<int>& to) {
     for (std::size_t i = 1; i + 1 < from.size(); ++i) {
       const int u = from[i];
       int partner = to[1];
       for (std::size_t j = 1; j + 1 < to.size(); ++j)
         if ((rest.row(to[j]) - rest.row(u)).squaredNorm() < (rest.row(partner) - rest.row(u)).squaredNorm()) partner = to[j];
+      ++pairs;
       const ClosestPoint c = target.closest(0.5 * (V.row(u) + V.row(partner)).transpose());
-      if (c.triangle < 0) continue;
+      if (c.triangle < 0 || (params.max_seam_distance > 0 && c.distance > params.max_seam_distance)) continue;
+      ++meeting;
       const Eigen::Vector3d seam = c.point - params.depth * target_normals.row(c.triangle).transpose();
       goal.row(u) += seam.transpose(), count(u) += 1;
       goal.row(partner) += seam.transpose(), count(partner) += 1;
@@ -65,6 +68,7 @@ LipClosure close_lips(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, cons
   };
   meet(upper, lower);
   meet(lower, upper);
+  if (2 * meeting < pairs) return r;  // the mouth stands open: the target's lips do not meet
   std::vector<char> known(n, 1), on_line(n, 0);
   front.clear();
   for (int v = 0; v < n; ++v)

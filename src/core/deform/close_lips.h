@@ -19,6 +19,11 @@ struct LipClosureParams {
   //! The lips close only where some vertex within this many rings of the contact lines belongs
   //! to an absent part (a target whose inner lips are there keeps them apart as they are).
   int absent_reach = 3;
+  //! Units of V (0: no bound): a pair of line vertices closes only where the target's surface
+  //! passes within this of their midpoint — lips that meet, not a mouth standing open (a scan's
+  //! open mouth leaves the midpoint in the air); with fewer than half of the pairs closing, the
+  //! lips are left as they are.
+  double max_seam_distance = 0;
 };
 
 struct LipClosure {
@@ -32,8 +37,9 @@ struct LipClosure {
 //! upper and lower contact lines — shortest edge paths on `rest` through the template's inner-lip
 //! points `inner_lip` (iBUG 60–67 order: corner, three upper, corner, three lower) — meet, each
 //! vertex with its nearest one on the other line, at the target's surface point nearest their
-//! midpoint, `params.depth` behind it; the skin within `params.rings` rings of the lines and the
-//! absent parts are rebuilt in the local shape of `rest` (Laplacian editing) around them.
+//! midpoint, `params.depth` behind it, where that point lies within `params.max_seam_distance` of
+//! the midpoint; the skin within `params.rings` rings of the lines and the absent parts are
+//! rebuilt in the local shape of `rest` (Laplacian editing) around them.
 //! Without a line (unreachable points) or without absent vertices near the lines, V is returned
 //! as it is. Preconditions: V, rest have the rows F indexes; skin and absent one entry per row;
 //! `target_normals` the target's unit face normals.

@@ -97,6 +97,19 @@ TEST(CloseLips, LipsWhoseInnerPartsThePresentTargetHasStayApart) {
   EXPECT_FALSE(close_lips(lips.mesh.V, lips.mesh.F, lips.mesh.V, lips.skin, absent, lips.inner_lip(), index, normals,
                           {.absent_reach = 2})
                    .closed);
+  // A mouth standing open: the target's surface lies 2 behind the lips' midpoints, beyond the
+  // seam's reach of 1; within a reach of 3 they close.
+  Mesh far = target_plane();
+  far.V.col(2).setConstant(-2.0);
+  const SurfaceIndex far_index(far.V, far.F);
+  std::vector<char> beside(lips.mesh.V.rows(), 0);
+  beside[Lips::at(0, 1, 5)] = 1;
+  EXPECT_FALSE(close_lips(lips.mesh.V, lips.mesh.F, lips.mesh.V, lips.skin, beside, lips.inner_lip(), far_index, normals,
+                          {.max_seam_distance = 1.0})
+                   .closed);
+  EXPECT_TRUE(close_lips(lips.mesh.V, lips.mesh.F, lips.mesh.V, lips.skin, beside, lips.inner_lip(), far_index, normals,
+                         {.max_seam_distance = 3.0})
+                  .closed);
   // Points that no edge path joins: nothing to close.
   std::array<int, 8> broken = lips.inner_lip();
   Mesh apart = lips.mesh;
