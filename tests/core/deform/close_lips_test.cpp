@@ -47,22 +47,34 @@ struct Lips {
   }
 };
 
-// The target: the plane z = 0 facing +z, wider than the lips.
-Mesh target_plane() {
-  Mesh p = test::grid_mesh(4);
-  p.V.leftCols(2) = p.V.leftCols(2) * 30.0 - Eigen::MatrixX2d::Constant(p.V.rows(), 2, 15.0);
-  return p;
+// The target: a plane z = `height` facing +z, wider than the lips, with what close_lips reads.
+struct TargetPlane {
+  Mesh mesh;
+  SurfaceIndex index;
+  Eigen::MatrixX3d normals;
+  static Mesh plane(double height) {
+    Mesh p = test::grid_mesh(4);
+    p.V.leftCols(2) = p.V.leftCols(2) * 30.0 - Eigen::MatrixX2d::Constant(p.V.rows(), 2, 15.0);
+    p.V.col(2).setConstant(height);
+    return p;
+  }
+  explicit TargetPlane(double height = 0)
+      : mesh(plane(height)), index(mesh.V, mesh.F), normals(face_normals(mesh.V, mesh.F)) {}
+};
+
+// close_lips on the lips themselves (their rest shape as they are) against `target`.
+LipClosure close(const Lips& lips, const std::vector<char>& absent, const TargetPlane& target,
+                 const LipClosureParams& params = {}) {
+  return close_lips(lips.mesh.V, lips.mesh.F, lips.mesh.V, lips.skin, absent, lips.inner_lip(), target.index, target.normals,
+                    params);
 }
 
 TEST(CloseLips, WhereTheInnerLipsAreAbsentTheContactLinesMeetBehindTheSurface) {
   const Lips lips;
-  const Mesh plane = target_plane();
-  const SurfaceIndex index(plane.V, plane.F);
-  const Eigen::MatrixX3d normals = face_normals(plane.V, plane.F);
+  const TargetPlane target;
   std::vector<char> absent(lips.mesh.V.rows(), 0);
   absent[Lips::at(0, 1, 5)] = 1;  // an inner-lip vertex beside the upper line is absent
-  const LipClosure r = close_lips(lips.mesh.V, lips.mesh.F, lips.mesh.V, lips.skin, absent, lips.inner_lip(), index, normals,
-                                  {.rings = 2, .depth = 0.1});
+  const LipClosure r = close(lips, absent, target, {.rings = 2, .depth = 0.1});
   ASSERT_TRUE(r.closed);
   for (int c = 0; c < Lips::kColumns; ++c) {
     const Eigen::RowVector3d up = r.V.row(Lips::at(0, 0, c)), down = r.V.row(Lips::at(1, 0, c));
@@ -83,39 +95,28 @@ TEST(CloseLips, WhereTheInnerLipsAreAbsentTheContactLinesMeetBehindTheSurface) {
 
 TEST(CloseLips, LipsWhoseInnerPartsThePresentTargetHasStayApart) {
   const Lips lips;
-  const Mesh plane = target_plane();
-  const SurfaceIndex index(plane.V, plane.F);
-  const Eigen::MatrixX3d normals = face_normals(plane.V, plane.F);
+  const TargetPlane target;
   std::vector<char> absent(lips.mesh.V.rows(), 0);
-  const LipClosure r =
-      close_lips(lips.mesh.V, lips.mesh.F, lips.mesh.V, lips.skin, absent, lips.inner_lip(), index, normals, {});
+  const LipClosure r = close(lips, absent, target, {});
   EXPECT_FALSE(r.closed);
   EXPECT_TRUE(r.moved.empty());
   EXPECT_EQ(r.V, lips.mesh.V);
   // An absent vertex farther than `absent_reach` rings from the lines does not close them.
   absent[Lips::at(0, 3, 5)] = 1;  // 3 rings from the upper line
-  EXPECT_FALSE(close_lips(lips.mesh.V, lips.mesh.F, lips.mesh.V, lips.skin, absent, lips.inner_lip(), index, normals,
-                          {.absent_reach = 2})
-                   .closed);
+  EXPECT_FALSE(close(lips, absent, target, {.absent_reach = 2}).closed);
   // A mouth standing open: the target's surface lies 2 behind the lips' midpoints, beyond the
   // seam's reach of 1; within a reach of 3 they close.
-  Mesh far = target_plane();
-  far.V.col(2).setConstant(-2.0);
-  const SurfaceIndex far_index(far.V, far.F);
+  const TargetPlane far(-2.0);
   std::vector<char> beside(lips.mesh.V.rows(), 0);
   beside[Lips::at(0, 1, 5)] = 1;
-  EXPECT_FALSE(close_lips(lips.mesh.V, lips.mesh.F, lips.mesh.V, lips.skin, beside, lips.inner_lip(), far_index, normals,
-                          {.max_seam_distance = 1.0})
-                   .closed);
-  EXPECT_TRUE(close_lips(lips.mesh.V, lips.mesh.F, lips.mesh.V, lips.skin, beside, lips.inner_lip(), far_index, normals,
-                         {.max_seam_distance = 3.0})
-                  .closed);
+  EXPECT_FALSE(close(lips, beside, far, {.max_seam_distance = 1.0}).closed);
+  EXPECT_TRUE(close(lips, beside, far, {.max_seam_distance = 3.0}).closed);
   // Points that no edge path joins: nothing to close.
   std::array<int, 8> broken = lips.inner_lip();
   Mesh apart = lips.mesh;
   apart.F.conservativeResize(apart.F.rows() - 2, 3);  // the corner triangles gone: the lips do not meet
   absent[Lips::at(0, 1, 5)] = 1;
-  EXPECT_FALSE(close_lips(apart.V, apart.F, apart.V, lips.skin, absent, broken, index, normals, {}).closed);
+  EXPECT_FALSE(close_lips(apart.V, apart.F, apart.V, lips.skin, absent, broken, target.index, target.normals, {}).closed);
 }
 
 }  // namespace
