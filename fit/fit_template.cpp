@@ -167,17 +167,9 @@ std::vector<char> find_absent_parts(const Eigen::MatrixX3d& X, const FitInput& i
   const double gate = params.part_gate_iod * iod;
   const ExposureCone cone({.directions = kPartRays});
   const double eps = 1e-9 * bounding_box(*in.target_V).diagonal();
-  std::vector<char> seen(n, 0);
-  for (Eigen::Index seed = 0; seed < n; ++seed) {
-    if (seen[seed] || !hidden[seed] || !skin[seed]) continue;
-    std::vector<int> part{static_cast<int>(seed)};
-    seen[seed] = 1;
-    grow_rings(vv, {static_cast<int>(seed)}, static_cast<int>(n), [&](int w) {
-      if (seen[w] || !hidden[w] || !skin[w]) return false;
-      seen[w] = 1;
-      part.push_back(w);
-      return true;
-    });
+  std::vector<char> hidden_skin(n, 0);
+  for (Eigen::Index v = 0; v < n; ++v) hidden_skin[v] = hidden[v] && skin[v];
+  for (const std::vector<int>& part : marked_pieces(vv, hidden_skin)) {
     // The target has the part where its surface near the part's vertices faces their way and is
     // itself hidden: a cavity, not a surface closing over one.
     int present = 0, samples = 0;
@@ -329,18 +321,9 @@ void tuck(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, const Eigen::MatrixX3
     const std::vector<int> judged = triangles_around(vf, unlike_best);
     for (int t : judged) now[t] = 0;
     for (int t : faults(X, judged)) now[t] = 1;
-    std::vector<char> in_piece(n, 0), seen(n, 0);
+    std::vector<char> in_piece(n, 0);
     for (int v : unlike_best) in_piece[v] = 1;
-    for (int seed : unlike_best) {
-      if (seen[seed]) continue;
-      std::vector<int> piece{seed};
-      seen[seed] = 1;
-      grow_rings(vv, {seed}, n, [&](int w) {
-        if (seen[w] || !in_piece[w]) return false;
-        seen[w] = 1;
-        piece.push_back(w);
-        return true;
-      });
+    for (const std::vector<int>& piece : marked_pieces(vv, in_piece)) {
       const std::vector<int> touched = triangles_around(vf, piece);
       int faults_best = 0, faults_now = 0;
       for (int t : touched) faults_best += best_faults[t], faults_now += now[t];

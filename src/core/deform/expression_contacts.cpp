@@ -41,17 +41,9 @@ std::vector<int> riding_anchors(const Eigen::MatrixX3i& F, const Eigen::MatrixX3
     return std::pair{best_u, best};
   };
   const Adjacency vv = vertex_vertex_adjacency(F, n);
-  std::vector<char> seen(n, 0);
-  for (int seed = 0; seed < n; ++seed) {
-    if (seen[seed] || skin[seed]) continue;
-    std::vector<int> piece{seed};
-    seen[seed] = 1;
-    grow_rings(vv, {seed}, n, [&](int w) {
-      if (seen[w] || skin[w]) return false;
-      seen[w] = 1;
-      piece.push_back(w);
-      return true;
-    });
+  std::vector<char> not_skin(n, 0);
+  for (int v = 0; v < n; ++v) not_skin[v] = !skin[v];
+  for (const std::vector<int>& piece : marked_pieces(vv, not_skin)) {
     std::vector<std::pair<int, double>> near(piece.size());
     bool rides = false;
     for (std::size_t i = 0; i < piece.size(); ++i) {

@@ -91,4 +91,22 @@ std::vector<ManifoldEdge> manifold_edges(const Eigen::MatrixX3i& F) {
   return out;
 }
 
+std::vector<std::vector<int>> marked_pieces(const Adjacency& adjacency, const std::vector<char>& marked) {
+  const int n = adjacency.size();
+  std::vector<std::vector<int>> pieces;
+  std::vector<char> seen(n, 0);
+  for (int seed = 0; seed < n; ++seed) {
+    if (seen[seed] || !marked[seed]) continue;
+    std::vector<int>& piece = pieces.emplace_back(1, seed);
+    seen[seed] = 1;
+    grow_rings(adjacency, {seed}, n, [&](int w) {
+      if (seen[w] || !marked[w]) return false;
+      seen[w] = 1;
+      piece.push_back(w);
+      return true;
+    });
+  }
+  return pieces;
+}
+
 }  // namespace fx

@@ -51,4 +51,9 @@ void grow_rings(const Adjacency& adjacency, std::vector<int> front, int rings, J
   }
 }
 
+//! The connected pieces of the vertices with marked[v] (joined by `adjacency`'s edges between
+//! marked vertices): each piece's vertices in breadth-first order from its lowest id, the pieces
+//! in order of their lowest ids. Precondition: `marked` has adjacency.size() entries.
+std::vector<std::vector<int>> marked_pieces(const Adjacency& adjacency, const std::vector<char>& marked);
+
 }  // namespace fx

@@ -30,5 +30,19 @@ TEST(Adjacency, CubeVertexFacesAndNeighbours) {
   EXPECT_EQ(std::vector<int>(vv[0].begin(), vv[0].end()), (std::vector<int>{1, 2, 3, 4, 5}));
 }
 
+TEST(MarkedPieces, ConnectedPiecesOfTheMarkedVerticesInOrder) {
+  const Mesh grid = test::grid_mesh(3);  // vertex (i, j) at j * 4 + i
+  const Adjacency vv = vertex_vertex_adjacency(grid.F, static_cast<int>(grid.V.rows()));
+  std::vector<char> marked(grid.V.rows(), 0);
+  for (int v : {0, 1, 4, 3, 7, 15}) marked[v] = 1;  // a corner's three, the next corner's two, the far corner
+  const std::vector<std::vector<int>> pieces = marked_pieces(vv, marked);
+  ASSERT_EQ(pieces.size(), 3u);
+  EXPECT_EQ(pieces[0].front(), 0);  // from its lowest id, breadth first
+  EXPECT_EQ((std::set<int>(pieces[0].begin(), pieces[0].end())), (std::set<int>{0, 1, 4}));
+  EXPECT_EQ((std::set<int>(pieces[1].begin(), pieces[1].end())), (std::set<int>{3, 7}));
+  EXPECT_EQ(pieces[2], std::vector<int>{15});
+  EXPECT_TRUE(marked_pieces(vv, std::vector<char>(grid.V.rows(), 0)).empty());
+}
+
 }  // namespace
 }  // namespace fx
