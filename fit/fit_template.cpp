@@ -471,6 +471,17 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
     r.lips_closed = closure.closed;
     for (int v : closure.moved) snapped[v] = 0;
   }
+  if (params.seat_lids && in.lid_margins && !in.lid_margins->empty()) {
+    LidSeatParams lp = params.lid_seat;
+    lp.max_recess = params.lid_max_recess_iod * iod, lp.min_radius = params.lid_min_radius_iod * iod;
+    lp.max_rms = params.lid_max_rms_iod * iod;
+    lp.rise = params.lid_rise_iod * iod, lp.step = params.lid_step_iod * iod, lp.ray_start = 0.2 * iod;
+    LidSeating seating = seat_lids(X, TF, rest, skin, r.absent, *in.lid_margins, target.index, lp);
+    X = std::move(seating.V);
+    for (const EyeSeat& e : seating.eyes) r.lids_seated += e.seated;
+    r.eyes = std::move(seating.eyes);
+    for (int v : seating.moved) snapped[v] = 0;
+  }
   timer.lap("slide");
   relax_and_smooth(X, TF, rest, skin, snapped, on_triangle, target, params, r, timer);
   measure(X, in, lm, skin_ids, on_triangle, target, r);

@@ -6,6 +6,7 @@
 #include "core/deform/project_to_surface.h"
 #include "core/deform/rbf_warp.h"
 #include "core/deform/relax_folds.h"
+#include "core/deform/seat_lids.h"
 #include "core/deform/similarity.h"
 #include "core/deform/slide_on_surface.h"
 #include "core/deform/tuck_behind_target.h"
@@ -14,6 +15,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <string>
 #include <utility>
 #include <vector>
@@ -133,6 +135,21 @@ struct FitParams {
   //! closed mouths 0.000–0.036 (scan-01's mouth has a scanner's hole), while a mouth open by
   //! a jaw's drop leaves it a tenth of an IOD or more in the air.
   double lip_seam_gate_iod = 0.05;
+  //! Where the target's eyes are closed over by the eyeball (a scan: the template's inner lid
+  //! margins judged absent and the surface inside the fitted margin a sphere), seat the
+  //! template's lid margins (FitInput::lid_margins) in the crease where the target's lids rise
+  //! from it (seat_lids), after the lips: otherwise the slide lets them wander over the scanned
+  //! eyeball, which it sees as more skin.
+  bool seat_lids = true;
+  //! Its rings; its lengths are set from the `lid_*_iod` values below (rays start 0.2 IOD in
+  //! front of the margin).
+  LidSeatParams lid_seat;
+  //! IOD: the closed-over eye's surface — how far behind the loop it may lie on average (an open
+  //! socket's lies 0.26–0.32 deep on ict-dev and the MakeHuman heads, a scan's −0.07–0.0), and
+  //! the sphere it must fit (an eyeball is about 12 mm in radius: 0.13 IOD).
+  double lid_max_recess_iod = 0.1, lid_min_radius_iod = 0.05, lid_max_rms_iod = 0.01;
+  //! IOD: how far the lid stands in front of the sphere where the crease is, and the walk's step.
+  double lid_rise_iod = 0.005, lid_step_iod = 0.004;
   //! Relax folds (relax_folds) after the slide, and again after smoothing.
   bool relax = true;
   //! The relaxation's rounds and solves.
@@ -167,6 +184,9 @@ struct FitInput {
   //! Optional: 8 template vertices on the lips' contact line, iBUG 60–67 order (the inner mouth
   //! contour: right corner, three upper, left corner, three lower), for FitParams::close_lips.
   const std::vector<int>* inner_lip = nullptr;
+  //! Optional: per eye, 6 template vertices on the lid margin, iBUG 36–41 / 42–47 order (outer
+  //! corner, two upper, inner corner, two lower), for FitParams::seat_lids.
+  const std::vector<std::array<int, 6>>* lid_margins = nullptr;
 };
 
 struct StageTime {
@@ -191,9 +211,11 @@ struct FitResult {
   //! Hidden template parts (FitInput::hidden) the target has no counterpart of, and their skin
   //! vertices: not snapped, rebuilt in the template's shape behind the target's surface.
   int absent_parts = 0, absent_vertices = 0;
-  std::vector<char> absent;  //!< #V: vertices of those parts
-  int unsnapped = 0;         //!< skin vertices that followed the warp (no trustworthy target)
-  bool lips_closed = false;  //!< FitParams::close_lips closed the lips on the target
+  std::vector<char> absent;   //!< #V: vertices of those parts
+  int unsnapped = 0;          //!< skin vertices that followed the warp (no trustworthy target)
+  bool lips_closed = false;   //!< FitParams::close_lips closed the lips on the target
+  int lids_seated = 0;        //!< eyes whose lid margins FitParams::seat_lids seated in the target's crease
+  std::vector<EyeSeat> eyes;  //!< per FitInput::lid_margins entry, when seat_lids ran
   //! Dirichlet energy of the skin's displacement from the rest shape (the warped template) before
   //! and after the slide (squared target units; 0 when the slide is off).
   double slide_energy_before = 0, slide_energy_after = 0;

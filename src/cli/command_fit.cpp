@@ -18,6 +18,7 @@ void apply_fit_options(const FitOptions& o, fit::FitParams& p, bool detected) {
   p.relax = !o.no_relax;
   p.smooth = !o.no_smooth;
   p.tuck = !o.no_tuck;
+  p.seat_lids = !o.no_seat_lids;
   if (o.snap_hidden_parts) p.part_presence = 0;
   p.projection.mode = o.projection;
   if (o.rbf_levels) {

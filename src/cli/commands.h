@@ -93,6 +93,7 @@ struct FitOptions {
   bool no_relax = false;
   bool no_smooth = false;
   bool no_tuck = false;
+  bool no_seat_lids = false;
   bool no_lid_contacts = false;
   bool snap_hidden_parts = false;
   bool quiet = false;

@@ -76,6 +76,8 @@ void add_fit_stage_options(CLI::App* cmd, fx::cli::FitOptions& fit) {
   cmd->add_flag("--no-relax", fit.no_relax, "Skip fold relaxation");
   cmd->add_flag("--no-smooth", fit.no_smooth, "Skip bilateral-normal smoothing");
   cmd->add_flag("--no-tuck", fit.no_tuck, "Leave triangles lying on the target inside-out where they are");
+  cmd->add_flag("--no-seat-lids", fit.no_seat_lids,
+                "Leave the lid margins where the slide put them on a scan whose eyes are closed over by the eyeball");
   cmd->add_flag("--no-lid-contacts", fit.no_lid_contacts,
                 "Transfer expressions as they are, without keeping the template's lid contacts (a blink then stays "
                 "open where the fitted lids stand wider apart)");

@@ -41,6 +41,7 @@ add_library(facexfer_core STATIC
   deform/relax_folds.cpp
   deform/tuck_behind_target.cpp
   deform/close_lips.cpp
+  deform/seat_lids.cpp
   deform/bilateral_smoothing.cpp
   deform/expression_contacts.cpp
   deform/expression_transfer.cpp

@@ -126,6 +126,20 @@ void write_cached_exposure(const fs::path& file, const FaceTemplate& t) {
   }
 }
 
+// The vertices of the given landmarks iBUG first … last (each landmark's nearest triangle
+// corner), in order; empty when one of them is missing or has no triangle.
+std::vector<int> landmark_vertices(const FaceTemplate& t, int first, int last) {
+  std::vector<int> out;
+  for (int k = first; k <= last; ++k) {
+    const Landmark* l = t.landmarks.find(ibug_name(k));
+    if (!l || l->triangle < 0) return {};
+    Eigen::Index corner = 0;
+    l->barycentric.maxCoeff(&corner);
+    out.push_back(t.neutral.F(l->triangle, static_cast<int>(corner)));
+  }
+  return out;
+}
+
 }  // namespace
 
 FaceTemplate load_template(const std::string& dir, const TemplateParams& params) {
@@ -179,16 +193,10 @@ FaceTemplate load_template(const std::string& dir, const TemplateParams& params)
   t.landmarks = read_landmarks(lm, &t.neutral);
   t.landmarks_source = lm;
   t.materials = load_template_materials(t.neutral, dir, params.materials);
-  for (int k = 60; k <= 67; ++k) {
-    const Landmark* l = t.landmarks.find(ibug_name(k));
-    if (!l || l->triangle < 0) {
-      t.inner_lip.clear();
-      break;
-    }
-    Eigen::Index corner = 0;
-    l->barycentric.maxCoeff(&corner);
-    t.inner_lip.push_back(t.neutral.F(l->triangle, static_cast<int>(corner)));
-  }
+  t.inner_lip = landmark_vertices(t, 60, 67);
+  for (const int first : {36, 42})
+    if (const std::vector<int> eye = landmark_vertices(t, first, first + 5); eye.size() == 6)
+      t.lid_margins.push_back({eye[0], eye[1], eye[2], eye[3], eye[4], eye[5]});
   t.contacts = find_template_contacts(t, params.contacts);
   return t;
 }

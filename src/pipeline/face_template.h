@@ -6,6 +6,7 @@
 #include "core/mesh.h"
 #include "pipeline/template_materials.h"
 
+#include <array>
 #include <string>
 #include <utility>
 #include <vector>
@@ -89,6 +90,9 @@ struct FaceTemplate {
   //! landmarks' iBUG 60–67 (the inner mouth contour; each landmark's nearest triangle corner), or
   //! empty when `landmarks` lacks one of them.
   std::vector<int> inner_lip;
+  //! The lids' margins for the fit (fit::FitInput::lid_margins): per eye whose six given landmarks
+  //! (iBUG 36–41, 42–47) are all there, their vertices as for `inner_lip`.
+  std::vector<std::array<int, 6>> lid_margins;
   //! The expressions' contacts: load_template finds them; call find_template_contacts again after
   //! changing `expressions`.
   TemplateContacts contacts;

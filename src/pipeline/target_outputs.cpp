@@ -61,6 +61,11 @@ nlohmann::json report_json(const FaceTemplate& tmpl, const TargetResult& r, int 
   for (const auto& [name, d] : f.landmark_residuals) residuals[name] = d;
   json timings = json::object();
   for (const auto& [stage, s] : r.seconds) timings[stage] = s;
+  json eyes = json::array();
+  for (const EyeSeat& e : f.eyes)
+    eyes.push_back({{"seated", e.seated},
+                    {"eyeball_radius", e.seated ? json(e.radius) : json(nullptr)},
+                    {"eyeball_shift", e.eyeball_shift}});
   return {
       {"target", r.mesh_path},
       {"template", tmpl.dir},
@@ -80,6 +85,8 @@ nlohmann::json report_json(const FaceTemplate& tmpl, const TargetResult& r, int 
       {"inside_out_triangles", {{"before_tuck", f.inside_out_before_tuck}, {"after", f.inside_out}}},
       {"absent_parts", {{"parts", f.absent_parts}, {"vertices", f.absent_vertices}}},
       {"lips_closed", f.lips_closed},
+      {"lids_seated", f.lids_seated},
+      {"eyes", eyes},
       {"cleaning",
        {{"welded", cleaning.welded_vertices},
         {"removed_pieces", cleaning.removed_piece_count},

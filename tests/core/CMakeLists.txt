@@ -13,4 +13,4 @@ facexfer_add_test(core_tests LABELS "core"
           deform/similarity_test.cpp deform/rbf_warp_test.cpp deform/project_to_surface_test.cpp deform/laplacian_test.cpp
           deform/slide_on_surface_test.cpp deform/relax_folds_test.cpp deform/bilateral_smoothing_test.cpp
           deform/expression_transfer_test.cpp deform/expression_contacts_test.cpp deform/tuck_behind_target_test.cpp
-          deform/close_lips_test.cpp)
+          deform/close_lips_test.cpp deform/seat_lids_test.cpp)

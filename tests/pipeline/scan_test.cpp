@@ -114,12 +114,18 @@ TEST_F(ScanRealData, AutomaticFitOfAScanFollowsTheVisibleSurfaceAndKeepsHiddenWa
   EXPECT_LT(3 * r.fit.inside_out, r.fit.inside_out_before_tuck);
 
   // The blinks close the fitted lids as far as the template's close (the gap between the upper
-  // and lower lid points, as score.py measures it), though the fitted lids stand wider apart
-  // than the template's: the lid contacts are kept. Without them the blink stays open (measured
-  // 2.4 and 1.5 mm against 1.0 with them).
+  // and lower lid points, as score.py measures it): the lid contacts are kept. Where the fitted
+  // lids stand wider apart than the template's, as they do where the slide leaves them (the fit
+  // with the lids not seated), the blink without the contacts stays open (measured 2.4 and
+  // 1.5 mm against 1.0 with them). The seated right lid stands wider too (1.6 against 1.1 mm);
+  // beside it the unseated left lid's plain blink closes to 1.25 mm against 0.95, which is why
+  // that comparison is made on the unseated fit.
   const auto lid = [&](int k) { return static_cast<int>(c["landmarks68_template_vertices"][k]); };
   const std::array<std::array<int, 4>, 2> lids = {{{37, 41, 38, 40}, {43, 47, 44, 46}}};
-  TargetResult plain = r;
+  TargetParams unseated = params;
+  unseated.fit_detected.seat_lids = false;
+  const TargetResult slid = compute_target(blinking, {"scan-01", (cdir / "target.obj").string(), ""}, model_, unseated);
+  TargetResult plain = slid;
   plain.keep_contacts = false;
   for (std::size_t e = 0; e < 2; ++e) {
     const auto gap = [&](const Eigen::MatrixX3d& X) {
@@ -127,17 +133,59 @@ TEST_F(ScanRealData, AutomaticFitOfAScanFollowsTheVisibleSurfaceAndKeepsHiddenWa
       return 0.5 * ((X.row(lid(p[0])) - X.row(lid(p[1]))).norm() + (X.row(lid(p[2])) - X.row(lid(p[3]))).norm());
     };
     const double on_template = gap(blinking.expressions[e].V) * r.fit.similarity.scale;
-    const double kept = gap(transferred_expression(blinking, r, e)), open = gap(transferred_expression(blinking, plain, e));
+    const double kept = gap(transferred_expression(blinking, r, e));
     EXPECT_LT(kept, on_template + 0.03) << blinking.expression_names[e] << " (cm)";
-    EXPECT_GT(open, kept + 0.03) << blinking.expression_names[e] << ": the plain transfer closes as far";
+    const double kept_slid = gap(transferred_expression(blinking, slid, e)),
+                 open = gap(transferred_expression(blinking, plain, e));
+    EXPECT_LT(kept_slid, on_template + 0.03) << blinking.expression_names[e] << " (cm, lids not seated)";
+    EXPECT_GT(open, kept_slid + 0.03) << blinking.expression_names[e] << ": the plain transfer closes as far";
   }
+}
+
+// A frontal scan whose eyes are closed over by the eyeballs: the template's lid margins are
+// seated in the crease where the scan's lids meet them, and the template's eyeballs move onto the
+// scanned ones — nearer the ground truth's than the warp alone leaves them (measured 3.1 against
+// 3.8 mm over the two eyes' inner pieces that move).
+TEST_F(ScanRealData, LidsAreSeatedOnAScansEyeballsAndTheEyeballsSitOnThem) {
+  FX_REQUIRE_SHARED(shared);
+  const FaceTemplate& tmpl = *tmpl_;
+  const fs::path cdir = shared / "bench/scan-dev/scan-02-frontal-mm";
+  TargetParams params;
+  TargetResult r = compute_target(tmpl, {"scan-02", (cdir / "target.ply").string(), ""}, model_, params);
+  params.fit_detected.seat_lids = false;
+  const TargetResult plain = compute_target(tmpl, {"scan-02", (cdir / "target.ply").string(), ""}, model_, params);
+  ASSERT_EQ(r.fit.eyes.size(), 2u);
+  EXPECT_EQ(r.fit.lids_seated, 2);
+  EXPECT_EQ(plain.fit.lids_seated, 0);
+  for (const EyeSeat& e : r.fit.eyes) {
+    EXPECT_TRUE(e.seated);
+    EXPECT_GT(e.radius / r.fit.interocular, 0.07);  // the scanned cornea and eyeball: 0.11-0.12 measured
+    EXPECT_LT(e.radius / r.fit.interocular, 0.2);
+    EXPECT_NE(e.eyeball_shift, 0);
+  }
+  const Mesh gt = read_mesh((cdir / "gt_neutral.obj").string());
+  double seated = 0, warped = 0;
+  int moved = 0;
+  for (Eigen::Index v = 0; v < gt.V.rows(); ++v) {
+    if (tmpl.skin[v] || (r.fit.V.row(v) - plain.fit.V.row(v)).norm() == 0) continue;
+    seated += (r.fit.V.row(v) - gt.V.row(v)).norm(), warped += (plain.fit.V.row(v) - gt.V.row(v)).norm(), ++moved;
+  }
+  ASSERT_GT(moved, 1000);  // the eyeballs (two pieces each, 770 and 800 vertices)
+  EXPECT_LT(seated / moved, warped / moved - 0.3) << "mm";
+  test::TempDir dir;
+  write_target(tmpl, r, dir.file("out"), {.preview = false});
+  const nlohmann::json report = read_json(dir.file("out/report.json"));
+  EXPECT_EQ(report["lids_seated"].get<int>(), 2);
+  ASSERT_EQ(report["eyes"].size(), 2u);
+  EXPECT_TRUE(report["eyes"][0]["seated"].get<bool>());
 }
 
 // The real scan as its .glb (default scene: the head only), automatic landmarks: on the surface,
 // the tuck takes most triangles that lay on it inside-out behind it, and the gate counts the rest.
-// (Measured 2026-12-18: 135 inside-out before the tuck with the lips closed, 43 after; 223 and 94
-// before they were; at the eyes and the mouth corners; the count moves from run to run. The
-// issue's goal of 0–5 is not reached, so the scan comes out flagged.)
+// (Measured 2026-12-18: 130 inside-out before the tuck with the lips closed and the lids seated,
+// 57 after; 135 and 43 before the lids were seated, 223 and 94 before the lips were closed; at
+// the eyes and the mouth corners; the count moves from run to run. The goal of 0–5 is
+// not reached, so the scan comes out flagged.)
 TEST_F(ScanRealData, RealScanFromGlbLiesOnItAndTheGateCountsInsideOutTriangles) {
   FX_REQUIRE_SHARED(shared);
   const FaceTemplate& tmpl = *tmpl_;
@@ -146,7 +194,7 @@ TEST_F(ScanRealData, RealScanFromGlbLiesOnItAndTheGateCountsInsideOutTriangles) 
   TargetResult r = compute_target(tmpl, {"lee-perry-smith", glb, ""}, model_, params);
   EXPECT_EQ(r.fit.V.rows(), tmpl.neutral.V.rows());
   EXPECT_LT(r.fit.mean_distance / r.fit.interocular, 0.005);
-  EXPECT_LT(r.fit.inside_out, 3 * r.fit.inside_out_before_tuck / 4);  // measured 43 of 135
+  EXPECT_LT(r.fit.inside_out, 3 * r.fit.inside_out_before_tuck / 4);  // measured 57 of 130
   const bool flagged_for_it = std::any_of(r.review_flags.begin(), r.review_flags.end(),
                                           [](const std::string& f) { return f.find("inside-out") != std::string::npos; });
   EXPECT_EQ(flagged_for_it, r.fit.inside_out > params.quality.max_inside_out_triangles);
@@ -164,6 +212,9 @@ TEST_F(ScanRealData, RealScanFromGlbLiesOnItAndTheGateCountsInsideOutTriangles) 
   double gap = 0;
   for (int k = 1; k <= 3; ++k) gap += (r.fit.V.row(tmpl.inner_lip[k]) - r.fit.V.row(tmpl.inner_lip[8 - k])).norm() / 3;
   EXPECT_LT(gap / r.fit.interocular, 0.015);
+  // Its eyes are closed over by a hollow surface (no eyeballs): the lids are seated on it (the
+  // upper lids lay crumpled over it without).
+  EXPECT_EQ(r.fit.lids_seated, 2);
 }
 
 // MediaPipe's canonical masks (open boundaries, 468 vertices, cm): a batch over their folder

@@ -74,6 +74,11 @@ TEST(TargetRealData, ManualLandmarksFitLiesOnTheTargetInTemplateTopology) {
   // Its inner lips are there (the template's anatomy): the lips are fitted, not closed.
   ASSERT_EQ(tmpl.inner_lip.size(), 8u);
   EXPECT_FALSE(r.fit.lips_closed);
+  // Its eye sockets are open (the eyeballs were cleaned away as inner pieces): the lids are not
+  // seated (the surface seen through them lies a third of an IOD deep).
+  ASSERT_EQ(tmpl.lid_margins.size(), 2u);
+  ASSERT_EQ(r.fit.eyes.size(), 2u);
+  EXPECT_EQ(r.fit.lids_seated, 0);
 }
 
 TEST(TargetRealData, FittedLandmarksBeyondACropAreLeftOut) {

@@ -8,21 +8,6 @@
 
 namespace fx {
 
-namespace {
-
-// The edge path through `points` in order (each joint once); empty if one leg cannot be walked.
-std::vector<int> path_through(const Eigen::MatrixX3d& V, const Adjacency& vv, const std::vector<int>& points) {
-  std::vector<int> line;
-  for (std::size_t k = 0; k + 1 < points.size(); ++k) {
-    const std::vector<int> leg = shortest_edge_path(V, vv, points[k], points[k + 1]);
-    if (leg.empty()) return {};
-    line.insert(line.end(), leg.begin() + (k ? 1 : 0), leg.end());
-  }
-  return line;
-}
-
-}  // namespace
-
 LipClosure close_lips(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& rest,
                       const std::vector<char>& skin, const std::vector<char>& absent, const std::array<int, 8>& inner_lip,
                       const SurfaceIndex& target, const Eigen::MatrixX3d& target_normals, const LipClosureParams& params) {
@@ -30,8 +15,8 @@ LipClosure close_lips(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, cons
   const auto n = static_cast<int>(V.rows());
   const Adjacency vv = vertex_vertex_adjacency(F, n);
   const auto& p = inner_lip;
-  const std::vector<int> upper = path_through(rest, vv, {p[0], p[1], p[2], p[3], p[4]});
-  const std::vector<int> lower = path_through(rest, vv, {p[4], p[5], p[6], p[7], p[0]});
+  const std::vector<int> upper = edge_path_through(rest, vv, {p[0], p[1], p[2], p[3], p[4]});
+  const std::vector<int> lower = edge_path_through(rest, vv, {p[4], p[5], p[6], p[7], p[0]});
   if (upper.size() < 3 || lower.size() < 3) return r;
   // The target's lips are one surface where the template's inner lips beside the lines are absent.
   std::vector<char> near(n, 0);
@@ -69,21 +54,11 @@ LipClosure close_lips(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, cons
   meet(upper, lower);
   meet(lower, upper);
   if (2 * meeting < pairs) return r;  // the mouth stands open: the target's lips do not meet
-  std::vector<char> known(n, 1), on_line(n, 0);
-  front.clear();
+  std::vector<std::pair<int, Eigen::Vector3d>> goals;
   for (int v = 0; v < n; ++v)
-    if (count(v) > 0) r.V.row(v) = goal.row(v) / count(v), on_line[v] = 1, front.push_back(v);
-  if (front.empty()) return r;
-  r.moved = front;
-  grow_rings(vv, front, params.rings, [&](int w) {
-    if (on_line[w] || !known[w] || !skin[w]) return false;
-    known[w] = 0;
-    r.moved.push_back(w);
-    return true;
-  });
-  for (int v = 0; v < n; ++v)
-    if (absent[v]) known[v] = 0;
-  r.V = laplacian_edit(F, r.V, known, rest);
+    if (count(v) > 0) goals.emplace_back(v, goal.row(v).transpose() / count(v));
+  if (goals.empty()) return r;
+  r.V = move_and_rebuild(F, V, rest, goals, skin, absent, params.rings, r.moved);
   r.closed = true;
   return r;
 }

@@ -48,4 +48,28 @@ Eigen::MatrixX3d laplacian_edit(const Eigen::MatrixX3i& F, const Eigen::MatrixX3
   return out;
 }
 
+Eigen::MatrixX3d move_and_rebuild(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& values, const Eigen::MatrixX3d& rest,
+                                  const std::vector<std::pair<int, Eigen::Vector3d>>& goals, const std::vector<char>& skin,
+                                  const std::vector<char>& absent, int rings, std::vector<int>& moved) {
+  const int n = static_cast<int>(values.rows());
+  Eigen::MatrixX3d out = values;
+  std::vector<char> known(n, 1), goal(n, 0);
+  std::vector<int> front;
+  moved.clear();
+  for (const auto& [v, p] : goals) {
+    out.row(v) = p.transpose();
+    if (!goal[v]) goal[v] = 1, front.push_back(v), moved.push_back(v);
+  }
+  if (front.empty()) return out;
+  grow_rings(vertex_vertex_adjacency(F, n), front, rings, [&](int w) {
+    if (goal[w] || !known[w] || !skin[w]) return false;
+    known[w] = 0;
+    moved.push_back(w);
+    return true;
+  });
+  for (int v = 0; v < n; ++v)
+    if (absent[v]) known[v] = 0;
+  return laplacian_edit(F, out, known, rest);
+}
+
 }  // namespace fx

@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 
+#include <utility>
 #include <vector>
 
 namespace fx {
@@ -21,5 +22,15 @@ Eigen::MatrixX3d harmonic_fill(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d
 //! unknown region should touch a known row (otherwise it is placed only up to a translation).
 Eigen::MatrixX3d laplacian_edit(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& values, const std::vector<char>& known,
                                 const Eigen::MatrixX3d& rest);
+
+//! Moves the rows `goals` names (vertex, position) there and rebuilds around them in the local
+//! shape of `rest` (laplacian_edit): the skin within `rings` rings of them and every `absent`
+//! vertex — a goal too: an absent part keeps its own shape, hanging from what is fixed — are
+//! solved for, the rest stays. Returns the new rows and, in `moved`, the goal vertices and the
+//! rings rebuilt (not the absent vertices). Preconditions as laplacian_edit; `skin` and `absent`
+//! one entry per row.
+Eigen::MatrixX3d move_and_rebuild(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& values, const Eigen::MatrixX3d& rest,
+                                  const std::vector<std::pair<int, Eigen::Vector3d>>& goals, const std::vector<char>& skin,
+                                  const std::vector<char>& absent, int rings, std::vector<int>& moved);
 
 }  // namespace fx

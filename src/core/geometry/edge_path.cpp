@@ -32,4 +32,14 @@ std::vector<int> shortest_edge_path(const Eigen::MatrixX3d& V, const Adjacency& 
   return path;
 }
 
+std::vector<int> edge_path_through(const Eigen::MatrixX3d& V, const Adjacency& neighbours, const std::vector<int>& points) {
+  std::vector<int> line;
+  for (std::size_t k = 0; k + 1 < points.size(); ++k) {
+    const std::vector<int> leg = shortest_edge_path(V, neighbours, points[k], points[k + 1]);
+    if (leg.empty()) return {};
+    line.insert(line.end(), leg.begin() + (k ? 1 : 0), leg.end());
+  }
+  return line;
+}
+
 }  // namespace fx

@@ -14,4 +14,8 @@ namespace fx {
 //! cannot be reached. Preconditions: both ids are rows of V; `neighbours` has V's rows.
 std::vector<int> shortest_edge_path(const Eigen::MatrixX3d& V, const Adjacency& neighbours, int from, int to);
 
+//! The shortest edge paths through `points` in order, joined (each joint once): a lip's or a
+//! lid's contact line through its landmark vertices. Empty when one leg cannot be walked.
+std::vector<int> edge_path_through(const Eigen::MatrixX3d& V, const Adjacency& neighbours, const std::vector<int>& points);
+
 }  // namespace fx

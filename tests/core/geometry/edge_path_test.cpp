@@ -33,5 +33,19 @@ TEST(ShortestEdgePath, EmptyBetweenPiecesThatDoNotTouch) {
   EXPECT_TRUE(shortest_edge_path(two.V, vv, 0, 9).empty());  // 0..8 the grid, 9.. the cube
 }
 
+TEST(EdgePathThrough, JoinsTheLegsThroughEachPointOnce) {
+  const Mesh grid = test::grid_mesh(4);  // vertex (i, j) at row j * 5 + i
+  const Adjacency vv = vertex_vertex_adjacency(grid.F, static_cast<int>(grid.V.rows()));
+  // Along the bottom row to its end, then up the right column: each joint once.
+  EXPECT_EQ(edge_path_through(grid.V, vv, {0, 2, 4, 14}), (std::vector<int>{0, 1, 2, 3, 4, 9, 14}));
+  // Round and back to the start: the first point ends the path again.
+  const std::vector<int> loop = edge_path_through(grid.V, vv, {0, 4, 24, 20, 0});
+  EXPECT_EQ(loop.front(), 0);
+  EXPECT_EQ(loop.back(), 0);
+  const Mesh two = test::concatenate(test::grid_mesh(2), test::cube_mesh());
+  const Adjacency vv2 = vertex_vertex_adjacency(two.F, static_cast<int>(two.V.rows()));
+  EXPECT_TRUE(edge_path_through(two.V, vv2, {0, 8, 9}).empty());  // one leg cannot be walked
+}
+
 }  // namespace
 }  // namespace fx
