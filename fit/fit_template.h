@@ -135,11 +135,12 @@ struct FitParams {
   //! closed mouths 0.000–0.036 (scan-01's mouth has a scanner's hole), while a mouth open by
   //! a jaw's drop leaves it a tenth of an IOD or more in the air.
   double lip_seam_gate_iod = 0.05;
-  //! Where the target's eyes are closed over by the eyeball (a scan: the template's inner lid
-  //! margins judged absent and the surface inside the fitted margin a sphere), seat the
+  //! Where the target's eyes are closed over (a scan: the surface seen through the lid margin
+  //! lies near it and fits a sphere, where an open socket lies deep; LidSeatParams), seat the
   //! template's lid margins (FitInput::lid_margins) in the crease where the target's lids rise
-  //! from it (seat_lids), after the lips: otherwise the slide lets them wander over the scanned
-  //! eyeball, which it sees as more skin.
+  //! from it and put the template's eyeballs on it (seat_lids), after the lips: otherwise the
+  //! slide lets the margins wander over the scanned eyeball, which it sees as more skin. (The
+  //! hidden-part test finds the inner lid margins present on every bench target: it cannot tell.)
   bool seat_lids = true;
   //! Its rings; its lengths are set from the `lid_*_iod` values below (rays start 0.2 IOD in
   //! front of the margin).
