@@ -50,6 +50,32 @@ std::optional<Eigen::Vector3d> surface_along(const TriangleBvh& bvh, const Eigen
   return origin - hit->t * axis;
 }
 
+// The template's inner pieces (vertices not in `skin`) as fitted: each vertex's piece, and a
+// hierarchy over their triangles.
+struct InnerPieces {
+  std::vector<std::vector<int>> pieces;
+  std::vector<int> piece_of;
+  Eigen::MatrixX3i F;
+  TriangleBvh bvh;
+  InnerPieces(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& all_F, const Adjacency& vv, const std::vector<char>& skin)
+      : F(inner_triangles(all_F, skin)), bvh(V, F) {
+    std::vector<char> inner(skin.size(), 0);
+    for (std::size_t v = 0; v < skin.size(); ++v) inner[v] = !skin[v];
+    pieces = marked_pieces(vv, inner);
+    piece_of.assign(skin.size(), -1);
+    for (std::size_t k = 0; k < pieces.size(); ++k)
+      for (int v : pieces[k]) piece_of[v] = static_cast<int>(k);
+  }
+  static Eigen::MatrixX3i inner_triangles(const Eigen::MatrixX3i& all_F, const std::vector<char>& skin) {
+    std::vector<Eigen::Index> kept;
+    for (Eigen::Index t = 0; t < all_F.rows(); ++t)
+      if (!skin[all_F(t, 0)] && !skin[all_F(t, 1)] && !skin[all_F(t, 2)]) kept.push_back(t);
+    Eigen::MatrixX3i out(static_cast<Eigen::Index>(kept.size()), 3);
+    for (std::size_t i = 0; i < kept.size(); ++i) out.row(static_cast<Eigen::Index>(i)) = all_F.row(kept[i]);
+    return out;
+  }
+};
+
 }  // namespace
 
 LidSeating seat_lids(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& rest,
@@ -59,20 +85,7 @@ LidSeating seat_lids(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const
   const auto n = static_cast<int>(V.rows());
   const Adjacency vv = vertex_vertex_adjacency(F, n);
   const TriangleBvh& bvh = target.bvh();
-  // The template's inner pieces as fitted (their triangles, and each vertex's piece).
-  std::vector<char> inner(n, 0);
-  for (int v = 0; v < n; ++v) inner[v] = !skin[v];
-  const std::vector<std::vector<int>> pieces = marked_pieces(vv, inner);
-  std::vector<int> piece_of(n, -1);
-  for (std::size_t k = 0; k < pieces.size(); ++k)
-    for (int v : pieces[k]) piece_of[v] = static_cast<int>(k);
-  std::vector<Eigen::Vector3i> inner_triangles;
-  for (Eigen::Index t = 0; t < F.rows(); ++t)
-    if (inner[F(t, 0)] && inner[F(t, 1)] && inner[F(t, 2)]) inner_triangles.emplace_back(F.row(t).transpose());
-  Eigen::MatrixX3i inner_F(static_cast<Eigen::Index>(inner_triangles.size()), 3);
-  for (std::size_t t = 0; t < inner_triangles.size(); ++t)
-    inner_F.row(static_cast<Eigen::Index>(t)) = inner_triangles[t].transpose();
-  const TriangleBvh inner_bvh(V, inner_F);
+  std::optional<InnerPieces> inner;  // built for the first eye seated: most targets have none
 
   std::vector<std::pair<int, Eigen::Vector3d>> goals;
   std::vector<std::pair<std::vector<int>, Eigen::Vector3d>> piece_moves;
@@ -198,6 +211,8 @@ LidSeating seat_lids(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const
     // The template's eyeball onto the target's: the inner pieces the rays pass through on the fit
     // (the eyeball and the shells on it, within the ray's first 2 · ray_start) move along the
     // axis by the median gap between the front one and the target's surface.
+    if (!inner) inner.emplace(V, F, vv, skin);
+    const auto& [pieces, piece_of, inner_F, inner_bvh] = *inner;
     std::vector<int> hits(pieces.size(), 0);
     std::vector<double> gaps;
     std::vector<std::pair<int, double>> fronts;  // (piece, gap) of each ray's first inner hit
