@@ -209,15 +209,21 @@ void warp_by_landmarks(Eigen::MatrixX3d& X, const LandmarkPairs& lm, const Simil
 }
 
 // 3. Coarse-to-fine dense RBF: skin samples pulled to their closest target points, the gate
-// shrinking from the first level to the last.
-void warp_densely(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, const std::vector<int>& skin_ids,
-                  const TargetSurface& target, double iod, const FitParams& params) {
+// shrinking from the first level to the last. The samples (RBF centres) are spread evenly over
+// the template's own shape `TV`, as the ICP's are, not over the shape being warped: that one is
+// the similarity-placed template (with given landmarks also warped by them) and, from the second
+// level on, the previous level's result, so its picks followed every rounding of the levels
+// before — and farthest-point sampling is full of ties on a left–right symmetric template. A
+// template landmark 4e-15 cm off moved ict-01's warped skin by 0.74 mm on average, up to
+// 6.9 mm (docs/algorithms.md).
+void warp_densely(Eigen::MatrixX3d& X, const Eigen::MatrixX3d& TV, const Eigen::MatrixX3i& TF,
+                  const std::vector<int>& skin_ids, const TargetSurface& target, double iod, const FitParams& params) {
   const int levels = static_cast<int>(params.rbf_levels.size());
   for (int level = 0; level < levels; ++level) {
     const double f = levels > 1 ? static_cast<double>(level) / (levels - 1) : 1.0;
     const double gate = iod * (params.gate_first_iod * (1 - f) + params.gate_last_iod * f);
     std::vector<int> centres;
-    for (int i : farthest_point_sample(rows_of(X, skin_ids), params.rbf_levels[level])) centres.push_back(skin_ids[i]);
+    for (int i : farthest_point_sample(rows_of(TV, skin_ids), params.rbf_levels[level])) centres.push_back(skin_ids[i]);
     for (int it = 0; it < params.iterations_per_level; ++it) {
       const Eigen::MatrixX3d N = vertex_normals(X, TF);
       const Pairs p = dense_pairs(X, N, centres, target.index, target.normals, target.border, gate);
@@ -433,7 +439,7 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
   // The rest shape the slide restores and folds are judged against (see rest_before_dense_warp).
   Eigen::MatrixX3d rest;
   if (params.rest_before_dense_warp) rest = X;
-  warp_densely(X, TF, pulling, target, iod, params);
+  warp_densely(X, TV, TF, pulling, target, iod, params);
   r.absent = find_absent_parts(X, in, target, iod, params, r);
   timer.lap("rbf_dense");
   if (!params.rest_before_dense_warp) rest = X;

@@ -52,6 +52,51 @@ TEST(FitTemplate, LandsOnADifferentTopologyTargetWithoutFolds) {
   EXPECT_LT(err / r.V.rows(), 0.02 * S.scale);
 }
 
+// Up to the projection the fit does not depend on the target's pose: the same target turned by
+// exactly 90° (its coordinates permuted, no rounding) gives the same warped and projected
+// template, turned; and a rounding error's worth in a template landmark changes nothing beyond
+// rounding. (The real-data counterpart, where rounding once decided the dense warp's samples, is
+// ScanRealData.ARoundingErrorInATemplateLandmarkLeavesTheWarpedSkinWhereItWas.)
+TEST(FitTemplate, WarpAndProjectionDoNotDependOnTheTargetsPose) {
+  const Mesh tmpl = test::grid_mesh(24);
+  Mesh target = test::grid_mesh(37);
+  auto bulge = [](const Eigen::Vector3d& p) {
+    return Eigen::Vector3d(p.x(), p.y(), p.z() + 0.2 * std::exp(-8 * (p - Eigen::Vector3d(0.6, 0.4, 0)).squaredNorm()));
+  };
+  const Similarity S = known();
+  for (int v = 0; v < target.vertex_count(); ++v) target.V.row(v) = S.apply(bulge(target.V.row(v).transpose())).transpose();
+  const auto quarter_turn = [](const Eigen::Vector3d& p) { return Eigen::Vector3d(-p.y(), p.x(), p.z()); };
+  Mesh turned = target;
+  for (int v = 0; v < turned.vertex_count(); ++v) turned.V.row(v) = quarter_turn(target.V.row(v).transpose()).transpose();
+  LandmarkSet tl, gl, gl_turned;
+  for (int k : {0, 24, 300, 312, 624, 600, 130, 494, 162, 462}) {
+    const Eigen::Vector3d p = tmpl.V.row(k).transpose();
+    tl.points.push_back({"p" + std::to_string(k), p, -1, Eigen::Vector3d::Zero(), -1});
+    gl.points.push_back({"p" + std::to_string(k), S.apply(bulge(p)), -1, Eigen::Vector3d::Zero(), -1});
+    gl_turned.points.push_back({"p" + std::to_string(k), quarter_turn(S.apply(bulge(p))), -1, Eigen::Vector3d::Zero(), -1});
+  }
+  const std::vector<char> skin(tmpl.vertex_count(), 1);
+  FitParams params;  // the stages up to the projection: the slide and what follows it left out
+  params.rbf_levels = {40, 120};
+  params.slide = params.relax = params.smooth = params.tuck = false;
+  const FitResult a = fit_template({&tmpl.V, &tmpl.F, &skin, &tl, &target.V, &target.F, &gl}, params);
+  const FitResult b = fit_template({&tmpl.V, &tmpl.F, &skin, &tl, &turned.V, &turned.F, &gl_turned}, params);
+  ASSERT_EQ(a.V.rows(), b.V.rows());
+  ASSERT_GT(a.snapped, 9 * tmpl.vertex_count() / 10);
+  EXPECT_EQ(a.snapped, b.snapped);
+  double worst = 0;
+  for (int v = 0; v < a.V.rows(); ++v)
+    worst = std::max(worst, (quarter_turn(a.V.row(v).transpose()) - b.V.row(v).transpose()).norm());
+  EXPECT_LT(worst, 1e-9 * S.scale);
+  // A template landmark moved by a rounding error's worth changes the fit by as little.
+  LandmarkSet nudged = tl;
+  nudged.points[2].xyz.x() += 4e-15;
+  const FitResult c = fit_template({&tmpl.V, &tmpl.F, &skin, &nudged, &target.V, &target.F, &gl}, params);
+  double moved = 0;
+  for (int v = 0; v < a.V.rows(); ++v) moved = std::max(moved, (a.V.row(v) - c.V.row(v)).norm());
+  EXPECT_LT(moved, 1e-9 * S.scale);
+}
+
 TEST(FitTemplate, NeedsFourLandmarkPairs) {
   const Mesh s = test::sphere_mesh(1.0, 2);
   LandmarkSet a, b;

@@ -115,11 +115,15 @@ TEST_F(ScanRealData, AutomaticFitOfAScanFollowsTheVisibleSurfaceAndKeepsHiddenWa
 
   // The blinks close the fitted lids as far as the template's close (the gap between the upper
   // and lower lid points, as score.py measures it): the lid contacts are kept. Where the fitted
-  // lids stand wider apart than the template's, as they do where the slide leaves them (the fit
-  // with the lids not seated), the blink without the contacts stays open (measured 2.4 and
-  // 1.5 mm against 1.0 with them). The seated right lid stands wider too (1.6 against 1.1 mm);
-  // beside it the unseated left lid's plain blink closes to 1.25 mm against 0.95, which is why
-  // that comparison is made on the unseated fit.
+  // lids stand wider apart than the template's, as they can where the slide leaves them (the fit
+  // with the lids not seated), the blink without the contacts stays open; the contacts close it.
+  // Which lids the slide leaves wider moves with the fit (measured 2.4 and 1.5 mm against 1.0
+  // with the contacts until 2026-12-21; since the dense warp's samples stopped depending on
+  // rounding, 2.25 mm right and 1.19 left against 0.99 / 0.97, the template's 1.09): so each lid
+  // the plain blink leaves open beyond the template's closure must be closed by the contacts,
+  // and at least one must be, or the contacts would go untested here (today that is the right
+  // lid alone; on the left one the contacts must at least not open it). The seated right lid
+  // stands wider too, which is why that comparison is made on the unseated fit.
   const auto lid = [&](int k) { return static_cast<int>(c["landmarks68_template_vertices"][k]); };
   const std::array<std::array<int, 4>, 2> lids = {{{37, 41, 38, 40}, {43, 47, 44, 46}}};
   TargetParams unseated = params;
@@ -127,6 +131,7 @@ TEST_F(ScanRealData, AutomaticFitOfAScanFollowsTheVisibleSurfaceAndKeepsHiddenWa
   const TargetResult slid = compute_target(blinking, {"scan-01", (cdir / "target.obj").string(), ""}, model_, unseated);
   TargetResult plain = slid;
   plain.keep_contacts = false;
+  int left_open = 0;  // lids the plain blink leaves open beyond the template's closure
   for (std::size_t e = 0; e < 2; ++e) {
     const auto gap = [&](const Eigen::MatrixX3d& X) {
       const auto& p = lids[e];
@@ -138,8 +143,40 @@ TEST_F(ScanRealData, AutomaticFitOfAScanFollowsTheVisibleSurfaceAndKeepsHiddenWa
     const double kept_slid = gap(transferred_expression(blinking, slid, e)),
                  open = gap(transferred_expression(blinking, plain, e));
     EXPECT_LT(kept_slid, on_template + 0.03) << blinking.expression_names[e] << " (cm, lids not seated)";
-    EXPECT_GT(open, kept_slid + 0.03) << blinking.expression_names[e] << ": the plain transfer closes as far";
+    EXPECT_LE(kept_slid, open + 0.005) << blinking.expression_names[e] << ": the contacts open the lid";
+    if (open > on_template + 0.03) {
+      ++left_open;
+      EXPECT_GT(open, kept_slid + 0.03) << blinking.expression_names[e] << ": the contacts close it no further";
+    }
   }
+  EXPECT_GE(left_open, 1) << "the plain blink closes both lids: the lid contacts go untested";
+}
+
+// Up to the projection the fit is a continuous function of its inputs: the template's right inner
+// eye corner moved by a rounding error's worth (4e-15 cm: what rebuilding the landmark cache with
+// another ray-casting order gave) leaves the warped and projected skin where it was. The dense
+// warp's samples were once picked on the shape being warped, where rounding broke ties among the
+// farthest-point candidates: on these stages the worst vertex moved by 14 mm (on the whole fit
+// the skin by 0.74 mm on average and the inside-out count by 16 triangles; docs/algorithms.md).
+TEST_F(ScanRealData, ARoundingErrorInATemplateLandmarkLeavesTheWarpedSkinWhereItWas) {
+  FX_REQUIRE_SHARED(shared);
+  const FaceTemplate& tmpl = *tmpl_;
+  FaceTemplate nudged = tmpl;
+  bool found = false;
+  for (Landmark& l : nudged.auto_landmarks.points)
+    if (l.name == "right_eye_inner") l.xyz.x() += 4e-15, found = true;
+  ASSERT_TRUE(found);
+  TargetParams params;  // the stages up to the projection
+  params.fit_detected.slide = params.fit_detected.relax = params.fit_detected.smooth = params.fit_detected.tuck = false;
+  const PreparedTarget target =
+      prepare_target({"ict-01", (shared / "bench/ict-dev/ict-01-scan-cm/target.obj").string(), ""}, model_, params);
+  const TargetResult a = fit_prepared_target(tmpl, target, params);
+  const TargetResult b = fit_prepared_target(nudged, target, params);
+  ASSERT_EQ(a.fit.V.rows(), b.fit.V.rows());
+  double worst_mm = 0;
+  for (Eigen::Index v = 0; v < a.fit.V.rows(); ++v)
+    worst_mm = std::max(worst_mm, 10 * (a.fit.V.row(v) - b.fit.V.row(v)).norm());  // the target is in cm
+  EXPECT_LT(worst_mm, 1e-6);  // 14 mm with the samples picked on the placed template
 }
 
 // A frontal scan whose eyes are closed over by the eyeballs: the template's lid margins are

@@ -36,16 +36,11 @@ Sphere fit_sphere(const std::vector<Eigen::Vector3d>& points) {
 
 namespace {
 
-// −a without negative zeros: TriangleBvh's slab test misses a ray with a −0 component whose
-// origin lies on a box's face (0 · −∞; a known fault, see docs/algorithms.md), which an axis
-// along a coordinate axis, as on the tests' meshes, produces.
-Eigen::Vector3d backwards(const Eigen::Vector3d& a) { return (-a).array() + 0.0; }
-
 // The front-most surface point along −axis through `p` (rays start `start` in front of it).
 std::optional<Eigen::Vector3d> surface_along(const TriangleBvh& bvh, const Eigen::Vector3d& p, const Eigen::Vector3d& axis,
                                              double start) {
   const Eigen::Vector3d origin = p + start * axis;
-  const auto hit = bvh.intersect(origin, backwards(axis), 0, 4 * start);
+  const auto hit = bvh.intersect(origin, -axis, 0, 4 * start);
   if (!hit) return std::nullopt;
   return origin - hit->t * axis;
 }
@@ -108,13 +103,13 @@ LidSeating seat_lids(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const
       axis += (rest.row(loop[i]).transpose() - center).cross(rest.row(loop[(i + 1) % loop.size()]).transpose() - center);
     if (axis.norm() == 0) continue;
     axis.normalize();
-    // Out of the face: the way from which rays near the centre meet the target's front (several:
-    // one through a vertex may slip between its triangles).
+    // Out of the face: the way from which rays near the centre meet the target's front (several
+    // votes: one ray may meet a lash or a hole).
     const auto front_hits = [&](const Eigen::Vector3d& a) {
       int n_front = 0;
       for (int k = -1; k < 6; ++k) {
         const Eigen::Vector3d o = k < 0 ? center : Eigen::Vector3d(center + 0.25 * (rest.row(p[k]).transpose() - center));
-        const auto hit = bvh.intersect(o + params.ray_start * a, backwards(a), 0, 4 * params.ray_start);
+        const auto hit = bvh.intersect(o + params.ray_start * a, -a, 0, 4 * params.ray_start);
         if (!hit) continue;
         const Eigen::Vector3i f = target.F().row(hit->triangle);
         const Eigen::Vector3d x0 = target.V().row(f(0)), x1 = target.V().row(f(1)), x2 = target.V().row(f(2));
@@ -162,7 +157,7 @@ LidSeating seat_lids(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const
       const double reach = d.norm();
       if (reach == 0) continue;
       double inside = -1;
-      int missed = 0;  // a ray through a vertex may slip between its triangles; more is a hole
+      int missed = 0;  // a scan's small hole is stepped over; three steps in a row end the walk
       for (double t = 0; t <= 1.6 * reach && missed < 3; t += params.step) {
         const auto q = surface_along(bvh, center + t * d / reach, axis, params.ray_start);
         missed = q ? 0 : missed + 1;
@@ -197,13 +192,9 @@ LidSeating seat_lids(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const
       }
       if (2 * window.size() <= static_cast<std::size_t>(kHalfWindow)) continue;
       std::nth_element(window.begin(), window.begin() + static_cast<std::ptrdiff_t>(window.size() / 2), window.end());
-      // (A ray along a shared edge may slip between its triangles: nudged a hair either way.)
-      const double f = window[window.size() / 2], nudge = 0.1 * params.step / in_plane(loop[i]).norm();
-      for (const double g : {f, f - nudge, f + nudge})
-        if (const auto q = surface_along(bvh, center + g * in_plane(loop[i]), axis, params.ray_start)) {
-          eye_goals.emplace_back(loop[i], *q);
-          break;
-        }
+      const double f = window[window.size() / 2];
+      if (const auto q = surface_along(bvh, center + f * in_plane(loop[i]), axis, params.ray_start))
+        eye_goals.emplace_back(loop[i], *q);
     }
     if (eligible == 0 || 2 * eye_goals.size() < eligible) continue;  // no crease around most of the loop
     seat.seated = true;
@@ -221,7 +212,7 @@ LidSeating seat_lids(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const
       std::vector<int> met;
       double t_min = 0;
       for (int layer = 0; layer < 4; ++layer) {
-        const auto hit = inner_bvh.intersect(o, backwards(axis), t_min, 2 * params.ray_start);
+        const auto hit = inner_bvh.intersect(o, -axis, t_min, 2 * params.ray_start);
         if (!hit) break;
         const int k = piece_of[inner_F(hit->triangle, 0)];
         if (std::find(met.begin(), met.end(), k) == met.end()) met.push_back(k), ++hits[k];

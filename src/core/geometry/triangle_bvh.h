@@ -17,7 +17,10 @@ struct RayHit {
   int triangle = -1;
   //! The ray parameter: the hit is origin + t · direction (a distance only for a unit direction).
   double t = 0;
-  Eigen::Vector3d barycentric;  //!< weights of the triangle's corners 0, 1, 2
+  //! Weights of the triangle's corners 0, 1, 2; each may be as low as −1e-12 (the bounds are
+  //! widened by that much so that a ray through an edge two triangles share, or through a
+  //! vertex, hits one of them whatever the rounding).
+  Eigen::Vector3d barycentric;
 };
 
 //! Axis-aligned BVH (median split on the longest axis, leaves of ≤ 4 triangles) with

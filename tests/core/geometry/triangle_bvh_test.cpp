@@ -35,6 +35,59 @@ TEST(TriangleBvh, RayHitsSphereAtAnalyticDistance) {
   }
 }
 
+// Rays along an axis, through grid vertices and edges whose coordinates are the boxes' faces, with
+// +0 and -0 in their other components: every one hits the grid (a slab test taking 0 * inf lost
+// those with a -0 whose origin lay on a box's face).
+TEST(TriangleBvh, RaysAlongAnAxisThroughBoxFacesHitWhateverTheSignOfZero) {
+  const Mesh grid = test::grid_mesh(4);
+  const TriangleBvh bvh(grid.V, grid.F);
+  int rays = 0;
+  for (int i = 0; i <= 8; ++i)
+    for (int j = 0; j <= 8; ++j)
+      for (const double sx : {0.0, -0.0})
+        for (const double sy : {0.0, -0.0})
+          for (const double sz : {1.0, -1.0}) {
+            const Eigen::Vector3d o(i / 8.0, j / 8.0, sz), d(sx, sy, -sz);
+            const auto hit = bvh.intersect(o, d);
+            ASSERT_TRUE(hit.has_value()) << "origin " << o.transpose() << " direction " << d.transpose();
+            EXPECT_DOUBLE_EQ(hit->t, 1.0);
+            EXPECT_TRUE(bvh.occluded(o, d));
+            ++rays;
+          }
+  EXPECT_EQ(rays, 81 * 8);
+}
+
+// Oblique rays through points on the edges two triangles share, and through vertices, of a
+// turned grid whose coordinates are not exact in binary: each hits (exactly tested barycentric
+// bounds let rounding put such a point just outside both triangles).
+TEST(TriangleBvh, RaysThroughSharedEdgesAndVerticesOfATurnedGridHit) {
+  Mesh grid = test::grid_mesh(10);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  for (int v = 0; v < grid.vertex_count(); ++v)
+    grid.V.row(v) = (R * grid.V.row(v).transpose() + Eigen::Vector3d(0.1, -0.3, 0.7)).transpose();
+  const TriangleBvh bvh(grid.V, grid.F);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0, 1);
+  const Eigen::Vector3d normal = R.col(2);
+  int rays = 0, missed = 0;
+  for (int f = 0; f < grid.triangle_count(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d a = grid.V.row(grid.F(f, k)), b = grid.V.row(grid.F(f, (k + 1) % 3));
+      for (int i = 0; i < 8; ++i) {
+        const Eigen::Vector3d p = i == 0 ? a : Eigen::Vector3d(a + unit(rng) * (b - a));
+        const Eigen::Vector3d d =
+            (-normal + 0.5 * (unit(rng) - 0.5) * R.col(0) + 0.5 * (unit(rng) - 0.5) * R.col(1)).normalized();
+        // Only points inside the grid (not on its border, where a ray may rightly miss).
+        const Eigen::Vector3d local = R.transpose() * (p - Eigen::Vector3d(0.1, -0.3, 0.7));
+        if (local.x() < 1e-6 || local.x() > 1 - 1e-6 || local.y() < 1e-6 || local.y() > 1 - 1e-6) continue;
+        ++rays;
+        missed += !bvh.intersect(p - d, d).has_value();
+      }
+    }
+  EXPECT_GT(rays, 1000);
+  EXPECT_EQ(missed, 0) << "of " << rays;
+}
+
 TEST(TriangleBvh, ClosestHitAmongSeveral) {
   const Mesh a = test::sphere_mesh(1.0, 2), b = test::sphere_mesh(2.0, 2);
   const Mesh both = test::concatenate(a, b);
