@@ -110,10 +110,15 @@ double template_interocular(const LandmarkSet& landmarks, const Eigen::MatrixX3d
   return 0.5 * std::sqrt((from.rowwise() - from.colwise().mean()).rowwise().squaredNorm().mean());
 }
 
-// Rows `ids` of X.
-Eigen::MatrixX3d rows_of(const Eigen::MatrixX3d& X, const std::vector<int>& ids) {
-  Eigen::MatrixX3d out(ids.size(), 3);
-  for (std::size_t i = 0; i < ids.size(); ++i) out.row(i) = X.row(ids[i]);
+// `count` of the vertices `ids`, spread by farthest-point sampling over the template's own
+// positions TV: the ICP's samples and the dense warp's centres. Sampled on the template, not on
+// a placed or warped copy of it, so that rounding there cannot break the sampling's ties (a
+// left–right symmetric template is full of them; see warp_densely).
+std::vector<int> spread_on_template(const Eigen::MatrixX3d& TV, const std::vector<int>& ids, int count) {
+  Eigen::MatrixX3d P(ids.size(), 3);
+  for (std::size_t i = 0; i < ids.size(); ++i) P.row(static_cast<Eigen::Index>(i)) = TV.row(ids[i]);
+  std::vector<int> out;
+  for (int i : farthest_point_sample(P, count)) out.push_back(ids[i]);
   return out;
 }
 
@@ -126,8 +131,7 @@ void fit_similarity(const FitInput& in, const LandmarkPairs& lm, const TargetSur
   r.similarity_fit = refine_similarity(lm.from, lm.to, initial, Eigen::VectorXd(),
                                        {.huber_scale = kLandmarkHuberIod * initial.scale * template_iod});
   Similarity S = r.similarity_fit.similarity;
-  std::vector<int> sample;
-  for (int i : farthest_point_sample(rows_of(TV, skin_ids), params.icp_samples)) sample.push_back(skin_ids[i]);
+  const std::vector<int> sample = spread_on_template(TV, skin_ids, params.icp_samples);
   const Eigen::MatrixX3d template_normals = vertex_normals(TV, *in.template_F);
   const Eigen::Index nl = lm.from.rows();
   for (int round = 0; round < params.similarity_icp_rounds; ++round) {
@@ -210,7 +214,7 @@ void warp_by_landmarks(Eigen::MatrixX3d& X, const LandmarkPairs& lm, const Simil
 
 // 3. Coarse-to-fine dense RBF: skin samples pulled to their closest target points, the gate
 // shrinking from the first level to the last. The samples (RBF centres) are spread evenly over
-// the template's own shape `TV`, as the ICP's are, not over the shape being warped: that one is
+// the template's own shape `TV` (spread_on_template), not over the shape being warped: that one is
 // the similarity-placed template (with given landmarks also warped by them) and, from the second
 // level on, the previous level's result, so its picks followed every rounding of the levels
 // before — and farthest-point sampling is full of ties on a left–right symmetric template. A
@@ -222,8 +226,7 @@ void warp_densely(Eigen::MatrixX3d& X, const Eigen::MatrixX3d& TV, const Eigen::
   for (int level = 0; level < levels; ++level) {
     const double f = levels > 1 ? static_cast<double>(level) / (levels - 1) : 1.0;
     const double gate = iod * (params.gate_first_iod * (1 - f) + params.gate_last_iod * f);
-    std::vector<int> centres;
-    for (int i : farthest_point_sample(rows_of(TV, skin_ids), params.rbf_levels[level])) centres.push_back(skin_ids[i]);
+    const std::vector<int> centres = spread_on_template(TV, skin_ids, params.rbf_levels[level]);
     for (int it = 0; it < params.iterations_per_level; ++it) {
       const Eigen::MatrixX3d N = vertex_normals(X, TF);
       const Pairs p = dense_pairs(X, N, centres, target.index, target.normals, target.border, gate);
