@@ -122,8 +122,39 @@ std::vector<int> spread_on_template(const Eigen::MatrixX3d& TV, const std::vecto
   return out;
 }
 
+// `sample` with the mirror images (FitInput::mirror) of its vertices that are skin too.
+std::vector<int> with_mirror_images(std::vector<int> sample, const std::vector<int>& mirror, const std::vector<char>& skin) {
+  std::vector<char> taken(mirror.size(), 0);
+  for (int v : sample) taken[v] = 1;
+  const std::size_t count = sample.size();
+  for (std::size_t i = 0; i < count; ++i)
+    if (const int m = mirror[sample[i]]; m >= 0 && skin[m] && !taken[m]) taken[m] = 1, sample.push_back(m);
+  return sample;
+}
+
+// The pairs whose vertex's mirror image is paired too (or has none): the same coverage on both
+// sides of the face, whatever the target lacks on one.
+Pairs mirror_consistent(const Pairs& p, const std::vector<int>& mirror) {
+  std::vector<char> paired(mirror.size(), 0);
+  for (int v : p.index) paired[v] = 1;
+  std::vector<Eigen::Index> kept;
+  for (std::size_t i = 0; i < p.index.size(); ++i)
+    if (const int m = mirror[p.index[i]]; m < 0 || paired[m]) kept.push_back(static_cast<Eigen::Index>(i));
+  Pairs out;
+  out.from.resize(static_cast<Eigen::Index>(kept.size()), 3);
+  out.to.resize(static_cast<Eigen::Index>(kept.size()), 3);
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    const auto row = static_cast<Eigen::Index>(k);
+    out.index.push_back(p.index[kept[k]]);
+    out.from.row(row) = p.from.row(kept[k]);
+    out.to.row(row) = p.to.row(kept[k]);
+  }
+  return out;
+}
+
 // 1. Similarity: Umeyama on the landmarks, a robust refinement, then ICP rounds on dense pairs
-// plus the landmarks (weighing as much as the dense pairs together) until they converge.
+// plus the landmarks (weighing as much as the dense pairs together) until they converge. With
+// FitParams::mirror_icp_pairs, only pairs whose mirror image is paired too.
 void fit_similarity(const FitInput& in, const LandmarkPairs& lm, const TargetSurface& target,
                     const std::vector<int>& skin_ids, double template_iod, const FitParams& params, FitResult& r) {
   const Eigen::MatrixX3d& TV = *in.template_V;
@@ -131,13 +162,16 @@ void fit_similarity(const FitInput& in, const LandmarkPairs& lm, const TargetSur
   r.similarity_fit = refine_similarity(lm.from, lm.to, initial, Eigen::VectorXd(),
                                        {.huber_scale = kLandmarkHuberIod * initial.scale * template_iod});
   Similarity S = r.similarity_fit.similarity;
-  const std::vector<int> sample = spread_on_template(TV, skin_ids, params.icp_samples);
+  const bool mirrored = params.mirror_icp_pairs && in.mirror && !in.mirror->empty();
+  std::vector<int> sample = spread_on_template(TV, skin_ids, params.icp_samples);
+  if (mirrored) sample = with_mirror_images(std::move(sample), *in.mirror, *in.skin);
   const Eigen::MatrixX3d template_normals = vertex_normals(TV, *in.template_F);
   const Eigen::Index nl = lm.from.rows();
   for (int round = 0; round < params.similarity_icp_rounds; ++round) {
     const double iod = S.scale * template_iod;
     const Eigen::MatrixX3d X = S.apply(TV), N = S.apply_linear(template_normals) / S.scale;
-    const Pairs p = dense_pairs(X, N, sample, target.index, target.normals, target.border, kIcpGateIod * iod);
+    Pairs p = dense_pairs(X, N, sample, target.index, target.normals, target.border, kIcpGateIod * iod);
+    if (mirrored) p = mirror_consistent(p, *in.mirror);
     if (p.index.size() < kMinIcpPairs) break;
     Eigen::MatrixX3d from(p.index.size() + nl, 3), to(p.index.size() + nl, 3);
     Eigen::VectorXd w(p.index.size() + nl);

@@ -40,6 +40,12 @@ struct FitParams {
   //! IOD: the mean sample motion that ends the ICP rounds.
   double icp_tolerance_iod = 0.002;
   int icp_samples = 1500;  //!< template skin points used per ICP round
+  //! With FitInput::mirror: the ICP's samples come with their mirror images, and a round keeps a
+  //! sample's pair only when its mirror image found one too. A target the scanner saw more of on
+  //! one side (cameras in front of a head turned aside, a hole, a crop) otherwise pulls the
+  //! template towards that side: on scan-dev's frontal scan the fitted plane of symmetry ended
+  //! 3.7° off, 0.4° with mirrored pairs (docs/algorithms.md#measured-reasons-for-the-defaults).
+  bool mirror_icp_pairs = true;
   //! Warp the template by an RBF through the landmark pairs. Off for detected landmarks: their
   //! few millimetres of inconsistent noise bend the template more than they help
   //! (docs/algorithms.md#measured-reasons-for-the-defaults).
@@ -188,6 +194,9 @@ struct FitInput {
   //! Optional: per eye, 6 template vertices on the lid margin, iBUG 36–41 / 42–47 order (outer
   //! corner, two upper, inner corner, two lower), for FitParams::seat_lids.
   const std::vector<std::array<int, 6>>* lid_margins = nullptr;
+  //! Optional, #V: each template vertex's mirror image across the template's plane of left–right
+  //! symmetry, −1 where it has none (mirror_partners), for FitParams::mirror_icp_pairs.
+  const std::vector<int>* mirror = nullptr;
 };
 
 struct StageTime {

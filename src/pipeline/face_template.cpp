@@ -5,6 +5,7 @@
 #include "core/clean/inner_pieces.h"
 #include "core/errors.h"
 #include "core/geometry/exposure.h"
+#include "core/geometry/mirror_symmetry.h"
 #include "core/io/landmark_io.h"
 #include "core/io/mesh_io.h"
 #include "detect/face_landmarks.h"
@@ -198,7 +199,28 @@ FaceTemplate load_template(const std::string& dir, const TemplateParams& params)
     if (const std::vector<int> eye = landmark_vertices(t, first, first + 5); eye.size() == 6)
       t.lid_margins.push_back({eye[0], eye[1], eye[2], eye[3], eye[4], eye[5]});
   t.contacts = find_template_contacts(t, params.contacts);
+  t.mirror = template_mirror(t);
   return t;
+}
+
+std::vector<int> template_mirror(const FaceTemplate& tmpl) {
+  Eigen::Vector3d across = Eigen::Vector3d::Zero(), centre = Eigen::Vector3d::Zero();
+  int pairs = 0;
+  for (const char* side : {"_eye_outer", "_eye_inner", "_mouth_corner"}) {
+    const Landmark* right = tmpl.landmarks.find(std::string("right") + side);
+    const Landmark* left = tmpl.landmarks.find(std::string("left") + side);
+    if (!right || !left) continue;
+    across += left->xyz - right->xyz, centre += 0.5 * (left->xyz + right->xyz), ++pairs;
+  }
+  const Landmark* right_eye = tmpl.landmarks.find("right_eye_outer");
+  const Landmark* left_eye = tmpl.landmarks.find("left_eye_outer");
+  if (pairs < 2 || !right_eye || !left_eye || across.norm() <= 0) return {};
+  const double iod = (left_eye->xyz - right_eye->xyz).norm();
+  const Mesh& m = tmpl.neutral;
+  const TriangleBvh bvh(m.V, m.F);
+  const MirrorPlane plane = mirror_symmetry_plane(m.V, bvh, centre / pairs, across.normalized(),
+                                                  {.radius = 2 * iod, .gate = 0.02 * iod, .midline = 0.05 * iod});
+  return mirror_partners(m.V, m.F, plane, 0.01 * iod);
 }
 
 TemplateContacts find_template_contacts(const FaceTemplate& tmpl, const ContactOptions& options) {

@@ -93,6 +93,10 @@ struct FaceTemplate {
   //! The lids' margins for the fit (fit::FitInput::lid_margins): per eye whose six given landmarks
   //! (iBUG 36–41, 42–47) are all there, their vertices as for `inner_lip`.
   std::vector<std::array<int, 6>> lid_margins;
+  //! Per vertex: its mirror image across the template's plane of left–right symmetry
+  //! (template_mirror), −1 where it has none; empty when the given landmarks cannot place the
+  //! plane. The fit's ICP pairs both sides of the face alike with it (fit::FitInput::mirror).
+  std::vector<int> mirror;
   //! The expressions' contacts: load_template finds them; call find_template_contacts again after
   //! changing `expressions`.
   TemplateContacts contacts;
@@ -103,10 +107,16 @@ struct FaceTemplate {
 //! Without them, or without expressions, params.touching is 0 and nothing is kept.
 TemplateContacts find_template_contacts(const FaceTemplate& tmpl, const ContactOptions& options = {});
 
+//! The template's mirror images (FaceTemplate::mirror): the plane of symmetry through the
+//! midpoints of its given left–right landmark pairs (eye and mouth corners), refined on the
+//! neutral (mirror_symmetry_plane), then each vertex's nearest vertex to its reflection within
+//! 0.01 of the distance between the outer eye corners. Empty without those landmarks.
+std::vector<int> template_mirror(const FaceTemplate& tmpl);
+
 //! Loads `dir/neutral.(obj|ply)` and `dir/expressions/*.(obj|ply)` (sorted by file name), marks
 //! the skin (the neutral as cleaning keeps it, without welding), reads the landmarks and resolves
 //! the materials (load_template_materials) and finds the expressions' contacts
-//! (find_template_contacts). Every
+//! (find_template_contacts) and the mirror images (template_mirror). Every
 //! expression must have the neutral's vertex count and faces: InvalidInputError naming the file
 //! otherwise. Throws IoError when `dir` is not a folder, InvalidInputError when it has no
 //! neutral or no template landmarks are found (pass landmarks_file), and what read_mesh,

@@ -132,6 +132,7 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
   in.hidden_skin_exposure = &tmpl.hidden_skin_exposure;
   if (tmpl.inner_lip.size() == 8) in.inner_lip = &tmpl.inner_lip;
   in.lid_margins = &tmpl.lid_margins;
+  if (!tmpl.mirror.empty()) in.mirror = &tmpl.mirror;
   r.fit = fit::fit_template(in, automatic ? params.fit_detected : params.fit_given);
   r.fitted_landmarks = landmarks_on_target(tmpl, r.fit, params.fitted_landmark_gate_iod);
   for (const auto& s : r.fit.timings) r.seconds.emplace_back(s.stage, s.seconds);

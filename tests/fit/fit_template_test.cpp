@@ -3,6 +3,7 @@
 #include "core/errors.h"
 #include "core/geometry/closest_point.h"
 #include "core/geometry/measures.h"
+#include "core/geometry/mirror_symmetry.h"
 #include "fit/refine_similarity.h"
 #include "test_support.h"
 
@@ -10,6 +11,7 @@
 
 #include <Eigen/Geometry>
 
+#include <numbers>
 #include <random>
 
 namespace fx::fit {
@@ -95,6 +97,58 @@ TEST(FitTemplate, WarpAndProjectionDoNotDependOnTheTargetsPose) {
   double moved = 0;
   for (int v = 0; v < a.V.rows(); ++v) moved = std::max(moved, (a.V.row(v) - c.V.row(v)).norm());
   EXPECT_LT(moved, 1e-9 * S.scale);
+}
+
+// A target the scanner saw more of on one side: a head a little wider than the template (another
+// identity) with its right cap cut away. Point-to-point ICP pairs the template with the left side only and
+// pulls it there; with mirrored pairs (FitInput::mirror) both sides weigh alike and the template
+// stays on the target's plane of symmetry.
+TEST(FitTemplate, MirroredIcpPairsKeepTheTemplateOnTheTargetsPlaneOfSymmetry) {
+  const Mesh tmpl = test::sphere_mesh(1.0, 3);  // symmetric about x = 0
+  const Mesh whole = test::sphere_mesh(1.0, 4);
+  Mesh target = whole;
+  std::vector<Eigen::Vector3i> kept;
+  for (Eigen::Index f = 0; f < whole.F.rows(); ++f)
+    if (whole.V(whole.F(f, 0), 0) < 0.6 && whole.V(whole.F(f, 1), 0) < 0.6 && whole.V(whole.F(f, 2), 0) < 0.6)
+      kept.push_back(whole.F.row(f).transpose());
+  target.F.resize(static_cast<Eigen::Index>(kept.size()), 3);
+  for (std::size_t k = 0; k < kept.size(); ++k) target.F.row(static_cast<Eigen::Index>(k)) = kept[k].transpose();
+  const Eigen::Vector3d wider(1.06, 1.0, 1.0);
+  const Similarity S = known();
+  for (int v = 0; v < target.vertex_count(); ++v)
+    target.V.row(v) = S.apply(Eigen::Vector3d(target.V.row(v).transpose().cwiseProduct(wider))).transpose();
+  // Landmarks: the icosahedron's corners that the target has on both sides (symmetric pairs, as
+  // a detector finds them), so that only the dense pairs could pull the template aside.
+  LandmarkSet tl, gl;
+  for (int k = 0; k < 12; ++k) {
+    const Eigen::Vector3d p = tmpl.V.row(k).transpose();
+    if (std::abs(p.x()) > 0.6) continue;
+    tl.points.push_back({"p" + std::to_string(k), p, -1, Eigen::Vector3d::Zero(), -1});
+    gl.points.push_back(
+        {"p" + std::to_string(k), S.apply(Eigen::Vector3d(p.cwiseProduct(wider))), -1, Eigen::Vector3d::Zero(), -1});
+  }
+  const std::vector<char> skin(tmpl.vertex_count(), 1);
+  MirrorPlane plane;  // x = 0
+  const std::vector<int> mirror = mirror_partners(tmpl.V, tmpl.F, plane, 1e-9);
+  FitParams params;  // the similarity is what is judged
+  params.rbf_levels = {40};
+  params.slide = params.relax = params.smooth = params.tuck = params.landmark_rbf = false;
+  FitInput in{&tmpl.V, &tmpl.F, &skin, &tl, &target.V, &target.F, &gl};
+  in.mirror = &mirror;
+  // How far the template's plane x = 0 ends from the target's, in the target's own frame:
+  // the turn of its normal (degrees) and the shift of the template's centre across it.
+  auto off_plane = [&](const Similarity& fitted) {
+    const Eigen::Vector3d normal = (S.R.transpose() * fitted.R * Eigen::Vector3d::UnitX()).normalized();
+    const Eigen::Vector3d centre = S.R.transpose() * (fitted.t - S.t) / S.scale;
+    return std::pair{std::acos(std::min(1.0, std::abs(normal.x()))) * 180 / std::numbers::pi, std::abs(centre.x())};
+  };
+  const auto [turn, shift] = off_plane(fit_template(in, params).similarity);
+  params.mirror_icp_pairs = false;
+  const double shift_one_sided = off_plane(fit_template(in, params).similarity).second;
+  EXPECT_LT(turn, 0.05);
+  EXPECT_LT(shift, 1e-3);
+  // The case is one where the bias shows: without mirrored pairs the template leaves the plane.
+  EXPECT_GT(shift_one_sided, 20 * shift + 0.005);
 }
 
 TEST(FitTemplate, NeedsFourLandmarkPairs) {

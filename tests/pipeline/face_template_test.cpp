@@ -87,6 +87,39 @@ TEST(TemplateContacts, TheBlinksCloseTheLidsAndOnlyPiecesTouchingThemRide) {
   EXPECT_TRUE(find_template_contacts(still).pairs.empty());
 }
 
+// ICT-FaceKit is left–right symmetric: nearly every skin vertex has a mirror image, the images
+// pair up, and each right-side landmark's vertex has its left counterpart's as its image.
+TEST(Template, MirrorImagesPairTheFacesSidesAndItsLeftAndRightLandmarks) {
+  FX_REQUIRE_SHARED(shared);
+  const FaceTemplate t = load_template((shared / "data/ict-facekit/template").string(), {.load_expressions = false});
+  ASSERT_EQ(t.mirror.size(), static_cast<std::size_t>(t.neutral.vertex_count()));
+  int skin = 0, imaged = 0, paired = 0;
+  for (std::size_t v = 0; v < t.mirror.size(); ++v) {
+    if (!t.skin[v]) continue;
+    ++skin;
+    const int m = t.mirror[v];
+    if (m < 0) continue;
+    ++imaged;
+    paired += t.mirror[m] == static_cast<int>(v);
+    EXPECT_NEAR(t.neutral.V(m, 0), -t.neutral.V(static_cast<Eigen::Index>(v), 0), 0.01);  // ICT's plane is x = 0
+  }
+  EXPECT_GT(imaged, 99 * skin / 100);
+  EXPECT_GT(paired, 99 * imaged / 100);
+  auto vertex_of = [&](const std::string& name) {
+    const Landmark* l = t.landmarks.find(name);
+    EXPECT_NE(l, nullptr) << name;
+    Eigen::Index corner = 0;
+    l->barycentric.maxCoeff(&corner);
+    return t.neutral.F(l->triangle, static_cast<int>(corner));
+  };
+  for (const auto& [right, left] : {std::pair{"right_eye_outer", "left_eye_outer"},
+                                    {"right_mouth_corner", "left_mouth_corner"},
+                                    {"ibug68_00", "ibug68_16"},
+                                    {"ibug68_17", "ibug68_26"},
+                                    {"ibug68_31", "ibug68_35"}})
+    EXPECT_EQ(t.mirror[vertex_of(right)], vertex_of(left)) << right;
+}
+
 TEST(TemplateCache, DetectedTemplateLandmarksAreKeptAndReadBackExactly) {
   FX_REQUIRE_SHARED(shared);
   test::TempDir cache;

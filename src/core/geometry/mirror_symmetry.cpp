@@ -1,5 +1,7 @@
 #include "core/geometry/mirror_symmetry.h"
 
+#include "core/geometry/closest_point.h"
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -36,6 +38,21 @@ MirrorPlane mirror_symmetry_plane(const Eigen::MatrixX3d& V, const TriangleBvh& 
     plane.rounds = round + 1;
   }
   return plane;
+}
+
+std::vector<int> mirror_partners(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const MirrorPlane& plane,
+                                 double tolerance) {
+  const SurfaceIndex index(V, F);
+  std::vector<int> out(V.rows(), -1);
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    const Eigen::Vector3d p = V.row(v).transpose();
+    const ClosestPoint c = index.closest_vertex(p - 2 * (plane.normal.dot(p) - plane.offset) * plane.normal);
+    if (c.triangle < 0 || c.distance > tolerance) continue;
+    Eigen::Index corner = 0;
+    c.barycentric.maxCoeff(&corner);
+    out[v] = F(c.triangle, static_cast<int>(corner));
+  }
+  return out;
 }
 
 }  // namespace fx

@@ -5,6 +5,8 @@
 
 #include <Eigen/Core>
 
+#include <vector>
+
 namespace fx {
 
 struct MirrorParams {
@@ -37,5 +39,11 @@ struct MirrorPlane {
 //! `normal` is unit.
 MirrorPlane mirror_symmetry_plane(const Eigen::MatrixX3d& V, const TriangleBvh& bvh, const Eigen::Vector3d& center,
                                   const Eigen::Vector3d& normal, const MirrorParams& params = {});
+
+//! Each vertex's mirror image across `plane`: the vertex of the mesh (V, F) nearest its
+//! reflection, or −1 when none lies within `tolerance` (units of V). A vertex on the plane is
+//! its own image; on a surface that is not symmetric, most vertices have none.
+std::vector<int> mirror_partners(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const MirrorPlane& plane,
+                                 double tolerance);
 
 }  // namespace fx

@@ -79,5 +79,45 @@ TEST(MirrorSymmetry, TooFewPairsLeaveTheGuess) {
   EXPECT_NEAR(p.offset, guess.dot(Eigen::Vector3d(0.5, 0, 0)), 1e-12);
 }
 
+TEST(MirrorPartners, EachVertexOfASymmetricMeshFindsItsImageWhereverThePlaneLies) {
+  // The lumpy head turned and moved, with its plane: every vertex's partner is its reflection,
+  // and the partner's partner is the vertex itself.
+  Mesh m = lumpy_head();
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(35 * kDeg, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Vector3d t(5, -2, 1);
+  m.V = (m.V * R.transpose()).rowwise() + t.transpose();
+  MirrorPlane plane;
+  plane.normal = R * Eigen::Vector3d::UnitX();
+  plane.offset = plane.normal.dot(t);
+  const std::vector<int> partner = mirror_partners(m.V, m.F, plane, 1e-6);
+  ASSERT_EQ(partner.size(), static_cast<std::size_t>(m.V.rows()));
+  int on_plane = 0;
+  for (Eigen::Index v = 0; v < m.V.rows(); ++v) {
+    ASSERT_GE(partner[v], 0) << v;
+    EXPECT_EQ(partner[partner[v]], v);
+    const Eigen::Vector3d p = m.V.row(v).transpose();
+    const Eigen::Vector3d image = p - 2 * (plane.normal.dot(p) - plane.offset) * plane.normal;
+    EXPECT_LT((m.V.row(partner[v]).transpose() - image).norm(), 1e-9);
+    on_plane += partner[v] == v;
+  }
+  EXPECT_GT(on_plane, 0);               // the midline maps onto itself ...
+  EXPECT_LT(on_plane, m.V.rows() / 4);  // ... and only the midline
+}
+
+TEST(MirrorPartners, AVertexMovedOffItsImageHasNoPartnerAndNeitherHasItsImage) {
+  Mesh m = lumpy_head();
+  const MirrorPlane plane;  // x = 0
+  int v = 0;                // a vertex well off the plane
+  while (std::abs(m.V(v, 0)) < 0.3) ++v;
+  const int image = mirror_partners(m.V, m.F, plane, 1e-6)[v];
+  ASSERT_NE(image, v);
+  m.V.row(v) += Eigen::RowVector3d(0, 0.01, 0);
+  const std::vector<int> partner = mirror_partners(m.V, m.F, plane, 1e-3);
+  EXPECT_EQ(partner[v], -1);
+  EXPECT_EQ(partner[image], -1);
+  // With a tolerance beyond the move they find each other again.
+  EXPECT_EQ(mirror_partners(m.V, m.F, plane, 0.02)[v], image);
+}
+
 }  // namespace
 }  // namespace fx
