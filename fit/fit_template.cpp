@@ -32,6 +32,7 @@ constexpr std::size_t kMinIcpPairs = 10, kMinRbfPairs = 8;  // fewer: the round 
 constexpr double kPartNormalDot = 0.5;                      // normals within 60° agree (as in projection)
 constexpr std::size_t kPartSamples = 64;                    // vertices of a hidden part whose counterpart is looked for
 constexpr int kPartRays = 32;                               // rays per counterpart to tell a cavity from a surface
+constexpr std::size_t kMinFringePart = 16;                  // smallest absent part whose fringe goes with it
 
 struct Timer {
   std::vector<StageTime>& out;
@@ -189,6 +190,36 @@ void fit_similarity(const FitInput& in, const LandmarkPairs& lm, const TargetSur
   r.interocular = S.scale * template_iod;
 }
 
+// The fringe (FitInput::hidden_fringe) joined to an absent part, through fringe vertices, goes
+// with it: a scanner sees a little way into a nostril, and the shallow surface it leaves there is
+// no place for the template's wall. Not from a part of fewer than kMinFringePart vertices (whether
+// the target has a part of two or three vertices is a coin's toss: on ict-dev's targets, which
+// have every part, such parts came out absent and their fringes then folded), nor from the lips'
+// part (FitInput::inner_lip): where a scan's lips are one surface its lips are seen up to where
+// they meet, and the lips' closure puts the template's contact lines there.
+void grow_into_fringe(std::vector<char>& absent, const std::vector<const std::vector<int>*>& pieces, const Adjacency& vv,
+                      const std::vector<char>& fringe, const std::vector<char>& skin, const std::vector<int>* inner_lip,
+                      FitResult& r) {
+  std::vector<char> lip(absent.size(), 0);  // the contact line's vertices and their neighbours
+  if (inner_lip)
+    for (int v : *inner_lip) {
+      lip[v] = 1;
+      for (int w : vv[v]) lip[w] = 1;
+    }
+  std::vector<int> front;
+  for (const std::vector<int>* part : pieces) {
+    if (part->size() < kMinFringePart) continue;
+    if (std::any_of(part->begin(), part->end(), [&](int v) { return lip[v] != 0; })) continue;
+    front.insert(front.end(), part->begin(), part->end());
+  }
+  while (!front.empty()) {
+    const int v = front.back();
+    front.pop_back();
+    for (int w : vv[v])
+      if (fringe[w] && skin[w] && !absent[w]) absent[w] = 1, ++r.absent_vertices, front.push_back(w);
+  }
+}
+
 // Hidden template parts (FitInput::hidden) the target lacks: the connected pieces of hidden skin
 // vertices of which too few find, on the densely warped template X, a target point within the
 // gate whose normal agrees with theirs and which is no more exposed than the template's own skin
@@ -207,7 +238,9 @@ std::vector<char> find_absent_parts(const Eigen::MatrixX3d& X, const FitInput& i
   const double eps = 1e-9 * bounding_box(*in.target_V).diagonal();
   std::vector<char> hidden_skin(n, 0);
   for (Eigen::Index v = 0; v < n; ++v) hidden_skin[v] = hidden[v] && skin[v];
-  for (const std::vector<int>& part : marked_pieces(vv, hidden_skin)) {
+  const std::vector<std::vector<int>> parts = marked_pieces(vv, hidden_skin);
+  std::vector<const std::vector<int>*> absent_pieces;
+  for (const std::vector<int>& part : parts) {
     // The target has the part where its surface near the part's vertices faces their way and is
     // itself hidden: a cavity, not a surface closing over one.
     int present = 0, samples = 0;
@@ -224,9 +257,11 @@ std::vector<char> find_absent_parts(const Eigen::MatrixX3d& X, const FitInput& i
     }
     if (present >= params.part_presence * samples) continue;
     for (int v : part) absent[v] = 1;
+    absent_pieces.push_back(&part);
     ++r.absent_parts;
     r.absent_vertices += static_cast<int>(part.size());
   }
+  if (in.hidden_fringe) grow_into_fringe(absent, absent_pieces, vv, *in.hidden_fringe, skin, in.inner_lip, r);
   return absent;
 }
 

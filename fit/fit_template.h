@@ -188,6 +188,11 @@ struct FitInput {
   //! template's skin alone — what a target that has the part shows there (FitParams::
   //! part_exposure_margin). Without it, 0 is assumed.
   const std::vector<double>* hidden_skin_exposure = nullptr;
+  //! #V, optional with `hidden`: skin around the hidden parts that is a little more exposed (the
+  //! entrances of nostrils and mouth). Where a part is absent, the fringe joined to it is treated
+  //! as absent too: a scanner sees only the first millimetres into a nostril, and its shallow
+  //! surface there is no place for the template's wall.
+  const std::vector<char>* hidden_fringe = nullptr;
   //! Optional: 8 template vertices on the lips' contact line, iBUG 60–67 order (the inner mouth
   //! contour: right corner, three upper, left corner, three lower), for FitParams::close_lips.
   const std::vector<int>* inner_lip = nullptr;

@@ -52,14 +52,19 @@ Eigen::MatrixX3i occluders(const Mesh& m) {
   return out;
 }
 
-// The skin no camera sees (FaceTemplate::hidden, by ray-cast exposure) and how exposed it is on
-// the skin alone (FaceTemplate::hidden_skin_exposure).
+// The skin no camera sees (FaceTemplate::hidden, by ray-cast exposure), its fringe
+// (FaceTemplate::hidden_fringe) and how exposed the hidden skin is on the skin alone
+// (FaceTemplate::hidden_skin_exposure).
 void hidden_parts(FaceTemplate& t, const CleanResult& skin, const TemplateParams& params) {
+  const double decided_at = std::max(params.hidden_below_exposure, params.fringe_below_exposure);
   const std::vector<double> exposure =
-      vertex_exposure(t.neutral.V, occluders(t.neutral), t.skin, {.decided_at = params.hidden_below_exposure});
+      vertex_exposure(t.neutral.V, occluders(t.neutral), t.skin, {.decided_at = decided_at});
   t.hidden.assign(t.neutral.vertex_count(), 0);
-  for (std::size_t v = 0; v < exposure.size(); ++v)
+  t.hidden_fringe.assign(t.neutral.vertex_count(), 0);
+  for (std::size_t v = 0; v < exposure.size(); ++v) {
     t.hidden[v] = t.skin[v] && exposure[v] >= 0 && exposure[v] < params.hidden_below_exposure;
+    t.hidden_fringe[v] = t.skin[v] && !t.hidden[v] && exposure[v] >= 0 && exposure[v] < params.fringe_below_exposure;
+  }
   // ... and how exposed those are on the skin alone, as a target from which cleaning took the
   // eyes and teeth: what a target that has the part shows there.
   std::vector<char> hidden_skin(skin.vertex_origin.size(), 0);
@@ -71,23 +76,24 @@ void hidden_parts(FaceTemplate& t, const CleanResult& skin, const TemplateParams
 }
 
 // Bump when the exposure or the hidden-part rule changes, so cached ones are recomputed.
-constexpr const char* kTemplateExposureVersion = "facexfer-template-exposure-1";
+constexpr const char* kTemplateExposureVersion = "facexfer-template-exposure-2";  // 2: the fringe
 
-// A hash of what the hidden parts depend on: the geometry to the bit, the faces, the threshold.
+// A hash of what the hidden parts depend on: the geometry to the bit, the faces, the thresholds.
 std::string exposure_key(const FaceTemplate& t, const TemplateParams& params) {
   const std::uint64_t h = Fnv1a()
                               .add(kTemplateExposureVersion)
                               .add(t.neutral.V.data(), sizeof(double) * t.neutral.V.size())
                               .add(t.neutral.F.data(), sizeof(int) * t.neutral.F.size())
                               .add(&params.hidden_below_exposure, sizeof params.hidden_below_exposure)
+                              .add(&params.fringe_below_exposure, sizeof params.fringe_below_exposure)
                               .value();
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
   return hex;
 }
 
-// {"version", "vertices", "hidden": [[vertex, skin-only exposure], ...]}; false when absent,
-// unreadable or of another version or size (then computed again).
+// {"version", "vertices", "hidden": [[vertex, skin-only exposure], ...], "fringe": [vertex, ...]};
+// false when absent, unreadable or of another version or size (then computed again).
 bool read_cached_exposure(const fs::path& file, FaceTemplate& t) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) return false;
@@ -103,7 +109,14 @@ bool read_cached_exposure(const fs::path& file, FaceTemplate& t) {
       hidden[v] = 1;
       exposure[v] = e.at(1).get<double>();
     }
+    std::vector<char> fringe(n, 0);
+    for (const auto& e : j.at("fringe")) {
+      const int v = e.get<int>();
+      if (v < 0 || v >= n || !t.skin[v] || hidden[v]) return false;
+      fringe[v] = 1;
+    }
     t.hidden = std::move(hidden);
+    t.hidden_fringe = std::move(fringe);
     t.hidden_skin_exposure = std::move(exposure);
     return true;
   } catch (const std::exception&) {
@@ -115,13 +128,17 @@ void write_cached_exposure(const fs::path& file, const FaceTemplate& t) {
   nlohmann::json hidden = nlohmann::json::array();
   for (std::size_t v = 0; v < t.hidden.size(); ++v)
     if (t.hidden[v]) hidden.push_back({v, t.hidden_skin_exposure[v]});
+  nlohmann::json fringe = nlohmann::json::array();
+  for (std::size_t v = 0; v < t.hidden_fringe.size(); ++v)
+    if (t.hidden_fringe[v]) fringe.push_back(v);
   try {
     fs::create_directories(file.parent_path());
-    write_file_atomic(
-        file.string(),
-        nlohmann::json{{"version", kTemplateExposureVersion}, {"vertices", t.neutral.vertex_count()}, {"hidden", hidden}}
-                .dump() +
-            "\n");
+    write_file_atomic(file.string(), nlohmann::json{{"version", kTemplateExposureVersion},
+                                                    {"vertices", t.neutral.vertex_count()},
+                                                    {"hidden", hidden},
+                                                    {"fringe", fringe}}
+                                             .dump() +
+                                         "\n");
   } catch (const std::exception&) {
     // A read-only or full cache only costs the exposure next time.
   }

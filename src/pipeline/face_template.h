@@ -41,6 +41,11 @@ struct TemplateParams {
   //! that escape the template, its inner pieces included) is below this are hidden: no camera of a
   //! scanner sees them.
   double hidden_below_exposure = 0.1;
+  //! Skin less exposed than this but not hidden is the hidden parts' fringe
+  //! (FaceTemplate::hidden_fringe): the entrances of the nostrils and the mouth, where a scanner
+  //! sees a little way in. Where the fit finds a part absent, the fringe joined to it goes
+  //! unsnapped with it (fit::FitInput::hidden_fringe). ≤ hidden_below_exposure: no fringe.
+  double fringe_below_exposure = 0.2;
   //! Where the hidden parts (2–3 s of ray casting for ICT-FaceKit) are kept between runs, keyed by
   //! the template's geometry and the threshold; empty: computed every time.
   std::string cache_dir;
@@ -77,6 +82,9 @@ struct FaceTemplate {
   //! Per vertex: for hidden ones, their exposure against the skin alone (the inner pieces taken
   //! away, as cleaning takes them from a target); -1 for the others.
   std::vector<double> hidden_skin_exposure;
+  //! Per vertex: skin around the hidden parts, a little more exposed than they are
+  //! (TemplateParams::fringe_below_exposure).
+  std::vector<char> hidden_fringe;
   //! The look of each material group in the outputs (load_template_materials).
   TemplateMaterials materials;
   LandmarkSet landmarks;  //!< given (vertex ids / file): pair with manual target landmarks

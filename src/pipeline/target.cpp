@@ -130,6 +130,7 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
   in.target_landmarks = &r.landmarks;
   in.hidden = &tmpl.hidden;
   in.hidden_skin_exposure = &tmpl.hidden_skin_exposure;
+  if (!tmpl.hidden_fringe.empty()) in.hidden_fringe = &tmpl.hidden_fringe;
   if (tmpl.inner_lip.size() == 8) in.inner_lip = &tmpl.inner_lip;
   in.lid_margins = &tmpl.lid_margins;
   if (!tmpl.mirror.empty()) in.mirror = &tmpl.mirror;

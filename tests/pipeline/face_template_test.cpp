@@ -166,6 +166,8 @@ TEST(TemplateCache, HiddenPartsAreKeptReadBackAndRecomputedWhenSpoilt) {
   const FaceTemplate again = load_template(dir, {.load_expressions = false, .cache_dir = cache.path().string()});
   EXPECT_EQ(again.hidden, fresh.hidden);
   EXPECT_EQ(again.hidden_skin_exposure, fresh.hidden_skin_exposure);
+  EXPECT_EQ(again.hidden_fringe, fresh.hidden_fringe);
+  EXPECT_GT(std::count(fresh.hidden_fringe.begin(), fresh.hidden_fringe.end(), 1), 0);
   // The file is what the second load used: a vertex taken out of it is not hidden then.
   auto j = nlohmann::json::parse(std::ifstream(files[0]));
   const int dropped = j["hidden"][0][0].get<int>();

@@ -1,5 +1,6 @@
 // Scans and heads of other origins end to end (issue 14): a scan-dev case against its ground
 // truth, the real photogrammetry scan read from its .glb, MediaPipe's low-resolution masks.
+#include "core/geometry/adjacency.h"
 #include "core/io/mesh_io.h"
 #include "detect/dlib_face_model.h"
 #include "pipeline/batch.h"
@@ -73,6 +74,19 @@ TEST_F(ScanRealData, TemplateHiddenPartsAreTheWallsNoCameraSees) {
       ASSERT_TRUE(tmpl.skin[v]) << "hidden vertex " << v << " is not skin";
     }
   }
+  // The fringe: skin a little more exposed, around the parts (the nostrils' and the mouth's
+  // entrances), never hidden itself.
+  int fringe = 0, fringe_hidden = 0;
+  for (int v = 0; v < 6706; ++v) {
+    if (!tmpl.hidden_fringe[v]) continue;
+    ASSERT_TRUE(tmpl.skin[v]) << "fringe vertex " << v << " is not skin";
+    ++fringe;
+    fringe_hidden += tmpl.hidden[v];
+  }
+  EXPECT_GT(fringe, 40);  // measured 78 of the face's skin vertices
+  EXPECT_LT(fringe, hidden);
+  EXPECT_EQ(fringe_hidden, 0);
+  EXPECT_FALSE(tmpl.hidden_fringe[tmpl.neutral.F(tip->triangle, 0)]);
 }
 
 // A scanned head (eyes closed over, shallow nostrils, lips one surface, cm) with automatic
@@ -106,6 +120,23 @@ TEST_F(ScanRealData, AutomaticFitOfAScanFollowsTheVisibleSurfaceAndKeepsHiddenWa
   EXPECT_LT(vis_sum / vis_n, 2.0);  // measured 1.3 (score.py fit_visible)
   EXPECT_LT(hid_sum / hid_n, 3.5);  // measured 2.9 (fit_hidden): the walls kept in shape, not crushed
   EXPECT_GT(r.fit.absent_parts, 0) << "a scan closes the nostrils and lips over: those parts are absent";
+  // An absent part takes its fringe with it: at the nostrils (within 2.5 cm of the nose tip;
+  // not at the lips, whose closure places the contact lines) no fringe vertex joined to an absent
+  // one is snapped.
+  const Adjacency vv = vertex_vertex_adjacency(tmpl.neutral.F, tmpl.neutral.vertex_count());
+  const Landmark* nose_tip = tmpl.landmarks.find("nose_tip");
+  ASSERT_NE(nose_tip, nullptr);
+  int fringe_absent = 0;
+  for (int v = 0; v < tmpl.neutral.vertex_count(); ++v) {
+    if (!r.fit.absent[v]) continue;
+    fringe_absent += tmpl.hidden_fringe[v];
+    for (int w : vv[v]) {
+      if (tmpl.hidden_fringe[w] && (tmpl.neutral.V.row(w).transpose() - nose_tip->xyz).norm() < 2.5) {
+        EXPECT_TRUE(r.fit.absent[w]) << "fringe vertex " << w;
+      }
+    }
+  }
+  EXPECT_GT(fringe_absent, 0);
   // Inside-out triangles left after the tuck: a count that moves with the detected points
   // (benchmarks/variant_bench.py: 4-7 over the scan as it is and turned by 1.5 degrees about
   // three axes since the tuck is decided piece by piece, 7-11 before), so the bound leaves room
