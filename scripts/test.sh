@@ -9,7 +9,9 @@ scripts/build.sh
 (cd build && ctest -j2 --output-on-failure --timeout 900)
 scripts/tidy.sh build
 # Sanitizer pass over the parsers, cleaning and CLI-free core (small: no OpenCV/Ceres targets).
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFACEXFER_SANITIZE=ON \
+# -O1 with line tables only (-g1) and asserts on: it builds in about half the time of
+# RelWithDebInfo (-O2 -g) and its reports still name file and line (docs/testing.md).
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DFACEXFER_SANITIZE=ON \
   -DFACEXFER_CORE_ONLY=ON > /dev/null
 cmake --build build-asan -j"$(nproc)"
 (cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
