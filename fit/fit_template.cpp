@@ -133,14 +133,14 @@ std::vector<int> with_mirror_images(std::vector<int> sample, const std::vector<i
   return sample;
 }
 
-// The pairs whose vertex's mirror image is paired too (or has none): the same coverage on both
-// sides of the face, whatever the target lacks on one.
-Pairs mirror_consistent(const Pairs& p, const std::vector<int>& mirror) {
+// The pairs whose vertex's mirror image, if it is among the samples, is paired too: the same
+// coverage on both sides of the face, whatever the target lacks on one.
+Pairs mirror_consistent(const Pairs& p, const std::vector<int>& mirror, const std::vector<char>& sampled) {
   std::vector<char> paired(mirror.size(), 0);
   for (int v : p.index) paired[v] = 1;
   std::vector<Eigen::Index> kept;
   for (std::size_t i = 0; i < p.index.size(); ++i)
-    if (const int m = mirror[p.index[i]]; m < 0 || paired[m]) kept.push_back(static_cast<Eigen::Index>(i));
+    if (const int m = mirror[p.index[i]]; m < 0 || !sampled[m] || paired[m]) kept.push_back(static_cast<Eigen::Index>(i));
   Pairs out;
   out.from.resize(static_cast<Eigen::Index>(kept.size()), 3);
   out.to.resize(static_cast<Eigen::Index>(kept.size()), 3);
@@ -166,13 +166,19 @@ void fit_similarity(const FitInput& in, const LandmarkPairs& lm, const TargetSur
   const bool mirrored = params.mirror_icp_pairs && in.mirror && !in.mirror->empty();
   std::vector<int> sample = spread_on_template(TV, skin_ids, params.icp_samples);
   if (mirrored) sample = with_mirror_images(std::move(sample), *in.mirror, *in.skin);
+  std::vector<char> sampled(TV.rows(), 0);
+  for (int v : sample) sampled[v] = 1;
   const Eigen::MatrixX3d template_normals = vertex_normals(TV, *in.template_F);
   const Eigen::Index nl = lm.from.rows();
   for (int round = 0; round < params.similarity_icp_rounds; ++round) {
     const double iod = S.scale * template_iod;
     const Eigen::MatrixX3d X = S.apply(TV), N = S.apply_linear(template_normals) / S.scale;
     Pairs p = dense_pairs(X, N, sample, target.index, target.normals, target.border, kIcpGateIod * iod);
-    if (mirrored) p = mirror_consistent(p, *in.mirror);
+    if (mirrored) {
+      // A target with too little of both sides (a profile, half a face) keeps its one-sided pairs.
+      Pairs both = mirror_consistent(p, *in.mirror, sampled);
+      if (both.index.size() >= kMinIcpPairs) p = std::move(both);
+    }
     if (p.index.size() < kMinIcpPairs) break;
     Eigen::MatrixX3d from(p.index.size() + nl, 3), to(p.index.size() + nl, 3);
     Eigen::VectorXd w(p.index.size() + nl);
@@ -192,7 +198,8 @@ void fit_similarity(const FitInput& in, const LandmarkPairs& lm, const TargetSur
 
 // The fringe (FitInput::hidden_fringe) joined to an absent part, through fringe vertices, goes
 // with it: a scanner sees a little way into a nostril, and the shallow surface it leaves there is
-// no place for the template's wall. Not from a part of fewer than kMinFringePart vertices (whether
+// no place for the template's wall (on ICT-FaceKit 66 of the face's 78 fringe vertices are at the
+// nostrils, 10 at the mouth, 2 at the lids). Not from a part of fewer than kMinFringePart vertices (whether
 // the target has a part of two or three vertices is a coin's toss: on ict-dev's targets, which
 // have every part, such parts came out absent and their fringes then folded), nor from the lips'
 // part (FitInput::inner_lip): where a scan's lips are one surface its lips are seen up to where
@@ -212,12 +219,12 @@ void grow_into_fringe(std::vector<char>& absent, const std::vector<const std::ve
     if (std::any_of(part->begin(), part->end(), [&](int v) { return lip[v] != 0; })) continue;
     front.insert(front.end(), part->begin(), part->end());
   }
-  while (!front.empty()) {
-    const int v = front.back();
-    front.pop_back();
-    for (int w : vv[v])
-      if (fringe[w] && skin[w] && !absent[w]) absent[w] = 1, ++r.absent_vertices, front.push_back(w);
-  }
+  // However far the fringe reaches: it ends where the skin's exposure reaches 0.2.
+  grow_rings(vv, std::move(front), std::numeric_limits<int>::max(), [&](int w) {
+    if (!fringe[w] || !skin[w] || absent[w]) return false;
+    absent[w] = 1, ++r.absent_vertices;
+    return true;
+  });
 }
 
 // Hidden template parts (FitInput::hidden) the target lacks: the connected pieces of hidden skin

@@ -39,7 +39,7 @@ struct FitParams {
   int similarity_icp_rounds = 10;
   //! IOD: the mean sample motion that ends the ICP rounds.
   double icp_tolerance_iod = 0.002;
-  int icp_samples = 1500;  //!< template skin points used per ICP round
+  int icp_samples = 1500;  //!< template skin points used per ICP round (and their mirror images)
   //! With FitInput::mirror: the ICP's samples come with their mirror images, and a round keeps a
   //! sample's pair only when its mirror image found one too. A target the scanner saw more of on
   //! one side (cameras in front of a head turned aside, a hole, a crop) otherwise pulls the
@@ -226,7 +226,7 @@ struct FitResult {
   //! Hidden template parts (FitInput::hidden) the target has no counterpart of, and their skin
   //! vertices: not snapped, rebuilt in the template's shape behind the target's surface.
   int absent_parts = 0, absent_vertices = 0;
-  std::vector<char> absent;   //!< #V: vertices of those parts
+  std::vector<char> absent;   //!< #V: vertices of those parts and of their fringes
   int unsnapped = 0;          //!< skin vertices that followed the warp (no trustworthy target)
   bool lips_closed = false;   //!< FitParams::close_lips closed the lips on the target
   int lids_seated = 0;        //!< eyes whose lid margins FitParams::seat_lids seated in the target's crease

@@ -237,6 +237,8 @@ std::vector<int> template_mirror(const FaceTemplate& tmpl) {
   const TriangleBvh bvh(m.V, m.F);
   const MirrorPlane plane = mirror_symmetry_plane(m.V, bvh, centre / pairs, across.normalized(),
                                                   {.radius = 2 * iod, .gate = 0.02 * iod, .midline = 0.05 * iod});
+  constexpr double kMaxTurnCos = 0.9659;  // cos 15°: farther from the landmarks' plane, no symmetry
+  if (plane.rounds == 0 || plane.normal.dot(across.normalized()) < kMaxTurnCos) return {};
   return mirror_partners(m.V, m.F, plane, 0.01 * iod);
 }
 

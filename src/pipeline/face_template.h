@@ -42,9 +42,9 @@ struct TemplateParams {
   //! scanner sees them.
   double hidden_below_exposure = 0.1;
   //! Skin less exposed than this but not hidden is the hidden parts' fringe
-  //! (FaceTemplate::hidden_fringe): the entrances of the nostrils and the mouth, where a scanner
-  //! sees a little way in. Where the fit finds a part absent, the fringe joined to it goes
-  //! unsnapped with it (fit::FitInput::hidden_fringe). ≤ hidden_below_exposure: no fringe.
+  //! (FaceTemplate::hidden_fringe): on ICT-FaceKit mostly the entrances of the nostrils, where a
+  //! scanner sees a little way in. Where the fit finds a part absent, the fringe joined to it
+  //! goes unsnapped with it (fit::FitInput::hidden_fringe). ≤ hidden_below_exposure: no fringe.
   double fringe_below_exposure = 0.2;
   //! Where the hidden parts (2–3 s of ray casting for ICT-FaceKit) are kept between runs, keyed by
   //! the template's geometry and the threshold; empty: computed every time.
@@ -82,8 +82,8 @@ struct FaceTemplate {
   //! Per vertex: for hidden ones, their exposure against the skin alone (the inner pieces taken
   //! away, as cleaning takes them from a target); -1 for the others.
   std::vector<double> hidden_skin_exposure;
-  //! Per vertex: skin around the hidden parts, a little more exposed than they are
-  //! (TemplateParams::fringe_below_exposure).
+  //! Per vertex: skin that is not hidden but less exposed than TemplateParams::
+  //! fringe_below_exposure, wherever it is; the fit uses the fringe joined to an absent part.
   std::vector<char> hidden_fringe;
   //! The look of each material group in the outputs (load_template_materials).
   TemplateMaterials materials;
@@ -118,7 +118,9 @@ TemplateContacts find_template_contacts(const FaceTemplate& tmpl, const ContactO
 //! The template's mirror images (FaceTemplate::mirror): the plane of symmetry through the
 //! midpoints of its given left–right landmark pairs (eye and mouth corners), refined on the
 //! neutral (mirror_symmetry_plane), then each vertex's nearest vertex to its reflection within
-//! 0.01 of the distance between the outer eye corners. Empty without those landmarks.
+//! 0.01 of the distance between the outer eye corners. Empty without those landmarks, or when
+//! the refinement finds no plane within 15° of the landmarks' (a template that is not
+//! symmetric).
 std::vector<int> template_mirror(const FaceTemplate& tmpl);
 
 //! Loads `dir/neutral.(obj|ply)` and `dir/expressions/*.(obj|ply)` (sorted by file name), marks

@@ -107,7 +107,10 @@ TEST(Template, MirrorImagesPairTheFacesSidesAndItsLeftAndRightLandmarks) {
   EXPECT_GT(paired, 99 * imaged / 100);
   auto vertex_of = [&](const std::string& name) {
     const Landmark* l = t.landmarks.find(name);
-    EXPECT_NE(l, nullptr) << name;
+    if (!l || l->triangle < 0) {
+      ADD_FAILURE() << name << " is not a landmark on the template's triangles";
+      return -1;
+    }
     Eigen::Index corner = 0;
     l->barycentric.maxCoeff(&corner);
     return t.neutral.F(l->triangle, static_cast<int>(corner));
@@ -116,8 +119,12 @@ TEST(Template, MirrorImagesPairTheFacesSidesAndItsLeftAndRightLandmarks) {
                                     {"right_mouth_corner", "left_mouth_corner"},
                                     {"ibug68_00", "ibug68_16"},
                                     {"ibug68_17", "ibug68_26"},
-                                    {"ibug68_31", "ibug68_35"}})
-    EXPECT_EQ(t.mirror[vertex_of(right)], vertex_of(left)) << right;
+                                    {"ibug68_31", "ibug68_35"}}) {
+    const int r = vertex_of(right), l = vertex_of(left);
+    if (r >= 0 && l >= 0) {
+      EXPECT_EQ(t.mirror[r], l) << right;
+    }
+  }
 }
 
 TEST(TemplateCache, DetectedTemplateLandmarksAreKeptAndReadBackExactly) {
@@ -176,6 +183,13 @@ TEST(TemplateCache, HiddenPartsAreKeptReadBackAndRecomputedWhenSpoilt) {
   const FaceTemplate edited = load_template(dir, {.load_expressions = false, .cache_dir = cache.path().string()});
   EXPECT_FALSE(edited.hidden[dropped]);
   EXPECT_EQ(std::count(edited.hidden.begin(), edited.hidden.end(), 1), hidden - 1);
+  // A file without the fringe (as an older version wrote) is computed again.
+  auto without_fringe = nlohmann::json::parse(std::ifstream(files[0]));
+  without_fringe.erase("fringe");
+  test::write_text(files[0].string(), without_fringe.dump());
+  const FaceTemplate unfringed = load_template(dir, {.load_expressions = false, .cache_dir = cache.path().string()});
+  EXPECT_EQ(unfringed.hidden_fringe, fresh.hidden_fringe);
+  EXPECT_EQ(unfringed.hidden, fresh.hidden);
   // A spoilt file is computed again (and rewritten).
   test::write_text(files[0].string(), "{ not json");
   const FaceTemplate spoilt = load_template(dir, {.load_expressions = false, .cache_dir = cache.path().string()});

@@ -110,6 +110,7 @@ TEST(MirrorPartners, AVertexMovedOffItsImageHasNoPartnerAndNeitherHasItsImage) {
   int v = 0;                // a vertex well off the plane
   while (std::abs(m.V(v, 0)) < 0.3) ++v;
   const int image = mirror_partners(m.V, m.F, plane, 1e-6)[v];
+  ASSERT_GE(image, 0);
   ASSERT_NE(image, v);
   m.V.row(v) += Eigen::RowVector3d(0, 0.01, 0);
   const std::vector<int> partner = mirror_partners(m.V, m.F, plane, 1e-3);
