@@ -24,7 +24,7 @@ MirrorPlane mirror_symmetry_plane(const Eigen::MatrixX3d& V, const TriangleBvh& 
       const Eigen::Vector3d& p = near[i];
       const double side = plane.normal.dot(p) - plane.offset;
       if (std::abs(side) < params.midline) continue;
-      const ClosestPoint image = bvh.closest(p - 2 * side * plane.normal, params.gate);
+      const ClosestPoint image = bvh.closest(plane.reflect(p), params.gate);
       if (image.triangle < 0) continue;
       const Eigen::Vector3d across = p - image.point;
       direction += side > 0 ? across : Eigen::Vector3d(-across);
@@ -46,7 +46,7 @@ std::vector<int> mirror_partners(const Eigen::MatrixX3d& V, const Eigen::MatrixX
   std::vector<int> out(V.rows(), -1);
   for (Eigen::Index v = 0; v < V.rows(); ++v) {
     const Eigen::Vector3d p = V.row(v).transpose();
-    const ClosestPoint c = index.closest_vertex(p - 2 * (plane.normal.dot(p) - plane.offset) * plane.normal);
+    const ClosestPoint c = index.closest_vertex(plane.reflect(p));
     if (c.triangle < 0 || c.distance > tolerance) continue;
     Eigen::Index corner = 0;
     c.barycentric.maxCoeff(&corner);

@@ -26,6 +26,8 @@ struct MirrorPlane {
   double offset = 0;                                  //!< the plane: normal · x = offset
   int pairs = 0;                                      //!< mirror pairs of the last round
   int rounds = 0;                                     //!< rounds run
+  //! p reflected in the plane.
+  Eigen::Vector3d reflect(const Eigen::Vector3d& p) const { return p - 2 * (normal.dot(p) - offset) * normal; }
 };
 
 //! The plane of mirror symmetry of the surface (V with its BVH) near the plane through `center`

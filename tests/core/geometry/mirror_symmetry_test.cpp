@@ -96,8 +96,7 @@ TEST(MirrorPartners, EachVertexOfASymmetricMeshFindsItsImageWhereverThePlaneLies
     ASSERT_GE(partner[v], 0) << v;
     EXPECT_EQ(partner[partner[v]], v);
     const Eigen::Vector3d p = m.V.row(v).transpose();
-    const Eigen::Vector3d image = p - 2 * (plane.normal.dot(p) - plane.offset) * plane.normal;
-    EXPECT_LT((m.V.row(partner[v]).transpose() - image).norm(), 1e-9);
+    EXPECT_LT((m.V.row(partner[v]).transpose() - plane.reflect(p)).norm(), 1e-9);
     on_plane += partner[v] == v;
   }
   EXPECT_GT(on_plane, 0);               // the midline maps onto itself ...
