@@ -1,6 +1,7 @@
 // Tests of fit/fit_template.cpp: the whole fit on made-up targets.
 #include "fit/fit_template.h"
 #include "core/errors.h"
+#include "core/geometry/adjacency.h"
 #include "core/geometry/closest_point.h"
 #include "core/geometry/measures.h"
 #include "core/geometry/mirror_symmetry.h"
@@ -11,6 +12,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <numbers>
 #include <random>
 
@@ -149,6 +151,70 @@ TEST(FitTemplate, MirroredIcpPairsKeepTheTemplateOnTheTargetsPlaneOfSymmetry) {
   EXPECT_LT(shift, 1e-3);
   // The case is one where the bias shows: without mirrored pairs the template leaves the plane.
   EXPECT_GT(shift_one_sided, 20 * shift + 0.005);
+}
+
+// Hidden parts the target lacks (FitInput::hidden; without hidden_skin_exposure the template's
+// own exposure counts as 0, so a target surface that is in the open closes them over): a cap of
+// the sphere and a patch of a vertex's ring. The cap's fringe (the ring around it) goes with it;
+// the patch is too small (under 16 vertices) to take its fringe.
+TEST(FitTemplate, AnAbsentPartTakesItsFringeButASmallOneDoesNot) {
+  const Mesh tmpl = test::sphere_mesh(1.0, 3);
+  Mesh target = test::sphere_mesh(1.0, 4);
+  const Similarity S = known();
+  for (int v = 0; v < target.vertex_count(); ++v)
+    target.V.row(v) = S.apply(Eigen::Vector3d(target.V.row(v).transpose())).transpose();
+  LandmarkSet tl, gl;
+  for (int k = 0; k < 12; ++k) {
+    const Eigen::Vector3d p = tmpl.V.row(k).transpose();
+    tl.points.push_back({"p" + std::to_string(k), p, -1, Eigen::Vector3d::Zero(), -1});
+    gl.points.push_back({"p" + std::to_string(k), S.apply(p), -1, Eigen::Vector3d::Zero(), -1});
+  }
+  const int n = tmpl.vertex_count();
+  const Adjacency vv = vertex_vertex_adjacency(tmpl.F, n);
+  std::vector<char> hidden(n, 0), fringe(n, 0), cap(n, 0), patch(n, 0);
+  int pole = 0;  // the vertex nearest (−1, 0, 0), far from the cap
+  for (int v = 0; v < n; ++v) {
+    cap[v] = tmpl.V(v, 2) > 0.8;
+    if (tmpl.V(v, 0) < tmpl.V(pole, 0)) pole = v;
+  }
+  patch[pole] = 1;
+  for (int w : vv[pole]) patch[w] = 1;
+  for (int v = 0; v < n; ++v) hidden[v] = cap[v] || patch[v];
+  for (int v = 0; v < n; ++v)
+    for (int w : vv[v])
+      if (hidden[w] && !hidden[v]) fringe[v] = 1;
+  const int cap_size = static_cast<int>(std::count(cap.begin(), cap.end(), 1));
+  const int patch_size = static_cast<int>(std::count(patch.begin(), patch.end(), 1));
+  ASSERT_GE(cap_size, 16);
+  ASSERT_LT(patch_size, 16);
+  const std::vector<char> skin(n, 1);
+  FitParams params;
+  params.rbf_levels = {40};
+  params.slide = params.relax = params.smooth = params.tuck = false;
+  FitInput in{&tmpl.V, &tmpl.F, &skin, &tl, &target.V, &target.F, &gl};
+  in.hidden = &hidden;
+  in.hidden_fringe = &fringe;
+  const FitResult r = fit_template(in, params);
+  ASSERT_EQ(r.absent.size(), static_cast<std::size_t>(n));
+  EXPECT_EQ(r.absent_parts, 2);
+  int fringe_of_cap = 0, fringe_of_cap_absent = 0, fringe_of_patch_absent = 0;
+  for (int v = 0; v < n; ++v) {
+    if (hidden[v]) {
+      EXPECT_TRUE(r.absent[v]) << v;
+    }
+    if (!fringe[v]) continue;
+    const bool by_cap = std::any_of(vv[v].begin(), vv[v].end(), [&](int w) { return cap[w] != 0; });
+    fringe_of_cap += by_cap;
+    fringe_of_cap_absent += by_cap && r.absent[v];
+    fringe_of_patch_absent += !by_cap && r.absent[v];
+  }
+  EXPECT_GT(fringe_of_cap, 0);
+  EXPECT_EQ(fringe_of_cap_absent, fringe_of_cap);
+  EXPECT_EQ(fringe_of_patch_absent, 0);
+  EXPECT_EQ(r.absent_vertices, cap_size + patch_size + fringe_of_cap);
+  // Without a fringe only the parts themselves are absent.
+  in.hidden_fringe = nullptr;
+  EXPECT_EQ(fit_template(in, params).absent_vertices, cap_size + patch_size);
 }
 
 TEST(FitTemplate, NeedsFourLandmarkPairs) {
