@@ -131,7 +131,7 @@ TEST(FitTemplate, MirroredIcpPairsKeepTheTemplateOnTheTargetsPlaneOfSymmetry) {
   }
   const std::vector<char> skin(tmpl.vertex_count(), 1);
   MirrorPlane plane;  // x = 0
-  const std::vector<int> mirror = mirror_partners(tmpl.V, tmpl.F, plane, 1e-9);
+  const std::vector<int> mirror = mirror_partners(SurfaceIndex(tmpl.V, tmpl.F), plane, 1e-9);
   FitParams params;  // the similarity is what is judged
   params.rbf_levels = {40};
   params.slide = params.relax = params.smooth = params.tuck = params.landmark_rbf = false;

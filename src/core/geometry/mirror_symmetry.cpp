@@ -1,7 +1,5 @@
 #include "core/geometry/mirror_symmetry.h"
 
-#include "core/geometry/closest_point.h"
-
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -40,13 +38,13 @@ MirrorPlane mirror_symmetry_plane(const Eigen::MatrixX3d& V, const TriangleBvh& 
   return plane;
 }
 
-std::vector<int> mirror_partners(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const MirrorPlane& plane,
-                                 double tolerance) {
-  const SurfaceIndex index(V, F);
+std::vector<int> mirror_partners(const SurfaceIndex& mesh, const MirrorPlane& plane, double tolerance) {
+  const Eigen::MatrixX3d& V = mesh.V();
+  const Eigen::MatrixX3i& F = mesh.F();
   std::vector<int> out(V.rows(), -1);
   for (Eigen::Index v = 0; v < V.rows(); ++v) {
     const Eigen::Vector3d p = V.row(v).transpose();
-    const ClosestPoint c = index.closest_vertex(plane.reflect(p));
+    const ClosestPoint c = mesh.closest_vertex(plane.reflect(p));
     if (c.triangle < 0 || c.distance > tolerance) continue;
     Eigen::Index corner = 0;
     c.barycentric.maxCoeff(&corner);

@@ -1,6 +1,7 @@
 // facexfer — the plane of left–right mirror symmetry of a surface near a first guess.
 #pragma once
 
+#include "core/geometry/closest_point.h"
 #include "core/geometry/triangle_bvh.h"
 
 #include <Eigen/Core>
@@ -42,10 +43,10 @@ struct MirrorPlane {
 MirrorPlane mirror_symmetry_plane(const Eigen::MatrixX3d& V, const TriangleBvh& bvh, const Eigen::Vector3d& center,
                                   const Eigen::Vector3d& normal, const MirrorParams& params = {});
 
-//! Each vertex's mirror image across `plane`: the vertex of the mesh (V, F) nearest its
-//! reflection, or −1 when none lies within `tolerance` (units of V). A vertex on the plane is
-//! its own image; on a surface that is not symmetric, most vertices have none.
-std::vector<int> mirror_partners(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const MirrorPlane& plane,
-                                 double tolerance);
+//! Each vertex's mirror image across `plane`: the vertex of the indexed mesh nearest its
+//! reflection, or −1 when none lies within `tolerance` (units of the mesh). A vertex on the
+//! plane is its own image; on a surface that is not symmetric, most vertices have none. The
+//! index is the one whose BVH found the plane (mirror_symmetry_plane), so nothing is built twice.
+std::vector<int> mirror_partners(const SurfaceIndex& mesh, const MirrorPlane& plane, double tolerance);
 
 }  // namespace fx

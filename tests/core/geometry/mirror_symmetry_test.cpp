@@ -89,7 +89,7 @@ TEST(MirrorPartners, EachVertexOfASymmetricMeshFindsItsImageWhereverThePlaneLies
   MirrorPlane plane;
   plane.normal = R * Eigen::Vector3d::UnitX();
   plane.offset = plane.normal.dot(t);
-  const std::vector<int> partner = mirror_partners(m.V, m.F, plane, 1e-6);
+  const std::vector<int> partner = mirror_partners(SurfaceIndex(m.V, m.F), plane, 1e-6);
   ASSERT_EQ(partner.size(), static_cast<std::size_t>(m.V.rows()));
   int on_plane = 0;
   for (Eigen::Index v = 0; v < m.V.rows(); ++v) {
@@ -108,15 +108,15 @@ TEST(MirrorPartners, AVertexMovedOffItsImageHasNoPartnerAndNeitherHasItsImage) {
   const MirrorPlane plane;  // x = 0
   int v = 0;                // a vertex well off the plane
   while (std::abs(m.V(v, 0)) < 0.3) ++v;
-  const int image = mirror_partners(m.V, m.F, plane, 1e-6)[v];
+  const int image = mirror_partners(SurfaceIndex(m.V, m.F), plane, 1e-6)[v];
   ASSERT_GE(image, 0);
   ASSERT_NE(image, v);
   m.V.row(v) += Eigen::RowVector3d(0, 0.01, 0);
-  const std::vector<int> partner = mirror_partners(m.V, m.F, plane, 1e-3);
+  const std::vector<int> partner = mirror_partners(SurfaceIndex(m.V, m.F), plane, 1e-3);
   EXPECT_EQ(partner[v], -1);
   EXPECT_EQ(partner[image], -1);
   // With a tolerance beyond the move they find each other again.
-  EXPECT_EQ(mirror_partners(m.V, m.F, plane, 0.02)[v], image);
+  EXPECT_EQ(mirror_partners(SurfaceIndex(m.V, m.F), plane, 0.02)[v], image);
 }
 
 }  // namespace
