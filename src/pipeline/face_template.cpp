@@ -6,6 +6,7 @@
 #include "core/errors.h"
 #include "core/geometry/exposure.h"
 #include "core/geometry/mirror_symmetry.h"
+#include "core/geometry/point_triangle.h"
 #include "core/io/landmark_io.h"
 #include "core/io/mesh_io.h"
 #include "detect/face_landmarks.h"
@@ -151,9 +152,7 @@ std::vector<int> landmark_vertices(const FaceTemplate& t, int first, int last) {
   for (int k = first; k <= last; ++k) {
     const Landmark* l = t.landmarks.find(ibug_name(k));
     if (!l || l->triangle < 0) return {};
-    Eigen::Index corner = 0;
-    l->barycentric.maxCoeff(&corner);
-    out.push_back(t.neutral.F(l->triangle, static_cast<int>(corner)));
+    out.push_back(nearest_corner(t.neutral.F, l->triangle, l->barycentric));
   }
   return out;
 }

@@ -1,6 +1,7 @@
 // The template: loading, its checks, and its automatically detected landmarks' cache.
 #include "pipeline/face_template.h"
 #include "core/errors.h"
+#include "core/geometry/point_triangle.h"
 #include "core/io/mesh_io.h"
 #include "detect/dlib_face_model.h"
 #include "test_support.h"
@@ -111,9 +112,7 @@ TEST(Template, MirrorImagesPairTheFacesSidesAndItsLeftAndRightLandmarks) {
       ADD_FAILURE() << name << " is not a landmark on the template's triangles";
       return -1;
     }
-    Eigen::Index corner = 0;
-    l->barycentric.maxCoeff(&corner);
-    return t.neutral.F(l->triangle, static_cast<int>(corner));
+    return nearest_corner(t.neutral.F, l->triangle, l->barycentric);
   };
   for (const auto& [right, left] : {std::pair{"right_eye_outer", "left_eye_outer"},
                                     {"right_mouth_corner", "left_mouth_corner"},

@@ -46,9 +46,7 @@ std::vector<int> mirror_partners(const SurfaceIndex& mesh, const MirrorPlane& pl
     const Eigen::Vector3d p = V.row(v).transpose();
     const ClosestPoint c = mesh.closest_vertex(plane.reflect(p));
     if (c.triangle < 0 || c.distance > tolerance) continue;
-    Eigen::Index corner = 0;
-    c.barycentric.maxCoeff(&corner);
-    out[v] = F(c.triangle, static_cast<int>(corner));
+    out[v] = nearest_corner(F, c.triangle, c.barycentric);
   }
   return out;
 }

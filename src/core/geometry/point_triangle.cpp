@@ -1,5 +1,6 @@
 #include "core/geometry/point_triangle.h"
 
+#include <cassert>
 #include <cmath>
 
 namespace fx {
@@ -41,6 +42,13 @@ ClosestPoint closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Ve
   if (!(std::abs(denom) > 0)) return done(1, 0, 0);  // degenerate triangle
   const double v = vb / denom, w = vc / denom;
   return done(1 - v - w, v, w);
+}
+
+int nearest_corner(const Eigen::MatrixX3i& F, int triangle, const Eigen::Vector3d& barycentric) {
+  assert(triangle >= 0 && triangle < F.rows());
+  Eigen::Index corner = 0;
+  barycentric.maxCoeff(&corner);
+  return F(triangle, static_cast<int>(corner));
 }
 
 }  // namespace fx

@@ -22,4 +22,9 @@ struct ClosestPoint {
 ClosestPoint closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                        const Eigen::Vector3d& c);
 
+//! The corner of triangle `triangle` (a row of F) with the largest barycentric weight: the mesh
+//! vertex nearest a point given on the surface as a triangle and weights (a landmark, a closest
+//! point). Ties go to the lower corner. Precondition: 0 ≤ triangle < F.rows().
+int nearest_corner(const Eigen::MatrixX3i& F, int triangle, const Eigen::Vector3d& barycentric);
+
 }  // namespace fx

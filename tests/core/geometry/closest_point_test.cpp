@@ -49,5 +49,14 @@ TEST(ClosestPoint, AHintNeverChangesTheAnswer) {
   }
 }
 
+TEST(NearestCorner, IsTheCornerWithTheLargestWeightTiesToTheLowerOne) {
+  Eigen::MatrixX3i F(2, 3);
+  F << 0, 1, 2, 3, 2, 1;
+  EXPECT_EQ(nearest_corner(F, 0, {0.2, 0.7, 0.1}), 1);
+  EXPECT_EQ(nearest_corner(F, 1, {0.2, 0.1, 0.7}), 1);  // corner 2 of triangle 1
+  EXPECT_EQ(nearest_corner(F, 1, {0.9, 0.05, 0.05}), 3);
+  EXPECT_EQ(nearest_corner(F, 1, {0.5, 0.5, 0.0}), 3);  // a tie: the lower corner
+}
+
 }  // namespace
 }  // namespace fx
