@@ -215,6 +215,17 @@ TEST(FitTemplate, AnAbsentPartTakesItsFringeButASmallOneDoesNot) {
   // Without a fringe only the parts themselves are absent.
   in.hidden_fringe = nullptr;
   EXPECT_EQ(fit_template(in, params).absent_vertices, cap_size + patch_size);
+  // Nor does the lips' part (one touching FitInput::inner_lip) take it: a scan's lips are seen
+  // up to where they meet.
+  in.hidden_fringe = &fringe;
+  std::vector<int> lip;
+  for (int v = 0; v < n && lip.size() < 8; ++v)
+    if (cap[v]) lip.push_back(v);
+  in.inner_lip = &lip;
+  params.close_lips = false;  // the fringe alone, not what closing the lips moves
+  const FitResult at_lips = fit_template(in, params);
+  EXPECT_EQ(at_lips.absent_parts, 2);
+  EXPECT_EQ(at_lips.absent_vertices, cap_size + patch_size);
 }
 
 TEST(FitTemplate, NeedsFourLandmarkPairs) {
