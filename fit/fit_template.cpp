@@ -154,8 +154,13 @@ Pairs mirror_consistent(const Pairs& p, const std::vector<int>& mirror, const st
 }
 
 // 1. Similarity: Umeyama on the landmarks, a robust refinement, then ICP rounds on dense pairs
-// plus the landmarks (weighing as much as the dense pairs together) until they converge. With
-// FitParams::mirror_icp_pairs, only pairs whose mirror image is paired too.
+// plus the landmarks until they converge or FitParams::similarity_icp_rounds end. Each landmark
+// has the weight w = dense pairs / landmarks, which refine_similarity applies inside the Huber
+// loss: beyond kIcpHuberIod / √w (a fraction of a millimetre) a landmark counts linearly, so the
+// landmarks together weigh far less than the dense pairs (measured about a quarter of the
+// intended weight). Giving them the full weight outside the loss instead gained scan-dev 0.16 mm
+// but cost ict-dev 0.05 mm and scan-dev's inside-out bound (docs/accuracy.md, "The similarity's
+// scale"). With FitParams::mirror_icp_pairs, only pairs whose mirror image is paired too.
 void fit_similarity(const FitInput& in, const LandmarkPairs& lm, const TargetSurface& target,
                     const std::vector<int>& skin_ids, double template_iod, const FitParams& params, FitResult& r) {
   const Eigen::MatrixX3d& TV = *in.template_V;
