@@ -2,6 +2,7 @@
 //   build/benchmarks/bench_core --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include "core/clean/clean_mesh.h"
 #include "core/geometry/closest_point.h"
+#include "core/geometry/mirror_symmetry.h"
 #include "core/io/file_bytes.h"
 #include "core/io/obj_io.h"
 #include "core/io/ply_io.h"
@@ -131,6 +132,23 @@ void BM_SurfaceIndexBuildIct01(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(fx::SurfaceIndex(m.V, m.F));
 }
 BENCHMARK(BM_SurfaceIndexBuildIct01)->Unit(benchmark::kMillisecond);
+
+// The template's mirror map as load_template builds it (template_mirror): the index, the plane
+// refined from a start across the face, each vertex's partner. The ICT neutral as read (26.7k
+// vertices, inner pieces included); the start is its x axis through the centre of its
+// bounding box, where the landmarks' midpoints put it, and 9 cm stands for the eye distance.
+void BM_TemplateMirrorIct(benchmark::State& state) {
+  const fx::Mesh m = fx::read_obj(shared(kIct));
+  const Eigen::Vector3d centre = 0.5 * (m.V.colwise().maxCoeff() + m.V.colwise().minCoeff()).transpose();
+  const double iod = 9.0;
+  for (auto _ : state) {
+    const fx::SurfaceIndex index(m.V, m.F);
+    const fx::MirrorPlane plane = fx::mirror_symmetry_plane(m.V, index.bvh(), centre, Eigen::Vector3d::UnitX(),
+                                                            {.radius = 2 * iod, .gate = 0.02 * iod, .midline = 0.05 * iod});
+    benchmark::DoNotOptimize(fx::mirror_partners(index, plane, 0.01 * iod));
+  }
+}
+BENCHMARK(BM_TemplateMirrorIct)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
