@@ -135,8 +135,9 @@ BENCHMARK(BM_SurfaceIndexBuildIct01)->Unit(benchmark::kMillisecond);
 
 // The template's mirror map as load_template builds it (template_mirror): the index, the plane
 // refined from a start across the face, each vertex's partner. The ICT neutral as read (26.7k
-// vertices, inner pieces included); the start is its x axis through the centre of its
-// bounding box, where the landmarks' midpoints put it, and 9 cm stands for the eye distance.
+// vertices, inner pieces included), started from its x axis through the centre of its bounding
+// box (template_mirror starts from the landmarks' midpoints, on the same mid-plane); 9 cm
+// stands for the eye distance.
 void BM_TemplateMirrorIct(benchmark::State& state) {
   const fx::Mesh m = fx::read_obj(shared(kIct));
   const Eigen::Vector3d centre = 0.5 * (m.V.colwise().maxCoeff() + m.V.colwise().minCoeff()).transpose();
