@@ -524,6 +524,14 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
   Eigen::MatrixX3d rest;
   if (params.rest_before_dense_warp) rest = X;
   warp_densely(X, TV, TF, pulling, target, iod, params);
+  r.rest_similarity = r.similarity;
+  if (params.rest_before_dense_warp && params.rest_placed_by_dense_warp && pulling.size() >= kMinLandmarkPairs) {
+    Eigen::MatrixX3d from(pulling.size(), 3), to(pulling.size(), 3);
+    for (std::size_t i = 0; i < pulling.size(); ++i) from.row(i) = rest.row(pulling[i]), to.row(i) = X.row(pulling[i]);
+    const Similarity onto_warp = umeyama_similarity(from, to);
+    rest = onto_warp.apply(rest);
+    r.rest_similarity = compose(onto_warp, r.similarity);
+  }
   r.absent = find_absent_parts(X, in, target, iod, params, r);
   timer.lap("rbf_dense");
   if (!params.rest_before_dense_warp) rest = X;

@@ -96,6 +96,15 @@ struct FitParams {
   //! they are not (docs/algorithms.md#the-rest-shape). The dense warp still gives the projection
   //! its starting points.
   bool rest_before_dense_warp = false;
+  //! With rest_before_dense_warp: place that rest shape by the similarity that best maps it onto
+  //! the densely warped template (Umeyama over the skin that pulled the warp). The ICP's
+  //! similarity is fitted to closest points over the whole skin and its scale drifts where the
+  //! target covers only part of it (a frontal scan: the template shrinks onto what is there,
+  //! which brings more of it into reach); the dense warp has laid the shown skin on the target,
+  //! so its best similarity is where the template sits. The slide restores the rest shape's
+  //! spacing, and a rest 3 % too small spaces the face 3 % too tight (docs/accuracy.md, "The
+  //! rest shape placed by the dense warp").
+  bool rest_placed_by_dense_warp = true;
   //! A hidden part (FitInput::hidden) counts as present on the target when at least this
   //! fraction of its vertices, on the densely warped template, find a target point within
   //! `part_gate_iod` inter-ocular distances whose normal agrees with theirs (within 60°): a scan's
@@ -214,6 +223,9 @@ struct StageTime {
 struct FitResult {
   Eigen::MatrixX3d V;     //!< template topology, target frame and units
   Similarity similarity;  //!< template → target
+  //! The rest shape's placement (FitParams::rest_placed_by_dense_warp): the template → target
+  //! similarity the rest shape has, `similarity` where it was not re-placed.
+  Similarity rest_similarity;
   //! The robust landmark-only refinement, before ICP.
   SimilarityFitResult similarity_fit;
   //! Per landmark pair: distance of the template's landmark on the fit (or, without a template

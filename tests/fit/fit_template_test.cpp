@@ -228,6 +228,40 @@ TEST(FitTemplate, AnAbsentPartTakesItsFringeButASmallOneDoesNot) {
   EXPECT_EQ(at_lips.absent_vertices, cap_size + patch_size);
 }
 
+// Landmarks that put the template 6 % too large (and no ICP to mend it): the dense warp lays the
+// template on the target, and the rest shape the slide restores is placed where the warp put
+// the template, at the true scale, not at the landmarks' (FitParams::rest_placed_by_dense_warp).
+TEST(FitTemplate, TheRestShapeIsPlacedWhereTheDenseWarpPutTheTemplate) {
+  const Mesh tmpl = test::sphere_mesh(1.0, 3);
+  Mesh target = test::sphere_mesh(1.0, 4);
+  const Similarity S = known();
+  for (int v = 0; v < target.vertex_count(); ++v)
+    target.V.row(v) = S.apply(Eigen::Vector3d(target.V.row(v).transpose())).transpose();
+  Similarity too_large = S;
+  too_large.scale *= 1.06;
+  LandmarkSet tl, gl;
+  for (int k = 0; k < 12; ++k) {
+    const Eigen::Vector3d p = tmpl.V.row(k).transpose();
+    tl.points.push_back({"p" + std::to_string(k), p, -1, Eigen::Vector3d::Zero(), -1});
+    gl.points.push_back({"p" + std::to_string(k), too_large.apply(p), -1, Eigen::Vector3d::Zero(), -1});
+  }
+  const std::vector<char> skin(tmpl.vertex_count(), 1);
+  FitParams params;
+  params.similarity_icp_rounds = 0;
+  params.landmark_rbf = false;
+  params.rest_before_dense_warp = true;
+  params.rbf_levels = {40, 120};
+  FitInput in{&tmpl.V, &tmpl.F, &skin, &tl, &target.V, &target.F, &gl};
+  const FitResult placed = fit_template(in, params);
+  EXPECT_NEAR(placed.similarity.scale, too_large.scale, 1e-6 * S.scale);
+  EXPECT_NEAR(placed.rest_similarity.scale, S.scale, 0.005 * S.scale);
+  EXPECT_LT((placed.rest_similarity.t - S.t).norm(), 0.005 * S.scale);
+  params.rest_placed_by_dense_warp = false;
+  const FitResult kept = fit_template(in, params);
+  EXPECT_EQ(kept.rest_similarity.scale, kept.similarity.scale);
+  EXPECT_NEAR(kept.rest_similarity.scale, too_large.scale, 1e-6 * S.scale);
+}
+
 TEST(FitTemplate, NeedsFourLandmarkPairs) {
   const Mesh s = test::sphere_mesh(1.0, 2);
   LandmarkSet a, b;

@@ -13,6 +13,14 @@ Eigen::MatrixX3d Similarity::apply(const Eigen::MatrixX3d& P) const {
 
 Eigen::MatrixX3d Similarity::apply_linear(const Eigen::MatrixX3d& D) const { return scale * D * R.transpose(); }
 
+Similarity compose(const Similarity& outer, const Similarity& inner) {
+  Similarity c;
+  c.scale = outer.scale * inner.scale;
+  c.R = outer.R * inner.R;
+  c.t = outer.scale * (outer.R * inner.t) + outer.t;
+  return c;
+}
+
 Similarity Similarity::inverse() const {
   Similarity inv;
   inv.scale = 1.0 / scale;

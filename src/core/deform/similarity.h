@@ -23,6 +23,9 @@ struct Similarity {
   Similarity inverse() const;
 };
 
+//! `outer` after `inner`: x ↦ outer.apply(inner.apply(x)).
+Similarity compose(const Similarity& outer, const Similarity& inner);
+
 //! Least-squares similarity mapping rows of `from` onto rows of `to` (Umeyama, "Least-squares
 //! estimation of transformation parameters between two point patterns", PAMI 1991), optionally
 //! weighted: `weights` holds one non-negative weight per pair; any other size means all 1.

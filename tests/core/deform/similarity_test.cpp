@@ -32,6 +32,14 @@ TEST(Similarity, InverseUndoes) {
   EXPECT_LT((s.inverse().apply(s.apply(P)) - P).norm(), 1e-9);
 }
 
+TEST(Similarity, ComposeAppliesTheInnerThenTheOuter) {
+  const Similarity outer = known_similarity(), inner = test::make_similarity(3.0, 0.4, {1, 1, 0}, {-2, 5, 7});
+  const Eigen::MatrixX3d P = test::random_points(5, 3);
+  EXPECT_LT((compose(outer, inner).apply(P) - outer.apply(inner.apply(P))).norm(), 1e-9);
+  EXPECT_LT((compose(inner, outer).apply(P) - inner.apply(outer.apply(P))).norm(), 1e-9);
+  EXPECT_LT((compose(outer, outer.inverse()).apply(P) - P).norm(), 1e-9);
+}
+
 TEST(Similarity, RejectsTooFewOrCollinearPoints) {
   Eigen::MatrixX3d two(2, 3), line(4, 3);
   two << 0, 0, 0, 1, 0, 0;
