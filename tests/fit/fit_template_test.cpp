@@ -21,6 +21,22 @@ namespace {
 
 Similarity known() { return test::make_similarity(10.0, 0.7, {1, 2, -0.5}, {3, -40, 250}); }
 
+// A template sphere and a finer-tessellated target sphere placed by `pose`, with the 12
+// icosahedron corners as landmarks on both (the target's placed by `landmark_pose`).
+struct SphereCase {
+  Mesh tmpl = test::sphere_mesh(1.0, 3), target = test::sphere_mesh(1.0, 4);
+  LandmarkSet tl, gl;
+  SphereCase(const Similarity& pose, const Similarity& landmark_pose) {
+    for (int v = 0; v < target.vertex_count(); ++v)
+      target.V.row(v) = pose.apply(Eigen::Vector3d(target.V.row(v).transpose())).transpose();
+    for (int k = 0; k < 12; ++k) {
+      const Eigen::Vector3d p = tmpl.V.row(k).transpose();
+      tl.points.push_back({"p" + std::to_string(k), p, -1, Eigen::Vector3d::Zero(), -1});
+      gl.points.push_back({"p" + std::to_string(k), landmark_pose.apply(p), -1, Eigen::Vector3d::Zero(), -1});
+    }
+  }
+};
+
 // A template sphere (its "landmarks" a few vertices) fitted onto a differently tessellated,
 // scaled, rotated, moved and bulged target: the result lies on the target, keeps the template's
 // topology and has no folded triangle.
@@ -158,17 +174,8 @@ TEST(FitTemplate, MirroredIcpPairsKeepTheTemplateOnTheTargetsPlaneOfSymmetry) {
 // the sphere and a patch of a vertex's ring. The cap's fringe (the ring around it) goes with it;
 // the patch is too small (under 16 vertices) to take its fringe.
 TEST(FitTemplate, AnAbsentPartTakesItsFringeButASmallOneDoesNot) {
-  const Mesh tmpl = test::sphere_mesh(1.0, 3);
-  Mesh target = test::sphere_mesh(1.0, 4);
-  const Similarity S = known();
-  for (int v = 0; v < target.vertex_count(); ++v)
-    target.V.row(v) = S.apply(Eigen::Vector3d(target.V.row(v).transpose())).transpose();
-  LandmarkSet tl, gl;
-  for (int k = 0; k < 12; ++k) {
-    const Eigen::Vector3d p = tmpl.V.row(k).transpose();
-    tl.points.push_back({"p" + std::to_string(k), p, -1, Eigen::Vector3d::Zero(), -1});
-    gl.points.push_back({"p" + std::to_string(k), S.apply(p), -1, Eigen::Vector3d::Zero(), -1});
-  }
+  SphereCase c(known(), known());
+  const Mesh& tmpl = c.tmpl;
   const int n = tmpl.vertex_count();
   const Adjacency vv = vertex_vertex_adjacency(tmpl.F, n);
   std::vector<char> hidden(n, 0), fringe(n, 0), cap(n, 0), patch(n, 0);
@@ -191,7 +198,7 @@ TEST(FitTemplate, AnAbsentPartTakesItsFringeButASmallOneDoesNot) {
   FitParams params;
   params.rbf_levels = {40};
   params.slide = params.relax = params.smooth = params.tuck = false;
-  FitInput in{&tmpl.V, &tmpl.F, &skin, &tl, &target.V, &target.F, &gl};
+  FitInput in{&tmpl.V, &tmpl.F, &skin, &c.tl, &c.target.V, &c.target.F, &c.gl};
   in.hidden = &hidden;
   in.hidden_fringe = &fringe;
   const FitResult r = fit_template(in, params);
@@ -232,26 +239,18 @@ TEST(FitTemplate, AnAbsentPartTakesItsFringeButASmallOneDoesNot) {
 // template on the target, and the rest shape the slide restores is placed where the warp put
 // the template, at the true scale, not at the landmarks' (FitParams::rest_placed_by_dense_warp).
 TEST(FitTemplate, TheRestShapeIsPlacedWhereTheDenseWarpPutTheTemplate) {
-  const Mesh tmpl = test::sphere_mesh(1.0, 3);
-  Mesh target = test::sphere_mesh(1.0, 4);
   const Similarity S = known();
-  for (int v = 0; v < target.vertex_count(); ++v)
-    target.V.row(v) = S.apply(Eigen::Vector3d(target.V.row(v).transpose())).transpose();
   Similarity too_large = S;
   too_large.scale *= 1.06;
-  LandmarkSet tl, gl;
-  for (int k = 0; k < 12; ++k) {
-    const Eigen::Vector3d p = tmpl.V.row(k).transpose();
-    tl.points.push_back({"p" + std::to_string(k), p, -1, Eigen::Vector3d::Zero(), -1});
-    gl.points.push_back({"p" + std::to_string(k), too_large.apply(p), -1, Eigen::Vector3d::Zero(), -1});
-  }
+  SphereCase c(S, too_large);
+  const Mesh& tmpl = c.tmpl;
   const std::vector<char> skin(tmpl.vertex_count(), 1);
   FitParams params;
   params.similarity_icp_rounds = 0;
   params.landmark_rbf = false;
   params.rest_before_dense_warp = true;
   params.rbf_levels = {40, 120};
-  FitInput in{&tmpl.V, &tmpl.F, &skin, &tl, &target.V, &target.F, &gl};
+  FitInput in{&tmpl.V, &tmpl.F, &skin, &c.tl, &c.target.V, &c.target.F, &c.gl};
   const FitResult placed = fit_template(in, params);
   EXPECT_NEAR(placed.similarity.scale, too_large.scale, 1e-6 * S.scale);
   EXPECT_NEAR(placed.rest_similarity.scale, S.scale, 0.005 * S.scale);
