@@ -133,21 +133,15 @@ void BM_SurfaceIndexBuildIct01(benchmark::State& state) {
 }
 BENCHMARK(BM_SurfaceIndexBuildIct01)->Unit(benchmark::kMillisecond);
 
-// The template's mirror map as load_template builds it (template_mirror): the index, the plane
-// refined from a start across the face, each vertex's partner. The ICT neutral as read (26.7k
-// vertices, inner pieces included), started from its x axis through the centre of its bounding
-// box (template_mirror starts from the landmarks' midpoints, on the same mid-plane); 9 cm
-// stands for the eye distance.
+// The template's mirror map as load_template builds it (template_mirror → mirror_map: the
+// index, the plane, each vertex's partner) on the ICT neutral as read (26.7k vertices, inner
+// pieces included), started from its x axis through the centre of its bounding box
+// (template_mirror starts from the landmarks' midpoints, on the same mid-plane); 9 cm stands for
+// the eye distance.
 void BM_TemplateMirrorIct(benchmark::State& state) {
   const fx::Mesh m = fx::read_obj(shared(kIct));
   const Eigen::Vector3d centre = 0.5 * (m.V.colwise().maxCoeff() + m.V.colwise().minCoeff()).transpose();
-  const double iod = 9.0;
-  for (auto _ : state) {
-    const fx::SurfaceIndex index(m.V, m.F);
-    const fx::MirrorPlane plane = fx::mirror_symmetry_plane(m.V, index.bvh(), centre, Eigen::Vector3d::UnitX(),
-                                                            {.radius = 2 * iod, .gate = 0.02 * iod, .midline = 0.05 * iod});
-    benchmark::DoNotOptimize(fx::mirror_partners(index, plane, 0.01 * iod));
-  }
+  for (auto _ : state) benchmark::DoNotOptimize(fx::mirror_map(m.V, m.F, centre, Eigen::Vector3d::UnitX(), 9.0));
 }
 BENCHMARK(BM_TemplateMirrorIct)->Unit(benchmark::kMillisecond);
 

@@ -224,7 +224,8 @@ struct FitResult {
   Eigen::MatrixX3d V;     //!< template topology, target frame and units
   Similarity similarity;  //!< template → target
   //! The rest shape's placement (FitParams::rest_placed_by_dense_warp): the template → target
-  //! similarity the rest shape has, `similarity` where it was not re-placed.
+  //! similarity the rest shape has (with the landmark RBF on, the one applied around its
+  //! warp), `similarity` where it was not re-placed.
   Similarity rest_similarity;
   //! The robust landmark-only refinement, before ICP.
   SimilarityFitResult similarity_fit;

@@ -232,13 +232,7 @@ std::vector<int> template_mirror(const FaceTemplate& tmpl) {
   const Landmark* left_eye = tmpl.landmarks.find("left_eye_outer");
   if (pairs < 2 || !right_eye || !left_eye || across.norm() <= 0) return {};
   const double iod = (left_eye->xyz - right_eye->xyz).norm();
-  const Mesh& m = tmpl.neutral;
-  const SurfaceIndex index(m.V, m.F);
-  const MirrorPlane plane = mirror_symmetry_plane(m.V, index.bvh(), centre / pairs, across.normalized(),
-                                                  {.radius = 2 * iod, .gate = 0.02 * iod, .midline = 0.05 * iod});
-  constexpr double kMaxTurnCos = 0.9659;  // cos 15°: farther from the landmarks' plane, no symmetry
-  if (plane.rounds == 0 || plane.normal.dot(across.normalized()) < kMaxTurnCos) return {};
-  return mirror_partners(index, plane, 0.01 * iod);
+  return mirror_map(tmpl.neutral.V, tmpl.neutral.F, centre / pairs, across.normalized(), iod);
 }
 
 TemplateContacts find_template_contacts(const FaceTemplate& tmpl, const ContactOptions& options) {

@@ -51,4 +51,14 @@ std::vector<int> mirror_partners(const SurfaceIndex& mesh, const MirrorPlane& pl
   return out;
 }
 
+std::vector<int> mirror_map(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const Eigen::Vector3d& center,
+                            const Eigen::Vector3d& normal, double size) {
+  const SurfaceIndex index(V, F);
+  const MirrorPlane plane = mirror_symmetry_plane(V, index.bvh(), center, normal,
+                                                  {.radius = 2 * size, .gate = 0.02 * size, .midline = 0.05 * size});
+  constexpr double kMaxTurnCos = 0.9659;  // cos 15°: farther from the guess, no symmetry
+  if (plane.rounds == 0 || plane.normal.dot(normal) < kMaxTurnCos) return {};
+  return mirror_partners(index, plane, 0.01 * size);
+}
+
 }  // namespace fx

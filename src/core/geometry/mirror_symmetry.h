@@ -49,4 +49,13 @@ MirrorPlane mirror_symmetry_plane(const Eigen::MatrixX3d& V, const TriangleBvh& 
 //! index is the one whose BVH found the plane (mirror_symmetry_plane), so nothing is built twice.
 std::vector<int> mirror_partners(const SurfaceIndex& mesh, const MirrorPlane& plane, double tolerance);
 
+//! Each vertex's mirror image (mirror_partners) across the plane of symmetry of the mesh (V, F)
+//! found near the plane through `center` with unit normal `normal` (mirror_symmetry_plane), for
+//! a face of eye distance `size` (units of V): points within 2 `size` of `center` take part,
+//! images within 0.02 `size`, the mid-line band 0.05 `size`, partners within 0.01 `size`. Empty
+//! when the plane does not converge or ends more than 15° from the guess (the surface is not
+//! symmetric there). One index serves the plane and the partners.
+std::vector<int> mirror_map(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const Eigen::Vector3d& center,
+                            const Eigen::Vector3d& normal, double size);
+
 }  // namespace fx
