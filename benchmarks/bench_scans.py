@@ -66,7 +66,7 @@ def given_landmarks(bench_dir, name, kind, ids, out):
     path = os.path.join(out, 'true_landmarks', name + '.json')
     os.makedirs(os.path.dirname(path), exist_ok=True)
     json.dump({'landmarks': points}, open(path, 'w'))
-    return path
+    return os.path.abspath(path)
 
 
 def run_batch(binary, template, bench_dir, out, jobs, extra, glb, landmarks='auto', ids=None):

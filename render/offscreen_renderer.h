@@ -13,6 +13,27 @@
 
 namespace fx::render {
 
+//! An RGB image a surface is painted with, decoded (8 bits per channel, top row first).
+struct TextureImage {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> rgb;  //!< 3 bytes per pixel, `width × height`
+};
+
+//! What a surface looks like beyond its shape: colour images mapped through texture coordinates
+//! (a photogrammetry scan's texture) and colours per vertex. Indexed like the renderer's mesh.
+struct SurfaceLook {
+  std::vector<TextureImage> textures;
+  //! Per triangle: index into `textures`, or -1 (painted with the vertex colour or the albedo).
+  std::vector<int> triangle_texture;
+  //! Per triangle corner, row 3t + k for corner k of triangle t: texture coordinates with v up
+  //! (OBJ's convention: (0, 0) is the image's bottom-left corner). Empty without textures.
+  Eigen::MatrixX2f corner_uv;
+  //! Per vertex, RGB 0..1, for triangles without a texture; empty: the albedo.
+  Eigen::MatrixX3f vertex_colour;
+  bool empty() const { return textures.empty() && vertex_colour.rows() == 0; }
+};
+
 struct RenderParams {
   //! Skin-like diffuse colour and a dark grey background: untextured renders that 2D face
   //! detectors recognise (see ../shared/docs/field-notes.md).
@@ -21,6 +42,13 @@ struct RenderParams {
   //! Per vertex of the renderer's mesh, RGB 0..1, instead of `albedo` (e.g. a template's
   //! material colours); null: `albedo` everywhere. Must outlive the render() call.
   const Eigen::MatrixX3f* vertex_albedo = nullptr;
+  //! Textures and colours of the renderer's mesh (checked against it), instead of `albedo` and
+  //! `vertex_albedo`; null: the mesh is drawn untextured. Must outlive the render() call.
+  const SurfaceLook* look = nullptr;
+  //! With `look`: how much the lights shade a painted surface. A photograph's texture already
+  //! holds the light it was taken in; lit fully it reads as a relief of double shading, unlit it
+  //! loses the shape. 0: the colours as they are, 1: lit like the untextured surface.
+  float look_shading = 0.4f;
   //! RGB, 0..1.
   Eigen::Vector3f background{0.25f, 0.25f, 0.25f};
   //! Lights in camera space (x right, y up, z towards the viewer), directions towards the light
@@ -83,8 +111,10 @@ public:
 
   //! One render of `camera.width` × `camera.height` px: the colour image when params.shaded,
   //! the triangle-id and depth images when params.ids. Throws RenderError when the thread's OSMesa
-  //! context cannot be created or made current, a shader fails, OpenGL reports an error or
-  //! params.vertex_albedo does not have one row per vertex.
+  //! context cannot be created or made current, a shader fails, OpenGL reports an error,
+  //! params.vertex_albedo does not have one row per vertex, or params.look does not fit the mesh
+  //! (a triangle_texture entry or corner_uv row per triangle, vertex_colour rows per vertex, a
+  //! texture index out of range or an empty texture).
   Render render(const Camera& camera, const RenderParams& params = {}) const;
 
 private:

@@ -111,6 +111,106 @@ TEST(Render, ShadedImageShowsTheObjectOnTheBackground) {
   EXPECT_THROW(OffscreenRenderer(s.V, s.F).render(c, {.vertex_albedo = &too_few}), fx::RenderError);
 }
 
+// A unit square in z = 0 as two triangles, facing +z, with UVs equal to its x and y.
+struct PaintedSquare {
+  Eigen::MatrixX3d V{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  Eigen::MatrixX3i F{{0, 1, 2}, {0, 2, 3}};
+  SurfaceLook look;
+  Camera camera;
+  PaintedSquare() {
+    look.corner_uv.resize(6, 2);
+    for (int t = 0; t < 2; ++t)
+      for (int k = 0; k < 3; ++k) look.corner_uv.row(3 * t + k) = V.row(F(t, k)).head<2>().cast<float>();
+    look.triangle_texture = {0, 0};
+    camera.orthographic = true;
+    camera.eye = Eigen::Vector3d(0.5, 0.5, 5);
+    camera.target = Eigen::Vector3d(0.5, 0.5, 0);
+    camera.ortho_height = 1.0;
+    camera.near_plane = 1;
+    camera.far_plane = 10;
+    camera.width = camera.height = 64;
+  }
+};
+
+// A w×h checkerboard of `cells` cells a side, white where (cx + cy) is even, else dark red.
+TextureImage checkerboard(int w, int h, int cells) {
+  TextureImage t{w, h, std::vector<std::uint8_t>(static_cast<std::size_t>(w) * h * 3)};
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const bool white = ((x * cells / w) + (y * cells / h)) % 2 == 0;
+      std::uint8_t* p = &t.rgb[(static_cast<std::size_t>(y) * w + x) * 3];
+      p[0] = white ? 255 : 120, p[1] = white ? 255 : 10, p[2] = white ? 255 : 10;
+    }
+  return t;
+}
+
+TEST(Render, ATexturesPatternShowsInTheRenderTheRightWayUp) {
+  PaintedSquare sq;
+  // The image's top half white, its bottom half blue: with v up, the square's top (y = 1, the
+  // image's top rows) must render white at the render's top.
+  TextureImage halves{8, 8, std::vector<std::uint8_t>(8 * 8 * 3)};
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x) {
+      std::uint8_t* p = &halves.rgb[(y * 8 + x) * 3];
+      p[0] = y < 4 ? 255 : 0, p[1] = y < 4 ? 255 : 0, p[2] = 255;
+    }
+  sq.look.textures = {halves};
+  const OffscreenRenderer renderer(sq.V, sq.F);
+  const Render r = renderer.render(sq.camera, {.look = &sq.look, .look_shading = 0.0f});
+  const auto px = [&](const Render& img, int x, int y, int ch) { return int(img.rgb[(y * 64 + x) * 3 + ch]); };
+  EXPECT_GT(px(r, 32, 8, 0), 240);  // top: white
+  EXPECT_LT(px(r, 32, 56, 0), 15);  // bottom: blue
+  EXPECT_GT(px(r, 32, 56, 2), 240);
+  // Unlit (look_shading 0) the colours are the texture's own; a checkerboard of 4 × 4 cells
+  // alternates along a row of the render, cell by cell.
+  sq.look.textures = {checkerboard(64, 64, 4)};
+  const Render c = renderer.render(sq.camera, {.look = &sq.look, .look_shading = 0.0f});
+  for (int cell = 0; cell < 4; ++cell) {
+    const int x = cell * 16 + 8, y = 8;  // the top row of cells is the image's first cell row
+    const bool white = cell % 2 == 0;
+    EXPECT_EQ(px(c, x, y, 1) > 200, white) << "cell " << cell;
+    EXPECT_EQ(px(c, x, y, 0) > 100, true) << "cell " << cell;
+  }
+  // Lit, the pattern stays (contrast) but is shaded; the id pass is the same as untextured.
+  const Render lit = renderer.render(sq.camera, {.look = &sq.look});
+  EXPECT_GT(px(lit, 8, 8, 1) - px(lit, 24, 8, 1), 100);
+  EXPECT_EQ(lit.triangle, renderer.render(sq.camera).triangle);
+  // A texture wider than the implementation takes (OpenGL's maximum is at most 16k here) is
+  // halved until it fits, not refused.
+  TextureImage stripes = checkerboard(65536, 2, 4);  // 2 rows: the second made like the first,
+  for (std::size_t i = 0; i < stripes.rgb.size() / 2; ++i) stripes.rgb[stripes.rgb.size() / 2 + i] = stripes.rgb[i];
+  sq.look.textures = {stripes};  // 4 vertical stripes that halving the height cannot blur
+  const Render big = renderer.render(sq.camera, {.look = &sq.look, .look_shading = 0.0f});
+  EXPECT_GT(px(big, 8, 8, 1), 200);
+  EXPECT_LT(px(big, 24, 8, 1), 60);
+}
+
+TEST(Render, APaintedSurfaceKeepsVertexColoursWhereItHasNoTextureAndALookThatDoesNotFitIsRefused) {
+  PaintedSquare sq;
+  sq.look.textures = {checkerboard(8, 8, 1)};  // all white
+  sq.look.triangle_texture = {0, -1};       // the upper-left triangle (0, 2, 3) takes colours
+  sq.look.vertex_colour = Eigen::MatrixX3f::Constant(4, 3, 0.f);
+  sq.look.vertex_colour.col(1).setOnes();  // green
+  const OffscreenRenderer renderer(sq.V, sq.F);
+  const Render r = renderer.render(sq.camera, {.look = &sq.look, .look_shading = 0.0f});
+  const auto px = [&](int x, int y, int ch) { return int(r.rgb[(y * 64 + x) * 3 + ch]); };
+  EXPECT_GT(px(48, 48, 0), 240);  // lower right: triangle 0, textured white
+  EXPECT_LT(px(12, 12, 0), 15);   // upper left: triangle 1, green
+  EXPECT_GT(px(12, 12, 1), 240);
+  SurfaceLook bad = sq.look;
+  bad.triangle_texture = {0, 1};  // no texture 1
+  EXPECT_THROW(renderer.render(sq.camera, {.look = &bad}), fx::RenderError);
+  bad = sq.look;
+  bad.corner_uv.conservativeResize(3, 2);
+  EXPECT_THROW(renderer.render(sq.camera, {.look = &bad}), fx::RenderError);
+  bad = sq.look;
+  bad.vertex_colour.conservativeResize(2, 3);
+  EXPECT_THROW(renderer.render(sq.camera, {.look = &bad}), fx::RenderError);
+  bad = sq.look;
+  bad.textures[0].rgb.pop_back();
+  EXPECT_THROW(renderer.render(sq.camera, {.look = &bad}), fx::RenderError);
+}
+
 TEST(Render, ContextIsPerThreadAndReusableAcrossSizes) {
   const Mesh s = test::sphere_mesh(1.0, 2);
   const OffscreenRenderer renderer(s.V, s.F);
