@@ -11,6 +11,7 @@ add_library(facexfer_core STATIC
   io/landmark_io.cpp
   io/gltf_io.cpp
   io/mtl_io.cpp
+  io/surface_colour.cpp
   io/csv_rows.cpp
   io/weights_csv.cpp
   geometry/bounding_box.cpp

@@ -39,6 +39,7 @@ void validate(const Mesh& mesh, const std::string& what) {
       if (mesh.F(t, k) < 0 || mesh.F(t, k) >= nv)
         fail(what,
              "triangle " + std::to_string(t) + " uses vertex " + std::to_string(mesh.F(t, k)) + " of " + std::to_string(nv));
+  if (mesh.C.rows() != 0 && mesh.C.rows() != nv) fail(what, "vertex colour count mismatch");
   const Polygons& P = mesh.polygons;
   if (P.offsets.empty() || P.offsets.front() != 0 || P.offsets.back() != static_cast<int>(P.vertices.size()))
     fail(what, "polygon offsets do not cover the corner list");
@@ -88,6 +89,24 @@ Mesh make_mesh(Eigen::MatrixX3d V, Eigen::MatrixX3i F) {
   m.V = std::move(V);
   m.F = std::move(F);
   return m;
+}
+
+Eigen::MatrixX3i triangle_uv_corners(const Mesh& mesh) {
+  Eigen::MatrixX3i uv = Eigen::MatrixX3i::Constant(mesh.F.rows(), 3, -1);
+  const Polygons& P = mesh.polygons;
+  if (P.empty() || !P.has_uvs() || mesh.UV.rows() == 0 ||
+      static_cast<Eigen::Index>(mesh.triangle_polygon.size()) != mesh.F.rows())
+    return uv;
+  for (Eigen::Index t = 0; t < mesh.F.rows(); ++t) {
+    const int p = mesh.triangle_polygon[t];
+    for (int j = 0; j < 3; ++j)
+      for (int c = P.offsets[p]; c < P.offsets[p + 1]; ++c)
+        if (P.vertices[c] == mesh.F(t, j)) {
+          uv(t, j) = P.uvs[c];
+          break;
+        }
+  }
+  return uv;
 }
 
 Mesh keep_triangles(const Mesh& mesh, const std::vector<bool>& keep) {
@@ -195,6 +214,13 @@ void remap_vertices(Mesh& mesh, const std::vector<int>& old_to_new, Eigen::Matri
       assert(mesh.F(t, k) >= 0 && mesh.F(t, k) < new_V.rows());
     }
   for (int& v : mesh.polygons.vertices) v = old_to_new[v];
+  if (mesh.C.rows() > 0) {  // each new vertex takes the colour of the first old one mapped to it
+    Eigen::MatrixX3d C(new_V.rows(), 3);
+    std::vector<char> set(new_V.rows(), 0);
+    for (std::size_t v = 0; v < old_to_new.size(); ++v)
+      if (const int n = old_to_new[v]; n >= 0 && !set[n]) C.row(n) = mesh.C.row(static_cast<Eigen::Index>(v)), set[n] = 1;
+    mesh.C = std::move(C);
+  }
   mesh.V = std::move(new_V);
 }
 

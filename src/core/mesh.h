@@ -54,6 +54,9 @@ struct Mesh {
   std::vector<int> triangle_polygon;            //!< #F polygon of each triangle (empty without polygons).
   Eigen::MatrixX2d UV;                          //!< #UV by 2 texture coordinates (vt).
   Eigen::MatrixX3d N;                           //!< #N by 3 normals as read (vn); not recomputed.
+  //! #V by 3 vertex colours as read, RGB in [0, 1] (PLY red/green/blue, OBJ `v x y z r g b`,
+  //! glTF COLOR_0), or empty when the file has none.
+  Eigen::MatrixX3d C;
   std::vector<int> face_group;                  //!< group id per polygon (or triangle), or empty.
   std::vector<FaceGroup> groups;                //!< distinct object/group/material triples.
   std::vector<std::string> material_libraries;  //!< OBJ `mtllib` names, written back as given.
@@ -72,6 +75,10 @@ void triangulate_polygons(Mesh& mesh);
 //! Checks the invariants above and that every index is in range (vertex, UV, normal and group
 //! ids); throws InvalidInputError naming `what` (usually the file) on the first violation.
 void validate(const Mesh& mesh, const std::string& what);
+
+//! The UV id of each triangle corner (the polygon corner of triangle_polygon[t] with that vertex),
+//! -1 where there is none; all -1 without polygons or UVs.
+Eigen::MatrixX3i triangle_uv_corners(const Mesh& mesh);
 
 //! Builds a triangle mesh from plain V/F (no polygons, UVs or groups). Not validated.
 Mesh make_mesh(Eigen::MatrixX3d V, Eigen::MatrixX3i F);
@@ -100,7 +107,8 @@ Mesh keep_triangles(const Mesh& mesh, const std::vector<bool>& keep);
 std::vector<int> remove_unreferenced_vertices(Mesh& mesh);
 
 //! Rewrites every vertex reference (F and polygon corners) through `old_to_new` and replaces V by
-//! `new_V`. Precondition: every referenced vertex maps to a row of `new_V`.
+//! `new_V` (and C by the colour of the first old vertex mapped to each new one). Precondition:
+//! every referenced vertex maps to a row of `new_V`, and every row of `new_V` is mapped to.
 void remap_vertices(Mesh& mesh, const std::vector<int>& old_to_new, Eigen::MatrixX3d new_V);
 
 }  // namespace fx

@@ -72,23 +72,6 @@ std::vector<float> rows_as_floats(const Eigen::MatrixXd& M, const std::vector<in
   return out;
 }
 
-// The UV id of each triangle corner, from the polygons' fan triangulation; -1 without UVs.
-Eigen::MatrixX3i triangle_uv_corners(const Mesh& mesh) {
-  Eigen::MatrixX3i uv = Eigen::MatrixX3i::Constant(mesh.F.rows(), 3, -1);
-  if (mesh.polygons.empty() || !mesh.polygons.has_uvs() || mesh.UV.rows() == 0) return uv;
-  const Polygons& P = mesh.polygons;
-  Eigen::Index t = 0;
-  for (int p = 0; p < P.count() && t < mesh.F.rows(); ++p)
-    for (int k = 1; k + 1 < P.size(p) && t < mesh.F.rows(); ++k, ++t) {
-      const int c[3] = {P.offsets[p], P.offsets[p] + k, P.offsets[p] + k + 1};
-      for (int j = 0; j < 3; ++j) {
-        if (P.vertices[c[j]] != mesh.F(t, j)) return Eigen::MatrixX3i::Constant(mesh.F.rows(), 3, -1);
-        uv(t, j) = P.uvs[c[j]];
-      }
-    }
-  return uv;
-}
-
 // A morph target's offsets: sparse (only the moving vertices, over implicit zeros) when fewer
 // than half the vertices move, as most blendshapes do; dense otherwise.
 int add_morph_accessor(tinygltf::Model& m, const std::vector<float>& offsets, int count) {
@@ -540,10 +523,13 @@ std::vector<Eigen::Vector3i> primitive_triangles(const tinygltf::Model& m, const
 
 struct SceneMesh {
   std::vector<Eigen::Vector3d> V;
+  std::vector<Eigen::Vector3d> C;  // COLOR_0, RGB (alpha dropped)
+  bool all_colours = true;
   std::vector<Eigen::Vector2d> UV;
   std::vector<Eigen::Vector3i> F;
   std::vector<int> face_group;
   std::vector<FaceGroup> groups;
+  std::vector<int> group_material;  // per group: the glTF material index, -1 none
   bool all_uvs = true;
 };
 
@@ -556,6 +542,24 @@ void add_primitive(const tinygltf::Model& m, const tinygltf::Primitive& prim, co
   if (tris.empty()) return;
   const int base = static_cast<int>(out.V.size());
   for (Eigen::Index i = 0; i < P.rows(); ++i) out.V.push_back((world * P.row(i).transpose().homogeneous()).hnormalized());
+  const auto colour = prim.attributes.find("COLOR_0");
+  if (colour == prim.attributes.end() || colour->second < 0 ||
+      colour->second >= static_cast<int>(m.accessors.size())) {
+    out.all_colours = false;
+  } else {
+    const tinygltf::Accessor& a = m.accessors[colour->second];
+    const int components = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
+    // Integer colours are normalised (glTF allows unsigned byte and short); alpha is dropped.
+    const double scale = a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE    ? 255.0
+                         : a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 65535.0
+                                                                                     : 1.0;
+    const std::vector<double> values = accessor_values(m, colour->second, path);
+    if ((components != 3 && components != 4) || values.size() != static_cast<std::size_t>(P.rows()) * components)
+      throw ParseError(path, "COLOR_0 and POSITION differ in count", std::nullopt);
+    for (Eigen::Index i = 0; i < P.rows(); ++i)
+      out.C.emplace_back(values[i * components] / scale, values[i * components + 1] / scale,
+                         values[i * components + 2] / scale);
+  }
   const auto uv = prim.attributes.find("TEXCOORD_0");
   if (uv == prim.attributes.end()) {
     out.all_uvs = false;
@@ -570,6 +574,8 @@ void add_primitive(const tinygltf::Model& m, const tinygltf::Primitive& prim, co
                                    ? m.materials[prim.material].name
                                    : std::string();
   out.groups.push_back({.object = "", .group = "", .material = material});
+  out.group_material.push_back(prim.material >= 0 && prim.material < static_cast<int>(m.materials.size()) ? prim.material
+                                                                                                           : -1);
   for (const Eigen::Vector3i& t : tris) {
     out.F.push_back(mirrored ? Eigen::Vector3i(t(0), t(2), t(1)) + Eigen::Vector3i::Constant(base)
                              : t + Eigen::Vector3i::Constant(base));
@@ -588,12 +594,18 @@ void add_node(const tinygltf::Model& m, int index, const Eigen::Matrix4d& parent
   for (int child : node.children) add_node(m, child, world, depth + 1, path, out);
 }
 
-}  // namespace
+// Keeps an image's bytes as they are stored (PNG, JPEG, …) in Image::image, undecoded: the
+// module that reads images decodes them.
+bool keep_image_bytes(tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes,
+                      int size, void*) {
+  image->image.assign(bytes, bytes + size);
+  return true;
+}
 
-Mesh parse_gltf(const std::string& bytes, const std::string& path, const ReadParams& params) {
+tinygltf::Model load_model(const std::string& bytes, const std::string& path, bool keep_images) {
   tinygltf::Model m;
   tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(skip_image, nullptr);
+  loader.SetImageLoader(keep_images ? keep_image_bytes : skip_image, nullptr);
   std::string err, warn;
   const bool binary = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;
   const std::string base_dir = std::filesystem::path(path).parent_path().string();
@@ -602,6 +614,12 @@ Mesh parse_gltf(const std::string& bytes, const std::string& path, const ReadPar
                                            static_cast<unsigned>(bytes.size()), base_dir)
              : loader.LoadASCIIFromString(&m, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size()), base_dir);
   if (!ok) throw ParseError(path, "not a readable glTF file: " + (err.empty() ? warn : err), std::nullopt);
+  return m;
+}
+
+// Every triangle primitive of the model's default scene (else its first; with no scene, of every
+// mesh), in world coordinates: one group each.
+SceneMesh scene_of(const tinygltf::Model& m, const std::string& path) {
   SceneMesh scene;
   const int s = m.defaultScene >= 0 && m.defaultScene < static_cast<int>(m.scenes.size()) ? m.defaultScene : 0;
   if (!m.scenes.empty()) {
@@ -611,6 +629,48 @@ Mesh parse_gltf(const std::string& bytes, const std::string& path, const ReadPar
       for (const tinygltf::Primitive& prim : mesh.primitives)
         add_primitive(m, prim, Eigen::Matrix4d::Identity(), path, scene);
   }
+  return scene;
+}
+
+}  // namespace
+
+GltfImages read_gltf_images(const std::string& bytes, const std::string& path) {
+  const tinygltf::Model m = load_model(bytes, path, /*keep_images=*/true);
+  const SceneMesh scene = scene_of(m, path);
+  GltfImages out;
+  std::vector<int> kept(m.images.size(), -1);  // glTF image → entry of out.images
+  for (const int material : scene.group_material) {
+    int image = -1;
+    if (material >= 0 && material < static_cast<int>(m.materials.size())) {
+      const tinygltf::TextureInfo& info = m.materials[material].pbrMetallicRoughness.baseColorTexture;
+      const int source = info.index >= 0 && info.index < static_cast<int>(m.textures.size()) ? m.textures[info.index].source : -1;
+      const std::string name = "material '" + m.materials[material].name + "'";
+      if (info.index >= 0 && info.texCoord != 0) {
+        out.problems.push_back(name + ": its base colour texture uses TEXCOORD_" + std::to_string(info.texCoord) +
+                               " (only TEXCOORD_0 is read)");
+      } else if (source >= 0 && source < static_cast<int>(m.images.size())) {
+        const tinygltf::Image& img = m.images[source];
+        if (img.image.empty()) {
+          out.problems.push_back(name + ": its base colour image " + (img.uri.empty() ? "" : "'" + img.uri + "' ") +
+                                 "could not be read");
+        } else {
+          if (kept[source] < 0) {
+            kept[source] = static_cast<int>(out.images.size());
+            out.images.push_back({img.uri.empty() ? path + "#image" + std::to_string(source) : img.uri,
+                                  std::string(img.image.begin(), img.image.end())});
+          }
+          image = kept[source];
+        }
+      }
+    }
+    out.group_image.push_back(image);
+  }
+  return out;
+}
+
+Mesh parse_gltf(const std::string& bytes, const std::string& path, const ReadParams& params) {
+  const tinygltf::Model m = load_model(bytes, path, /*keep_images=*/false);
+  SceneMesh scene = scene_of(m, path);
   if (scene.F.empty()) throw ParseError(path, "no triangles in the file's scene", std::nullopt);
   if (static_cast<std::int64_t>(scene.V.size()) > params.max_elements)
     throw ParseError(path, "more vertices than the reader accepts", std::nullopt);
@@ -636,6 +696,11 @@ Mesh parse_gltf(const std::string& bytes, const std::string& path, const ReadPar
     }
     out.polygons.offsets.push_back(static_cast<int>(out.polygons.vertices.size()));
     out.triangle_polygon.push_back(static_cast<int>(t));
+  }
+  if (scene.all_colours && scene.C.size() == scene.V.size()) {
+    out.C.resize(static_cast<Eigen::Index>(scene.C.size()), 3);
+    for (std::size_t i = 0; i < scene.C.size(); ++i) out.C.row(static_cast<Eigen::Index>(i)) = scene.C[i].transpose();
+    if (!(out.C.minCoeff() >= 0.0 && out.C.maxCoeff() <= 1.0)) out.C.resize(0, 3);  // not worth refusing a mesh for
   }
   out.face_group = std::move(scene.face_group);
   out.groups = std::move(scene.groups);

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fx {
@@ -88,6 +89,22 @@ struct GlbContents {
 //! when the file cannot be read, ParseError naming the file when it is not a glTF binary, has no
 //! mesh or POSITION, or its accessors or animations are malformed.
 GlbContents read_glb(const std::string& path);
+
+//! The base colour images of a glTF file's surfaces, undecoded.
+struct GltfImages {
+  //! Each image once: its `uri` (or "<path>#imageN" when embedded) and its bytes as stored.
+  std::vector<std::pair<std::string, std::string>> images;
+  //! Per face group of parse_gltf's mesh (one per primitive): the index into `images` of its
+  //! material's baseColorTexture, -1 without one.
+  std::vector<int> group_image;
+  //! Textures the file names but that cannot be used (an image file missing, a texture read
+  //! through another TEXCOORD than 0), one line each.
+  std::vector<std::string> problems;
+};
+
+//! Reads the base colour images of the file parse_gltf reads (embedded, data URIs, or files beside
+//! it). Throws what parse_gltf throws.
+GltfImages read_gltf_images(const std::string& bytes, const std::string& path);
 
 //! The surfaces of a glTF 2.0 file (binary .glb, or .gltf with its buffers embedded or in files
 //! beside it) as one mesh, for fitting: every triangle primitive (triangles, strips, fans) of

@@ -78,6 +78,7 @@ private:
       p = number(p, end, z, "vertex z");
       positions_.insert(positions_.end(), {x, y, z});
       check_count(positions_.size() / 3, "vertices");
+      vertex_colour(p, end);
     } else if (kw == "vt") {
       double u, v = 0.0;
       p = number(p, end, u, "texture u");
@@ -108,6 +109,27 @@ private:
       libraries_.push_back(rest_of_line(p, end));
     }
     // Everything else (s, l, p, vp, curves, custom statements) carries nothing we keep.
+  }
+
+  // The colour some writers (MeshLab, scanners) append to a `v` line: three more numbers, RGB in
+  // [0, 1] (or 0–255 from some scanners: see finish). Kept only when every vertex has one; a 4th
+  // number alone is a weight (w), no colour.
+  void vertex_colour(const char* p, const char* end) {
+    double rgb[3];
+    int n = 0;
+    for (; n < 3; ++n) {
+      const char* q = parse_double(skip_blanks(p, end), end, rgb[n]);
+      if (!q) break;
+      p = q;
+    }
+    const std::size_t vertex = positions_.size() / 3 - 1;
+    if (n == 3 && colours_.size() == 3 * vertex) {
+      colours_.insert(colours_.end(), rgb, rgb + 3);
+    } else {
+      colours_.clear();
+      colours_.shrink_to_fit();
+      uncoloured_ = true;
+    }
   }
 
   static std::string rest_of_line(const char* p, const char* end) {
@@ -188,6 +210,16 @@ private:
     if (!normals_.empty())
       m.N = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(
           normals_.data(), static_cast<Eigen::Index>(normals_.size() / 3), 3);
+    if (!uncoloured_ && colours_.size() == positions_.size()) {
+      m.C = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(
+          colours_.data(), static_cast<Eigen::Index>(colours_.size() / 3), 3);
+      // Colours are not worth refusing a mesh for: 0–255 values are scaled, others dropped.
+      const double top = m.C.maxCoeff(), bottom = m.C.minCoeff();
+      if (!(bottom >= 0.0 && top <= 255.0))
+        m.C.resize(0, 3);
+      else if (top > 1.0)
+        m.C /= 255.0;
+    }
     m.polygons.offsets = std::move(offsets_);
     m.polygons.vertices = std::move(corner_v_);
     if (any_uv_) m.polygons.uvs = std::move(corner_t_);
@@ -213,7 +245,8 @@ private:
   const std::string& name_;
   const ReadParams& params_;
   std::int64_t line_ = 0;
-  std::vector<double> positions_, uvs_, normals_;
+  std::vector<double> positions_, uvs_, normals_, colours_;
+  bool uncoloured_ = false;  // a vertex without a colour: the file has none
   std::vector<int> offsets_{0}, corner_v_, corner_t_, corner_n_, face_group_;
   bool any_uv_ = false, any_normal_ = false, named_ = false;
   FaceGroup current_;

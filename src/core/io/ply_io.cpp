@@ -5,6 +5,7 @@
 #include "core/io/text_scan.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <charconv>
 #include <cmath>
@@ -300,7 +301,19 @@ private:
 
 struct VertexSlots {
   int x = -1, y = -1, z = -1, u = -1, v = -1;
+  std::array<int, 3> rgb{-1, -1, -1};
 };
+
+// The largest value of an integer colour channel (255 for uchar), 1 for real-valued channels.
+double channel_scale(Type t) {
+  switch (t) {
+    case Type::UInt8: return 255.0;
+    case Type::UInt16: return 65535.0;
+    case Type::Float32:
+    case Type::Float64: return 1.0;
+    default: return 0.0;  // signed or 32-bit integers: no colour anyone writes
+  }
+}
 
 VertexSlots vertex_slots(const Element& e) {
   VertexSlots s;
@@ -317,13 +330,21 @@ VertexSlots vertex_slots(const Element& e) {
       s.u = i;
     else if (n == "v" || n == "t" || n == "texture_v" || n == "texture_t")
       s.v = i;
+    else if (n == "red" || n == "r" || n == "diffuse_red")
+      s.rgb[0] = i;
+    else if (n == "green" || n == "g" || n == "diffuse_green")
+      s.rgb[1] = i;
+    else if (n == "blue" || n == "b" || n == "diffuse_blue")
+      s.rgb[2] = i;
   }
+  for (int c : s.rgb)
+    if (c < 0 || channel_scale(e.properties[c].type) == 0) s.rgb = {-1, -1, -1};
   return s;
 }
 
 // What the elements of a body hold, gathered before the mesh is built.
 struct BodyData {
-  std::vector<double> positions, vertex_uv, corner_uv;
+  std::vector<double> positions, vertex_uv, corner_uv, colours;
   Polygons polygons;
   bool have_vertices = false;
 };
@@ -353,9 +374,10 @@ void read_vertices(Body& body, const Element& e, const ReadParams& params, BodyD
   d.have_vertices = true;
   const VertexSlots s = vertex_slots(e);
   if (s.x < 0 || s.y < 0 || s.z < 0) body.fail("vertex element lacks x, y or z");
-  const bool uv = s.u >= 0 && s.v >= 0;
+  const bool uv = s.u >= 0 && s.v >= 0, rgb = s.rgb[0] >= 0;
   d.positions.resize(static_cast<std::size_t>(e.count) * 3);
   if (uv) d.vertex_uv.resize(static_cast<std::size_t>(e.count) * 2);
+  if (rgb) d.colours.resize(static_cast<std::size_t>(e.count) * 3);
   for (std::int64_t i = 0; i < e.count; ++i)
     for (int k = 0; k < static_cast<int>(e.properties.size()); ++k) {
       const Property& p = e.properties[k];
@@ -370,6 +392,8 @@ void read_vertices(Body& body, const Element& e, const ReadParams& params, BodyD
         d.positions[i * 3 + (k == s.x ? 0 : k == s.y ? 1 : 2)] = value;
       } else if (uv && (k == s.u || k == s.v)) {
         d.vertex_uv[i * 2 + (k == s.u ? 0 : 1)] = value;
+      } else if (rgb && (k == s.rgb[0] || k == s.rgb[1] || k == s.rgb[2])) {
+        d.colours[i * 3 + (k == s.rgb[0] ? 0 : k == s.rgb[1] ? 1 : 2)] = value / channel_scale(p.type);
       }
     }
 }
@@ -458,6 +482,11 @@ Mesh assemble_mesh(BodyData& d, const std::string& name) {
   } else if (!d.vertex_uv.empty()) {
     m.UV = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>>(d.vertex_uv.data(), nv, 2);
     m.polygons.uvs = m.polygons.vertices;
+  }
+  if (!d.colours.empty()) {
+    m.C = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(d.colours.data(), nv, 3);
+    // Real-valued colours outside [0, 1] (or NaN) are not worth refusing a mesh for: dropped.
+    if (!(m.C.minCoeff() >= 0.0 && m.C.maxCoeff() <= 1.0)) m.C.resize(0, 3);
   }
   triangulate_polygons(m);
   return m;
