@@ -5,7 +5,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs objdetect)
 find_package(dlib REQUIRED)
 
 add_library(facexfer_detect STATIC dlib_face_model.cpp face_landmarks.cpp face_geometry.cpp geometric_landmarks.cpp
-            landmark_backend.cpp drawing.cpp overlay.cpp preview_sheet.cpp comparison.cpp)
+            landmark_backend.cpp surface_look.cpp drawing.cpp overlay.cpp preview_sheet.cpp comparison.cpp)
 facexfer_module(detect ${PROJECT_SOURCE_DIR})
 target_link_libraries(facexfer_detect PUBLIC facexfer_render facexfer_core
                       PRIVATE ${OpenCV_LIBS} dlib::dlib $<BUILD_INTERFACE:facexfer_warnings>)

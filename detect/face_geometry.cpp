@@ -89,7 +89,8 @@ DetectionScene::DetectionScene(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i
 }
 
 render::Render DetectionScene::view(const ViewRecord& v, int size) const {
-  return renderer.render(render::frame_sphere(center, radius, v.view_direction, v.up, {.width = size, .height = size}));
+  return renderer.render(render::frame_sphere(center, radius, v.view_direction, v.up, {.width = size, .height = size}),
+                         painted());
 }
 
 namespace {

@@ -42,6 +42,11 @@ struct DetectionScene {
   Eigen::Vector3d center;  //!< of the bounding box
   double radius;           //!< half the bounding box's diagonal (mesh units, > 0)
   std::unique_ptr<render::OffscreenRenderer> stand_in;
+  //! What the mesh's surface looks like (a scan's texture) in the views after the search; null:
+  //! shaded geometry. Not owned.
+  const render::SurfaceLook* look = nullptr;
+  //! Render options of those views: painted by `look` when there is one.
+  render::RenderParams painted() const { return {.look = look}; }
 
   //! The orientation search: renders (colour only, `size` px, framing the bounding sphere) from
   //! the 6 axis directions with 4 image-up vectors each and, when no view scores, from all 26
@@ -52,7 +57,7 @@ struct DetectionScene {
   //! scores.
   ViewRecord search(int size, const ViewScore& score, const std::string& what, std::vector<ViewRecord>& views,
                     bool refine) const;
-  //! A colour + id render of the mesh itself from `view`, framing the bounding sphere.
+  //! A colour + id render of the mesh itself from `view`, framing the bounding sphere (painted).
   render::Render view(const ViewRecord& view, int size) const;
 };
 

@@ -12,6 +12,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <optional>
 
@@ -166,7 +167,7 @@ FaceFrame settle_frame(const internal::DetectionScene& scene, const Eigen::Matri
                       " views (a face was seen but its landmarks miss the surface)");
   for (int it = 0; it < params.frame_iterations; ++it) {
     const Camera cam = face_camera(*frame, 0, 0, params.final_size, params);
-    const Render r = scene.renderer.render(cam);
+    const Render r = scene.renderer.render(cam, scene.painted());
     result.views.push_back({cam.axes().col(2), cam.axes().col(1), std::nan(""), false});
     const auto det = model.detect(r.rgb.data(), r.width, r.height, params.min_score - kWeakDetection);
     if (!det) break;
@@ -199,7 +200,7 @@ FaceFrame symmetric_frame(FaceFrame f, const Eigen::MatrixX3d& V, const Triangle
 
 // 3. Views around the frontal one (±yaw, ±pitch): every point's back-projections, eyes redrawn on
 // the rims of their sockets first. The frontal render is kept in `result.frontal`.
-std::array<std::vector<Eigen::Vector3d>, 68> sample_views(const OffscreenRenderer& renderer, const Eigen::MatrixX3d& V,
+std::array<std::vector<Eigen::Vector3d>, 68> sample_views(const internal::DetectionScene& scene, const Eigen::MatrixX3d& V,
                                                           const Eigen::MatrixX3i& F, const DlibFaceModel& model,
                                                           const FaceFrame& frame, const LandmarkParams& params,
                                                           LandmarkResult& result) {
@@ -212,7 +213,7 @@ std::array<std::vector<Eigen::Vector3d>, 68> sample_views(const OffscreenRendere
   std::array<std::vector<Eigen::Vector3d>, 68> samples;
   for (const auto& [yaw, pitch] : offsets) {
     const Camera cam = face_camera(frame, yaw, pitch, params.final_size, params);
-    Render r = renderer.render(cam);
+    Render r = scene.renderer.render(cam, scene.painted());
     result.views.push_back({cam.axes().col(2), cam.axes().col(1), std::nan(""), false});
     auto det = model.detect(r.rgb.data(), r.width, r.height, params.min_score - kWeakDetection);
     if (det && params.snap_eyes) {
@@ -309,22 +310,19 @@ void refine_nose_tip(Landmark& l, const Eigen::MatrixX3d& V, const FaceFrame& fr
 
 }  // namespace
 
-LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const DlibFaceModel& model,
-                                const LandmarkParams& params, const std::string& what) {
-  LandmarkResult result;
-  // 1. Orientation: the candidate view dlib's face detector trusts most (on a coarse stand-in of
-  // a dense mesh: nothing is back-projected from these views).
-  const internal::DetectionScene scene(V, F, params.search_proxy_triangles);
-  const ViewRecord best = scene.search(
-      params.search_size,
-      [&](const Render& r) { return model.face_score(r.rgb.data(), r.width, r.height, params.min_score); }, what,
-      result.views, /*refine=*/true);
-  const TriangleBvh bvh(V, F);
+namespace {
+
+// 2.–4. Settles the face frame from the best search view, samples the views around it and fuses
+// their points into `result`, each view drawn as `scene` paints it.
+void detect_in_views(const internal::DetectionScene& scene, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
+                     const TriangleBvh& bvh, const DlibFaceModel& model, const ViewRecord& best,
+                     const LandmarkParams& params, const std::string& what, LandmarkResult& result) {
   FaceFrame frame = settle_frame(scene, V, F, model, best, params, what, result);
   if (params.symmetric_frame) frame = symmetric_frame(frame, V, bvh, params);
-  const auto samples = sample_views(scene.renderer, V, F, model, frame, params, result);
+  const std::size_t first_view = result.views.size();
+  const auto samples = sample_views(scene, V, F, model, frame, params, result);
   int fused_views = 0;
-  for (const auto& v : result.views) fused_views += v.fused;
+  for (std::size_t v = first_view; v < result.views.size(); ++v) fused_views += result.views[v].fused;
   if (fused_views == 0)
     throw NoFaceError("no face found in " + what + " after " + std::to_string(result.views.size()) +
                       " views (lost in the frontal views)");
@@ -337,6 +335,56 @@ LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
   if (params.refine_nose_tip)
     for (Landmark& l : result.landmarks.points)
       if (l.name == "nose_tip") refine_nose_tip(l, V, frame, bvh, params);
+}
+
+}  // namespace
+
+LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const DlibFaceModel& model,
+                                const LandmarkParams& params, const std::string& what, const render::SurfaceLook* look) {
+  LandmarkResult result;
+  // 1. Orientation: the candidate view dlib's face detector trusts most (on a coarse stand-in of
+  // a dense mesh: nothing is back-projected from these views), on the shaded geometry.
+  internal::DetectionScene scene(V, F, params.search_proxy_triangles);
+  const ViewRecord best = scene.search(
+      params.search_size,
+      [&](const Render& r) { return model.face_score(r.rgb.data(), r.width, r.height, params.min_score); }, what,
+      result.views, /*refine=*/true);
+  const TriangleBvh bvh(V, F);
+  // The views after the search painted with the surface's own colours when it has them (a
+  // scan's photograph shows the eyes, brows and lips the shape hardly does); where the detector
+  // does not find the face in them, on the shaded geometry.
+  render::SurfaceLook flipped;
+  if (params.paint && look && !look->empty()) {
+    scene.look = look;
+    // Some exporters write texture coordinates with v running down the image (glTF's convention
+    // in an OBJ; the real scan in ../shared is one): the texture then paints the beard where the
+    // nose is. Of the look as written and turned, the one whose best view the detector trusts
+    // more paints the views.
+    if (!look->textures.empty()) {
+      flipped = *look;
+      flipped.corner_uv.col(1) = Eigen::VectorXf::Ones(flipped.corner_uv.rows()) - flipped.corner_uv.col(1);
+      auto score = [&](const render::SurfaceLook* l) {
+        scene.look = l;
+        const Render r = scene.view(best, params.search_size);
+        return model.face_score(r.rgb.data(), r.width, r.height, params.min_score - kWeakDetection)
+            .value_or(-std::numeric_limits<double>::infinity());
+      };
+      const double as_written = score(look), turned = score(&flipped);
+      scene.look = turned > as_written ? &flipped : look;
+      result.texture_v_flipped = turned > as_written;
+    }
+    try {
+      detect_in_views(scene, V, F, bvh, model, best, params, what, result);
+      result.painted = true;
+      return result;
+    } catch (const NoFaceError&) {
+      scene.look = nullptr;
+      result.landmarks.points.clear();
+      result.rejected = 0;
+      result.texture_v_flipped = false;
+    }
+  }
+  detect_in_views(scene, V, F, bvh, model, best, params, what, result);
   return result;
 }
 

@@ -49,6 +49,9 @@ struct LandmarkParams {
   //! points seen into an opening 1.2–4.7 (docs/accuracy.md, "Points seen through a scan's holes").
   //! The jaw line (iBUG 0–16), drawn on the outline, is not tested. 0 or less turns it off.
   double hole_depth_spreads = 1.0;
+  //! Paint the views after the orientation search with the surface's own look (a scan's texture
+  //! or vertex colours) when detect_landmarks is given one; off: always the shaded geometry.
+  bool paint = true;
   //! Points whose views disagree by more than this (in inter-ocular distances, median absolute
   //! deviation) are rejected instead of guessed.
   double max_spread_iod = 0.08;
@@ -108,7 +111,13 @@ struct LandmarkResult {
   double interocular = 0;         //!< outer eye-corner distance, mesh units
   std::vector<ViewRecord> views;  //!< every view tried, in order
   int rejected = 0;               //!< points dropped (holes, disagreement)
-  render::Render frontal;         //!< the frontal face view (for overlays)
+  //! The fused views were painted with the surface's look (false: shaded geometry, also when the
+  //! detector found no face in the painted views and fell back to it).
+  bool painted = false;
+  //! With `painted` and a texture: its v coordinate was turned (1 − v) because the detector
+  //! trusted the face more that way — the file wrote v down the image.
+  bool texture_v_flipped = false;
+  render::Render frontal;  //!< the frontal face view (for overlays)
 };
 
 //! Finds the 68 iBUG landmarks on a mesh without any hint of its orientation or unit: searches
@@ -117,10 +126,13 @@ struct LandmarkResult {
 //! confidence from their agreement). Render only the surface to fit (cleaned skin): hits on
 //! inner pieces cannot happen and hits into holes are rejected. Points seen by too few views or
 //! whose views disagree (max_spread_iod) are left out. Precondition: F indexes rows of V. `what`
-//! names the mesh in errors. Throws NoFaceError ("no face found in <what> after N views"),
-//! RenderError when rendering fails.
+//! names the mesh in errors. `look`, optional, is what the surface looks like (indexed like V and
+//! F): the views after the orientation search are painted with it (LandmarkParams::paint), or
+//! shaded when no face is found in them. Throws NoFaceError ("no face found in <what> after N
+//! views"), RenderError when rendering fails (or `look` does not fit the mesh).
 LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const DlibFaceModel& model,
-                                const LandmarkParams& params = {}, const std::string& what = "mesh");
+                                const LandmarkParams& params = {}, const std::string& what = "mesh",
+                                const render::SurfaceLook* look = nullptr);
 
 //! Pixel positions (x right, y down) of the landmarks' 3D points through `camera`, one row per
 //! point in set order.

@@ -22,21 +22,22 @@ std::optional<LandmarkBackend> parse_landmark_backend(const std::string& name) {
 namespace {
 
 LandmarkResult run_backend(LandmarkBackend backend, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
-                           const DlibFaceModel* model, const std::string& what) {
+                           const DlibFaceModel* model, const std::string& what, const render::SurfaceLook* look) {
   if (backend == LandmarkBackend::Geometric) return detect_landmarks_geometric(V, F, {}, what);
   if (!model) throw InvalidInputError(what + ": the dlib landmark backend needs its model loaded");
-  return detect_landmarks(V, F, *model, {}, what);
+  return detect_landmarks(V, F, *model, {}, what, look);
 }
 
 }  // namespace
 
 LandmarkResult detect_landmarks_with(LandmarkBackend backend, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
-                                     const DlibFaceModel* model, const std::string& what, const BackendParams& params) {
-  if (F.rows() <= params.max_triangles) return run_backend(backend, V, F, model, what);
+                                     const DlibFaceModel* model, const std::string& what, const BackendParams& params,
+                                     const render::SurfaceLook* look) {
+  if (F.rows() <= params.max_triangles) return run_backend(backend, V, F, model, what, look);
   // Every view rasterises every triangle: a dense scan is detected on a clustered stand-in of
   // it, and each point then moved to the closest point of the mesh itself.
   const ClusteredMesh coarse = cluster_vertices(V, F, {.target_triangles = params.max_triangles});
-  LandmarkResult r = run_backend(backend, coarse.V, coarse.F, model, what);
+  LandmarkResult r = run_backend(backend, coarse.V, coarse.F, model, what, nullptr);
   const TriangleBvh surface(V, F);
   for (Landmark& l : r.landmarks.points) {
     const ClosestPoint c = surface.closest(l.xyz);

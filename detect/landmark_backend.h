@@ -37,9 +37,12 @@ struct BackendParams {
 
 //! Runs the chosen backend (default parameters) on the mesh (V, F; F indexes rows of V) and
 //! returns its result in the mesh's frame and units. `model` is needed for Dlib
-//! (InvalidInputError without it); `what` names the mesh in errors. Throws what the backend
-//! throws (NoFaceError, RenderError, IoError for a missing cascade).
+//! (InvalidInputError without it); `what` names the mesh in errors. `look`, optional, paints the
+//! dlib backend's views (detect_landmarks); the geometric backend reads only depth, and a mesh
+//! detected on its stand-in is drawn shaded. Throws what the backend throws (NoFaceError,
+//! RenderError, IoError for a missing cascade).
 LandmarkResult detect_landmarks_with(LandmarkBackend backend, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
-                                     const DlibFaceModel* model, const std::string& what, const BackendParams& params = {});
+                                     const DlibFaceModel* model, const std::string& what, const BackendParams& params = {},
+                                     const render::SurfaceLook* look = nullptr);
 
 }  // namespace fx::detect

@@ -240,7 +240,7 @@ Geometry painted_geometry(const RowMatrix3f& P, const RowMatrix3f& N, const Eige
       g.positions.row(row) = P.row(v);
       g.normals.row(row) = N.row(v);
       // A texture's colour is multiplied in the shader: its triangles get white.
-      g.albedo.row(row) = texture_of(t) >= 0                 ? Eigen::RowVector3f::Ones()
+      g.albedo.row(row) = texture_of(t) >= 0              ? Eigen::RowVector3f::Ones()
                           : look.vertex_colour.rows() > 0 ? Eigen::RowVector3f(look.vertex_colour.row(v))
                                                           : Eigen::RowVector3f(constant_albedo.transpose());
       if (texture_of(t) >= 0) g.uv.row(row) << look.corner_uv(3 * t + k, 0), 1.f - look.corner_uv(3 * t + k, 1);

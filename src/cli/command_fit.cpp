@@ -43,6 +43,7 @@ pipeline::TargetParams target_params(const FitOptions& o) {
   params.backend = o.backend;
   params.transfer.mode = o.output.transfer;
   params.keep_contacts = !o.no_lid_contacts;
+  params.paint_detection = !o.no_paint;
   return params;
 }
 
@@ -96,12 +97,14 @@ int run_fit(const FitOptions& o) {
   pipeline::write_target(tmpl, r, o.out, output);
   if (!o.quiet) {
     std::printf(
-        "%s: %d landmark pairs (%s), surface distance mean %.4g max %.4g, folds %d -> %d, %d skin vertices "
+        "%s: %d landmark pairs (%s%s%s), surface distance mean %.4g max %.4g, folds %d -> %d, %d skin vertices "
         "followed the warp, %zu expressions, %.2f s -> %s\n",
-        o.target.c_str(), r.fit.landmark_pairs, r.landmarks_source.c_str(), r.fit.mean_distance, r.fit.max_distance,
-        r.fit.folded_before_relax, r.fit.folded_after, r.fit.unsnapped,
-        output.expressions ? tmpl.expressions.size() : std::size_t{0}, r.seconds.back().second, o.out.c_str());
+        o.target.c_str(), r.fit.landmark_pairs, r.landmarks_source.c_str(), r.detection_look.empty() ? "" : ", ",
+        r.detection_look.c_str(), r.fit.mean_distance, r.fit.max_distance, r.fit.folded_before_relax, r.fit.folded_after,
+        r.fit.unsnapped, output.expressions ? tmpl.expressions.size() : std::size_t{0}, r.seconds.back().second,
+        o.out.c_str());
     for (const std::string& flag : r.review_flags) std::printf("  review: %s\n", flag.c_str());
+    for (const std::string& p : r.colour_problems) std::printf("  colour: %s\n", p.c_str());
   }
   return kOk;
 }

@@ -32,6 +32,7 @@ int run_landmarks(const LandmarksOptions& o) {
   params.clean = !o.no_clean;
   params.fit.backend = o.backend;
   params.reference_file = o.reference;
+  params.fit.paint_detection = !o.no_paint;
   const pipeline::TargetLandmarks r = pipeline::detect_target_landmarks(path, tmpl ? &*tmpl : nullptr, model.get(), params);
   write_landmarks_json(r.landmarks, o.out);
   if (!o.overlay.empty()) pipeline::write_landmark_overlay(r, o.overlay);
@@ -40,9 +41,11 @@ int run_landmarks(const LandmarksOptions& o) {
   if (!o.quiet) {
     int fused = 0;
     for (const auto& v : r.detection.views) fused += v.fused;
-    std::printf("%s: %zu landmarks (%s; %d rejected), %zu views tried, %d fused, inter-ocular %.4g, %.2f s\n", path.c_str(),
-                r.landmarks.points.size(), r.refined ? "the template's, fitted" : "detected", r.detection.rejected,
-                r.detection.views.size(), fused, r.detection.interocular, seconds);
+    std::printf("%s: %zu landmarks (%s; %d rejected), %zu views tried, %d fused (%s), inter-ocular %.4g, %.2f s\n",
+                path.c_str(), r.landmarks.points.size(), r.refined ? "the template's, fitted" : "detected",
+                r.detection.rejected, r.detection.views.size(), fused, r.detection_look.c_str(), r.detection.interocular,
+                seconds);
+    for (const std::string& p : r.colour_problems) std::printf("  colour: %s\n", p.c_str());
   }
   return kOk;
 }

@@ -56,6 +56,7 @@ struct LandmarksOptions {
   std::string cache_dir;
   bool no_cache = false;
   bool no_clean = false;
+  bool no_paint = false;
   bool quiet = false;
 };
 
@@ -96,6 +97,7 @@ struct FitOptions {
   bool no_seat_lids = false;
   bool no_lid_contacts = false;
   bool snap_hidden_parts = false;
+  bool no_paint = false;
   bool quiet = false;
   OutputOptions output;
   std::string cache_dir;  //!< empty: cache_dir_or_default

@@ -81,6 +81,9 @@ void add_fit_stage_options(CLI::App* cmd, fx::cli::FitOptions& fit) {
   cmd->add_flag("--no-lid-contacts", fit.no_lid_contacts,
                 "Transfer expressions as they are, without keeping the template's lid contacts (a blink then stays "
                 "open where the fitted lids stand wider apart)");
+  cmd->add_flag("--no-paint", fit.no_paint,
+                "Detect landmarks on the shaded geometry, not on renders painted with the target's texture or "
+                "vertex colours");
   cmd->add_flag("--snap-hidden-parts", fit.snap_hidden_parts,
                 "Fit the template's hidden walls (nostrils, inner lips, lid margins) to the target even where it has none");
   add_backend(cmd, fit.backend);
@@ -154,6 +157,7 @@ CLI::App* add_landmarks(CLI::App& app, fx::cli::LandmarksOptions& lm) {
   cmd->add_option("--cache-dir", lm.cache_dir, "Where the template's detected landmarks are kept between runs");
   cmd->add_flag("--no-cache", lm.no_cache, "Detect the template's landmarks again and keep nothing");
   cmd->add_flag("--no-clean", lm.no_clean, "Detect on the mesh as it is (keep inner pieces)");
+  cmd->add_flag("--no-paint", lm.no_paint, "Detect on the shaded geometry, not painted with the mesh's texture or colours");
   cmd->add_flag("-q,--quiet", lm.quiet, "Print nothing on success");
   return cmd;
 }

@@ -48,12 +48,12 @@ struct FaceGroup {
 //!  - `face_group` is empty or has one entry per polygon (or per triangle when `polygons` is
 //!    empty), indexing `groups`.
 struct Mesh {
-  Eigen::MatrixX3d V;                           //!< #V by 3 vertex positions, in file order.
-  Eigen::MatrixX3i F;                           //!< #F by 3 triangles (counter-clockwise = outward).
-  Polygons polygons;                            //!< the original faces (may be empty, see above).
-  std::vector<int> triangle_polygon;            //!< #F polygon of each triangle (empty without polygons).
-  Eigen::MatrixX2d UV;                          //!< #UV by 2 texture coordinates (vt).
-  Eigen::MatrixX3d N;                           //!< #N by 3 normals as read (vn); not recomputed.
+  Eigen::MatrixX3d V;                 //!< #V by 3 vertex positions, in file order.
+  Eigen::MatrixX3i F;                 //!< #F by 3 triangles (counter-clockwise = outward).
+  Polygons polygons;                  //!< the original faces (may be empty, see above).
+  std::vector<int> triangle_polygon;  //!< #F polygon of each triangle (empty without polygons).
+  Eigen::MatrixX2d UV;                //!< #UV by 2 texture coordinates (vt).
+  Eigen::MatrixX3d N;                 //!< #N by 3 normals as read (vn); not recomputed.
   //! #V by 3 vertex colours as read, RGB in [0, 1] (PLY red/green/blue, OBJ `v x y z r g b`,
   //! glTF COLOR_0), or empty when the file has none.
   Eigen::MatrixX3d C;

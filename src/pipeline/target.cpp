@@ -3,7 +3,9 @@
 #include "core/errors.h"
 #include "core/io/landmark_io.h"
 #include "core/io/mesh_io.h"
+#include "core/io/surface_colour.h"
 #include "detect/face_landmarks.h"
+#include "detect/surface_look.h"
 
 #include <Eigen/Geometry>
 
@@ -61,16 +63,38 @@ LandmarkSet landmarks_on_target(const FaceTemplate& tmpl, const fit::FitResult& 
 }
 
 LandmarkSet detected_landmarks(const CleanResult& cleaned, const detect::DlibFaceModel* model, const TargetParams& params,
-                               const std::string& what) {
+                               const std::string& what, const render::SurfaceLook* look, std::string& detection_look) {
   if (!model && params.backend == detect::LandmarkBackend::Dlib)
     throw InvalidInputError(what + ": no target landmarks given and no detector loaded");
-  detect::LandmarkResult lr = detect::detect_landmarks_with(params.backend, cleaned.mesh.V, cleaned.mesh.F, model, what);
+  detect::LandmarkResult lr =
+      detect::detect_landmarks_with(params.backend, cleaned.mesh.V, cleaned.mesh.F, model, what, {}, look);
+  detection_look = detection_look_name(lr, look);
   for (Landmark& l : lr.landmarks.points)  // triangle ids of the file, not of the cleaned surface
     if (l.triangle >= 0) l.triangle = cleaned.triangle_origin[l.triangle];
   return std::move(lr.landmarks);
 }
 
 }  // namespace
+
+detect::DecodedLook surface_look_of(const Mesh& mesh, const std::string& path, const CleanResult& cleaned,
+                                    std::vector<std::string>& problems) {
+  detect::DecodedLook look;
+  try {
+    const SurfaceColour colour = cleaned_surface_colour(read_surface_colour(mesh, path), mesh, cleaned);
+    look = detect::decode_surface_look(colour);
+    problems.insert(problems.end(), colour.problems.begin(), colour.problems.end());
+  } catch (const IoError& e) {
+    problems.push_back(e.what());
+  }
+  problems.insert(problems.end(), look.problems.begin(), look.problems.end());
+  return look;
+}
+
+std::string detection_look_name(const detect::LandmarkResult& detection, const render::SurfaceLook* look) {
+  if (!detection.painted || !look) return "shaded";
+  if (look->textures.empty()) return "vertex colours";
+  return detection.texture_v_flipped ? "texture (v turned: the file writes it down the image)" : "texture";
+}
 
 fit::FitParams detected_landmark_fit_params(fit::FitParams given) {
   given.ignore_jaw_contour = true;
@@ -101,7 +125,10 @@ PreparedTarget prepare_target(const TargetInput& input, const detect::DlibFaceMo
     t.landmarks = read_landmarks(input.landmarks, &mesh);
     t.landmarks_source = input.landmarks;
   } else {
-    t.landmarks = detected_landmarks(t.cleaned, model, params, input.mesh);
+    const detect::DecodedLook look =
+        params.paint_detection ? surface_look_of(mesh, input.mesh, t.cleaned, t.colour_problems) : detect::DecodedLook{};
+    t.landmarks =
+        detected_landmarks(t.cleaned, model, params, input.mesh, look.look.empty() ? nullptr : &look.look, t.detection_look);
     t.landmarks_source = "auto";
   }
   t.seconds_landmarks = since(t_landmarks);
@@ -115,6 +142,8 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
   r.cleaned = std::move(target.cleaned);
   r.landmarks = std::move(target.landmarks);
   r.landmarks_source = std::move(target.landmarks_source);
+  r.detection_look = std::move(target.detection_look);
+  r.colour_problems = std::move(target.colour_problems);
   r.seconds = {{"read_clean", target.seconds_read_clean}, {"landmarks", target.seconds_landmarks}};
 
   // Pair like with like: detected target landmarks with the template's detected ones, so the

@@ -5,6 +5,7 @@
 #include "core/clean/clean_mesh.h"
 #include "core/deform/expression_transfer.h"
 #include "detect/landmark_backend.h"
+#include "detect/surface_look.h"
 #include "fit/fit_template.h"
 #include "pipeline/face_template.h"
 #include "render/camera.h"
@@ -65,6 +66,9 @@ struct TargetParams {
   bool keep_contacts = true;
   //! When a fit is flagged for review.
   QualityGate quality;
+  //! Detect on renders painted with the target's own colours when its file has them (a scan's
+  //! texture, vertex colours; detect::LandmarkParams::paint), else on the shaded geometry.
+  bool paint_detection = true;
 };
 
 //! A target read from its file and cleaned, with the landmarks the fit will use.
@@ -76,6 +80,11 @@ struct PreparedTarget {
   CleanResult cleaned;           //!< the surface to fit (cleaned.mesh) and what cleaning removed
   LandmarkSet landmarks;         //!< target frame; triangle ids refer to the file's triangles
   std::string landmarks_source;  //!< "auto" (detected) or the landmark file
+  //! What the detector's views showed: "texture" (the file's colour images), "vertex colours",
+  //! "shaded" (the geometry alone), or "" when the landmarks were given.
+  std::string detection_look;
+  //! Colours the file names but that could not be used (a texture missing or undecodable).
+  std::vector<std::string> colour_problems;
   //! Wall time of the two steps.
   double seconds_read_clean = 0, seconds_landmarks = 0;
   //! True when the landmarks came from the detector.
@@ -96,7 +105,10 @@ struct TargetResult {
   //! the target's landmarks. Only those on the target surface (TargetParams::fitted_landmark_gate_iod).
   LandmarkSet fitted_landmarks;
   std::string landmarks_source;  //!< "auto" or the landmark file
-  ExpressionTransfer transfer;   //!< template-frame motion → target-frame motion
+  std::string detection_look;    //!< PreparedTarget::detection_look
+  //! PreparedTarget::colour_problems.
+  std::vector<std::string> colour_problems;
+  ExpressionTransfer transfer;  //!< template-frame motion → target-frame motion
   //! TargetParams::keep_contacts: the transfer keeps the template's expression contacts.
   bool keep_contacts = false;
   //! The mode `transfer` was prepared with.
@@ -110,8 +122,17 @@ struct TargetResult {
   double total_seconds() const;
 };
 
+//! The look of `cleaned` (clean_mesh of `mesh`, read from `path`; or `mesh` itself with identity
+//! maps) as the file paints it — its textures and vertex colours, decoded for the detector's
+//! renders. What the file names but cannot be used is appended to `problems`; never throws.
+detect::DecodedLook surface_look_of(const Mesh& mesh, const std::string& path, const CleanResult& cleaned,
+                                    std::vector<std::string>& problems);
+//! What a detection's views showed, as PreparedTarget::detection_look names it.
+std::string detection_look_name(const detect::LandmarkResult& detection, const render::SurfaceLook* look);
+
 //! Reads and cleans `input.mesh` and takes its landmarks: from `input.landmarks`, else detected
-//! with `params.backend` (`model` is needed for dlib) on the cleaned surface. Landmark triangle
+//! with `params.backend` (`model` is needed for dlib) on the cleaned surface, painted with the
+//! file's colours (TargetParams::paint_detection). Landmark triangle
 //! ids refer to the file's triangles. Throws ParseError/IoError naming the file,
 //! InvalidInputError (nothing left after cleaning, vertex-id landmarks out of range, no landmarks
 //! and no detector), NoFaceError, RenderError.

@@ -29,13 +29,17 @@ TargetLandmarks detect_target_landmarks(const std::string& mesh_path, const Face
   PreparedTarget target;
   target.name = mesh_path;
   target.mesh_path = mesh_path;
+  detect::DecodedLook look;
   {
-    Mesh mesh = read_mesh(mesh_path);
+    const Mesh mesh = read_mesh(mesh_path);
     if (!params.reference_file.empty()) out.reference = read_landmarks(params.reference_file, &mesh);
-    target.cleaned = params.clean ? clean_mesh(mesh, {}, mesh_path) : uncleaned(std::move(mesh));
+    target.cleaned = params.clean ? clean_mesh(mesh, {}, mesh_path) : uncleaned(mesh);
+    if (params.fit.paint_detection) look = surface_look_of(mesh, mesh_path, target.cleaned, out.colour_problems);
   }
   const Mesh& surface = target.cleaned.mesh;
-  out.detection = detect::detect_landmarks_with(params.fit.backend, surface.V, surface.F, model, mesh_path);
+  const render::SurfaceLook* painted = look.look.empty() ? nullptr : &look.look;
+  out.detection = detect::detect_landmarks_with(params.fit.backend, surface.V, surface.F, model, mesh_path, {}, painted);
+  out.detection_look = detection_look_name(out.detection, painted);
   for (Landmark& l : out.detection.landmarks.points)  // triangle ids of the file's triangles
     if (l.triangle >= 0) l.triangle = target.cleaned.triangle_origin[l.triangle];
   if (!tmpl) {
@@ -44,6 +48,7 @@ TargetLandmarks detect_target_landmarks(const std::string& mesh_path, const Face
   }
   target.landmarks = out.detection.landmarks;
   target.landmarks_source = "auto";
+  target.detection_look = out.detection_look;
   out.landmarks = fit_prepared_target(*tmpl, std::move(target), params.fit).fitted_landmarks;
   for (Landmark& l : out.landmarks.points) l.triangle = -1, l.barycentric.setZero();  // they referred to the template
   out.refined = true;

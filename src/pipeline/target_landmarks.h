@@ -20,8 +20,10 @@ struct TargetLandmarks {
   LandmarkSet landmarks;
   //! True when `landmarks` come from the fit.
   bool refined = false;
-  detect::LandmarkResult detection;  //!< the detector's own result: views, frontal render, rejections
-  LandmarkSet reference;             //!< params.reference_file, read against the mesh
+  detect::LandmarkResult detection;          //!< the detector's own result: views, frontal render, rejections
+  LandmarkSet reference;                     //!< params.reference_file, read against the mesh
+  std::string detection_look;                //!< what the detector's views showed (PreparedTarget::detection_look)
+  std::vector<std::string> colour_problems;  //!< PreparedTarget::colour_problems
 };
 
 //! Reads `mesh_path`, cleans it (unless !params.clean), detects its landmarks with

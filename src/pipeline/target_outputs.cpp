@@ -72,6 +72,8 @@ nlohmann::json report_json(const FaceTemplate& tmpl, const TargetResult& r, int 
       {"status", r.review_flags.empty() ? "done" : "flagged"},
       {"review", r.review_flags},
       {"landmarks_source", r.landmarks_source},
+      {"detection_look", r.detection_look.empty() ? json(nullptr) : json(r.detection_look)},
+      {"colour_problems", r.colour_problems},
       {"landmark_pairs", f.landmark_pairs},
       {"similarity", similarity_json(f)},
       {"landmark_residuals", residuals},

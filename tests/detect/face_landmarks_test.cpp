@@ -3,8 +3,10 @@
 #include "core/clean/clean_mesh.h"
 #include "core/errors.h"
 #include "core/io/mesh_io.h"
+#include "core/io/surface_colour.h"
 #include "detect/dlib_face_model.h"
 #include "detect/landmark_backend.h"
+#include "detect/surface_look.h"
 #include "ict_skin.h"
 #include "test_support.h"
 
@@ -12,6 +14,7 @@
 
 #include <Eigen/Geometry>
 
+#include <cstdlib>
 #include <numbers>
 
 namespace fx::detect {
@@ -162,6 +165,58 @@ TEST(FaceLandmarks, DenseMeshIsDetectedOnAStandInAndMappedBackOntoTheMesh) {
     ASSERT_NE(l, nullptr) << s.name;
     EXPECT_LT((l->xyz - skin->truth68.row(s.ibug).transpose()).norm() * 10, 6.0) << s.name;
   }
+}
+
+// A look that hides the face (every vertex a random colour) leaves the detector nothing in the
+// painted views: it falls back to the shaded geometry and finds the face there. A skin-coloured
+// look paints them.
+TEST(FaceLandmarks, APaintedLookIsUsedWhereItShowsTheFaceAndTheShadedGeometryWhereNot) {
+  FX_REQUIRE_SHARED(shared);
+  const Skin* skin = ict_skin();
+  ASSERT_NE(skin, nullptr);
+  render::SurfaceLook noise;
+  std::srand(7);
+  noise.vertex_colour = (Eigen::MatrixX3f::Random(skin->mesh.V.rows(), 3).array() + 1.f) / 2.f;
+  const LandmarkResult hidden = detect_landmarks(skin->mesh.V, skin->mesh.F, model(), {}, "ict", &noise);
+  EXPECT_FALSE(hidden.painted);
+  EXPECT_NE(hidden.landmarks.find("nose_tip"), nullptr);
+  render::SurfaceLook skin_coloured;
+  skin_coloured.vertex_colour = render::RenderParams{}.albedo.transpose().replicate(skin->mesh.V.rows(), 1);
+  const LandmarkResult painted = detect_landmarks(skin->mesh.V, skin->mesh.F, model(), {}, "ict", &skin_coloured);
+  EXPECT_TRUE(painted.painted);
+  EXPECT_FALSE(painted.texture_v_flipped);  // no texture to turn
+  for (const auto& s : kSemanticLandmarks) {
+    const Landmark* l = painted.landmarks.find(s.name);
+    ASSERT_NE(l, nullptr) << s.name;
+    EXPECT_LT((l->xyz - skin->truth68.row(s.ibug).transpose()).norm() * 10, 6.0) << s.name;
+  }
+  LandmarkParams unpainted;
+  unpainted.paint = false;
+  EXPECT_FALSE(detect_landmarks(skin->mesh.V, skin->mesh.F, model(), unpainted, "ict", &skin_coloured).painted);
+}
+
+// The real scan's OBJ writes v down its texture (the beard where the nose is): the detector is
+// shown the look both ways and paints with the turned one. Given the turned coordinates, it
+// keeps them as they are — and finds the same points either way.
+TEST(FaceLandmarksRealData, AScansTextureWrittenWithVDownIsTurnedTheRightWayUp) {
+  FX_REQUIRE_SHARED(shared);
+  const std::string path = (shared / "data/lee-perry-smith/LeePerrySmith.obj").string();
+  const Mesh mesh = read_mesh(path);
+  const CleanResult cleaned = clean_mesh(mesh, {}, path);
+  const DecodedLook look = decode_surface_look(cleaned_surface_colour(read_surface_colour(mesh, path), mesh, cleaned));
+  ASSERT_EQ(look.look.textures.size(), 1u);
+  const LandmarkResult as_written = detect_landmarks(cleaned.mesh.V, cleaned.mesh.F, model(), {}, path, &look.look);
+  EXPECT_TRUE(as_written.painted);
+  EXPECT_TRUE(as_written.texture_v_flipped);
+  render::SurfaceLook upright = look.look;
+  upright.corner_uv.col(1) = Eigen::VectorXf::Ones(upright.corner_uv.rows()) - upright.corner_uv.col(1);
+  const LandmarkResult turned = detect_landmarks(cleaned.mesh.V, cleaned.mesh.F, model(), {}, path, &upright);
+  EXPECT_TRUE(turned.painted);
+  EXPECT_FALSE(turned.texture_v_flipped);
+  ASSERT_EQ(turned.landmarks.points.size(), as_written.landmarks.points.size());
+  for (std::size_t i = 0; i < turned.landmarks.points.size(); ++i)
+    EXPECT_LT((turned.landmarks.points[i].xyz - as_written.landmarks.points[i].xyz).norm(), 1e-6 * as_written.interocular)
+        << turned.landmarks.points[i].name;
 }
 
 }  // namespace

@@ -131,6 +131,29 @@ TEST(TargetRealData, FittedLandmarksBeyondACropAreLeftOut) {
 // The template as a target from "another tool": in mm, Z-up and turned 25° about its up axis,
 // moved, with its quads, groups and every inner piece (eyes, teeth, lashes) as separate parts.
 // Automatic landmarks on both sides must bring the template back onto itself.
+// A target whose file paints it (the real scan's OBJ with its colour map) is detected on painted
+// renders; without painting, or from its .glb (which names no texture), on the shaded geometry.
+// A texture the file names but that is missing is reported, and detection goes on unpainted.
+TEST(TargetRealData, ATexturedTargetIsDetectedOnPaintedViewsAndAMissingTextureIsReported) {
+  FX_REQUIRE_SHARED(shared);
+  const detect::DlibFaceModel model;
+  const std::string obj = (shared / "data/lee-perry-smith/LeePerrySmith.obj").string();
+  const PreparedTarget painted = prepare_target({"lps", obj, ""}, &model);
+  EXPECT_EQ(painted.detection_look.rfind("texture", 0), 0u) << painted.detection_look;
+  EXPECT_TRUE(painted.colour_problems.empty());
+  EXPECT_GE(painted.landmarks.points.size(), 50u);
+  TargetParams unpainted;
+  unpainted.paint_detection = false;
+  EXPECT_EQ(prepare_target({"lps", obj, ""}, &model, unpainted).detection_look, "shaded");
+  test::TempDir dir;
+  fs::copy_file(obj, dir.file("head.obj"));
+  test::write_text(dir.file("LeePerrySmith.mtl"), "newmtl skin\nmap_Kd gone.jpg\n");
+  const PreparedTarget missing = prepare_target({"lps", dir.file("head.obj"), ""}, &model);
+  EXPECT_EQ(missing.detection_look, "shaded");
+  ASSERT_EQ(missing.colour_problems.size(), 1u);
+  EXPECT_NE(missing.colour_problems[0].find("gone.jpg"), std::string::npos) << missing.colour_problems[0];
+}
+
 TEST(SelfFit, TheTemplateInAnotherUnitPoseAndLayoutIsRecovered) {
   FX_REQUIRE_SHARED(shared);
   FaceTemplate tmpl = load_template((shared / "data/ict-facekit/template").string());
@@ -151,6 +174,7 @@ TEST(SelfFit, TheTemplateInAnotherUnitPoseAndLayoutIsRecovered) {
   TargetResult r = compute_target(tmpl, {"head_mm", dir.file("head_mm.obj"), ""}, &model, p);
   write_target(tmpl, r, dir.file("out"), {.preview = false});
   EXPECT_EQ(r.landmarks_source, "auto");
+  EXPECT_EQ(r.detection_look, "shaded");            // an OBJ with no texture
   EXPECT_NEAR(r.fit.similarity.scale, 10.0, 0.01);  // measured 10.0002
   const double angle = Eigen::AngleAxisd(Eigen::Matrix3d(r.fit.similarity.R.transpose() * S.R)).angle() * 180 / M_PI;
   EXPECT_LT(angle, 0.3);  // measured 0.04°

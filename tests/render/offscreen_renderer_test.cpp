@@ -188,7 +188,7 @@ TEST(Render, ATexturesPatternShowsInTheRenderTheRightWayUp) {
 TEST(Render, APaintedSurfaceKeepsVertexColoursWhereItHasNoTextureAndALookThatDoesNotFitIsRefused) {
   PaintedSquare sq;
   sq.look.textures = {checkerboard(8, 8, 1)};  // all white
-  sq.look.triangle_texture = {0, -1};       // the upper-left triangle (0, 2, 3) takes colours
+  sq.look.triangle_texture = {0, -1};          // the upper-left triangle (0, 2, 3) takes colours
   sq.look.vertex_colour = Eigen::MatrixX3f::Constant(4, 3, 0.f);
   sq.look.vertex_colour.col(1).setOnes();  // green
   const OffscreenRenderer renderer(sq.V, sq.F);

@@ -543,8 +543,7 @@ void add_primitive(const tinygltf::Model& m, const tinygltf::Primitive& prim, co
   const int base = static_cast<int>(out.V.size());
   for (Eigen::Index i = 0; i < P.rows(); ++i) out.V.push_back((world * P.row(i).transpose().homogeneous()).hnormalized());
   const auto colour = prim.attributes.find("COLOR_0");
-  if (colour == prim.attributes.end() || colour->second < 0 ||
-      colour->second >= static_cast<int>(m.accessors.size())) {
+  if (colour == prim.attributes.end() || colour->second < 0 || colour->second >= static_cast<int>(m.accessors.size())) {
     out.all_colours = false;
   } else {
     const tinygltf::Accessor& a = m.accessors[colour->second];
@@ -575,7 +574,7 @@ void add_primitive(const tinygltf::Model& m, const tinygltf::Primitive& prim, co
                                    : std::string();
   out.groups.push_back({.object = "", .group = "", .material = material});
   out.group_material.push_back(prim.material >= 0 && prim.material < static_cast<int>(m.materials.size()) ? prim.material
-                                                                                                           : -1);
+                                                                                                          : -1);
   for (const Eigen::Vector3i& t : tris) {
     out.F.push_back(mirrored ? Eigen::Vector3i(t(0), t(2), t(1)) + Eigen::Vector3i::Constant(base)
                              : t + Eigen::Vector3i::Constant(base));
@@ -643,7 +642,8 @@ GltfImages read_gltf_images(const std::string& bytes, const std::string& path) {
     int image = -1;
     if (material >= 0 && material < static_cast<int>(m.materials.size())) {
       const tinygltf::TextureInfo& info = m.materials[material].pbrMetallicRoughness.baseColorTexture;
-      const int source = info.index >= 0 && info.index < static_cast<int>(m.textures.size()) ? m.textures[info.index].source : -1;
+      const int source =
+          info.index >= 0 && info.index < static_cast<int>(m.textures.size()) ? m.textures[info.index].source : -1;
       const std::string name = "material '" + m.materials[material].name + "'";
       if (info.index >= 0 && info.texCoord != 0) {
         out.problems.push_back(name + ": its base colour texture uses TEXCOORD_" + std::to_string(info.texCoord) +

@@ -142,7 +142,8 @@ SurfaceColour cleaned_surface_colour(const SurfaceColour& colour, const Mesh& in
   out.problems = colour.problems;
   if (colour.vertex_colour.rows() == input.V.rows()) {
     out.vertex_colour.resize(m.V.rows(), 3);
-    for (Eigen::Index v = 0; v < m.V.rows(); ++v) out.vertex_colour.row(v) = colour.vertex_colour.row(cleaned.vertex_origin[v]);
+    for (Eigen::Index v = 0; v < m.V.rows(); ++v)
+      out.vertex_colour.row(v) = colour.vertex_colour.row(cleaned.vertex_origin[v]);
   }
   const Eigen::Index nf = m.F.rows();
   out.triangle_image.assign(nf, -1);

@@ -140,7 +140,8 @@ TEST(SurfaceColour, ColourFollowsCleaningOntoTheWeldedSurface) {
   c.triangle_image = {0, 0, -1, -1};
   c.corner_uv = Eigen::MatrixX2d::Zero(12, 2);
   for (int t = 0; t < 2; ++t)
-    for (int k = 0; k < 3; ++k) c.corner_uv.row(3 * t + k) = mesh.V.row(mesh.F(t, k)).head<2>() * Eigen::Vector2d(0.5, 1).asDiagonal();
+    for (int k = 0; k < 3; ++k)
+      c.corner_uv.row(3 * t + k) = mesh.V.row(mesh.F(t, k)).head<2>() * Eigen::Vector2d(0.5, 1).asDiagonal();
   c.vertex_colour = mesh.V;  // a colour per soup vertex: its position
   const CleanResult cleaned = clean_mesh(mesh);
   ASSERT_LT(cleaned.mesh.V.rows(), mesh.V.rows());  // welded
