@@ -13,7 +13,7 @@ The copy is written to OUT/<bench name>/ (default out/benches-lowres/scan-dev), 
   /usr/bin/python3 benchmarks/bench_scans.py --bench-root out/benches-lowres --benches scan-dev \
       --out out/lowres-bench
 
-usage: make_lowres_bench.py [--bench DIR] [--out DIR] [--vertices 2500]
+usage: make_lowres_bench.py [--bench DIR] [--out DIR] [--vertices 2500] [--cases NAME ...]
 """
 import argparse, json, os, shutil, sys
 
@@ -68,11 +68,12 @@ def main():
     ap.add_argument('--bench', default=os.path.join(SHARED, 'bench', 'scan-dev'))
     ap.add_argument('--out', default=os.path.join(ROOT, 'out', 'benches-lowres'))
     ap.add_argument('--vertices', type=int, default=2500)
+    ap.add_argument('--cases', nargs='*', help='only these cases (default: all)')
     a = ap.parse_args()
     dst_bench = os.path.join(a.out, os.path.basename(os.path.normpath(a.bench)))
     for case in sorted(os.listdir(a.bench)):
         src = os.path.join(a.bench, case)
-        if not os.path.isfile(os.path.join(src, 'case.json')):
+        if not os.path.isfile(os.path.join(src, 'case.json')) or (a.cases and case not in a.cases):
             continue
         dst = os.path.join(dst_bench, case)
         os.makedirs(dst, exist_ok=True)

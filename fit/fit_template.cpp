@@ -253,6 +253,13 @@ std::vector<char> find_absent_parts(const Eigen::MatrixX3d& X, const FitInput& i
   const std::vector<std::vector<int>> parts = marked_pieces(vv, hidden_skin);
   std::vector<const std::vector<int>*> absent_pieces;
   for (const std::vector<int>& part : parts) {
+    if (static_cast<int>(part.size()) < params.min_tested_part) {
+      // Too small to tell: kept in the template's shape, hanging from the skin around it.
+      for (int v : part) absent[v] = 1;
+      ++r.untested_parts;
+      r.untested_vertices += static_cast<int>(part.size());
+      continue;
+    }
     // The target has the part where its surface near the part's vertices faces their way and is
     // itself hidden: a cavity, not a surface closing over one.
     int present = 0, samples = 0;
@@ -537,7 +544,7 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
   if (!params.rest_before_dense_warp) rest = X;
   const ProjectionResult proj = project_skin(X, TF, skin, r.absent, target, iod, params);
   r.snapped = proj.snapped_count;
-  r.unsnapped = static_cast<int>(skin_ids.size()) - r.absent_vertices - proj.snapped_count;
+  r.unsnapped = static_cast<int>(skin_ids.size()) - r.absent_vertices - r.untested_vertices - proj.snapped_count;
   timer.lap("projection");
 
   // 5. Even spacing: the snapped skin slides along the target towards the rest shape's spacing.
@@ -550,7 +557,7 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
     r.slide_energy_after = slid.energy_after;
     r.slide_rounds = slid.rounds;
   }
-  if (r.absent_vertices > 0) {
+  if (r.absent_vertices + r.untested_vertices > 0) {
     // Absent parts in the rest shape's own form, hanging from the fitted skin around them.
     std::vector<char> known(TV.rows(), 1);
     for (Eigen::Index v = 0; v < TV.rows(); ++v) known[v] = !r.absent[v];

@@ -113,6 +113,12 @@ struct FitParams {
   //! have every part, 0.47–0.79 of the sampled vertices of each large part find it; on
   //! scan-dev's, at most 0.15.
   double part_presence = 0.25;
+  //! Hidden parts of fewer vertices than this are not tested: a few samples cannot tell a
+  //! cavity from a surface closing over it (the ICT template's two ear-canal floors, of 2 and 3
+  //! vertices, came out absent on 5 of ict-dev's 7 targets, which have them, and on 4 of them
+  //! decimated to 2.5k vertices). They are not snapped: like an absent part they keep the
+  //! template's shape, hanging from the fitted skin around them (FitResult::untested_parts).
+  int min_tested_part = 16;
   double part_gate_iod = 0.03;
   //! ... and whose exposure (core/geometry/exposure.h) exceeds the template's own there
   //! (FitInput::hidden_skin_exposure) by at most this: the target's surface there is as hidden as
@@ -239,7 +245,10 @@ struct FitResult {
   //! Hidden template parts (FitInput::hidden) the target has no counterpart of, and their skin
   //! vertices: not snapped, rebuilt in the template's shape behind the target's surface.
   int absent_parts = 0, absent_vertices = 0;
-  std::vector<char> absent;   //!< #V: vertices of those parts and of their fringes
+  //! Hidden parts too small to test (FitParams::min_tested_part) and their vertices: fitted like
+  //! absent parts, not counted among them.
+  int untested_parts = 0, untested_vertices = 0;
+  std::vector<char> absent;  //!< #V: vertices of absent and untested parts and of absent parts' fringes
   int unsnapped = 0;          //!< skin vertices that followed the warp (no trustworthy target)
   bool lips_closed = false;   //!< FitParams::close_lips closed the lips on the target
   int lids_seated = 0;        //!< eyes whose lid margins FitParams::seat_lids seated in the target's crease

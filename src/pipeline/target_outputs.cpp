@@ -86,6 +86,7 @@ nlohmann::json report_json(const FaceTemplate& tmpl, const TargetResult& r, int 
       {"folded_triangles", {{"before_relaxation", f.folded_before_relax}, {"after", f.folded_after}}},
       {"inside_out_triangles", {{"before_tuck", f.inside_out_before_tuck}, {"after", f.inside_out}}},
       {"absent_parts", {{"parts", f.absent_parts}, {"vertices", f.absent_vertices}}},
+      {"untested_parts", {{"parts", f.untested_parts}, {"vertices", f.untested_vertices}}},
       {"lips_closed", f.lips_closed},
       {"lids_seated", f.lids_seated},
       {"eyes", eyes},
