@@ -4,6 +4,7 @@
 
 #include "core/errors.h"
 #include "core/geometry/mirror_symmetry.h"
+#include "core/geometry/ray_consensus.h"
 #include "core/geometry/triangle_bvh.h"
 
 #include <Eigen/Geometry>
@@ -198,20 +199,22 @@ FaceFrame symmetric_frame(FaceFrame f, const Eigen::MatrixX3d& V, const Triangle
   return f;
 }
 
-// 3. Views around the frontal one (±yaw, ±pitch): every point's back-projections, eyes redrawn on
-// the rims of their sockets first. The frontal render is kept in `result.frontal`.
-std::array<std::vector<Eigen::Vector3d>, 68> sample_views(const internal::DetectionScene& scene, const Eigen::MatrixX3d& V,
-                                                          const Eigen::MatrixX3i& F, const DlibFaceModel& model,
-                                                          const FaceFrame& frame, const LandmarkParams& params,
-                                                          LandmarkResult& result) {
-  const std::array<std::pair<double, double>, 5> offsets = {std::pair{0.0, 0.0},
-                                                            {params.yaw_offset_deg, 0.0},
-                                                            {-params.yaw_offset_deg, 0.0},
-                                                            {0.0, params.pitch_offset_deg},
-                                                            {0.0, -params.pitch_offset_deg}};
+// One view's back-projection of a point: the surface point and the camera it was seen from.
+struct ViewSample {
+  Eigen::Vector3d point;
+  Eigen::Vector3d eye;
+};
+using Samples = std::array<std::vector<ViewSample>, 68>;
+
+// 3. Views around the frontal one (LandmarkParams::view_offsets_deg): every point's
+// back-projections, eyes redrawn on the rims of their sockets first. The frontal render is kept
+// in `result.frontal`.
+Samples sample_views(const internal::DetectionScene& scene, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
+                     const DlibFaceModel& model, const FaceFrame& frame, const LandmarkParams& params,
+                     LandmarkResult& result) {
   const double step = params.opening_depth_iod * frame.iod;
-  std::array<std::vector<Eigen::Vector3d>, 68> samples;
-  for (const auto& [yaw, pitch] : offsets) {
+  Samples samples;
+  for (const auto& [yaw, pitch] : params.view_offsets_deg) {
     const Camera cam = face_camera(frame, yaw, pitch, params.final_size, params);
     Render r = scene.renderer.render(cam, scene.painted());
     result.views.push_back({cam.axes().col(2), cam.axes().col(1), std::nan(""), false});
@@ -226,7 +229,7 @@ std::array<std::vector<Eigen::Vector3d>, 68> sample_views(const internal::Detect
       result.views.back().fused = true;
       const ViewPoints vp = back_project_points(r, V, F, *det, params.hole_depth_spreads, params.rim_radius_px, step);
       for (int k = 0; k < 68; ++k)
-        if (vp.valid[k]) samples[k].push_back(vp.xyz.row(k).transpose());
+        if (vp.valid[k]) samples[k].push_back({vp.xyz.row(k).transpose(), cam.eye});
     }
     if (frontal) result.frontal = std::move(r);
   }
@@ -252,21 +255,39 @@ bool drop_onto_surface(const TriangleBvh& bvh, double iod, Landmark& l, const Ei
   return true;
 }
 
-// The fused points: each the geometric median of its samples, if enough views saw it and they
-// agree, put back onto the surface along the face axis (the median of surface points is a hair
-// off it); confidence from the agreement.
-void fuse_samples(const std::array<std::vector<Eigen::Vector3d>, 68>& samples, int fused_views, const FaceFrame& frame,
-                  const TriangleBvh& bvh, const LandmarkParams& params, LandmarkResult& result) {
+// The fused points, if enough views saw them and they agree, put back onto the surface along the
+// face axis (a median of surface points is a hair off it), with a confidence from the agreement:
+//  - a brow, nose, eye or mouth point (LandmarkParams::fusion Rays): the point nearest to the
+//    rays its views saw it along, outlier rays dropped (nearest_to_rays);
+//  - a jaw-line point (drawn on the outline, where rays graze the surface and meet nowhere), or
+//    every point with Fusion::Median: the geometric median of the surface points.
+void fuse_samples(const Samples& samples, int fused_views, const FaceFrame& frame, const TriangleBvh& bvh,
+                  const LandmarkParams& params, LandmarkResult& result) {
   const int min_views = fused_views >= 3 ? 2 : 1;
   for (int k = 0; k < 68; ++k) {
     if (static_cast<int>(samples[k].size()) < min_views) {
       ++result.rejected;
       continue;
     }
-    const Eigen::Vector3d m = geometric_median(samples[k]);
-    std::vector<double> d;
-    for (const auto& p : samples[k]) d.push_back((p - m).norm());
-    const double spread = median(d);
+    std::vector<Eigen::Vector3d> points;
+    for (const ViewSample& s : samples[k]) points.push_back(s.point);
+    Eigen::Vector3d m = geometric_median(points);
+    double spread = 0;
+    if (params.fusion == Fusion::Rays && k >= kFirstInnerPoint) {
+      std::vector<Ray> rays;
+      for (const ViewSample& s : samples[k]) rays.push_back({s.eye, (s.point - s.eye).normalized()});
+      const RayConsensus c = nearest_to_rays(
+          rays, m, {.outlier_distance = params.ray_outlier_iod * frame.iod, .min_rays = std::min(min_views, 2)});
+      if (!c.found || c.inliers < min_views) {
+        ++result.rejected;
+        continue;
+      }
+      m = c.point, spread = c.rms;
+    } else {
+      std::vector<double> d;
+      for (const auto& p : points) d.push_back((p - m).norm());
+      spread = median(d);
+    }
     if (spread > params.max_spread_iod * frame.iod) {
       ++result.rejected;
       continue;
@@ -276,7 +297,7 @@ void fuse_samples(const std::array<std::vector<Eigen::Vector3d>, 68>& samples, i
     l.confidence = std::exp(-spread / (kConfidenceSpreadIod * frame.iod));
     if (!drop_onto_surface(bvh, frame.iod, l, m, frame.axes.col(2))) {
       // Silhouette points (jaw line) seen edge-on: keep the nearest view sample, on the surface.
-      l.xyz = *std::min_element(samples[k].begin(), samples[k].end(),
+      l.xyz = *std::min_element(points.begin(), points.end(),
                                 [&](const auto& a, const auto& b) { return (a - m).norm() < (b - m).norm(); });
     }
     result.landmarks.points.push_back(std::move(l));

@@ -8,9 +8,16 @@
 #include <Eigen/Core>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fx::detect {
+
+//! How a point seen in several views becomes one (LandmarkParams::fusion).
+enum class Fusion {
+  Median,  //!< geometric median of the surface points each view back-projects
+  Rays,    //!< the point nearest to the views' rays, outlier rays dropped
+};
 
 struct LandmarkParams {
   int search_size = 256;  //!< px: candidate views of the orientation search
@@ -23,10 +30,17 @@ struct LandmarkParams {
   //! the photos dlib's detector was trained on).
   double face_radius_iod = 1.6;
   double face_fill = 0.95;
-  //! In degrees.
-  double yaw_offset_deg = 12;  //!< extra views at ±yaw and ±pitch around the frontal one
-  //! Pitch of the extra views, degrees.
-  double pitch_offset_deg = 8;
+  //! The views fused, as (yaw, pitch) in degrees around the frontal one (0, 0), which comes first.
+  //! Nine views (adding ±30° yaw and ±15° pitch) measured no better than these five, with either
+  //! fusion, on scan-dev and ict-dev (docs/accuracy.md, "Several views, one consensus").
+  std::vector<std::pair<double, double>> view_offsets_deg = {{0, 0}, {12, 0}, {-12, 0}, {0, 8}, {0, -8}};
+  //! How the views' points become one: the point nearest to their rays (brows, nose, eyes, mouth)
+  //! or the geometric median of their surface points. The two measure alike: the detector's
+  //! error on these renders is the same from view to view, not noise that views average out.
+  Fusion fusion = Fusion::Median;
+  //! IOD: with Fusion::Rays, a view whose ray passes farther than this from the others' point is
+  //! an outlier and left out.
+  double ray_outlier_iod = 0.03;
   int frame_iterations = 2;  //!< frontal re-renders to settle the face frame
   //! Then turn the frame onto the face's plane of left–right mirror symmetry (ICP of the surface
   //! within `symmetry_radius_iod` of the face centre against its mirror image, mirror pairs

@@ -83,24 +83,33 @@ struct TargetSurface {
 struct LandmarkPairs {
   std::vector<std::string> names;
   Eigen::MatrixX3d from, to;
+  //! Per pair, mean 1: how far the similarity trusts it (FitParams::confidence_weights).
+  Eigen::VectorXd weight;
 };
 
 LandmarkPairs pair_landmarks(const FitInput& in, const FitParams& params) {
   std::vector<std::string> names;
   std::vector<Eigen::Vector3d> a, b;
+  std::vector<double> w;
   for (const Landmark& t : in.target_landmarks->points) {
     const auto k = ibug_index(t.name);
     if (params.ignore_jaw_contour && k && *k <= kLastJawPoint) continue;
     if (params.ignore_brows && k && *k >= kFirstBrowPoint && *k <= kLastBrowPoint) continue;
     if (t.confidence >= 0 && t.confidence < params.min_landmark_confidence) continue;
-    if (const Landmark* s = in.template_landmarks->find(t.name))
+    if (const Landmark* s = in.template_landmarks->find(t.name)) {
       names.push_back(t.name), a.push_back(s->xyz), b.push_back(t.xyz);
+      // A confidence is known when ≥ 0; the floor keeps every pair in the fit.
+      const auto trust = [](double c) { return c >= 0 ? std::max(c, 0.05) : 1.0; };
+      w.push_back(params.confidence_weights ? trust(t.confidence) * trust(s->confidence) : 1.0);
+    }
   }
   if (names.size() < kMinLandmarkPairs)
     throw InvalidInputError("fit: only " + std::to_string(names.size()) +
                             " landmark pairs shared by template and target (need 4)");
-  LandmarkPairs p{std::move(names), Eigen::MatrixX3d(a.size(), 3), Eigen::MatrixX3d(b.size(), 3)};
+  LandmarkPairs p{std::move(names), Eigen::MatrixX3d(a.size(), 3), Eigen::MatrixX3d(b.size(), 3),
+                  Eigen::Map<const Eigen::VectorXd>(w.data(), static_cast<Eigen::Index>(w.size()))};
   for (std::size_t i = 0; i < a.size(); ++i) p.from.row(i) = a[i].transpose(), p.to.row(i) = b[i].transpose();
+  p.weight /= p.weight.mean();
   return p;
 }
 
@@ -165,7 +174,7 @@ void fit_similarity(const FitInput& in, const LandmarkPairs& lm, const TargetSur
                     const std::vector<int>& skin_ids, double template_iod, const FitParams& params, FitResult& r) {
   const Eigen::MatrixX3d& TV = *in.template_V;
   const Similarity initial = umeyama_similarity(lm.from, lm.to);
-  r.similarity_fit = refine_similarity(lm.from, lm.to, initial, Eigen::VectorXd(),
+  r.similarity_fit = refine_similarity(lm.from, lm.to, initial, lm.weight,
                                        {.huber_scale = kLandmarkHuberIod * initial.scale * template_iod});
   Similarity S = r.similarity_fit.similarity;
   const bool mirrored = params.mirror_icp_pairs && in.mirror && !in.mirror->empty();
@@ -189,7 +198,7 @@ void fit_similarity(const FitInput& in, const LandmarkPairs& lm, const TargetSur
     Eigen::VectorXd w(p.index.size() + nl);
     for (std::size_t i = 0; i < p.index.size(); ++i) from.row(i) = TV.row(p.index[i]), to.row(i) = p.to.row(i), w(i) = 1.0;
     from.bottomRows(nl) = lm.from, to.bottomRows(nl) = lm.to;
-    w.tail(nl).setConstant(static_cast<double>(p.index.size()) / nl);
+    w.tail(nl) = lm.weight * (static_cast<double>(p.index.size()) / nl);
     const Similarity next = refine_similarity(from, to, S, w, {.huber_scale = kIcpHuberIod * iod}).similarity;
     double motion = 0;
     for (int v : sample) motion += (next.apply(Eigen::Vector3d(TV.row(v).transpose())) - X.row(v).transpose()).norm();

@@ -31,6 +31,12 @@ struct FitParams {
   bool ignore_brows = false;
   //! Landmarks below this confidence (0..1, when known) are left out.
   double min_landmark_confidence = 0.0;
+  //! Weigh each landmark pair in the similarity by its confidences (the target's and the
+  //! template's, when known: the detector's agreement between views), normalised to a mean of 1.
+  //! Off: measured no better (scan-dev visible +0.05, ict-dev −0.01 mm; docs/accuracy.md,
+  //! "Several views, one consensus") — views agree as well on a point dlib misplaces as on one it
+  //! places well.
+  bool confidence_weights = false;
   //! Dense closest-point rounds that refine the landmark similarity (ICP with a robust loss), at
   //! most this many: they end when a round moves the template's samples by less than
   //! `icp_tolerance_iod` on average (or a round finds fewer than 10 pairs). Run to convergence
@@ -248,7 +254,7 @@ struct FitResult {
   //! Hidden parts too small to test (FitParams::min_tested_part) and their vertices: fitted like
   //! absent parts, not counted among them.
   int untested_parts = 0, untested_vertices = 0;
-  std::vector<char> absent;  //!< #V: vertices of absent and untested parts and of absent parts' fringes
+  std::vector<char> absent;   //!< #V: vertices of absent and untested parts and of absent parts' fringes
   int unsnapped = 0;          //!< skin vertices that followed the warp (no trustworthy target)
   bool lips_closed = false;   //!< FitParams::close_lips closed the lips on the target
   int lids_seated = 0;        //!< eyes whose lid margins FitParams::seat_lids seated in the target's crease

@@ -26,6 +26,7 @@ add_library(facexfer_core STATIC
   geometry/exposure.cpp
   geometry/layer_gaps.cpp
   geometry/mirror_symmetry.cpp
+  geometry/ray_consensus.cpp
   geometry/close_pairs.cpp
   geometry/edge_path.cpp
   clean/weld_vertices.cpp

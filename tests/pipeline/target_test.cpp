@@ -138,7 +138,8 @@ TEST(TargetRealData, ATexturedTargetIsDetectedOnPaintedViewsAndAMissingTextureIs
   FX_REQUIRE_SHARED(shared);
   const detect::DlibFaceModel model;
   const std::string obj = (shared / "data/lee-perry-smith/LeePerrySmith.obj").string();
-  const PreparedTarget painted = prepare_target({"lps", obj, ""}, &model);
+  const TargetParams defaults;
+  const PreparedTarget painted = prepare_target({"lps", obj, ""}, &model, defaults);
   EXPECT_EQ(painted.detection_look.rfind("texture", 0), 0u) << painted.detection_look;
   EXPECT_TRUE(painted.colour_problems.empty());
   EXPECT_GE(painted.landmarks.points.size(), 50u);
@@ -148,7 +149,7 @@ TEST(TargetRealData, ATexturedTargetIsDetectedOnPaintedViewsAndAMissingTextureIs
   test::TempDir dir;
   fs::copy_file(obj, dir.file("head.obj"));
   test::write_text(dir.file("LeePerrySmith.mtl"), "newmtl skin\nmap_Kd gone.jpg\n");
-  const PreparedTarget missing = prepare_target({"lps", dir.file("head.obj"), ""}, &model);
+  const PreparedTarget missing = prepare_target({"lps", dir.file("head.obj"), ""}, &model, defaults);
   EXPECT_EQ(missing.detection_look, "shaded");
   ASSERT_EQ(missing.colour_problems.size(), 1u);
   EXPECT_NE(missing.colour_problems[0].find("gone.jpg"), std::string::npos) << missing.colour_problems[0];
