@@ -203,7 +203,11 @@ TEST(FitTemplate, AnAbsentPartTakesItsFringeButASmallOneDoesNot) {
   in.hidden_fringe = &fringe;
   const FitResult r = fit_template(in, params);
   ASSERT_EQ(r.absent.size(), static_cast<std::size_t>(n));
-  EXPECT_EQ(r.absent_parts, 2);
+  // The patch is too small to test (FitParams::min_tested_part): kept in the template's shape like
+  // an absent part, counted apart.
+  EXPECT_EQ(r.absent_parts, 1);
+  EXPECT_EQ(r.untested_parts, 1);
+  EXPECT_EQ(r.untested_vertices, patch_size);
   int fringe_of_cap = 0, fringe_of_cap_absent = 0, fringe_of_patch_absent = 0;
   for (int v = 0; v < n; ++v) {
     if (hidden[v]) {
@@ -218,10 +222,19 @@ TEST(FitTemplate, AnAbsentPartTakesItsFringeButASmallOneDoesNot) {
   EXPECT_GT(fringe_of_cap, 0);
   EXPECT_EQ(fringe_of_cap_absent, fringe_of_cap);
   EXPECT_EQ(fringe_of_patch_absent, 0);
-  EXPECT_EQ(r.absent_vertices, cap_size + patch_size + fringe_of_cap);
+  EXPECT_EQ(r.absent_vertices, cap_size + fringe_of_cap);
   // Without a fringe only the parts themselves are absent.
   in.hidden_fringe = nullptr;
-  EXPECT_EQ(fit_template(in, params).absent_vertices, cap_size + patch_size);
+  EXPECT_EQ(fit_template(in, params).absent_vertices, cap_size);
+  // Tested whatever its size (min_tested_part 0), the patch is judged absent and still takes no
+  // fringe.
+  in.hidden_fringe = &fringe;
+  FitParams test_all = params;
+  test_all.min_tested_part = 0;
+  const FitResult all = fit_template(in, test_all);
+  EXPECT_EQ(all.absent_parts, 2);
+  EXPECT_EQ(all.untested_parts, 0);
+  EXPECT_EQ(all.absent_vertices, cap_size + patch_size + fringe_of_cap);
   // Nor does the lips' part (one touching FitInput::inner_lip) take it: a scan's lips are seen
   // up to where they meet.
   in.hidden_fringe = &fringe;
@@ -231,8 +244,8 @@ TEST(FitTemplate, AnAbsentPartTakesItsFringeButASmallOneDoesNot) {
   in.inner_lip = &lip;
   params.close_lips = false;  // the fringe alone, not what closing the lips moves
   const FitResult at_lips = fit_template(in, params);
-  EXPECT_EQ(at_lips.absent_parts, 2);
-  EXPECT_EQ(at_lips.absent_vertices, cap_size + patch_size);
+  EXPECT_EQ(at_lips.absent_parts, 1);
+  EXPECT_EQ(at_lips.absent_vertices, cap_size);
 }
 
 // Landmarks that put the template 6 % too large (and no ICP to mend it): the dense warp lays the
