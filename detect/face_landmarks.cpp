@@ -230,6 +230,14 @@ Samples sample_views(const internal::DetectionScene& scene, const Eigen::MatrixX
       const ViewPoints vp = back_project_points(r, V, F, *det, params.hole_depth_spreads, params.rim_radius_px, step);
       for (int k = 0; k < 68; ++k)
         if (vp.valid[k]) samples[k].push_back({vp.xyz.row(k).transpose(), cam.eye});
+      // The jaw line as this camera saw it: rays through its pixels (the fit pairs them with the
+      // template's own outline, fit/outline_pairs.h).
+      for (int k = 0; k < kFirstInnerPoint; ++k) {
+        OutlinePoint o;
+        o.name = ibug_name(k);
+        cam.pixel_ray(det->points(k, 0), det->points(k, 1), o.eye, o.direction);
+        result.outline.push_back(std::move(o));
+      }
     }
     if (frontal) result.frontal = std::move(r);
   }
@@ -401,6 +409,7 @@ LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
     } catch (const NoFaceError&) {
       scene.look = nullptr;
       result.landmarks.points.clear();
+      result.outline.clear();
       result.rejected = 0;
       result.texture_v_flipped = false;
     }

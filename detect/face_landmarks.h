@@ -125,6 +125,9 @@ struct LandmarkResult {
   double interocular = 0;         //!< outer eye-corner distance, mesh units
   std::vector<ViewRecord> views;  //!< every view tried, in order
   int rejected = 0;               //!< points dropped (holes, disagreement)
+  //! The jaw line (iBUG 0–16) of every fused view, as the rays through its pixels (mesh frame):
+  //! points of the outline that camera saw, not fixed points of the surface.
+  std::vector<OutlinePoint> outline;
   //! The fused views were painted with the surface's look (false: shaded geometry, also when the
   //! detector found no face in the painted views and fell back to it).
   bool painted = false;

@@ -162,6 +162,19 @@ Pairs mirror_consistent(const Pairs& p, const std::vector<int>& mirror, const st
   return out;
 }
 
+// Mean distance of the paired outline vertices, with the template placed by S, from their
+// points' rays.
+double outline_residual(const Similarity& S, const Eigen::MatrixX3d& TV, const OutlinePairs& o,
+                        const std::vector<OutlinePoint>& outline) {
+  double sum = 0;
+  for (std::size_t i = 0; i < o.vertex.size(); ++i) {
+    const OutlinePoint& q = outline[o.point[i]];
+    const Eigen::Vector3d v = S.apply(Eigen::Vector3d(TV.row(o.vertex[i]).transpose())) - q.eye;
+    sum += (v - q.direction * q.direction.dot(v)).norm();
+  }
+  return sum / static_cast<double>(o.vertex.size());
+}
+
 // 1. Similarity: Umeyama on the landmarks, a robust refinement, then ICP rounds on dense pairs
 // plus the landmarks until they converge or FitParams::similarity_icp_rounds end. Each landmark
 // has the weight w = dense pairs / landmarks, which refine_similarity applies inside the Huber
@@ -170,8 +183,9 @@ Pairs mirror_consistent(const Pairs& p, const std::vector<int>& mirror, const st
 // intended weight). Giving them the full weight outside the loss instead gained scan-dev 0.16 mm
 // but cost ict-dev 0.05 mm and scan-dev's inside-out bound (docs/accuracy.md, "The similarity's
 // scale"). With FitParams::mirror_icp_pairs, only pairs whose mirror image is paired too.
-void fit_similarity(const FitInput& in, const LandmarkPairs& lm, const TargetSurface& target,
-                    const std::vector<int>& skin_ids, double template_iod, const FitParams& params, FitResult& r) {
+void fit_similarity(const FitInput& in, const LandmarkPairs& lm, const std::vector<OutlinePoint>& outline,
+                    const TargetSurface& target, const std::vector<int>& skin_ids, const std::vector<int>& shown,
+                    double template_iod, const FitParams& params, FitResult& r) {
   const Eigen::MatrixX3d& TV = *in.template_V;
   const Similarity initial = umeyama_similarity(lm.from, lm.to);
   r.similarity_fit = refine_similarity(lm.from, lm.to, initial, lm.weight,
@@ -194,16 +208,32 @@ void fit_similarity(const FitInput& in, const LandmarkPairs& lm, const TargetSur
       if (both.index.size() >= kMinIcpPairs) p = std::move(both);
     }
     if (p.index.size() < kMinIcpPairs) break;
-    Eigen::MatrixX3d from(p.index.size() + nl, 3), to(p.index.size() + nl, 3);
-    Eigen::VectorXd w(p.index.size() + nl);
+    // The outline points paired with this placement's silhouette (landmark marching), together
+    // weighing as much as the landmarks: the jaw line is one curve, however many views drew it.
+    const OutlinePairs o =
+        outline.empty()
+            ? OutlinePairs{}
+            : pair_outline(X, *in.template_F, shown, outline,
+                           {.max_distance = params.outline_gate_iod * iod, .dead_zone = params.outline_dead_zone_iod * iod});
+    const auto no = static_cast<Eigen::Index>(o.vertex.size());
+    const auto first_landmark = static_cast<Eigen::Index>(p.index.size());
+    Eigen::MatrixX3d from(first_landmark + nl + no, 3), to(first_landmark + nl + no, 3);
+    Eigen::VectorXd w(first_landmark + nl + no);
     for (std::size_t i = 0; i < p.index.size(); ++i) from.row(i) = TV.row(p.index[i]), to.row(i) = p.to.row(i), w(i) = 1.0;
-    from.bottomRows(nl) = lm.from, to.bottomRows(nl) = lm.to;
-    w.tail(nl) = lm.weight * (static_cast<double>(p.index.size()) / nl);
+    from.middleRows(first_landmark, nl) = lm.from, to.middleRows(first_landmark, nl) = lm.to;
+    const double landmark_weight = static_cast<double>(p.index.size()) / nl;
+    w.segment(first_landmark, nl) = lm.weight * landmark_weight;
+    for (Eigen::Index i = 0; i < no; ++i) {
+      const Eigen::Index row = first_landmark + nl + i;
+      from.row(row) = TV.row(o.vertex[i]), to.row(row) = o.to.row(i), w(row) = landmark_weight * nl / no;
+    }
+    r.outline_pairs = static_cast<int>(no);
     const Similarity next = refine_similarity(from, to, S, w, {.huber_scale = kIcpHuberIod * iod}).similarity;
     double motion = 0;
     for (int v : sample) motion += (next.apply(Eigen::Vector3d(TV.row(v).transpose())) - X.row(v).transpose()).norm();
     S = next;
     r.similarity_icp_rounds = round + 1;
+    if (no > 0) r.outline_residual = outline_residual(next, TV, o, outline);
     if (motion / static_cast<double>(sample.size()) < params.icp_tolerance_iod * iod) break;
   }
   r.similarity = S;
@@ -529,7 +559,17 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
   std::vector<int> shown;  // skin every target shows: what dense correspondences are sought for
   for (int v : skin_ids)
     if (!in.hidden || !(*in.hidden)[v]) shown.push_back(v);
-  fit_similarity(in, lm, target, skin_ids, template_interocular(*in.template_landmarks, lm.from), params, r);
+  // The outline points that mark the target's own outline (not a crop's or a mask's border).
+  std::vector<OutlinePoint> outline;
+  if (params.outline && in.target_outline && !in.target_outline->empty()) {
+    r.outline_points = static_cast<int>(in.target_outline->size());
+    // The gate in target units before the similarity is known: the landmarks' spread stands in.
+    const double lm_iod = template_interocular(*in.target_landmarks, lm.to);
+    outline = outline_on_target(*in.target_outline, *in.target_V, *in.target_F,
+                                {.max_distance = params.outline_gate_iod * lm_iod});
+    r.outline_usable = static_cast<int>(outline.size());
+  }
+  fit_similarity(in, lm, outline, target, skin_ids, shown, template_interocular(*in.template_landmarks, lm.from), params, r);
   const double iod = r.interocular;
   timer.lap("similarity");
   Eigen::MatrixX3d X = r.similarity.apply(TV);

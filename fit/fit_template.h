@@ -11,6 +11,7 @@
 #include "core/deform/slide_on_surface.h"
 #include "core/deform/tuck_behind_target.h"
 #include "core/landmarks.h"
+#include "fit/outline_pairs.h"
 #include "fit/refine_similarity.h"
 
 #include <Eigen/Core>
@@ -29,6 +30,21 @@ struct FitParams {
   //! Also leave out the brows (iBUG 17–26): on untextured renders the detector has little to
   //! see there and their place varies with the brow ridge.
   bool ignore_brows = false;
+  //! Pair the target's outline points (FitInput::target_outline: the detected jaw line as rays)
+  //! with the template's own silhouette seen from their cameras (pair_outline), anew in every
+  //! ICP round of the similarity, weighing together as much as the landmarks (landmark
+  //! marching). Only points on the target's own outline count (outline_on_target), and a point
+  //! with no template silhouette vertex within `outline_gate_iod` inter-ocular distances of its
+  //! ray is left out; one within `outline_dead_zone_iod` already lies on it as far as the
+  //! detector can tell. Measured over four turned runs (docs/accuracy.md, "The jaw line as an
+  //! outline"): scan-dev visible fit −0.10 ± 0.03 mm, ict-dev +0.02 ± 0.00 mm. In the dense warp
+  //! too (its RBF pulled by them) it measured no better on scan-dev and 0.02 mm worse on ict-dev.
+  bool outline = true;
+  double outline_gate_iod = 0.05;  //!< IOD
+  //! IOD: dlib draws its jaw line a pixel or two off the outline it sees (on the template itself
+  //! the paired vertices end about 0.02 IOD from their rays); pulled into that, the template
+  //! fitted onto itself shrank by 0.12 %. 0.03 measured alike on scan-dev, worse on foreign-dev.
+  double outline_dead_zone_iod = 0.02;
   //! Landmarks below this confidence (0..1, when known) are left out.
   double min_landmark_confidence = 0.0;
   //! Weigh each landmark pair in the similarity by its confidences (the target's and the
@@ -220,6 +236,9 @@ struct FitInput {
   //! Optional: per eye, 6 template vertices on the lid margin, iBUG 36–41 / 42–47 order (outer
   //! corner, two upper, inner corner, two lower), for FitParams::seat_lids.
   const std::vector<std::array<int, 6>>* lid_margins = nullptr;
+  //! Optional: the target's outline points (the detector's jaw line, as each view's rays), target
+  //! frame, for FitParams::outline.
+  const std::vector<OutlinePoint>* target_outline = nullptr;
   //! Optional, #V: each template vertex's mirror image across the template's plane of left–right
   //! symmetry, −1 where it has none (mirror_partners), for FitParams::mirror_icp_pairs.
   const std::vector<int>* mirror = nullptr;
@@ -246,6 +265,12 @@ struct FitResult {
   std::vector<std::pair<std::string, double>> landmark_residuals;  //!< after the fit, target units
   //! Pairs used (after the jaw, brow and confidence filters).
   int landmark_pairs = 0;
+  //! The target's outline points (FitInput::target_outline), those of them on its own outline
+  //! (outline_on_target: not on a crop's or a mask's border), those paired with the template's
+  //! silhouette in the last ICP round, and the paired vertices' mean distance from their rays
+  //! after it (target units; 0 when none was paired).
+  int outline_points = 0, outline_usable = 0, outline_pairs = 0;
+  double outline_residual = 0;
   int similarity_icp_rounds = 0;  //!< ICP rounds run (they end on convergence)
   int snapped = 0;                //!< skin vertices on the target
   //! Hidden template parts (FitInput::hidden) the target has no counterpart of, and their skin

@@ -19,6 +19,7 @@ void apply_fit_options(const FitOptions& o, fit::FitParams& p, bool detected) {
   p.smooth = !o.no_smooth;
   p.tuck = !o.no_tuck;
   p.seat_lids = !o.no_seat_lids;
+  p.outline = !o.no_outline;
   if (o.snap_hidden_parts) p.part_presence = 0;
   p.projection.mode = o.projection;
   if (o.rbf_levels) {

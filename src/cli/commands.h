@@ -98,6 +98,7 @@ struct FitOptions {
   bool no_lid_contacts = false;
   bool snap_hidden_parts = false;
   bool no_paint = false;
+  bool no_outline = false;
   bool quiet = false;
   OutputOptions output;
   std::string cache_dir;  //!< empty: cache_dir_or_default

@@ -81,6 +81,9 @@ void add_fit_stage_options(CLI::App* cmd, fx::cli::FitOptions& fit) {
   cmd->add_flag("--no-lid-contacts", fit.no_lid_contacts,
                 "Transfer expressions as they are, without keeping the template's lid contacts (a blink then stays "
                 "open where the fitted lids stand wider apart)");
+  cmd->add_flag("--no-outline", fit.no_outline,
+                "Leave the detected jaw line out of the fit (by default its points are paired with the template's "
+                "own silhouette in each view)");
   cmd->add_flag("--no-paint", fit.no_paint,
                 "Detect landmarks on the shaded geometry, not on renders painted with the target's texture or "
                 "vertex colours");

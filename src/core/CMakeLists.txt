@@ -27,6 +27,7 @@ add_library(facexfer_core STATIC
   geometry/layer_gaps.cpp
   geometry/mirror_symmetry.cpp
   geometry/ray_consensus.cpp
+  geometry/silhouette.cpp
   geometry/close_pairs.cpp
   geometry/edge_path.cpp
   clean/weld_vertices.cpp

@@ -40,6 +40,15 @@ struct Landmark {
   double confidence = -1;  //!< 0..1 when known, -1 unknown
 };
 
+//! A landmark on a surface's outline as one camera saw it (a 2D detector's jaw line): the ray
+//! from the camera's centre through its pixel, not a point of the surface — where the outline
+//! lies on the surface depends on where the camera stands.
+struct OutlinePoint {
+  std::string name;  //!< ibug_name()
+  Eigen::Vector3d eye = Eigen::Vector3d::Zero();
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();  //!< unit
+};
+
 struct LandmarkSet {
   std::vector<Landmark> points;
   //! The first point named `name`, or null (valid while `points` is unchanged).

@@ -63,12 +63,14 @@ LandmarkSet landmarks_on_target(const FaceTemplate& tmpl, const fit::FitResult& 
 }
 
 LandmarkSet detected_landmarks(const CleanResult& cleaned, const detect::DlibFaceModel* model, const TargetParams& params,
-                               const std::string& what, const render::SurfaceLook* look, std::string& detection_look) {
+                               const std::string& what, const render::SurfaceLook* look, std::string& detection_look,
+                               std::vector<OutlinePoint>& outline) {
   if (!model && params.backend == detect::LandmarkBackend::Dlib)
     throw InvalidInputError(what + ": no target landmarks given and no detector loaded");
   detect::LandmarkResult lr =
       detect::detect_landmarks_with(params.backend, cleaned.mesh.V, cleaned.mesh.F, model, what, {}, look);
   detection_look = detection_look_name(lr, look);
+  outline = std::move(lr.outline);
   for (Landmark& l : lr.landmarks.points)  // triangle ids of the file, not of the cleaned surface
     if (l.triangle >= 0) l.triangle = cleaned.triangle_origin[l.triangle];
   return std::move(lr.landmarks);
@@ -127,8 +129,8 @@ PreparedTarget prepare_target(const TargetInput& input, const detect::DlibFaceMo
   } else {
     const detect::DecodedLook look =
         params.paint_detection ? surface_look_of(mesh, input.mesh, t.cleaned, t.colour_problems) : detect::DecodedLook{};
-    t.landmarks =
-        detected_landmarks(t.cleaned, model, params, input.mesh, look.look.empty() ? nullptr : &look.look, t.detection_look);
+    t.landmarks = detected_landmarks(t.cleaned, model, params, input.mesh, look.look.empty() ? nullptr : &look.look,
+                                     t.detection_look, t.outline);
     t.landmarks_source = "auto";
   }
   t.seconds_landmarks = since(t_landmarks);
@@ -163,6 +165,7 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
   if (tmpl.inner_lip.size() == 8) in.inner_lip = &tmpl.inner_lip;
   in.lid_margins = &tmpl.lid_margins;
   if (!tmpl.mirror.empty()) in.mirror = &tmpl.mirror;
+  if (automatic && !target.outline.empty()) in.target_outline = &target.outline;
   r.fit = fit::fit_template(in, automatic ? params.fit_detected : params.fit_given);
   r.fitted_landmarks = landmarks_on_target(tmpl, r.fit, params.fitted_landmark_gate_iod);
   for (const auto& s : r.fit.timings) r.seconds.emplace_back(s.stage, s.seconds);

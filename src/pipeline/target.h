@@ -77,8 +77,10 @@ struct PreparedTarget {
   std::string name;
   //! TargetInput::mesh.
   std::string mesh_path;
-  CleanResult cleaned;           //!< the surface to fit (cleaned.mesh) and what cleaning removed
-  LandmarkSet landmarks;         //!< target frame; triangle ids refer to the file's triangles
+  CleanResult cleaned;    //!< the surface to fit (cleaned.mesh) and what cleaning removed
+  LandmarkSet landmarks;  //!< target frame; triangle ids refer to the file's triangles
+  //! Detected landmarks only: the jaw line as each view's rays (detect::LandmarkResult::outline).
+  std::vector<OutlinePoint> outline;
   std::string landmarks_source;  //!< "auto" (detected) or the landmark file
   //! What the detector's views showed: "texture" (the file's colour images), "vertex colours",
   //! "shaded" (the geometry alone), or "" when the landmarks were given.

@@ -49,6 +49,7 @@ TargetLandmarks detect_target_landmarks(const std::string& mesh_path, const Face
   target.landmarks = out.detection.landmarks;
   target.landmarks_source = "auto";
   target.detection_look = out.detection_look;
+  target.outline = out.detection.outline;
   out.landmarks = fit_prepared_target(*tmpl, std::move(target), params.fit).fitted_landmarks;
   for (Landmark& l : out.landmarks.points) l.triangle = -1, l.barycentric.setZero();  // they referred to the template
   out.refined = true;

@@ -15,6 +15,7 @@
 #include <Eigen/Geometry>
 
 #include <cstdlib>
+#include <limits>
 #include <numbers>
 
 namespace fx::detect {
@@ -138,6 +139,23 @@ TEST(FaceLandmarks, PointsLieOnTheSurfaceWithConfidence) {
     EXPECT_LT((l->xyz - skin->truth68.row(s.ibug).transpose()).norm() * 10, 6.0) << s.name;
   }
   EXPECT_NEAR(r.interocular * 10, 89.2, 5.0);  // field notes: outer inter-ocular 89.2 mm
+  // The jaw line of every fused view as rays from its camera: each passes the face's outline,
+  // within a few millimetres of the skin (it grazes the outline the camera saw).
+  int fused = 0;
+  for (const ViewRecord& v : r.views) fused += v.fused;
+  ASSERT_EQ(r.outline.size(), static_cast<std::size_t>(17 * fused));
+  int near_skin = 0;
+  for (const OutlinePoint& o : r.outline) {
+    EXPECT_NEAR(o.direction.norm(), 1.0, 1e-12);
+    ASSERT_TRUE(ibug_index(o.name) && *ibug_index(o.name) <= 16) << o.name;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (Eigen::Index v = 0; v < skin->mesh.V.rows(); ++v) {
+      const Eigen::Vector3d d = skin->mesh.V.row(v).transpose() - o.eye;
+      nearest = std::min(nearest, (d - o.direction * o.direction.dot(d)).norm());
+    }
+    near_skin += nearest * 10 < 5.0;  // cm
+  }
+  EXPECT_GT(near_skin, static_cast<int>(0.9 * r.outline.size()));
 }
 
 // A mesh denser than BackendParams::max_triangles is detected on a clustered stand-in: with the

@@ -175,7 +175,13 @@ TEST(SelfFit, TheTemplateInAnotherUnitPoseAndLayoutIsRecovered) {
   TargetResult r = compute_target(tmpl, {"head_mm", dir.file("head_mm.obj"), ""}, &model, p);
   write_target(tmpl, r, dir.file("out"), {.preview = false});
   EXPECT_EQ(r.landmarks_source, "auto");
-  EXPECT_EQ(r.detection_look, "shaded");            // an OBJ with no texture
+  EXPECT_EQ(r.detection_look, "shaded");  // an OBJ with no texture
+  // The detected jaw line reaches the fit as outline points, nearly all on the head's own
+  // outline; on the template itself few are farther from the template's silhouette than the
+  // dead zone, so few are pulled.
+  EXPECT_GE(r.fit.outline_points, 51);
+  EXPECT_GT(r.fit.outline_usable, r.fit.outline_points * 3 / 4);
+  EXPECT_LT(r.fit.outline_pairs, r.fit.outline_usable / 2);
   EXPECT_NEAR(r.fit.similarity.scale, 10.0, 0.01);  // measured 10.0002
   const double angle = Eigen::AngleAxisd(Eigen::Matrix3d(r.fit.similarity.R.transpose() * S.R)).angle() * 180 / M_PI;
   EXPECT_LT(angle, 0.3);  // measured 0.04°
