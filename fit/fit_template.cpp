@@ -197,6 +197,8 @@ void fit_similarity(const FitInput& in, const LandmarkPairs& lm, const std::vect
   std::vector<char> sampled(TV.rows(), 0);
   for (int v : sample) sampled[v] = 1;
   const Eigen::MatrixX3d template_normals = vertex_normals(TV, *in.template_F);
+  const Adjacency template_faces =
+      outline.empty() ? Adjacency{} : vertex_face_adjacency(*in.template_F, static_cast<int>(TV.rows()));
   const Eigen::Index nl = lm.from.rows();
   for (int round = 0; round < params.similarity_icp_rounds; ++round) {
     const double iod = S.scale * template_iod;
@@ -213,7 +215,7 @@ void fit_similarity(const FitInput& in, const LandmarkPairs& lm, const std::vect
     const OutlinePairs o =
         outline.empty()
             ? OutlinePairs{}
-            : pair_outline(X, *in.template_F, shown, outline,
+            : pair_outline(X, *in.template_F, template_faces, shown, outline,
                            {.max_distance = params.outline_gate_iod * iod, .dead_zone = params.outline_dead_zone_iod * iod});
     const auto no = static_cast<Eigen::Index>(o.vertex.size());
     const auto first_landmark = static_cast<Eigen::Index>(p.index.size());

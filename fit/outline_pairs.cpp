@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
 #include <limits>
 #include <map>
 
@@ -24,17 +25,23 @@ std::vector<OutlinePoint> outline_on_target(const std::vector<OutlinePoint>& out
                                             const Eigen::MatrixX3i& F, const OutlinePairParams& params) {
   const auto n = static_cast<int>(V.rows());
   const Adjacency vertex_faces = vertex_face_adjacency(F, n);
-  // Vertices on an edge only one triangle uses.
+  // Vertices on an edge only one triangle uses (edges as sorted vertex pairs, counted by sorting).
   std::vector<char> border(n, 0);
   {
-    std::map<std::pair<int, int>, int> uses;
+    std::vector<std::uint64_t> edges;
+    edges.reserve(static_cast<std::size_t>(F.rows()) * 3);
     for (Eigen::Index t = 0; t < F.rows(); ++t)
       for (int k = 0; k < 3; ++k) {
-        const int a = F(t, k), b = F(t, (k + 1) % 3);
-        ++uses[{std::min(a, b), std::max(a, b)}];
+        const auto a = static_cast<std::uint64_t>(F(t, k)), b = static_cast<std::uint64_t>(F(t, (k + 1) % 3));
+        edges.push_back(std::min(a, b) << 32 | std::max(a, b));
       }
-    for (const auto& [edge, count] : uses)
-      if (count == 1) border[edge.first] = border[edge.second] = 1;
+    std::sort(edges.begin(), edges.end());
+    for (std::size_t i = 0; i < edges.size();) {
+      std::size_t j = i;
+      while (j < edges.size() && edges[j] == edges[i]) ++j;
+      if (j - i == 1) border[edges[i] >> 32] = border[edges[i] & 0xffffffffu] = 1;
+      i = j;
+    }
   }
   std::vector<int> inner;
   for (int v = 0; v < n; ++v)
@@ -52,11 +59,11 @@ std::vector<OutlinePoint> outline_on_target(const std::vector<OutlinePoint>& out
   return out;
 }
 
-OutlinePairs pair_outline(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F, const std::vector<int>& candidates,
-                          const std::vector<OutlinePoint>& outline, const OutlinePairParams& params) {
+OutlinePairs pair_outline(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F, const Adjacency& vertex_faces,
+                          const std::vector<int>& candidates, const std::vector<OutlinePoint>& outline,
+                          const OutlinePairParams& params) {
   OutlinePairs out;
   if (outline.empty()) return out;
-  const Adjacency vertex_faces = vertex_face_adjacency(F, static_cast<int>(X.rows()));
   // One silhouette per camera: the points of a view share its eye.
   std::map<std::array<double, 3>, std::vector<int>> silhouettes;
   std::vector<Eigen::Vector3d> from, to;

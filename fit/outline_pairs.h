@@ -1,6 +1,7 @@
 // facexfer — landmark marching: outline points paired with the fitted template's own silhouette.
 #pragma once
 
+#include "core/geometry/adjacency.h"
 #include "core/landmarks.h"
 
 #include <Eigen/Core>
@@ -46,8 +47,10 @@ std::vector<OutlinePoint> outline_on_target(const std::vector<OutlinePoint>& out
 //! through it), among `candidates` (the skin every target shows). The pairs hold for this
 //! placement `X` of the template only: the fit pairs them anew as it moves. Points with no
 //! silhouette vertex within params.max_distance, or only behind the camera, are left out.
-//! Preconditions: F indexes rows of X, candidates are vertex ids.
-OutlinePairs pair_outline(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F, const std::vector<int>& candidates,
-                          const std::vector<OutlinePoint>& outline, const OutlinePairParams& params = {});
+//! `vertex_faces` is vertex_face_adjacency(F, #X). Preconditions: F indexes rows of X,
+//! candidates are vertex ids.
+OutlinePairs pair_outline(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F, const Adjacency& vertex_faces,
+                          const std::vector<int>& candidates, const std::vector<OutlinePoint>& outline,
+                          const OutlinePairParams& params = {});
 
 }  // namespace fx::fit
