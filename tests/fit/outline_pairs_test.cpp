@@ -29,12 +29,6 @@ std::vector<OutlinePoint> sphere_outline(const Eigen::Vector3d& eye, int count) 
   return out;
 }
 
-std::vector<int> all_vertices(const Mesh& m) {
-  std::vector<int> ids(m.vertex_count());
-  for (int i = 0; i < m.vertex_count(); ++i) ids[i] = i;
-  return ids;
-}
-
 // A known contour is recovered: a sphere shifted off the one two cameras saw is moved back by the
 // translations its outline pairs ask for, pairing anew after each move (as the fit's ICP does).
 TEST(OutlinePairs, AShiftedSpheresSilhouetteIsPulledBackOntoTheSeenOutline) {
@@ -46,22 +40,22 @@ TEST(OutlinePairs, AShiftedSpheresSilhouetteIsPulledBackOntoTheSeenOutline) {
   Eigen::MatrixX3d X = s.V.rowwise() + shift;
   const Adjacency faces = vertex_face_adjacency(s.F, s.vertex_count());
   for (int round = 0; round < 30; ++round) {
-    const OutlinePairs p = pair_outline(X, s.F, faces, all_vertices(s), outline, {.max_distance = 0.3});
+    const OutlinePairs p = pair_outline(X, s.F, faces, test::all_vertex_ids(s), outline, {.max_distance = 0.3});
     ASSERT_GE(p.vertex.size(), 30u) << "round " << round;
     X.rowwise() += (p.to - p.from).colwise().mean();
   }
   const Eigen::RowVector3d left = X.colwise().mean();  // the sphere's centre (its vertices are even)
   EXPECT_LT(left.norm(), 0.01) << left;
   // Each pair's vertex now lies on its ray, near the point the ray grazes.
-  const OutlinePairs p = pair_outline(X, s.F, faces, all_vertices(s), outline, {.max_distance = 0.3});
+  const OutlinePairs p = pair_outline(X, s.F, faces, test::all_vertex_ids(s), outline, {.max_distance = 0.3});
   for (std::size_t i = 0; i < p.vertex.size(); ++i) EXPECT_LT((p.to.row(i) - p.from.row(i)).norm(), 0.05) << i;
   // In the dead zone the silhouette is on the outline as far as a detector can tell: no pair. A
   // sphere shifted by 0.05 across the side camera's view is pulled only to within it.
-  EXPECT_TRUE(
-      pair_outline(X, s.F, faces, all_vertices(s), outline, {.max_distance = 0.3, .dead_zone = 0.03}).vertex.empty());
+  EXPECT_TRUE(pair_outline(X, s.F, faces, test::all_vertex_ids(s), outline, {.max_distance = 0.3, .dead_zone = 0.03})
+                  .vertex.empty());
   const Eigen::MatrixX3d moved = X.rowwise() + Eigen::RowVector3d(0, 0.05, 0);
   const OutlinePairs dz =
-      pair_outline(moved, s.F, faces, all_vertices(s), outline, {.max_distance = 0.3, .dead_zone = 0.03});
+      pair_outline(moved, s.F, faces, test::all_vertex_ids(s), outline, {.max_distance = 0.3, .dead_zone = 0.03});
   ASSERT_FALSE(dz.vertex.empty());
   for (std::size_t i = 0; i < dz.vertex.size(); ++i) {
     const OutlinePoint& o = outline[dz.point[i]];
@@ -70,7 +64,7 @@ TEST(OutlinePairs, AShiftedSpheresSilhouetteIsPulledBackOntoTheSeenOutline) {
   }
   // A point whose ray passes farther than the gate from every silhouette vertex is left out.
   std::vector<OutlinePoint> far = {{"far", Eigen::Vector3d(0, 0, 10), Eigen::Vector3d(0.5, 0, -1).normalized()}};
-  EXPECT_TRUE(pair_outline(X, s.F, faces, all_vertices(s), far, {.max_distance = 0.3}).vertex.empty());
+  EXPECT_TRUE(pair_outline(X, s.F, faces, test::all_vertex_ids(s), far, {.max_distance = 0.3}).vertex.empty());
 }
 
 // A crop's border is no outline: the points a detector would draw on it are dropped, those on the

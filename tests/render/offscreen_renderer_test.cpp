@@ -13,16 +13,22 @@
 namespace fx::render {
 namespace {
 
-TEST(Render, CubeFrontFaceDepthAndIdsAreExact) {
-  const Mesh cube = test::cube_mesh();  // [0,1]^3; faces 2,3 are the top (z = 1) face
+// An orthographic 64 px camera looking down −z at (0.5, 0.5), spanning `height` units, 5 above.
+Camera looking_down(double height) {
   Camera c;
   c.orthographic = true;
   c.eye = Eigen::Vector3d(0.5, 0.5, 5);
   c.target = Eigen::Vector3d(0.5, 0.5, 0);
-  c.ortho_height = 2.0;
+  c.ortho_height = height;
   c.near_plane = 1;
   c.far_plane = 10;
   c.width = c.height = 64;
+  return c;
+}
+
+TEST(Render, CubeFrontFaceDepthAndIdsAreExact) {
+  const Mesh cube = test::cube_mesh();  // [0,1]^3; faces 2,3 are the top (z = 1) face
+  const Camera c = looking_down(2.0);
   const OffscreenRenderer renderer(cube.V, cube.F);
   const Render r = renderer.render(c);
   int front = 0;
@@ -116,19 +122,12 @@ struct PaintedSquare {
   Eigen::MatrixX3d V{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
   Eigen::MatrixX3i F{{0, 1, 2}, {0, 2, 3}};
   SurfaceLook look;
-  Camera camera;
+  Camera camera = looking_down(1.0);  // the square fills the picture
   PaintedSquare() {
     look.corner_uv.resize(6, 2);
     for (int t = 0; t < 2; ++t)
       for (int k = 0; k < 3; ++k) look.corner_uv.row(3 * t + k) = V.row(F(t, k)).head<2>().cast<float>();
     look.triangle_texture = {0, 0};
-    camera.orthographic = true;
-    camera.eye = Eigen::Vector3d(0.5, 0.5, 5);
-    camera.target = Eigen::Vector3d(0.5, 0.5, 0);
-    camera.ortho_height = 1.0;
-    camera.near_plane = 1;
-    camera.far_plane = 10;
-    camera.width = camera.height = 64;
   }
 };
 

@@ -149,4 +149,10 @@ Mesh to_soup(const Mesh& m) {
   return make_mesh(V, F);
 }
 
+std::vector<int> all_vertex_ids(const Mesh& m) {
+  std::vector<int> ids(m.vertex_count());
+  for (int i = 0; i < m.vertex_count(); ++i) ids[i] = i;
+  return ids;
+}
+
 }  // namespace fx::test

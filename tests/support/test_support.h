@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace fx::test {
 
@@ -60,5 +61,7 @@ Mesh grid_mesh(int n);
 Mesh concatenate(const Mesh& a, const Mesh& b);
 //! Every triangle with its own three vertices (polygon soup), triangles only.
 Mesh to_soup(const Mesh& m);
+//! 0, 1, …, #V − 1: every vertex of `m` as a candidate list.
+std::vector<int> all_vertex_ids(const Mesh& m);
 
 }  // namespace fx::test

@@ -7,18 +7,12 @@
 namespace fx {
 namespace {
 
-std::vector<int> all_vertices(const Mesh& m) {
-  std::vector<int> ids(m.vertex_count());
-  for (int i = 0; i < m.vertex_count(); ++i) ids[i] = i;
-  return ids;
-}
-
 // Seen from (0, 0, 10) the unit sphere turns away on the circle z = 1/10.
 TEST(Silhouette, ASpheresContourGeneratorIsTheCircleWhereItsViewRaysGrazeIt) {
   const Mesh s = test::sphere_mesh(1.0, 4);
   const Eigen::Vector3d eye(0, 0, 10);
   const std::vector<int> sil =
-      silhouette_vertices(s.V, s.F, vertex_face_adjacency(s.F, s.vertex_count()), eye, all_vertices(s));
+      silhouette_vertices(s.V, s.F, vertex_face_adjacency(s.F, s.vertex_count()), eye, test::all_vertex_ids(s));
   ASSERT_GT(sil.size(), 20u);
   for (int v : sil) EXPECT_NEAR(s.V(v, 2), 0.1, 0.06) << v;  // the plane z = 1/10, within a facet
   // Only candidates are judged: none of the lower hemisphere's vertices is on it.
