@@ -1,9 +1,11 @@
 #include "detect/landmark_backend.h"
 
 #include "core/errors.h"
+#include "core/geometry/loop_subdivision.h"
 #include "core/geometry/triangle_bvh.h"
 #include "core/geometry/vertex_clustering.h"
 #include "detect/geometric_landmarks.h"
+#include "detect/surface_look.h"
 
 namespace fx::detect {
 
@@ -30,14 +32,11 @@ LandmarkResult run_backend(LandmarkBackend backend, const Eigen::MatrixX3d& V, c
 
 }  // namespace
 
-LandmarkResult detect_landmarks_with(LandmarkBackend backend, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
-                                     const DlibFaceModel* model, const std::string& what, const BackendParams& params,
-                                     const render::SurfaceLook* look) {
-  if (F.rows() <= params.max_triangles) return run_backend(backend, V, F, model, what, look);
-  // Every view rasterises every triangle: a dense scan is detected on a clustered stand-in of
-  // it, and each point then moved to the closest point of the mesh itself.
-  const ClusteredMesh coarse = cluster_vertices(V, F, {.target_triangles = params.max_triangles});
-  LandmarkResult r = run_backend(backend, coarse.V, coarse.F, model, what, nullptr);
+namespace {
+
+// Moves every landmark of `r`, found on a stand-in of the mesh (V, F), to the closest point of
+// the mesh itself.
+void onto_mesh(LandmarkResult& r, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
   const TriangleBvh surface(V, F);
   for (Landmark& l : r.landmarks.points) {
     const ClosestPoint c = surface.closest(l.xyz);
@@ -46,6 +45,32 @@ LandmarkResult detect_landmarks_with(LandmarkBackend backend, const Eigen::Matri
     l.triangle = c.triangle;
     l.barycentric = c.barycentric;
   }
+}
+
+}  // namespace
+
+LandmarkResult detect_landmarks_with(LandmarkBackend backend, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
+                                     const DlibFaceModel* model, const std::string& what, const BackendParams& params,
+                                     const render::SurfaceLook* look) {
+  if (F.rows() > params.max_triangles) {
+    // Every view rasterises every triangle: a dense scan is detected on a clustered stand-in of
+    // it, and each point then moved to the closest point of the mesh itself.
+    const ClusteredMesh coarse = cluster_vertices(V, F, {.target_triangles = params.max_triangles});
+    LandmarkResult r = run_backend(backend, coarse.V, coarse.F, model, what, nullptr);
+    onto_mesh(r, V, F);
+    return r;
+  }
+  if (F.rows() == 0 || F.rows() >= params.min_triangles) return run_backend(backend, V, F, model, what, look);
+  // A coarse mesh: detected on its Loop subdivision, painted alike.
+  Subdivision s = loop_subdivide(V, F);
+  render::SurfaceLook finer = look ? subdivided_look(*look, F, s) : render::SurfaceLook{};
+  for (int level = 1; level < 3 && s.F.rows() < params.min_triangles; ++level) {
+    Subdivision next = loop_subdivide(s.V, s.F);
+    if (look) finer = subdivided_look(finer, s.F, next);
+    s = std::move(next);
+  }
+  LandmarkResult r = run_backend(backend, s.V, s.F, model, what, look ? &finer : nullptr);
+  onto_mesh(r, V, F);
   return r;
 }
 

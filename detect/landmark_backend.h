@@ -33,14 +33,21 @@ struct BackendParams {
   //! (a pixel of a 512 px view then still covers several of its triangles) and every point is
   //! moved to the closest point of the mesh itself.
   int max_triangles = 400000;
+  //! Meshes with fewer triangles (a low-resolution scan, a mask) are detected on their Loop
+  //! subdivision, one to three levels until they reach it, and every point is moved to the
+  //! closest point of the mesh itself: rendered as they are, their facets and polygonal outline
+  //! are not what dlib's detector learned faces from. On scan-dev decimated to 2.5k vertices the
+  //! 68 landmarks came out 2.24 mm from the truth rendered as they are, 1.89 subdivided (full
+  //! resolution: 1.83; docs/accuracy.md, "Low-resolution scans").
+  int min_triangles = 20000;
 };
 
 //! Runs the chosen backend (default parameters) on the mesh (V, F; F indexes rows of V) and
 //! returns its result in the mesh's frame and units. `model` is needed for Dlib
 //! (InvalidInputError without it); `what` names the mesh in errors. `look`, optional, paints the
-//! dlib backend's views (detect_landmarks); the geometric backend reads only depth, and a mesh
-//! detected on its stand-in is drawn shaded. Throws what the backend throws (NoFaceError,
-//! RenderError, IoError for a missing cascade).
+//! dlib backend's views (detect_landmarks), carried onto a coarse mesh's subdivision; the
+//! geometric backend reads only depth, and a dense mesh detected on its stand-in is drawn shaded. Throws what the backend
+//! throws (NoFaceError, RenderError, IoError for a missing cascade).
 LandmarkResult detect_landmarks_with(LandmarkBackend backend, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
                                      const DlibFaceModel* model, const std::string& what, const BackendParams& params = {},
                                      const render::SurfaceLook* look = nullptr);

@@ -48,4 +48,31 @@ DecodedLook decode_surface_look(const SurfaceColour& colour, const SurfaceLookPa
   return out;
 }
 
+render::SurfaceLook subdivided_look(const render::SurfaceLook& look, const Eigen::MatrixX3i& F, const Subdivision& s) {
+  render::SurfaceLook out;
+  out.textures = look.textures;
+  if (look.vertex_colour.rows() > 0) {
+    out.vertex_colour.resize(static_cast<Eigen::Index>(s.origin.size()), 3);
+    for (std::size_t v = 0; v < s.origin.size(); ++v)
+      out.vertex_colour.row(static_cast<Eigen::Index>(v)) =
+          0.5f * (look.vertex_colour.row(s.origin[v][0]) + look.vertex_colour.row(s.origin[v][1]));
+  }
+  if (look.textures.empty()) return out;
+  const Eigen::Index nf = F.rows();
+  out.triangle_texture.resize(4 * nf);
+  out.corner_uv.resize(12 * nf, 2);
+  for (Eigen::Index t = 0; t < nf; ++t) {
+    const Eigen::RowVector2f a = look.corner_uv.row(3 * t), b = look.corner_uv.row(3 * t + 1),
+                             c = look.corner_uv.row(3 * t + 2);
+    const Eigen::RowVector2f ab = 0.5f * (a + b), bc = 0.5f * (b + c), ca = 0.5f * (c + a);
+    // The children's corners in loop_subdivide's order: (a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca).
+    const Eigen::RowVector2f corners[4][3] = {{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {ab, bc, ca}};
+    for (int k = 0; k < 4; ++k) {
+      out.triangle_texture[4 * t + k] = look.triangle_texture[t];
+      for (int j = 0; j < 3; ++j) out.corner_uv.row(3 * (4 * t + k) + j) = corners[k][j];
+    }
+  }
+  return out;
+}
+
 }  // namespace fx::detect

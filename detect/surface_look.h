@@ -1,6 +1,7 @@
 // facexfer — a mesh's colour, decoded for the renderer: what detection sees on a textured scan.
 #pragma once
 
+#include "core/geometry/loop_subdivision.h"
 #include "core/io/surface_colour.h"
 #include "render/offscreen_renderer.h"
 
@@ -26,5 +27,10 @@ struct DecodedLook {
 //! renderer's form, with its texture coordinates and vertex colours. Never throws for an image
 //! that does not decode: its triangles are drawn without it and it is named in `problems`.
 DecodedLook decode_surface_look(const SurfaceColour& colour, const SurfaceLookParams& params = {});
+
+//! `look` (of a mesh with triangles F) carried onto its Loop subdivision `s`: each new triangle
+//! takes its parent's texture, with the parent's texture coordinates interpolated at the edge
+//! midpoints; a new vertex takes the mean colour of the edge it splits.
+render::SurfaceLook subdivided_look(const render::SurfaceLook& look, const Eigen::MatrixX3i& F, const Subdivision& s);
 
 }  // namespace fx::detect

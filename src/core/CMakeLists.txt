@@ -28,6 +28,7 @@ add_library(facexfer_core STATIC
   geometry/mirror_symmetry.cpp
   geometry/ray_consensus.cpp
   geometry/silhouette.cpp
+  geometry/loop_subdivision.cpp
   geometry/close_pairs.cpp
   geometry/edge_path.cpp
   clean/weld_vertices.cpp

@@ -2,6 +2,7 @@
 #include "detect/face_landmarks.h"
 #include "core/clean/clean_mesh.h"
 #include "core/errors.h"
+#include "core/geometry/vertex_clustering.h"
 #include "core/io/mesh_io.h"
 #include "core/io/surface_colour.h"
 #include "detect/dlib_face_model.h"
@@ -235,6 +236,38 @@ TEST(FaceLandmarksRealData, AScansTextureWrittenWithVDownIsTurnedTheRightWayUp) 
   for (std::size_t i = 0; i < turned.landmarks.points.size(); ++i)
     EXPECT_LT((turned.landmarks.points[i].xyz - as_written.landmarks.points[i].xyz).norm(), 1e-6 * as_written.interocular)
         << turned.landmarks.points[i].name;
+}
+
+// A coarse mesh (BackendParams::min_triangles) is detected on its Loop subdivision: the template's
+// skin clustered to about 5k triangles still gives all its named points, each a point of the
+// coarse mesh itself, near the template's own landmarks.
+TEST(FaceLandmarks, ACoarseMeshIsDetectedOnItsSubdivisionAndMappedBackOntoItself) {
+  FX_REQUIRE_SHARED(shared);
+  const Skin* skin = ict_skin();
+  ASSERT_NE(skin, nullptr);
+  const ClusteredMesh coarse = cluster_vertices(skin->mesh.V, skin->mesh.F, {.target_triangles = 5000});
+  ASSERT_LT(coarse.F.rows(), 20000);
+  const LandmarkResult r = detect_landmarks_with(LandmarkBackend::Dlib, coarse.V, coarse.F, &model(), "coarse");
+  ASSERT_GE(r.landmarks.points.size(), 40u);
+  for (const Landmark& l : r.landmarks.points) {
+    ASSERT_GE(l.triangle, 0) << l.name;
+    ASSERT_LT(l.triangle, coarse.F.rows()) << l.name;
+    const Eigen::Vector3i f = coarse.F.row(l.triangle);
+    const Eigen::Vector3d p = l.barycentric(0) * coarse.V.row(f(0)) + l.barycentric(1) * coarse.V.row(f(1)) +
+                              l.barycentric(2) * coarse.V.row(f(2));
+    EXPECT_LT((p - l.xyz).norm(), 1e-9) << l.name;
+  }
+  auto named_error = [&](const LandmarkResult& res) {
+    double sum = 0;
+    for (const auto& s : kSemanticLandmarks) {
+      const Landmark* l = res.landmarks.find(s.name);
+      if (!l) return std::numeric_limits<double>::infinity();
+      sum += (l->xyz - skin->truth68.row(s.ibug).transpose()).norm() * 10;
+    }
+    return sum / std::size(kSemanticLandmarks);
+  };
+  // Measured 3.3 mm; detected on the coarse mesh as it is, some named points are not found.
+  EXPECT_LT(named_error(r), 4.5);
 }
 
 }  // namespace

@@ -63,5 +63,35 @@ TEST(SurfaceLook, AnUndecodableImageIsNamedAndItsTrianglesGoUnpaintedALargeOneIs
   EXPECT_TRUE(decode_surface_look(SurfaceColour{}).look.empty());
 }
 
+TEST(SurfaceLook, ASubdividedLookKeepsEachTrianglesTextureAndInterpolatesItsCoordinates) {
+  const Eigen::MatrixX3d V{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  const Eigen::MatrixX3i F{{0, 1, 2}, {0, 2, 3}};
+  render::SurfaceLook look;
+  look.textures.resize(1);
+  look.triangle_texture = {0, -1};
+  look.corner_uv.resize(6, 2);
+  for (int t = 0; t < 2; ++t)
+    for (int k = 0; k < 3; ++k) look.corner_uv.row(3 * t + k) = V.row(F(t, k)).head<2>().cast<float>();
+  look.vertex_colour = V.cast<float>();  // a colour per vertex: its position
+  const Subdivision s = loop_subdivide(V, F);
+  const render::SurfaceLook d = subdivided_look(look, F, s);
+  ASSERT_EQ(d.triangle_texture.size(), 8u);
+  EXPECT_EQ(d.triangle_texture, (std::vector<int>{0, 0, 0, 0, -1, -1, -1, -1}));
+  ASSERT_EQ(d.corner_uv.rows(), 24);
+  // On the flat square the texture coordinates equal the corners' original places: each new
+  // corner's coordinates are the midpoint of its parent's edge, as the edge vertex is.
+  for (int t = 0; t < 4; ++t)
+    for (int k = 0; k < 3; ++k) {
+      const auto& o = s.origin[s.F(t, k)];
+      const Eigen::RowVector2f mid = 0.5f * (V.row(o[0]) + V.row(o[1])).head<2>().cast<float>();
+      EXPECT_TRUE(d.corner_uv.row(3 * t + k).isApprox(mid)) << t << " " << k;
+    }
+  ASSERT_EQ(d.vertex_colour.rows(), s.V.rows());
+  for (Eigen::Index v = 0; v < s.V.rows(); ++v) {
+    const auto& o = s.origin[v];
+    EXPECT_TRUE(d.vertex_colour.row(v).isApprox(0.5f * (look.vertex_colour.row(o[0]) + look.vertex_colour.row(o[1]))));
+  }
+}
+
 }  // namespace
 }  // namespace fx::detect
