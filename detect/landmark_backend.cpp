@@ -69,9 +69,15 @@ LandmarkResult detect_landmarks_with(LandmarkBackend backend, const Eigen::Matri
     if (look) finer = subdivided_look(finer, s.F, next);
     s = std::move(next);
   }
-  LandmarkResult r = run_backend(backend, s.V, s.F, model, what, look ? &finer : nullptr);
-  onto_mesh(r, V, F);
-  return r;
+  try {
+    LandmarkResult r = run_backend(backend, s.V, s.F, model, what, look ? &finer : nullptr);
+    onto_mesh(r, V, F);
+    return r;
+  } catch (const NoFaceError&) {
+    // dlib's face detector is near its threshold on some coarse heads, and a millimetre of
+    // smoothing can tip it either way: the mesh as it is gets its chance too.
+    return run_backend(backend, V, F, model, what, look);
+  }
 }
 
 }  // namespace fx::detect

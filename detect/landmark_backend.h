@@ -38,7 +38,8 @@ struct BackendParams {
   //! closest point of the mesh itself: rendered as they are, their facets and polygonal outline
   //! are not what dlib's detector learned faces from. On scan-dev decimated to 2.5k vertices the
   //! 68 landmarks came out 2.24 mm from the truth rendered as they are, 1.89 subdivided (full
-  //! resolution: 1.83; docs/accuracy.md, "Low-resolution scans").
+  //! resolution: 1.83; docs/accuracy.md, "Low-resolution scans"). Where no face is found on the
+  //! subdivision, the mesh as it is is tried.
   int min_triangles = 20000;
 };
 

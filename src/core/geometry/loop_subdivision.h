@@ -16,7 +16,7 @@ struct Subdivision {
 };
 
 //! One step of Loop subdivision (C. Loop, "Smooth Subdivision Surfaces Based on Triangles",
-//! MSc thesis, University of Utah, 1987; weights of Warren's formulation): each triangle (a, b, c)
+//! MSc thesis, University of Utah, 1987, with Loop's own β): each triangle (a, b, c)
 //! becomes (a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca) — output triangle 4t + k for
 //! k = 0…3 — with ab the vertex that splits edge a–b. Edge vertices take 3/8 of their edge's ends
 //! and 1/8 of the two opposite corners; old vertices move towards their neighbours by Loop's β.
