@@ -394,7 +394,10 @@ LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
       flipped.corner_uv.col(1) = Eigen::VectorXf::Ones(flipped.corner_uv.rows()) - flipped.corner_uv.col(1);
       auto score = [&](const render::SurfaceLook* l) {
         scene.look = l;
-        const Render r = scene.view(best, params.search_size);
+        const Render r = scene.renderer.render(
+            render::frame_sphere(scene.center, scene.radius, best.view_direction, best.up,
+                                 {.width = params.search_size, .height = params.search_size}),
+            {.look = l, .ids = false});
         return model.face_score(r.rgb.data(), r.width, r.height, params.min_score - kWeakDetection)
             .value_or(-std::numeric_limits<double>::infinity());
       };
