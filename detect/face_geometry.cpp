@@ -78,13 +78,19 @@ const ViewRecord* best_of(const std::vector<ViewRecord>& views) {
 
 }  // namespace
 
-DetectionScene::DetectionScene(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, int search_triangles) : renderer(V, F) {
+DetectionScene::DetectionScene(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, int search_triangles,
+                               const SearchMesh* search)
+    : renderer(V, F) {
   const BoundingBox box = bounding_box(V);
   center = box.center();
   radius = std::max(box.diagonal() / 2, 1e-12);
-  if (F.rows() > search_triangles) {
-    const ClusteredMesh coarse = cluster_vertices(V, F, {.target_triangles = search_triangles});
+  const Eigen::MatrixX3d& SV = search ? *search->V : V;
+  const Eigen::MatrixX3i& SF = search ? *search->F : F;
+  if (SF.rows() > search_triangles) {
+    const ClusteredMesh coarse = cluster_vertices(SV, SF, {.target_triangles = search_triangles});
     stand_in = std::make_unique<render::OffscreenRenderer>(coarse.V, coarse.F);
+  } else if (search) {
+    stand_in = std::make_unique<render::OffscreenRenderer>(SV, SF);
   }
 }
 

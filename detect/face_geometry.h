@@ -37,7 +37,10 @@ using ViewScore = std::function<std::optional<double>(const render::Render&)>;
 //! `search_triangles`, a vertex-clustered stand-in for the orientation search (whose views are
 //! colour only and cost per triangle).
 struct DetectionScene {
-  DetectionScene(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, int search_triangles);
+  //! With `search`, the orientation search renders that mesh (clustered when it has more than
+  //! `search_triangles`) instead.
+  DetectionScene(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, int search_triangles,
+                 const SearchMesh* search = nullptr);
   render::OffscreenRenderer renderer;
   Eigen::Vector3d center;  //!< of the bounding box
   double radius;           //!< half the bounding box's diagonal (mesh units, > 0)

@@ -369,11 +369,12 @@ void detect_in_views(const internal::DetectionScene& scene, const Eigen::MatrixX
 }  // namespace
 
 LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const DlibFaceModel& model,
-                                const LandmarkParams& params, const std::string& what, const render::SurfaceLook* look) {
+                                const LandmarkParams& params, const std::string& what, const render::SurfaceLook* look,
+                                const SearchMesh* search) {
   LandmarkResult result;
   // 1. Orientation: the candidate view dlib's face detector trusts most (on a coarse stand-in of
   // a dense mesh: nothing is back-projected from these views), on the shaded geometry.
-  internal::DetectionScene scene(V, F, params.search_proxy_triangles);
+  internal::DetectionScene scene(V, F, params.search_proxy_triangles, search);
   const ViewRecord best = scene.search(
       params.search_size,
       [&](const Render& r) { return model.face_score(r.rgb.data(), r.width, r.height, params.min_score); }, what,
@@ -394,10 +395,10 @@ LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
       flipped.corner_uv.col(1) = Eigen::VectorXf::Ones(flipped.corner_uv.rows()) - flipped.corner_uv.col(1);
       auto score = [&](const render::SurfaceLook* l) {
         scene.look = l;
-        const Render r = scene.renderer.render(
-            render::frame_sphere(scene.center, scene.radius, best.view_direction, best.up,
-                                 {.width = params.search_size, .height = params.search_size}),
-            {.look = l, .ids = false});
+        const Render r =
+            scene.renderer.render(render::frame_sphere(scene.center, scene.radius, best.view_direction, best.up,
+                                                       {.width = params.search_size, .height = params.search_size}),
+                                  {.look = l, .ids = false});
         return model.face_score(r.rgb.data(), r.width, r.height, params.min_score - kWeakDetection)
             .value_or(-std::numeric_limits<double>::infinity());
       };

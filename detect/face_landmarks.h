@@ -13,6 +13,13 @@
 
 namespace fx::detect {
 
+//! The mesh the orientation search renders instead of the one detected on (its views are colour
+//! only; nothing is back-projected from them): the coarse mesh a subdivided one came from.
+struct SearchMesh {
+  const Eigen::MatrixX3d* V = nullptr;
+  const Eigen::MatrixX3i* F = nullptr;
+};
+
 //! How a point seen in several views becomes one (LandmarkParams::fusion).
 enum class Fusion {
   Median,  //!< geometric median of the surface points each view back-projects
@@ -145,11 +152,13 @@ struct LandmarkResult {
 //! whose views disagree (max_spread_iod) are left out. Precondition: F indexes rows of V. `what`
 //! names the mesh in errors. `look`, optional, is what the surface looks like (indexed like V and
 //! F): the views after the orientation search are painted with it (LandmarkParams::paint), or
-//! shaded when no face is found in them. Throws NoFaceError ("no face found in <what> after N
-//! views"), RenderError when rendering fails (or `look` does not fit the mesh).
+//! shaded when no face is found in them. `search`, optional, is what the orientation search
+//! renders instead of the mesh (a coarse mesh this one was subdivided from). Throws NoFaceError
+//! ("no face found in <what> after N views"), RenderError when rendering fails (or `look` does
+//! not fit the mesh).
 LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const DlibFaceModel& model,
                                 const LandmarkParams& params = {}, const std::string& what = "mesh",
-                                const render::SurfaceLook* look = nullptr);
+                                const render::SurfaceLook* look = nullptr, const SearchMesh* search = nullptr);
 
 //! Pixel positions (x right, y down) of the landmarks' 3D points through `camera`, one row per
 //! point in set order.

@@ -385,11 +385,11 @@ void back_project_named(const Frontal& f, const Eigen::MatrixX3d& V, const Eigen
 }  // namespace
 
 LandmarkResult detect_landmarks_geometric(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
-                                          const GeometricParams& params, const std::string& what) {
+                                          const GeometricParams& params, const std::string& what, const SearchMesh* search) {
   LandmarkResult result;
   Detector detector(params.cascade);
   // 1. Orientation: the candidate view the cascade trusts most, on a coarse stand-in of a dense mesh.
-  const internal::DetectionScene scene(V, F, params.search_proxy_triangles);
+  const internal::DetectionScene scene(V, F, params.search_proxy_triangles, search);
   const ViewRecord best = scene.search(
       params.search_size,
       [&](const Render& r) -> std::optional<double> {

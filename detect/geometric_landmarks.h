@@ -30,10 +30,12 @@ struct GeometricParams {
 //! The 9 named points (right/left eye outer/inner, nose tip, subnasale, right/left mouth corner,
 //! chin) on any mesh without a hint of its orientation or unit, from renders of it alone; the
 //! result is in the mesh's frame and units (no confidences; a point that misses the surface is
-//! left out and counted in `rejected`). Precondition: F indexes rows of V.
+//! left out and counted in `rejected`). `search`, optional, is what the orientation search renders
+//! instead of the mesh (detect_landmarks). Precondition: F indexes rows of V.
 //! Throws NoFaceError ("no face found in <what> …": no view scores, no eye sockets, points
 //! missing the surface), IoError when the cascade file is missing or unreadable, RenderError.
 LandmarkResult detect_landmarks_geometric(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
-                                          const GeometricParams& params = {}, const std::string& what = "mesh");
+                                          const GeometricParams& params = {}, const std::string& what = "mesh",
+                                          const SearchMesh* search = nullptr);
 
 }  // namespace fx::detect

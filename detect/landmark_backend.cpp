@@ -24,10 +24,11 @@ std::optional<LandmarkBackend> parse_landmark_backend(const std::string& name) {
 namespace {
 
 LandmarkResult run_backend(LandmarkBackend backend, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
-                           const DlibFaceModel* model, const std::string& what, const render::SurfaceLook* look) {
-  if (backend == LandmarkBackend::Geometric) return detect_landmarks_geometric(V, F, {}, what);
+                           const DlibFaceModel* model, const std::string& what, const render::SurfaceLook* look,
+                           const SearchMesh* search = nullptr) {
+  if (backend == LandmarkBackend::Geometric) return detect_landmarks_geometric(V, F, {}, what, search);
   if (!model) throw InvalidInputError(what + ": the dlib landmark backend needs its model loaded");
-  return detect_landmarks(V, F, *model, {}, what, look);
+  return detect_landmarks(V, F, *model, {}, what, look, search);
 }
 
 }  // namespace
@@ -69,8 +70,11 @@ LandmarkResult detect_landmarks_with(LandmarkBackend backend, const Eigen::Matri
     if (look) finer = subdivided_look(finer, s.F, next);
     s = std::move(next);
   }
+  // The orientation search only needs a face, and renders the mesh as it is, at a quarter of
+  // the triangles or less.
+  const SearchMesh as_it_is{&V, &F};
   try {
-    LandmarkResult r = run_backend(backend, s.V, s.F, model, what, look ? &finer : nullptr);
+    LandmarkResult r = run_backend(backend, s.V, s.F, model, what, look ? &finer : nullptr, &as_it_is);
     onto_mesh(r, V, F);
     return r;
   } catch (const NoFaceError&) {
