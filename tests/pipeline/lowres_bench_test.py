@@ -17,7 +17,7 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 SKIPPED = 77  # ctest's SKIP_RETURN_CODE for this test
 
 # Measured 2026-12-25 (quadric decimation to 2,515 / 2,711 vertices): ict-01 fit 1.17 mm (1.15 at
-# full resolution), scan-01 visible 1.25 mm (1.25 at full resolution; 1.89 before coarse meshes
+# full resolution), scan-01 visible 1.30 mm (1.25 at full resolution; 1.89 before coarse meshes
 # were detected on their Loop subdivision). Issue 28 asks visible <= 1.6 mm on every decimated
 # scan: met on scan-01 and -04, not on the others (docs/accuracy.md, "Low-resolution scans");
 # these bounds guard what is reached.
