@@ -26,7 +26,6 @@ using internal::median;
 using internal::onto_rim;
 using internal::snap_eye_to_opening;
 using render::Camera;
-using render::OffscreenRenderer;
 using render::Render;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
@@ -293,6 +292,7 @@ void fuse_samples(const Samples& samples, int fused_views, const FaceFrame& fram
       m = c.point, spread = c.rms;
     } else {
       std::vector<double> d;
+      d.reserve(points.size());
       for (const auto& p : points) d.push_back((p - m).norm());
       spread = median(d);
     }

@@ -227,10 +227,11 @@ Geometry painted_geometry(const RowMatrix3f& P, const RowMatrix3f& N, const Eige
   auto texture_of = [&](int t) { return look.textures.empty() ? -1 : look.triangle_texture[t]; };
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return texture_of(a) < texture_of(b); });
   Geometry g;
-  g.positions.resize(3 * nf, 3);
-  g.normals.resize(3 * nf, 3);
-  g.albedo.resize(3 * nf, 3);
-  g.uv = RowMatrix2f::Zero(3 * nf, 2);
+  const Eigen::Index corners = 3 * static_cast<Eigen::Index>(nf);
+  g.positions.resize(corners, 3);
+  g.normals.resize(corners, 3);
+  g.albedo.resize(corners, 3);
+  g.uv = RowMatrix2f::Zero(corners, 2);
   for (int i = 0; i < nf; ++i) {
     const int t = order[i];
     if (g.runs.empty() || g.runs.back().texture != texture_of(t)) g.runs.push_back({texture_of(t), 3 * i, 0});

@@ -80,11 +80,12 @@ Subdivision loop_subdivide(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F)
     else
       out.V.row(nv + i) = 0.5 * (V.row(e.a) + V.row(e.b));
   }
-  out.F.resize(4 * nf, 3);
-  for (int t = 0; t < nf; ++t) {
+  out.F.resize(4 * F.rows(), 3);
+  for (Eigen::Index t = 0; t < F.rows(); ++t) {
     const int a = F(t, 0), b = F(t, 1), c = F(t, 2);
     // Edge k is opposite corner k: bc, ca, ab.
-    const int bc = nv + edge_of[3 * t], ca = nv + edge_of[3 * t + 1], ab = nv + edge_of[3 * t + 2];
+    const auto h = static_cast<std::size_t>(3 * t);
+    const int bc = nv + edge_of[h], ca = nv + edge_of[h + 1], ab = nv + edge_of[h + 2];
     out.F.row(4 * t) << a, ab, ca;
     out.F.row(4 * t + 1) << ab, b, bc;
     out.F.row(4 * t + 2) << ca, bc, c;

@@ -122,7 +122,7 @@ SurfaceColour read_surface_colour(const Mesh& mesh, const std::string& path) {
     if (bytes.compare(0, 4, "glTF") == 0 || ext == ".glb" || ext == ".gltf") {
       GltfImages g = read_gltf_images(bytes, path);
       for (auto& [source, image] : g.images) out.images.push_back({source, std::move(image)});
-      for (std::string& p : g.problems) out.problems.push_back(path + ": " + p);
+      for (std::string& p : g.problems) out.problems.push_back(p);  // named below
       group_image = std::move(g.group_image);
     } else if (const std::string file = ply_texture_file(bytes); !file.empty()) {
       std::map<std::string, int> seen;
@@ -131,7 +131,7 @@ SurfaceColour read_surface_colour(const Mesh& mesh, const std::string& path) {
   }
   paint_triangles(mesh, group_image, out);
   for (std::string& p : out.problems)
-    if (p.rfind(path, 0) != 0) p = path + ": " + p;
+    if (p.rfind(path, 0) != 0) p.insert(0, path + ": ");
   return out;
 }
 
