@@ -5,11 +5,13 @@
 #include "detect/drawing.h"
 #include "render/offscreen_renderer.h"
 
+#include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <optional>
 
 namespace fx::detect {
@@ -105,15 +107,37 @@ cv::Mat target_panel(const PreviewInput& in, const render::Camera& camera, const
   return img;
 }
 
+// Per triangle of F on V: faces away from the camera (more than 5° beyond edge-on), as
+// render::visible_inside_out counts a pixel.
+std::vector<char> facing_away(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const render::Camera& camera) {
+  std::vector<char> away(static_cast<std::size_t>(F.rows()), 0);
+  const double limit = -std::sin(5.0 * std::numbers::pi / 180.0);
+  for (Eigen::Index t = 0; t < F.rows(); ++t) {
+    const Eigen::Vector3d a = V.row(F(t, 0)), b = V.row(F(t, 1)), c = V.row(F(t, 2));
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    const Eigen::Vector3d to_eye = camera.eye - (a + b + c) / 3;
+    const double length = n.norm() * to_eye.norm();
+    away[static_cast<std::size_t>(t)] = length > 0 && n.dot(to_eye) / length < limit;
+  }
+  return away;
+}
+
 // The fitted neutral's render recoloured by each pixel's triangle's mean distance to the target
-// (grey where no corner has one), shaded by the render's own brightness.
+// (grey where no corner has one), shaded by the render's own brightness; skin seen inside-out
+// (its back faces the camera) in magenta.
 cv::Mat heat_map(const PreviewInput& in, const render::Render& r, const cv::Mat& shaded, const Eigen::MatrixX3i& F,
                  const HeatColours& heat_colour, double scale) {
   cv::Mat heat = shaded.clone();
+  const std::vector<char> away = facing_away(*in.fitted_V, F, r.camera);
   for (int y = 0; y < r.height; ++y)
     for (int x = 0; x < r.width; ++x) {
       const int t = r.triangle_at(x, y);
       if (t < 0) continue;
+      const bool skin = (*in.skin)[F(t, 0)] && (*in.skin)[F(t, 1)] && (*in.skin)[F(t, 2)];
+      if (skin && away[static_cast<std::size_t>(t)]) {
+        heat.at<cv::Vec3b>(y, x) = cv::Vec3b(255, 0, 255);
+        continue;
+      }
       double d = 0;
       int known = 0;
       for (int k = 0; k < 3; ++k) {
@@ -151,7 +175,8 @@ void fitted_panels(const PreviewInput& in, const Eigen::MatrixX3i& F, const Eige
              cv::Scalar(heat_colour(static_cast<double>(i) / (bar_w - 1))));
   outlined_text(heat, "0", {bar_x, bar_y - 4}, 0.4);
   outlined_text(heat, ">= " + number(scale), {bar_x + bar_w - 70, bar_y - 4}, 0.4);
-  outlined_text(heat, "distance to target (target units; grey: not fitted)", {6, p.panel - 8}, 0.4);
+  outlined_text(heat, "distance to target (target units; grey: not fitted; magenta: inside-out)", {6, p.panel - 8}, 0.36);
+  if (!in.visible_note.empty()) outlined_text(heat, in.visible_note, {6, 16}, 0.4, {255, 0, 255});
   heat.copyTo(sheet(cv::Rect(2 * p.panel, kHeaderHeight, p.panel, p.panel)));
 }
 

@@ -33,6 +33,8 @@ struct PreviewInput {
   //! Thumbnail labels.
   std::vector<std::string> expression_names;
   std::vector<const Eigen::MatrixX3d*> expressions;  //!< fitted topology, one per name
+  //! A line over the distance panel: what a viewer sees inside-out (e.g. the review's figure).
+  std::string visible_note;
   //! The face to frame (target frame); without a radius the whole fitted skin is framed.
   render::FaceView view;
 };

@@ -104,7 +104,7 @@ int run_fit(const FitOptions& o) {
         r.detection_look.c_str(), r.fit.mean_distance, r.fit.max_distance, r.fit.folded_before_relax, r.fit.folded_after,
         r.fit.unsnapped, output.expressions ? tmpl.expressions.size() : std::size_t{0}, r.seconds.back().second,
         o.out.c_str());
-    for (const std::string& flag : r.review_flags) std::printf("  review: %s\n", flag.c_str());
+    for (const pipeline::ReviewFlag& flag : r.review_flags) std::printf("  review: %s\n", flag.text.c_str());
     for (const std::string& p : r.colour_problems) std::printf("  colour: %s\n", p.c_str());
   }
   return kOk;

@@ -31,6 +31,7 @@ add_library(facexfer_core STATIC
   geometry/loop_subdivision.cpp
   geometry/close_pairs.cpp
   geometry/edge_path.cpp
+  geometry/surface_coverage.cpp
   clean/weld_vertices.cpp
   clean/degenerate_triangles.cpp
   clean/connected_components.cpp

@@ -2,7 +2,7 @@
 # landmarks, shard merge and the report page, over core, detect, preview and fit.
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
-add_library(facexfer_pipeline STATIC face_template.cpp target.cpp target_outputs.cpp target_landmarks.cpp batch.cpp
+add_library(facexfer_pipeline STATIC face_template.cpp review.cpp target.cpp target_outputs.cpp target_landmarks.cpp batch.cpp
             compare.cpp batch_report.cpp viewer_page.cpp template_materials.cpp)
 facexfer_module(pipeline ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(facexfer_pipeline PUBLIC facexfer_core facexfer_fit facexfer_detect

@@ -12,6 +12,7 @@
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <new>
@@ -79,20 +80,24 @@ TargetOutcome outcome_of(const BatchTarget& t, const TargetResult& r) {
   TargetOutcome o;
   o.target = t;
   o.status = r.review_flags.empty() ? TargetStatus::Done : TargetStatus::Flagged;
-  for (const std::string& f : r.review_flags) o.reason += (o.reason.empty() ? "" : "; ") + f;
+  o.reason = flags_text(r.review_flags);
+  o.severity = severity_of(r.review_flags);
   o.landmarks_source = r.landmarks_source;
   o.landmark_confidence = mean_named_confidence(r.landmarks);
   const double iod = r.interocular > 0 ? r.interocular : 1;
-  o.surface_distance_mean_iod = r.fit.mean_distance / iod;
+  o.surface_distance_mean_iod = r.review.coverage.mean_distance / iod;
+  o.coverage = r.review.coverage.coverage;
+  o.on_surface = r.review.coverage.on_surface;
+  for (const ShapeVisibility& s : r.review.visibility)
+    o.visible_inside_out_per_10k = std::max(o.visible_inside_out_per_10k, s.per_10k);
   o.landmark_residual_median_iod = r.landmark_residual_median_iod;
   o.folded_triangles = r.fit.folded_after;
   o.inside_out_triangles = r.fit.inside_out;
-  o.snapped_fraction = r.snapped_fraction;
   return o;
 }
 
 // A complete earlier output: its metrics from report.json.
-TargetOutcome outcome_from_report(const BatchTarget& t, const fs::path& dir, int skin_count) {
+TargetOutcome outcome_from_report(const BatchTarget& t, const fs::path& dir) {
   TargetOutcome o;
   o.target = t;
   o.status = TargetStatus::Skipped;
@@ -100,15 +105,19 @@ TargetOutcome outcome_from_report(const BatchTarget& t, const fs::path& dir, int
     const nlohmann::json r = nlohmann::json::parse(read_file_bytes((dir / "report.json").string()));
     o.reason = "complete output from an earlier run";
     o.landmarks_source = r.value("landmarks_source", "");
-    const double iod = r.value("interocular", 1.0);
-    o.surface_distance_mean_iod = r.at("surface_distance").value("mean", 0.0) / (iod > 0 ? iod : 1);
     o.folded_triangles = r.at("folded_triangles").value("after", 0);
     o.inside_out_triangles = r.contains("inside_out_triangles") ? r["inside_out_triangles"].value("after", 0) : 0;
-    o.snapped_fraction = skin_count ? r.at("skin_vertices").value("snapped", 0) / static_cast<double>(skin_count) : 0;
     o.landmark_residual_median_iod = r.value("landmark_residual_median_iod", 0.0);
+    const nlohmann::json& review = r.at("review");
+    o.severity = review.value("severity", 0.0);
+    o.coverage = review.at("coverage").value("visible_skin", 0.0);
+    o.surface_distance_mean_iod = review.at("covered_skin").value("mean_distance_iod", 0.0);
+    o.on_surface = review.at("covered_skin").value("on_surface", 0.0);
+    for (const auto& s : review.at("visible_inside_out"))
+      o.visible_inside_out_per_10k = std::max(o.visible_inside_out_per_10k, s.value("per_10k", 0.0));
     if (r.value("status", "done") == "flagged") {
       o.reason = "complete output from an earlier run, flagged: ";
-      for (const auto& f : r.value("review", nlohmann::json::array())) o.reason += f.get<std::string>() + "; ";
+      for (const auto& f : review.at("flags")) o.reason += f.value("text", "") + "; ";
     }
   } catch (const std::exception&) {
     o.reason = "complete output from an earlier run (report.json unreadable)";
@@ -117,8 +126,8 @@ TargetOutcome outcome_from_report(const BatchTarget& t, const fs::path& dir, int
 }
 
 TargetOutcome process_target(const FaceTemplate& tmpl, const BatchTarget& t, const detect::DlibFaceModel* model,
-                             const fs::path& dir, const BatchParams& params, int skin_count) {
-  if (params.resume && is_target_output(dir.string())) return outcome_from_report(t, dir, skin_count);
+                             const fs::path& dir, const BatchParams& params) {
+  if (params.resume && is_target_output(dir.string())) return outcome_from_report(t, dir);
   const auto start = Clock::now();
   TargetOutcome o;
   try {
@@ -143,33 +152,42 @@ TargetStatus status_named(const std::string& s, const std::string& path) {
 
 std::string summary_csv(const BatchResult& result) {
   std::ostringstream csv;
-  csv << "name,status,reason,mesh,landmarks_source,landmark_confidence,surface_distance_mean_iod,"
-         "landmark_residual_median_iod,folded_triangles,inside_out_triangles,snapped_fraction,seconds\n";
-  for (const TargetOutcome& o : result.outcomes)
-    csv << csv_quoted(o.target.name) << ',' << to_string(o.status) << ',' << csv_quoted(o.reason) << ','
-        << csv_quoted(o.target.mesh) << ',' << o.landmarks_source << ',' << o.landmark_confidence << ','
-        << o.surface_distance_mean_iod << ',' << o.landmark_residual_median_iod << ',' << o.folded_triangles << ','
-        << o.inside_out_triangles << ',' << o.snapped_fraction << ',' << o.seconds << '\n';
+  csv << "name,status,severity,reason,mesh,landmarks_source,landmark_confidence,coverage,surface_distance_mean_iod,"
+         "on_surface,visible_inside_out_per_10k,landmark_residual_median_iod,folded_triangles,inside_out_triangles,"
+         "seconds\n";
+  for (const TargetOutcome* p : by_severity(result.outcomes)) {
+    const TargetOutcome& o = *p;
+    csv << csv_quoted(o.target.name) << ',' << to_string(o.status) << ',' << o.severity << ',' << csv_quoted(o.reason) << ','
+        << csv_quoted(o.target.mesh) << ',' << o.landmarks_source << ',' << o.landmark_confidence << ',' << o.coverage << ','
+        << o.surface_distance_mean_iod << ',' << o.on_surface << ',' << o.visible_inside_out_per_10k << ','
+        << o.landmark_residual_median_iod << ',' << o.folded_triangles << ',' << o.inside_out_triangles << ',' << o.seconds
+        << '\n';
+  }
   return csv.str();
 }
 
 nlohmann::json summary_json(const BatchResult& result) {
   using nlohmann::json;
   json rows = json::array();
-  for (const TargetOutcome& o : result.outcomes)
+  for (const TargetOutcome* p : by_severity(result.outcomes)) {
+    const TargetOutcome& o = *p;
     rows.push_back({{"name", o.target.name},
                     {"index", o.target.index},
                     {"mesh", o.target.mesh},
                     {"status", to_string(o.status)},
+                    {"severity", o.severity},
                     {"reason", o.reason},
                     {"landmarks_source", o.landmarks_source},
                     {"landmark_confidence", o.landmark_confidence},
+                    {"coverage", o.coverage},
                     {"surface_distance_mean_iod", o.surface_distance_mean_iod},
+                    {"on_surface", o.on_surface},
+                    {"visible_inside_out_per_10k", o.visible_inside_out_per_10k},
                     {"landmark_residual_median_iod", o.landmark_residual_median_iod},
                     {"folded_triangles", o.folded_triangles},
                     {"inside_out_triangles", o.inside_out_triangles},
-                    {"snapped_fraction", o.snapped_fraction},
                     {"seconds", o.seconds}});
+  }
   return {{"targets", result.outcomes.size()},
           {"done", result.count(TargetStatus::Done)},
           {"flagged", result.count(TargetStatus::Flagged)},
@@ -244,7 +262,6 @@ BatchResult run_batch(const FaceTemplate& tmpl, const std::vector<BatchTarget>& 
   fs::create_directories(out_dir, ec);
   if (ec) throw IoError(out_dir, "cannot create the output folder: " + ec.message());
   remove_stale_staging(out_dir);
-  const int skin_count = static_cast<int>(std::count(tmpl.skin.begin(), tmpl.skin.end(), 1));
 
   BatchResult result;
   result.shard = params.shard;
@@ -255,8 +272,7 @@ BatchResult run_batch(const FaceTemplate& tmpl, const std::vector<BatchTarget>& 
   progress.remaining = static_cast<int>(targets.size());
   auto work = [&] {
     for (std::size_t i = next++; i < targets.size(); i = next++) {
-      const TargetOutcome o =
-          process_target(tmpl, targets[i], model, fs::path(out_dir) / targets[i].name, params, skin_count);
+      const TargetOutcome o = process_target(tmpl, targets[i], model, fs::path(out_dir) / targets[i].name, params);
 #ifdef __GLIBC__
       // Hand the target's freed memory back: without this glibc keeps the per-thread arenas'
       // high-water marks and a long batch creeps upwards.
@@ -299,6 +315,20 @@ BatchFiles write_batch_files(const BatchResult& result, const std::string& out_d
   return f;
 }
 
+std::vector<const TargetOutcome*> by_severity(const std::vector<TargetOutcome>& outcomes) {
+  std::vector<const TargetOutcome*> rows;
+  rows.reserve(outcomes.size());
+  for (const TargetOutcome& o : outcomes) rows.push_back(&o);
+  const auto key = [](const TargetOutcome* o) {
+    return o->status == TargetStatus::Failed ? std::numeric_limits<double>::infinity() : o->severity;
+  };
+  std::stable_sort(rows.begin(), rows.end(), [&](const TargetOutcome* a, const TargetOutcome* b) {
+    if (key(a) != key(b)) return key(a) > key(b);
+    return a->target.index < b->target.index;
+  });
+  return rows;
+}
+
 BatchResult read_batch_summary(const std::string& path) {
   BatchResult r;
   try {
@@ -314,17 +344,23 @@ BatchResult read_batch_summary(const std::string& path) {
       o.reason = row.at("reason").get<std::string>();
       o.landmarks_source = row.at("landmarks_source").get<std::string>();
       o.landmark_confidence = row.at("landmark_confidence").get<double>();
+      o.severity = row.at("severity").get<double>();
+      o.coverage = row.at("coverage").get<double>();
       o.surface_distance_mean_iod = row.at("surface_distance_mean_iod").get<double>();
+      o.on_surface = row.at("on_surface").get<double>();
+      o.visible_inside_out_per_10k = row.at("visible_inside_out_per_10k").get<double>();
       o.landmark_residual_median_iod = row.at("landmark_residual_median_iod").get<double>();
       o.folded_triangles = row.at("folded_triangles").get<int>();
       o.inside_out_triangles = row.value("inside_out_triangles", 0);
-      o.snapped_fraction = row.at("snapped_fraction").get<double>();
       o.seconds = row.at("seconds").get<double>();
       r.outcomes.push_back(std::move(o));
     }
   } catch (const nlohmann::json::exception& e) {
     throw ParseError(path, std::string("not a facexfer batch summary: ") + e.what(), std::nullopt, std::nullopt);
   }
+  // The rows are listed worst first: back into the targets' order.
+  std::stable_sort(r.outcomes.begin(), r.outcomes.end(),
+                   [](const TargetOutcome& a, const TargetOutcome& b) { return a.target.index < b.target.index; });
   return r;
 }
 

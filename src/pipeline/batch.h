@@ -56,22 +56,34 @@ const char* to_string(TargetStatus s);
 struct TargetOutcome {
   BatchTarget target;
   TargetStatus status = TargetStatus::Failed;
-  std::string reason;  //!< the error for Failed, the review flags for Flagged
+  std::string reason;  //!< the error for Failed, the review flags for Flagged (worst first)
+  //! The worst flag's severity (how many times over its limit; 0: none, Failed: +inf).
+  double severity = 0;
   //! "auto" or the landmark file.
   std::string landmarks_source;
-  double landmark_confidence = -1;       //!< mean over the detected named points (-1: given)
-  double surface_distance_mean_iod = 0;  //!< of the skin, in outer inter-ocular distances
+  double landmark_confidence = -1;  //!< mean over the detected named points (-1: given)
+  //! Of the covered skin (ReviewFigures::coverage), in outer inter-ocular distances.
+  double surface_distance_mean_iod = 0;
+  //! Of the visible skin, the share the target covers.
+  double coverage = 0;
+  //! Inside-out skin a viewer sees, per 10k skin pixels: the worst shape drawn.
+  double visible_inside_out_per_10k = 0;
   //! Median landmark residual after the fit, IOD.
   double landmark_residual_median_iod = 0;
   //! Folded triangles left after relaxation.
   int folded_triangles = 0;
   //! Fitted skin triangles left lying on the target inside-out.
   int inside_out_triangles = 0;
-  //! Fraction of the template's skin vertices on the target.
-  double snapped_fraction = 0;
+  //! Of the covered skin, the share on the target.
+  double on_surface = 0;
   //! Wall time of this target.
   double seconds = 0;
 };
+
+//! The outcomes as the summaries and the report list them, worst first: failed ones, then by the
+//! severity of their worst review flag (flagged ones, and skipped ones flagged earlier), then the
+//! rest; ties in the targets' order.
+std::vector<const TargetOutcome*> by_severity(const std::vector<TargetOutcome>& outcomes);
 
 struct BatchProgress {
   //! Targets so far (done counts flagged ones).

@@ -147,7 +147,7 @@ void write_head(std::ostringstream& html, const BatchResult& result, const std::
        << result.count(TargetStatus::Skipped) << " skipped (complete earlier)</span><span>"
        << result.count(TargetStatus::Failed) << " failed</span><span>" << fixed(result.seconds, 1) << " s</span></p>\n";
   if (!rr.viewer) html << "<p><b>" << escape(rr.note) << "</b></p>\n";
-  html << histogram_svg(distance, "mean distance of the fitted skin to the target", "IOD")
+  html << histogram_svg(distance, "mean distance of the covered skin to the target", "IOD")
        << histogram_svg(confidence, "landmark confidence (mean over the named points)", "") << "\n";
 }
 
@@ -160,18 +160,22 @@ void write_row(std::ostringstream& html, const TargetOutcome& o, const std::stri
   if (has_preview)
     html << "<a href=\"" << n << "/preview.png\"><img class=\"thumb\" src=\"" << n << "/preview.png\" alt=\"" << n
          << "\"></a>";
-  html << "</td><td>" << n << "</td><td data-sort=\"" << status_rank(o.status) << "\">" << to_string(o.status) << "</td><td>"
-       << escape(o.reason) << "</td><td>" << escape(o.landmarks_source) << "</td>";
+  html << "</td><td>" << n << "</td><td data-sort=\"" << status_rank(o.status) << "\">" << to_string(o.status) << "</td>";
+  html << "<td class=\"num\" data-sort=\"" << (o.status == TargetStatus::Failed ? "1e300" : fixed(o.severity, 9)) << "\">"
+       << (o.severity > 0 ? fixed(o.severity, 2) : "") << "</td><td>" << escape(o.reason) << "</td><td>"
+       << escape(o.landmarks_source) << "</td>";
   auto num = [&](double v, int digits, bool show) {
     html << "<td class=\"num\" data-sort=\"" << (show ? fixed(v, 9) : std::string("")) << "\">"
          << (show ? fixed(v, digits) : "") << "</td>";
   };
   num(o.landmark_confidence, 2, ok && o.landmark_confidence >= 0);
+  num(o.coverage, 3, ok);
   num(o.surface_distance_mean_iod, 4, ok);
+  num(o.on_surface, 3, ok);
+  num(o.visible_inside_out_per_10k, 1, ok);
   num(o.landmark_residual_median_iod, 4, ok);
   num(o.folded_triangles, 0, ok);
   num(o.inside_out_triangles, 0, ok);
-  num(o.snapped_fraction, 3, ok);
   num(o.seconds, 1, true);
   html << "<td>";
   if (ok) {
@@ -190,17 +194,13 @@ void write_row(std::ostringstream& html, const TargetOutcome& o, const std::stri
 ReportResult write_batch_report(const BatchResult& result, const std::string& out_dir, const ReportParams& params,
                                 const std::string& stem) {
   ReportResult rr = copy_viewer(out_dir, params);
-  std::vector<const TargetOutcome*> rows;
-  for (const TargetOutcome& o : result.outcomes) rows.push_back(&o);
-  std::stable_sort(rows.begin(), rows.end(), [](const TargetOutcome* a, const TargetOutcome* b) {
-    return status_rank(a->status) < status_rank(b->status);
-  });
+  const std::vector<const TargetOutcome*> rows = by_severity(result.outcomes);
   std::ostringstream html;
   write_head(html, result, rows, rr);
-  html << "<table id=\"targets\"><thead><tr><th>preview</th><th>target</th><th>status</th><th>reason</th><th>landmarks</th>"
-          "<th>confidence</th><th>surface distance (IOD)</th><th>landmark residual "
-          "(IOD)</th><th>folds</th><th>inside-out</th>"
-          "<th>on target</th><th>seconds</th><th>files</th></tr></thead><tbody>\n";
+  html << "<table id=\"targets\"><thead><tr><th>preview</th><th>target</th><th>status</th><th>severity</th><th>reason</th>"
+          "<th>landmarks</th><th>confidence</th><th>coverage</th><th>surface distance (IOD, covered skin)</th>"
+          "<th>on target (covered skin)</th><th>visible inside-out (per 10k px)</th><th>landmark residual (IOD)</th>"
+          "<th>folds</th><th>inside-out triangles</th><th>seconds</th><th>files</th></tr></thead><tbody>\n";
   for (const TargetOutcome* o : rows) write_row(html, *o, out_dir, rr.viewer);
   html << "</tbody></table>\n<script>" << kReportScript << "</script>\n</body></html>\n";
   write_file_atomic((fs::path(out_dir) / (stem + ".html")).string(), html.str());

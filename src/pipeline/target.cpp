@@ -28,25 +28,35 @@ double median_residual_iod(const fit::FitResult& f) {
   return residuals[residuals.size() / 2] / (f.interocular > 0 ? f.interocular : 1);
 }
 
-std::vector<std::string> quality_flags(const TargetResult& r, const QualityGate& q) {
-  const fit::FitResult& f = r.fit;
-  std::vector<std::string> flags;
-  const double iod = f.interocular > 0 ? f.interocular : 1;
-  if (r.landmark_residual_median_iod > q.max_landmark_median_residual_iod)
-    flags.push_back("landmark residual median " + std::to_string(r.landmark_residual_median_iod) + " IOD > " +
-                    std::to_string(q.max_landmark_median_residual_iod));
-  if (f.mean_distance / iod > q.max_mean_surface_distance_iod)
-    flags.push_back("mean surface distance " + std::to_string(f.mean_distance / iod) + " IOD > " +
-                    std::to_string(q.max_mean_surface_distance_iod));
-  if (r.snapped_fraction < q.min_snapped_fraction)
-    flags.push_back("only " + std::to_string(r.snapped_fraction) + " of the skin on the target < " +
-                    std::to_string(q.min_snapped_fraction));
-  if (f.folded_after > q.max_folded_triangles) flags.push_back(std::to_string(f.folded_after) + " folded triangles left");
-  if (f.inside_out > q.max_inside_out_triangles)
-    flags.push_back(std::to_string(f.inside_out) + " triangles inside-out on the target > " +
-                    std::to_string(q.max_inside_out_triangles));
-  return flags;
+}  // namespace
+
+ReviewFigures review_figures(const FaceTemplate& tmpl, const TargetResult& r, const TargetParams& params) {
+  ReviewFigures f;
+  f.interocular = r.fit.interocular;
+  f.landmark_residual_median_iod = r.landmark_residual_median_iod;
+  f.folded_triangles = r.fit.folded_after;
+  f.inside_out_triangles = r.fit.inside_out;
+  const std::vector<int> regions = face_regions(tmpl.neutral.V, tmpl.neutral.F, tmpl.landmarks);
+  f.coverage = measure_coverage(tmpl, regions, r.fit.V, r.cleaned.mesh.V, r.cleaned.mesh.F, r.fit.interocular);
+  f.stretch = stretch_by_region(tmpl, regions, r.fit.V, r.fit.similarity.scale);
+  f.roughness = roughness(tmpl, regions, r.fit.V);
+  std::vector<Eigen::MatrixX3d> expressions;
+  std::vector<std::string> names;
+  const std::vector<std::string>& wanted = params.visibility.expressions;
+  const bool all = wanted.size() == 1 && wanted[0] == "*";
+  for (std::size_t k = 0; k < tmpl.expressions.size(); ++k)
+    if (all || std::find(wanted.begin(), wanted.end(), tmpl.expression_names[k]) != wanted.end()) {
+      expressions.push_back(transferred_expression(tmpl, r, k));
+      names.push_back(tmpl.expression_names[k]);
+    }
+  std::vector<std::pair<std::string, const Eigen::MatrixX3d*>> shapes = {{"neutral", &r.fit.V}};
+  for (std::size_t k = 0; k < expressions.size(); ++k) shapes.emplace_back(names[k], &expressions[k]);
+  const render::FaceView view = face_view(tmpl, r);
+  if (view.radius > 0) f.visibility = measure_visibility(tmpl, regions, shapes, view, params.visibility);
+  return f;
 }
+
+namespace {
 
 // The template's landmarks where the fit put them — only those on the target: a landmark whose
 // triangle the warp carried off it (beyond a crop, over a large hole) would be a guess, not a
@@ -179,7 +189,10 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
   const auto skin_count = std::count(tmpl.skin.begin(), tmpl.skin.end(), 1);
   r.snapped_fraction = skin_count > 0 ? static_cast<double>(r.fit.snapped) / static_cast<double>(skin_count) : 0;
   r.landmark_residual_median_iod = median_residual_iod(r.fit);
-  r.review_flags = quality_flags(r, params.quality);
+  const auto t_review = Clock::now();
+  r.review = review_figures(tmpl, r, params);
+  r.review_flags = review_flags(r.review, params.quality);
+  r.seconds.emplace_back("review", since(t_review));
   return r;
 }
 

@@ -8,6 +8,7 @@
 #include "detect/surface_look.h"
 #include "fit/fit_template.h"
 #include "pipeline/face_template.h"
+#include "pipeline/review.h"
 #include "render/camera.h"
 
 #include <string>
@@ -25,21 +26,6 @@ struct TargetInput {
   std::string name;       //!< names the target in its outputs (`<name>.glb`, the preview's title)
   std::string mesh;       //!< mesh file (OBJ, PLY, .glb or .gltf)
   std::string landmarks;  //!< landmark file (JSON, .pp, vertex ids); empty: detect them
-};
-
-//! A fit whose metrics pass one of these is flagged for review (in report.json and the batch
-//! summary), not failed: the outputs are written. Distances are fractions of the target's outer
-//! inter-ocular distance (IOD), so the gate does not depend on units. The defaults leave a margin
-//! above the worst values of good fits, so that only a broken fit is flagged
-//! (docs/formats.md#quality-gate, docs/algorithms.md#measured-reasons-for-the-defaults).
-struct QualityGate {
-  double max_landmark_median_residual_iod = 0.05;  //!< landmarks the fit could not follow
-  double max_mean_surface_distance_iod = 0.05;     //!< skin left off the target (crops, holes)
-  double min_snapped_fraction = 0.5;               //!< skin vertices placed on the target
-  int max_folded_triangles = 0;                    //!< left after relaxation
-  //! Fitted skin triangles lying on the target inside-out (fit::FitResult::inside_out): dark
-  //! patches in any viewer, e.g. two template walls pressed onto one layer of a scan.
-  int max_inside_out_triangles = 5;
 };
 
 //! The fit for landmarks found by the detector rather than picked by a person: they carry a few
@@ -66,6 +52,8 @@ struct TargetParams {
   bool keep_contacts = true;
   //! When a fit is flagged for review.
   QualityGate quality;
+  //! Which expressions the review draws besides the neutral, and from where.
+  VisibilityParams visibility;
   //! Detect on renders painted with the target's own colours when its file has them (a scan's
   //! texture, vertex colours; detect::LandmarkParams::paint), else on the shaded geometry.
   bool paint_detection = true;
@@ -115,7 +103,8 @@ struct TargetResult {
   bool keep_contacts = false;
   //! The mode `transfer` was prepared with.
   TransferMode transfer_mode = TransferMode::Similarity;
-  std::vector<std::string> review_flags;                //!< quality-gate findings; empty: passed
+  ReviewFigures review;                                 //!< what the gate judged
+  std::vector<ReviewFlag> review_flags;                 //!< the gate's findings, worst first; empty: passed
   double interocular = 0;                               //!< target's outer inter-ocular distance (target units)
   double landmark_residual_median_iod = 0;              //!< median landmark residual after the fit, in IODs
   double snapped_fraction = 0;                          //!< of the template's skin vertices, on the target
@@ -145,6 +134,12 @@ PreparedTarget prepare_target(const TargetInput& input, const detect::DlibFaceMo
 //! `params.fit_detected`; given ones pair with `tmpl.landmarks` and use `params.fit_given`.
 //! Throws InvalidInputError (fewer than 4 landmark pairs) and what the fit throws.
 TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target, const TargetParams& params = {});
+
+//! The figures the quality gate judges `r` by (r.review, set by fit_prepared_target): the fit's
+//! own, what a viewer sees on the fitted neutral and the expressions params.visibility names
+//! (transferred), how much of the visible skin the target covers and how well the fit lies on
+//! what it covers, and the skin's stretch. Throws RenderError.
+ReviewFigures review_figures(const FaceTemplate& tmpl, const TargetResult& r, const TargetParams& params = {});
 
 //! prepare_target, then fit_prepared_target: one target's whole computation. Writes nothing.
 //! Throws what those two throw.

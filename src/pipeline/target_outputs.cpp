@@ -52,6 +52,51 @@ nlohmann::json materials_json(const TemplateMaterials& m) {
           {"blended", blended},           {"dropped", dropped},    {"warnings", m.warnings}};
 }
 
+nlohmann::json by_region(const std::array<double, kFaceRegionCount>& values) {
+  nlohmann::json out = nlohmann::json::object();
+  for (std::size_t r = 0; r < values.size(); ++r) out[kFaceRegionNames[r]] = values[r];
+  return out;
+}
+
+// The review's figures and flags (docs/formats.md#reportjson, "review").
+nlohmann::json review_json(const TargetResult& r) {
+  using nlohmann::json;
+  const ReviewFigures& f = r.review;
+  json flags = json::array();
+  for (const ReviewFlag& g : r.review_flags)
+    flags.push_back({{"figure", g.figure},
+                     {"where", g.where},
+                     {"value", g.value},
+                     {"limit", g.limit},
+                     {"severity", g.severity},
+                     {"text", g.text}});
+  json shapes = json::array();
+  for (const ShapeVisibility& s : f.visibility) {
+    json regions = json::object();
+    for (std::size_t k = 0; k < s.by_region.size(); ++k)
+      if (s.by_region[k] > 0) regions[kFaceRegionNames[k]] = s.by_region[k];
+    shapes.push_back({{"shape", s.shape},
+                      {"per_10k", s.per_10k},
+                      {"inside_out_pixels", s.inside_out_pixels},
+                      {"skin_pixels", s.skin_pixels},
+                      {"inside_out_pixels_by_region", regions}});
+  }
+  const double iod = f.interocular > 0 ? f.interocular : 1;
+  json distance = json::object();
+  for (std::size_t k = 0; k < f.coverage.mean_distance_by_region.size(); ++k)
+    distance[kFaceRegionNames[k]] = f.coverage.mean_distance_by_region[k] / iod;
+  return {{"flags", flags},
+          {"severity", severity_of(r.review_flags)},
+          {"visible_inside_out", shapes},
+          {"coverage", {{"visible_skin", f.coverage.coverage}, {"by_region", by_region(f.coverage.coverage_by_region)}}},
+          {"covered_skin",
+           {{"mean_distance_iod", f.coverage.mean_distance / iod},
+            {"on_surface", f.coverage.on_surface},
+            {"mean_distance_iod_by_region", distance}}},
+          {"stretch_p90", by_region(f.stretch)},
+          {"roughness", f.roughness}};
+}
+
 // report.json (docs/formats.md has the schema).
 nlohmann::json report_json(const FaceTemplate& tmpl, const TargetResult& r, int expressions, const render::FaceView& view) {
   using nlohmann::json;
@@ -70,7 +115,7 @@ nlohmann::json report_json(const FaceTemplate& tmpl, const TargetResult& r, int 
       {"target", r.mesh_path},
       {"template", tmpl.dir},
       {"status", r.review_flags.empty() ? "done" : "flagged"},
-      {"review", r.review_flags},
+      {"review", review_json(r)},
       {"landmarks_source", r.landmarks_source},
       {"detection_look", r.detection_look.empty() ? json(nullptr) : json(r.detection_look)},
       {"colour_problems", r.colour_problems},
@@ -123,10 +168,28 @@ void write_preview(const FaceTemplate& tmpl, const TargetResult& r, const std::v
   in.distance = r.fit.distance;              // the fit's own skin-to-target distances
   in.distance_scale = 0.02 * r.interocular;  // 2 % of the eye distance: about 2 mm on a person
   char title[256];
-  std::snprintf(title, sizeof title, "%s   landmarks: %s   surface distance mean %.3g max %.3g   folds %d   %s",
-                r.name.c_str(), r.landmarks_source == "auto" ? "automatic" : "given", r.fit.mean_distance,
-                r.fit.max_distance, r.fit.folded_after, r.review_flags.empty() ? "" : "FLAGGED FOR REVIEW");
+  const double worst_visible =
+      r.review.visibility.empty()
+          ? 0
+          : std::max_element(r.review.visibility.begin(), r.review.visibility.end(),
+                             [](const ShapeVisibility& a, const ShapeVisibility& b) { return a.per_10k < b.per_10k; })
+                ->per_10k;
+  std::snprintf(title, sizeof title,
+                "%s   landmarks: %s   covered skin: distance %.3g, %.0f%% on target   inside-out %.1f/10k   %s",
+                r.name.c_str(), r.landmarks_source == "auto" ? "automatic" : "given", r.review.coverage.mean_distance,
+                100 * r.review.coverage.on_surface, worst_visible,
+                r.review_flags.empty() ? "" : ("FLAGGED: " + r.review_flags.front().text).c_str());
   in.title = title;
+  if (!r.review.visibility.empty()) {
+    const auto worst =
+        std::max_element(r.review.visibility.begin(), r.review.visibility.end(),
+                         [](const ShapeVisibility& a, const ShapeVisibility& b) { return a.per_10k < b.per_10k; });
+    char note[160];
+    std::snprintf(note, sizeof note, "inside-out skin, 7 views: neutral %.1f, worst %.1f per 10k px (%s on %s)",
+                  r.review.visibility.front().per_10k, worst->per_10k,
+                  kFaceRegionNames[static_cast<std::size_t>(worst->worst_region())], worst->shape.c_str());
+    in.visible_note = note;
+  }
   in.target_V = &r.cleaned.mesh.V;
   in.target_F = &r.cleaned.mesh.F;
   in.target_landmarks = &r.landmarks;
@@ -200,7 +263,7 @@ MorphAnimation animation_of(const FaceTemplate& tmpl, const OutputParams& o, std
   return {};
 }
 
-// <name>.glb, and the cleaned target beside it for the viewer's translucent overlay: a dense scan
+// <name>.glb, and the cleaned target (kOverlayGlb) for the viewer's translucent overlay: a dense scan
 // as a clustered stand-in (a browser draws it at once; the overlay is for looking, not measuring).
 void write_glbs(const FaceTemplate& tmpl, const TargetResult& r, const fs::path& dir, const OutputParams& o, Mesh& out,
                 const std::vector<Eigen::MatrixX3d>& motions, const MorphAnimation& animation) {
@@ -209,11 +272,13 @@ void write_glbs(const FaceTemplate& tmpl, const TargetResult& r, const fs::path&
   write_glb((dir / (r.name + ".glb")).string(), out, names, motions, animation.times.empty() ? nullptr : &animation,
             tmpl.materials.materials, tmpl.materials.triangle_material);
   const Mesh& target = r.cleaned.mesh;
+  const fs::path overlay = dir / kOverlayGlb;
+  fs::create_directories(overlay.parent_path());
   if (target.F.rows() > o.overlay_triangles) {
     const ClusteredMesh coarse = cluster_vertices(target.V, target.F, {.target_triangles = o.overlay_triangles});
-    write_glb((dir / "target.glb").string(), make_mesh(coarse.V, coarse.F), {}, {});
+    write_glb(overlay.string(), make_mesh(coarse.V, coarse.F), {}, {});
   } else {
-    write_glb((dir / "target.glb").string(), make_mesh(target.V, target.F), {}, {});
+    write_glb(overlay.string(), make_mesh(target.V, target.F), {}, {});
   }
 }
 

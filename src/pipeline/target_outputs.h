@@ -7,13 +7,17 @@
 
 namespace fx::pipeline {
 
+//! The cleaned target for the viewer's overlay, relative to a target's folder. In a folder of its
+//! own, so that no target name can collide with it (`<name>.glb` sits beside `overlay/`).
+inline constexpr const char* kOverlayGlb = "overlay/target.glb";
+
 //! What goes into a target's folder besides neutral.obj, landmarks.json, target_landmarks.json
 //! and report.json.
 struct OutputParams {
   bool expressions = true;  //!< expressions/<name>.obj for every template expression
   bool ply = false;         //!< also neutral.ply and expressions/<name>.ply
-  bool glb = true;          //!< <name>.glb (neutral + expressions as named morph targets) and target.glb
-  //! target.glb (the viewer's overlay) of a denser target is a clustered stand-in of this many triangles.
+  bool glb = true;          //!< <name>.glb (neutral + expressions as named morph targets) and kOverlayGlb
+  //! kOverlayGlb (the viewer's overlay) of a denser target is a clustered stand-in of this many triangles.
   int overlay_triangles = 200000;
   std::string animation_csv;  //!< weights file (frame,name,weight) → animation in the .glb
   int sweep_frames = 0;       //!< > 0 and no CSV: each expression 0→1→0 over this many frames
@@ -25,7 +29,7 @@ struct OutputParams {
 };
 
 //! Writes `out_dir`: `neutral.obj` (template topology, vertex order, faces, UVs, groups; target
-//! frame and units), `expressions/<name>.obj`, `<name>.glb`, `target.glb`, `landmarks.json`
+//! frame and units), `expressions/<name>.obj`, `<name>.glb`, `overlay/target.glb`, `landmarks.json`
 //! (`r.fitted_landmarks`), `target_landmarks.json` (the landmarks the fit used), `preview.png`
 //! and, last, `report.json` — as one folder that appears complete or not at all. An earlier
 //! output there is replaced; any other existing folder is refused (IoError) before anything is

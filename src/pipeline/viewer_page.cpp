@@ -128,7 +128,7 @@ function show(gltf, info) {
   document.body.dataset.ready = names.length;
   redraw();
   // The target as a translucent overlay, when its surface was written beside the fit.
-  new THREE.GLTFLoader().load(name + '/target.glb', t => {
+  new THREE.GLTFLoader().load(name + '/overlay/target.glb', t => {  // pipeline::kOverlayGlb
     overlay = t.scene;
     overlay.traverse(o => { if (o.isMesh) o.material = new THREE.MeshStandardMaterial({ color: 0x66aaff, transparent: true, opacity: 0.35, depthWrite: false,
                                                                    polygonOffset: true, polygonOffsetFactor: -2 }); });

@@ -8,6 +8,7 @@ facexfer_add_test(core_tests LABELS "core"
           geometry/boundary_loops_test.cpp geometry/triangle_bvh_test.cpp geometry/closest_point_test.cpp
           geometry/vertex_clustering_test.cpp geometry/exposure_test.cpp geometry/layer_gaps_test.cpp geometry/mirror_symmetry_test.cpp
           geometry/close_pairs_test.cpp geometry/edge_path_test.cpp geometry/ray_consensus_test.cpp geometry/silhouette_test.cpp geometry/loop_subdivision_test.cpp
+          geometry/surface_coverage_test.cpp
           clean/weld_vertices_test.cpp clean/degenerate_triangles_test.cpp clean/connected_components_test.cpp
           clean/inner_pieces_test.cpp clean/orient_faces_test.cpp clean/clean_mesh_test.cpp
           deform/similarity_test.cpp deform/rbf_warp_test.cpp deform/project_to_surface_test.cpp deform/laplacian_test.cpp

@@ -263,15 +263,23 @@ TEST_F(ScanRealData, RealScanFromGlbLiesOnItAndTheGateCountsInsideOutTriangles) 
   EXPECT_EQ(r.fit.V.rows(), tmpl.neutral.V.rows());
   EXPECT_LT(r.fit.mean_distance / r.fit.interocular, 0.005);
   EXPECT_LT(r.fit.inside_out, 3 * r.fit.inside_out_before_tuck / 4);  // measured 57 of 130
+  // The geometric count is reported, not gated: what a viewer sees of them is.
+  ASSERT_FALSE(r.review.visibility.empty());
+  EXPECT_EQ(r.review.visibility.front().shape, "neutral");
+  double worst_visible = 0;
+  for (const ShapeVisibility& v : r.review.visibility) worst_visible = std::max(worst_visible, v.per_10k);
   const bool flagged_for_it = std::any_of(r.review_flags.begin(), r.review_flags.end(),
-                                          [](const std::string& f) { return f.find("inside-out") != std::string::npos; });
-  EXPECT_EQ(flagged_for_it, r.fit.inside_out > params.quality.max_inside_out_triangles);
+                                          [](const ReviewFlag& f) { return f.figure == "visible_inside_out"; });
+  EXPECT_EQ(flagged_for_it, worst_visible > params.quality.max_visible_inside_out_per_10k);
+  EXPECT_LT(r.review.visibility.front().per_10k, 2.0);
   test::TempDir dir;
   write_target(tmpl, r, dir.file("out"), {.preview = false});
   const nlohmann::json report = read_json(dir.file("out/report.json"));
   EXPECT_EQ(report["inside_out_triangles"]["after"].get<int>(), r.fit.inside_out);
   EXPECT_EQ(report["inside_out_triangles"]["before_tuck"].get<int>(), r.fit.inside_out_before_tuck);
   EXPECT_EQ(report["status"], r.review_flags.empty() ? "done" : "flagged");
+  EXPECT_EQ(report["review"]["flags"].size(), r.review_flags.size());
+  EXPECT_DOUBLE_EQ(report["review"]["visible_inside_out"][0]["per_10k"].get<double>(), r.review.visibility.front().per_10k);
   // The scan's lips are one surface and closed: the template's close on them (the inner-lip
   // gap, iBUG 61-67, 62-66, 63-65, measured 0.006 IOD; 0.048 with the template's parted inner
   // lips kept, its teeth showing between them).
@@ -286,8 +294,8 @@ TEST_F(ScanRealData, RealScanFromGlbLiesOnItAndTheGateCountsInsideOutTriangles) 
 }
 
 // MediaPipe's canonical masks (open boundaries, 468 vertices, cm): a batch over their folder
-// fits both (flagged: a mask covers a third of the template's skin, measured 0.33), and the
-// summary carries the inside-out count of each.
+// fits both, and judges them on what they cover: a third of the template's visible skin
+// (coverage), on which the fit lies (on_surface).
 TEST_F(ScanRealData, MediaPipeMasksBatch) {
   FX_REQUIRE_SHARED(shared);
   const FaceTemplate& tmpl = *tmpl_;
@@ -300,7 +308,10 @@ TEST_F(ScanRealData, MediaPipeMasksBatch) {
   ASSERT_GE(result.outcomes.size(), 1u);
   for (const TargetOutcome& o : result.outcomes) {
     EXPECT_NE(o.status, TargetStatus::Failed) << o.target.name << ": " << o.reason;
-    EXPECT_GT(o.snapped_fraction, 0.25) << o.target.name;
+    EXPECT_GT(o.coverage, 0.25) << o.target.name;
+    EXPECT_LT(o.coverage, 0.6) << o.target.name;
+    EXPECT_GT(o.on_surface, 0.9) << o.target.name;
+    EXPECT_EQ(o.reason.find("cover"), std::string::npos) << o.target.name << ": " << o.reason;
   }
   const nlohmann::json summary = read_json(dir.file("out/summary.json"));
   for (const auto& row : summary["rows"]) EXPECT_TRUE(row.contains("inside_out_triangles"));

@@ -169,11 +169,18 @@ TEST(SelfFit, TheTemplateInAnotherUnitPoseAndLayoutIsRecovered) {
   S.t = Eigen::Vector3d(250, -40, 1200);
   Mesh target = tmpl.neutral;
   target.V = S.apply(tmpl.neutral.V);
-  write_mesh(target, dir.file("head_mm.obj"));
+  // Named "target": its retargeted .glb and the cleaned target's overlay must not collide.
+  write_mesh(target, dir.file("target.obj"));
 
   const TargetParams p;
-  TargetResult r = compute_target(tmpl, {"head_mm", dir.file("head_mm.obj"), ""}, &model, p);
+  TargetResult r = compute_target(tmpl, {"target", dir.file("target.obj"), ""}, &model, p);
   write_target(tmpl, r, dir.file("out"), {.preview = false});
+  const GlbContents fitted_glb = read_glb(dir.file("out/target.glb"));
+  EXPECT_EQ(fitted_glb.target_names, tmpl.expression_names);
+  EXPECT_EQ(fitted_glb.F.rows(), tmpl.neutral.F.rows());
+  const GlbContents overlay_glb = read_glb(dir.file(std::string("out/") + kOverlayGlb));
+  EXPECT_TRUE(overlay_glb.target_names.empty());
+  EXPECT_EQ(overlay_glb.F.rows(), r.cleaned.mesh.F.rows());
   EXPECT_EQ(r.landmarks_source, "auto");
   EXPECT_EQ(r.detection_look, "shaded");  // an OBJ with no texture
   // The detected jaw line reaches the fit as outline points, nearly all on the head's own

@@ -2,7 +2,7 @@
 """Every kind of .glb facexfer writes passes the Khronos glTF validator with 0 errors and 0 warnings.
 
 Fits ict-dev's coarse case (its manual landmarks: quick) twice with the facexfer binary: once as
-it comes (the neutral with 53 morph targets and the template's materials, and target.glb), once
+it comes (the neutral with 53 morph targets and the template's materials, and overlay/target.glb), once
 with an animation and the shells dropped; then runs tests/validator/validate.mjs (npm
 gltf-validator, which scripts/setup-debian.sh installs) on the three files.
 
@@ -35,7 +35,7 @@ def main():
             if r.returncode != 0:
                 print('FAIL: facexfer fit %s exited %d: %s' % (name, r.returncode, r.stderr.strip())); return 1
             files.append(os.path.join(out, name + '.glb'))
-        files.append(os.path.join(tmp, 'plain', 'target.glb'))
+        files.append(os.path.join(tmp, 'plain', 'overlay', 'target.glb'))
         r = subprocess.run(['node', os.path.join(HERE, 'validate.mjs')] + files, capture_output=True, text=True)
         print(r.stdout.strip())
         if r.returncode != 0:

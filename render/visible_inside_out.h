@@ -1,0 +1,71 @@
+// facexfer — what a viewer sees of a mesh turned inside out: skin pixels, drawn from several views
+// around a face, where the surface in front faces away from the viewer.
+#pragma once
+
+#include "render/camera.h"
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace fx::render {
+
+//! A view around the face: yaw turns the camera towards the subject's left (+) or right (−),
+//! pitch raises it below the face (+) or above it (−), both in degrees from straight in front.
+struct ViewAngle {
+  double yaw_deg = 0;
+  double pitch_deg = 0;
+};
+
+struct VisibleInsideOutParams {
+  //! The seven views of ../shared/tools/score_visible.py: in front, both sides, from below (where
+  //! nostrils show), from above, from below-left and below-right.
+  std::vector<ViewAngle> views = {{0, 0}, {35, 0}, {-35, 0}, {0, 30}, {0, -20}, {25, 25}, {-25, 25}};
+  //! Orthographic images of this many pixels square, spanning `span` × FaceView::radius around its
+  //! centre. At 256 px over 3.2 × 1.05 inter-ocular distances a pixel is about 1.2 mm on a person:
+  //! a nostril's wall pressed inside-out covers tens of pixels.
+  int size = 256;
+  double span = 3.2;
+  //! A pixel is inside-out when its triangle's normal points more than this beyond 90° away from
+  //! the viewer (degrees): grazing triangles seen edge-on are neither.
+  double facing_tolerance_deg = 5;
+};
+
+//! What to draw and what to count. V and F must outlive the call.
+struct VisibleInsideOutInput {
+  const Eigen::MatrixX3d* V = nullptr;
+  const Eigen::MatrixX3i* F = nullptr;  //!< wound outward (counter-clockwise seen from outside)
+  //! Per triangle: drawn, i.e. it hides what lies behind it (null: all). See-through shells are not.
+  const std::vector<char>* opaque = nullptr;
+  //! Per triangle: its pixels are counted (null: all drawn ones), e.g. the skin.
+  const std::vector<char>* scored = nullptr;
+  //! Per triangle: which region its pixels count in, 0 ≤ region < region_count, or −1 for none
+  //! (null: no regions).
+  const std::vector<int>* region = nullptr;
+  int region_count = 0;
+  //! The face's front: its direction (camera → face), image up, centre and radius (> 0).
+  FaceView face;
+};
+
+struct VisibleInsideOut {
+  long inside_out_pixels = 0;  //!< scored pixels whose surface faces away from the viewer, all views
+  long scored_pixels = 0;      //!< scored pixels, all views
+  //! inside_out_pixels by VisibleInsideOutInput::region (region_count entries).
+  std::vector<long> inside_out_by_region;
+  //! inside_out_pixels per 10,000 scored pixels (0 when none is scored).
+  double per_10k() const { return scored_pixels > 0 ? 1e4 * static_cast<double>(inside_out_pixels) / scored_pixels : 0; }
+};
+
+//! Draws the opaque triangles from each of params.views (orthographic triangle-id renders,
+//! OSMesa) and counts, over the scored pixels, those whose front-most triangle faces away from the
+//! viewer: the dark patches of a render with back faces shaded, such as a template's nostril walls
+//! pressed inside-out onto a scan. Views are placed in the face's own frame, so every head is seen
+//! from the same places on itself. Throws InvalidInputError when V or F is null, a per-triangle
+//! vector has the wrong size, a region is out of range or the face radius is not positive;
+//! RenderError when rendering fails.
+VisibleInsideOut visible_inside_out(const VisibleInsideOutInput& in, const VisibleInsideOutParams& params = {});
+
+//! The orthographic camera of one view (as visible_inside_out places it), for pictures of the same.
+Camera inside_out_camera(const FaceView& face, const ViewAngle& view, const VisibleInsideOutParams& params = {});
+
+}  // namespace fx::render
