@@ -175,7 +175,7 @@ void fitted_panels(const PreviewInput& in, const Eigen::MatrixX3i& F, const Eige
              cv::Scalar(heat_colour(static_cast<double>(i) / (bar_w - 1))));
   outlined_text(heat, "0", {bar_x, bar_y - 4}, 0.4);
   outlined_text(heat, ">= " + number(scale), {bar_x + bar_w - 70, bar_y - 4}, 0.4);
-  outlined_text(heat, "distance to target (target units; grey: not fitted; magenta: inside-out)", {6, p.panel - 8}, 0.36);
+  outlined_text(heat, "distance to target (grey: not fitted, magenta: inside-out)", {6, p.panel - 8}, 0.4);
   if (!in.visible_note.empty()) outlined_text(heat, in.visible_note, {6, 16}, 0.4, {255, 0, 255});
   heat.copyTo(sheet(cv::Rect(2 * p.panel, kHeaderHeight, p.panel, p.panel)));
 }

@@ -168,24 +168,17 @@ void write_preview(const FaceTemplate& tmpl, const TargetResult& r, const std::v
   in.distance = r.fit.distance;              // the fit's own skin-to-target distances
   in.distance_scale = 0.02 * r.interocular;  // 2 % of the eye distance: about 2 mm on a person
   char title[256];
-  const double worst_visible =
-      r.review.visibility.empty()
-          ? 0
-          : std::max_element(r.review.visibility.begin(), r.review.visibility.end(),
-                             [](const ShapeVisibility& a, const ShapeVisibility& b) { return a.per_10k < b.per_10k; })
-                ->per_10k;
-  std::snprintf(title, sizeof title,
-                "%s   landmarks: %s   covered skin: distance %.3g, %.0f%% on target   inside-out %.1f/10k   %s",
-                r.name.c_str(), r.landmarks_source == "auto" ? "automatic" : "given", r.review.coverage.mean_distance,
-                100 * r.review.coverage.on_surface, worst_visible,
-                r.review_flags.empty() ? "" : ("FLAGGED: " + r.review_flags.front().text).c_str());
+  std::snprintf(title, sizeof title, "%s   landmarks: %s   covered skin %.0f%%: distance %.3g, %.0f%% on target   %s",
+                r.name.c_str(), r.landmarks_source == "auto" ? "automatic" : "given", 100 * r.review.coverage.coverage,
+                r.review.coverage.mean_distance, 100 * r.review.coverage.on_surface,
+                r.review_flags.empty() ? "" : ("FLAGGED: " + r.review_flags.front().figure).c_str());
   in.title = title;
   if (!r.review.visibility.empty()) {
     const auto worst =
         std::max_element(r.review.visibility.begin(), r.review.visibility.end(),
                          [](const ShapeVisibility& a, const ShapeVisibility& b) { return a.per_10k < b.per_10k; });
     char note[160];
-    std::snprintf(note, sizeof note, "inside-out skin, 7 views: neutral %.1f, worst %.1f per 10k px (%s on %s)",
+    std::snprintf(note, sizeof note, "inside-out / 10k px: neutral %.1f, worst %.1f (%s on %s)",
                   r.review.visibility.front().per_10k, worst->per_10k,
                   kFaceRegionNames[static_cast<std::size_t>(worst->worst_region())], worst->shape.c_str());
     in.visible_note = note;
