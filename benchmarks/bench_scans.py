@@ -11,7 +11,7 @@ points: gt_neutral.obj at the case's landmarks68_template_vertices, in the targe
 landmarks instead of detected ones: how far the fit gets with better landmarks.
 
 With --validate the batches also write every .glb (fitted neutral with morph targets and
-materials, target.glb) and each is run through the Khronos glTF validator
+materials, overlay/target.glb) and each is run through the Khronos glTF validator
 (tests/validator/validate.mjs); the counts are printed per bench.
 
 usage: bench_scans.py [--benches scan-dev foreign-dev ict-dev] [--out DIR] [--binary PATH]
@@ -96,11 +96,14 @@ def score(script, bench_dir, template, out):
 
 def validate(out, names):
     """Khronos validator counts over every .glb of the batch: (files, errors, warnings, infos, lines)."""
-    files = [f for n in names for f in (os.path.join(out, n, n + '.glb'), os.path.join(out, n, 'target.glb'))
-             if os.path.isfile(f)]
+    wanted = [f for n in names for f in (os.path.join(out, n, n + '.glb'), os.path.join(out, n, 'overlay', 'target.glb'))]
+    files = [f for f in wanted if os.path.isfile(f)]
+    for f in wanted:
+        if f not in files:
+            print('glTF validator: missing %s' % f)
     p = subprocess.run(['node', os.path.join(ROOT, 'tests', 'validator', 'validate.mjs')] + files,
                        capture_output=True, text=True)
-    counts = [0, 0, 0]
+    counts = [len(wanted) - len(files), 0, 0]  # a missing file counts as an error
     for line in p.stdout.splitlines():
         parts = line.rsplit(': ', 1)
         if len(parts) == 2 and parts[1].endswith('hints'):

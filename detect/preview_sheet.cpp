@@ -1,9 +1,11 @@
 #include "detect/preview_sheet.h"
 
 #include "core/errors.h"
+#include "core/geometry/measures.h"
 #include "core/geometry/vertex_clustering.h"
 #include "detect/drawing.h"
 #include "render/offscreen_renderer.h"
+#include "render/visible_inside_out.h"
 
 #include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
@@ -107,17 +109,16 @@ cv::Mat target_panel(const PreviewInput& in, const render::Camera& camera, const
   return img;
 }
 
-// Per triangle of F on V: faces away from the camera (more than 5° beyond edge-on), as
-// render::visible_inside_out counts a pixel.
+// Per triangle of F on V: faces away from the camera, by render::faces_away (its centroid's
+// direction to the eye: the panels' camera has perspective).
 std::vector<char> facing_away(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const render::Camera& camera) {
+  const Eigen::MatrixX3d normal = face_normals(V, F);
+  const double tolerance = render::VisibleInsideOutParams{}.facing_tolerance_deg;
   std::vector<char> away(static_cast<std::size_t>(F.rows()), 0);
-  const double limit = -std::sin(5.0 * std::numbers::pi / 180.0);
   for (Eigen::Index t = 0; t < F.rows(); ++t) {
-    const Eigen::Vector3d a = V.row(F(t, 0)), b = V.row(F(t, 1)), c = V.row(F(t, 2));
-    const Eigen::Vector3d n = (b - a).cross(c - a);
-    const Eigen::Vector3d to_eye = camera.eye - (a + b + c) / 3;
-    const double length = n.norm() * to_eye.norm();
-    away[static_cast<std::size_t>(t)] = length > 0 && n.dot(to_eye) / length < limit;
+    const Eigen::Vector3d centre = (V.row(F(t, 0)) + V.row(F(t, 1)) + V.row(F(t, 2))).transpose() / 3;
+    away[static_cast<std::size_t>(t)] =
+        render::faces_away(normal.row(t).transpose(), (camera.eye - centre).normalized(), tolerance);
   }
   return away;
 }

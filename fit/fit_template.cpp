@@ -7,6 +7,7 @@
 #include "core/geometry/closest_point.h"
 #include "core/geometry/exposure.h"
 #include "core/geometry/measures.h"
+#include "core/geometry/ray_consensus.h"
 
 #include <algorithm>
 #include <array>
@@ -169,8 +170,7 @@ double outline_residual(const Similarity& S, const Eigen::MatrixX3d& TV, const O
   double sum = 0;
   for (std::size_t i = 0; i < o.vertex.size(); ++i) {
     const OutlinePoint& q = outline[o.point[i]];
-    const Eigen::Vector3d v = S.apply(Eigen::Vector3d(TV.row(o.vertex[i]).transpose())) - q.eye;
-    sum += (v - q.direction * q.direction.dot(v)).norm();
+    sum += distance_to_line(q.eye, q.direction, S.apply(Eigen::Vector3d(TV.row(o.vertex[i]).transpose())));
   }
   return sum / static_cast<double>(o.vertex.size());
 }

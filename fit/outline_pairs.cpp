@@ -1,6 +1,8 @@
 #include "fit/outline_pairs.h"
 
 #include "core/geometry/adjacency.h"
+#include "core/geometry/boundary_loops.h"
+#include "core/geometry/ray_consensus.h"
 #include "core/geometry/silhouette.h"
 
 #include <algorithm>
@@ -13,10 +15,10 @@ namespace fx::fit {
 
 namespace {
 
+// Behind the camera a point is no nearer the ray for being near its line.
 double distance_to_ray(const OutlinePoint& p, const Eigen::Vector3d& x) {
-  const Eigen::Vector3d v = x - p.eye;
-  const double t = v.dot(p.direction);
-  return t <= 0 ? std::numeric_limits<double>::infinity() : (v - t * p.direction).norm();
+  if ((x - p.eye).dot(p.direction) <= 0) return std::numeric_limits<double>::infinity();
+  return distance_to_line(p.eye, p.direction, x);
 }
 
 }  // namespace
@@ -25,24 +27,7 @@ std::vector<OutlinePoint> outline_on_target(const std::vector<OutlinePoint>& out
                                             const Eigen::MatrixX3i& F, const OutlinePairParams& params) {
   const auto n = static_cast<int>(V.rows());
   const Adjacency vertex_faces = vertex_face_adjacency(F, n);
-  // Vertices on an edge only one triangle uses (edges as sorted vertex pairs, counted by sorting).
-  std::vector<char> border(n, 0);
-  {
-    std::vector<std::uint64_t> edges;
-    edges.reserve(static_cast<std::size_t>(F.rows()) * 3);
-    for (Eigen::Index t = 0; t < F.rows(); ++t)
-      for (int k = 0; k < 3; ++k) {
-        const auto a = static_cast<std::uint64_t>(F(t, k)), b = static_cast<std::uint64_t>(F(t, (k + 1) % 3));
-        edges.push_back(std::min(a, b) << 32 | std::max(a, b));
-      }
-    std::sort(edges.begin(), edges.end());
-    for (std::size_t i = 0; i < edges.size();) {
-      std::size_t j = i;
-      while (j < edges.size() && edges[j] == edges[i]) ++j;
-      if (j - i == 1) border[edges[i] >> 32] = border[edges[i] & 0xffffffffu] = 1;
-      i = j;
-    }
-  }
+  const std::vector<char> border = border_vertices(F, n);
   std::vector<int> inner;
   for (int v = 0; v < n; ++v)
     if (!border[v]) inner.push_back(v);

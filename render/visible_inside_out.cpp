@@ -1,6 +1,7 @@
 #include "render/visible_inside_out.h"
 
 #include "core/errors.h"
+#include "core/geometry/measures.h"
 #include "render/offscreen_renderer.h"
 
 #include <Eigen/Geometry>
@@ -72,19 +73,12 @@ VisibleInsideOut visible_inside_out(const VisibleInsideOutInput& in, const Visib
   for (Eigen::Index t = 0; t < F.rows(); ++t)
     if (!in.opaque || (*in.opaque)[static_cast<std::size_t>(t)]) drawn.push_back(static_cast<int>(t));
   Eigen::MatrixX3i D(static_cast<Eigen::Index>(drawn.size()), 3);
-  Eigen::MatrixX3d normal(D.rows(), 3);
-  for (Eigen::Index i = 0; i < D.rows(); ++i) {
-    D.row(i) = F.row(drawn[static_cast<std::size_t>(i)]);
-    const Eigen::Vector3d a = V.row(D(i, 0)), b = V.row(D(i, 1)), c = V.row(D(i, 2));
-    const Eigen::Vector3d n = (b - a).cross(c - a);
-    const double length = n.norm();
-    normal.row(i) = length > 0 ? Eigen::Vector3d(n / length) : Eigen::Vector3d::Zero();
-  }
+  for (Eigen::Index i = 0; i < D.rows(); ++i) D.row(i) = F.row(drawn[static_cast<std::size_t>(i)]);
+  const Eigen::MatrixX3d normal = face_normals(V, D);
   VisibleInsideOut out;
   out.inside_out_by_region.assign(static_cast<std::size_t>(std::max(in.region_count, 0)), 0);
   if (D.rows() == 0) return out;
   const OffscreenRenderer renderer(V, D);
-  const double away = -std::sin(params.facing_tolerance_deg * kDeg);
   RenderParams ids;
   ids.shaded = false;
   ids.depth = false;
@@ -97,7 +91,7 @@ VisibleInsideOut visible_inside_out(const VisibleInsideOutInput& in, const Visib
       const auto t = static_cast<std::size_t>(drawn[static_cast<std::size_t>(i)]);
       if (in.scored && !(*in.scored)[t]) continue;
       ++out.scored_pixels;
-      if (normal.row(i).dot(towards_viewer) >= away) continue;
+      if (!faces_away(normal.row(i).transpose(), towards_viewer, params.facing_tolerance_deg)) continue;
       ++out.inside_out_pixels;
       if (in.region && (*in.region)[t] >= 0) ++out.inside_out_by_region[static_cast<std::size_t>((*in.region)[t])];
     }

@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
+#include <numbers>
 #include <vector>
 
 namespace fx::render {
@@ -64,6 +66,13 @@ struct VisibleInsideOut {
 //! vector has the wrong size, a region is out of range or the face radius is not positive;
 //! RenderError when rendering fails.
 VisibleInsideOut visible_inside_out(const VisibleInsideOutInput& in, const VisibleInsideOutParams& params = {});
+
+//! The rule a pixel is inside-out by: its triangle's unit `normal` points more than
+//! `tolerance_deg` beyond edge-on away from `to_viewer` (a unit vector towards the viewer). A zero
+//! normal (a collapsed triangle) faces neither way.
+inline bool faces_away(const Eigen::Vector3d& normal, const Eigen::Vector3d& to_viewer, double tolerance_deg) {
+  return normal.dot(to_viewer) < -std::sin(tolerance_deg * std::numbers::pi / 180.0);
+}
 
 //! The orthographic camera of one view (as visible_inside_out places it), for pictures of the same.
 Camera inside_out_camera(const FaceView& face, const ViewAngle& view, const VisibleInsideOutParams& params = {});

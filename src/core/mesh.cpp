@@ -115,6 +115,7 @@ Mesh keep_triangles(const Mesh& mesh, const std::vector<bool>& keep) {
   out.V = mesh.V;
   out.UV = mesh.UV;
   out.N = mesh.N;
+  out.C = mesh.C;
   out.groups = mesh.groups;
   out.material_libraries = mesh.material_libraries;
   const bool grouped = !mesh.face_group.empty();

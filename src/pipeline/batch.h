@@ -57,7 +57,8 @@ struct TargetOutcome {
   BatchTarget target;
   TargetStatus status = TargetStatus::Failed;
   std::string reason;  //!< the error for Failed, the review flags for Flagged (worst first)
-  //! The worst flag's severity (how many times over its limit; 0: none, Failed: +inf).
+  //! The worst flag's severity (how many times over its limit; 0: none and for Failed, which
+  //! by_severity lists first anyway).
   double severity = 0;
   //! "auto" or the landmark file.
   std::string landmarks_source;

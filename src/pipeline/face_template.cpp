@@ -216,6 +216,7 @@ FaceTemplate load_template(const std::string& dir, const TemplateParams& params)
       t.lid_margins.push_back({eye[0], eye[1], eye[2], eye[3], eye[4], eye[5]});
   t.contacts = find_template_contacts(t, params.contacts);
   t.mirror = template_mirror(t);
+  t.review = template_review(t);
   return t;
 }
 

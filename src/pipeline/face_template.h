@@ -4,6 +4,7 @@
 #include "core/deform/expression_contacts.h"
 #include "core/landmarks.h"
 #include "core/mesh.h"
+#include "pipeline/review.h"
 #include "pipeline/template_materials.h"
 
 #include <array>
@@ -108,6 +109,8 @@ struct FaceTemplate {
   //! The expressions' contacts: load_template finds them; call find_template_contacts again after
   //! changing `expressions`.
   TemplateContacts contacts;
+  //! Per triangle, what the review gate needs (template_review; load_template fills it).
+  TemplateReview review;
 };
 
 //! The contacts of `tmpl`'s expressions around its eyes (ContactOptions), with the template's

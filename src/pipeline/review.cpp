@@ -1,5 +1,6 @@
 #include "pipeline/review.h"
 
+#include "core/errors.h"
 #include "core/geometry/adjacency.h"
 #include "core/geometry/measures.h"
 #include "core/geometry/surface_coverage.h"
@@ -28,9 +29,13 @@ FaceRegion region_of_landmark(int k) {
   return FaceRegion::Lips;
 }
 
-bool skin_triangle(const FaceTemplate& tmpl, Eigen::Index t) {
-  const Eigen::MatrixX3i& F = tmpl.neutral.F;
-  return tmpl.skin[F(t, 0)] && tmpl.skin[F(t, 1)] && tmpl.skin[F(t, 2)];
+// tmpl.review, checked against the template's triangles (a template not from load_template).
+const TemplateReview& review_of(const FaceTemplate& tmpl) {
+  const auto n = static_cast<std::size_t>(tmpl.neutral.F.rows());
+  const TemplateReview& r = tmpl.review;
+  if (r.regions.size() != n || r.opaque.size() != n || r.skin.size() != n)
+    throw InvalidInputError(tmpl.dir + ": the template's review masks are not filled (template_review)");
+  return r;
 }
 
 // Skin that a viewer sees and a target can have: skin, not hidden.
@@ -100,18 +105,27 @@ std::vector<int> face_regions(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i&
   return out;
 }
 
-std::vector<ShapeVisibility> measure_visibility(const FaceTemplate& tmpl, const std::vector<int>& regions,
+TemplateReview template_review(const FaceTemplate& tmpl) {
+  const Eigen::MatrixX3i& F = tmpl.neutral.F;
+  TemplateReview r;
+  r.regions = face_regions(tmpl.neutral.V, F, tmpl.landmarks);
+  r.opaque.assign(static_cast<std::size_t>(F.rows()), 1);
+  if (!tmpl.materials.materials.empty()) r.opaque = triangle_looks(tmpl.materials, F.rows(), Eigen::Vector3d::Ones()).drawn;
+  r.skin.resize(static_cast<std::size_t>(F.rows()));
+  for (Eigen::Index t = 0; t < F.rows(); ++t)
+    r.skin[static_cast<std::size_t>(t)] = tmpl.skin[F(t, 0)] && tmpl.skin[F(t, 1)] && tmpl.skin[F(t, 2)];
+  return r;
+}
+
+std::vector<ShapeVisibility> measure_visibility(const FaceTemplate& tmpl,
                                                 const std::vector<std::pair<std::string, const Eigen::MatrixX3d*>>& shapes,
                                                 const render::FaceView& face, const VisibilityParams& params) {
-  const Eigen::MatrixX3i& F = tmpl.neutral.F;
-  std::vector<char> opaque(static_cast<std::size_t>(F.rows()), 1), scored(static_cast<std::size_t>(F.rows()), 0);
-  if (!tmpl.materials.materials.empty()) opaque = triangle_looks(tmpl.materials, F.rows(), Eigen::Vector3d::Ones()).drawn;
-  for (Eigen::Index t = 0; t < F.rows(); ++t) scored[static_cast<std::size_t>(t)] = skin_triangle(tmpl, t);
+  const TemplateReview& review = review_of(tmpl);
   render::VisibleInsideOutInput in;
-  in.F = &F;
-  in.opaque = &opaque;
-  in.scored = &scored;
-  in.region = &regions;
+  in.F = &tmpl.neutral.F;
+  in.opaque = &review.opaque;
+  in.scored = &review.skin;
+  in.region = &review.regions;
   in.region_count = kFaceRegionCount;
   in.face = face;
   std::vector<ShapeVisibility> out;
@@ -129,11 +143,12 @@ std::vector<ShapeVisibility> measure_visibility(const FaceTemplate& tmpl, const 
   return out;
 }
 
-CoverageFigures measure_coverage(const FaceTemplate& tmpl, const std::vector<int>& regions, const Eigen::MatrixX3d& V,
-                                 const Eigen::MatrixX3d& target_V, const Eigen::MatrixX3i& target_F, double interocular,
-                                 double on_surface_iod, double hole_reach_iod) {
+CoverageFigures measure_coverage(const FaceTemplate& tmpl, const Eigen::MatrixX3d& V, const Eigen::MatrixX3d& target_V,
+                                 const Eigen::MatrixX3i& target_F, double interocular, double on_surface_iod,
+                                 double hole_reach_iod) {
   // Each vertex's region: the first of its triangles' (any: regions are large against a triangle).
   const Eigen::MatrixX3i& F = tmpl.neutral.F;
+  const std::vector<int>& regions = review_of(tmpl).regions;
   std::vector<int> vertex_region(static_cast<std::size_t>(V.rows()), -1);
   for (Eigen::Index t = 0; t < F.rows(); ++t)
     for (int k = 0; k < 3; ++k)
@@ -171,10 +186,10 @@ CoverageFigures measure_coverage(const FaceTemplate& tmpl, const std::vector<int
   return out;
 }
 
-std::array<double, kFaceRegionCount> stretch_by_region(const FaceTemplate& tmpl, const std::vector<int>& regions,
-                                                       const Eigen::MatrixX3d& V, double scale) {
+std::array<double, kFaceRegionCount> stretch_by_region(const FaceTemplate& tmpl, const Eigen::MatrixX3d& V, double scale) {
   const Eigen::MatrixX3i& F = tmpl.neutral.F;
   const Eigen::MatrixX3d& T = tmpl.neutral.V;
+  const TemplateReview& review = review_of(tmpl);
   std::array<std::vector<double>, kFaceRegionCount> values;
   // The triangle's two edges in its own plane's frame: the map between the template's (scaled)
   // and the fitted triangle is the 2×2 matrix B A⁻¹, whose singular values are its stretches.
@@ -189,7 +204,7 @@ std::array<double, kFaceRegionCount> stretch_by_region(const FaceTemplate& tmpl,
     return true;
   };
   for (Eigen::Index t = 0; t < F.rows(); ++t) {
-    if (!skin_triangle(tmpl, t)) continue;
+    if (!review.skin[static_cast<std::size_t>(t)]) continue;
     Eigen::Matrix2d A, B;
     if (!in_plane(scale * T.row(F(t, 0)).transpose(), scale * T.row(F(t, 1)).transpose(), scale * T.row(F(t, 2)).transpose(),
                   A))
@@ -199,7 +214,7 @@ std::array<double, kFaceRegionCount> stretch_by_region(const FaceTemplate& tmpl,
       const Eigen::Vector2d s = Eigen::JacobiSVD<Eigen::Matrix2d>(B * A.inverse()).singularValues();
       stretch = std::max(s(0), s(1) > 0 ? 1 / s(1) : std::numeric_limits<double>::infinity());
     }
-    values[static_cast<std::size_t>(regions[static_cast<std::size_t>(t)])].push_back(stretch);
+    values[static_cast<std::size_t>(review.regions[static_cast<std::size_t>(t)])].push_back(stretch);
   }
   std::array<double, kFaceRegionCount> out{};
   for (std::size_t r = 0; r < values.size(); ++r) {
@@ -212,11 +227,13 @@ std::array<double, kFaceRegionCount> stretch_by_region(const FaceTemplate& tmpl,
   return out;
 }
 
-double roughness(const FaceTemplate& tmpl, const std::vector<int>& regions, const Eigen::MatrixX3d& V) {
+double roughness(const FaceTemplate& tmpl, const Eigen::MatrixX3d& V) {
   const Eigen::MatrixX3i& F = tmpl.neutral.F;
   const Eigen::MatrixX3d fitted = face_normals(V, F), own = face_normals(tmpl.neutral.V, F);
+  const TemplateReview& review = review_of(tmpl);
   const auto counted = [&](int t) {
-    return skin_triangle(tmpl, t) && regions[static_cast<std::size_t>(t)] != static_cast<int>(FaceRegion::EarsSide);
+    const auto i = static_cast<std::size_t>(t);
+    return review.skin[i] && review.regions[i] != static_cast<int>(FaceRegion::EarsSide);
   };
   double fitted_sum = 0, own_sum = 0;
   for (const ManifoldEdge& e : manifold_edges(F)) {

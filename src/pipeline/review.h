@@ -39,6 +39,16 @@ inline constexpr std::array<FaceRegion, 4> kFaceCore = {FaceRegion::Nose, FaceRe
 std::vector<int> face_regions(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const LandmarkSet& landmarks,
                               double near_iod = 0.35, double side_iod = 0.6);
 
+//! What the review needs of a template, found once when it is loaded (template_review), per
+//! triangle of its neutral: its FaceRegion (face_regions of the given landmarks), whether it hides
+//! what lies behind it in a picture (not a see-through shell or the lashes: triangle_looks' drawn)
+//! and whether it is skin (all three corners).
+struct TemplateReview {
+  std::vector<int> regions;
+  std::vector<char> opaque, skin;
+};
+TemplateReview template_review(const FaceTemplate& tmpl);
+
 //! Inside-out skin a viewer sees on one shape (the neutral or an expression).
 struct ShapeVisibility {
   std::string shape;                               //!< "neutral" or the expression's name
@@ -64,8 +74,8 @@ struct VisibilityParams {
 //! Draws the fitted `neutral` and each of `shapes` (name, positions; template topology) as a
 //! viewer would (render::visible_inside_out: the template's opaque groups, its skin scored, the
 //! see-through shells and lashes left out) around `face`, and counts the inside-out skin.
-//! `regions` is face_regions of the template. Throws RenderError.
-std::vector<ShapeVisibility> measure_visibility(const FaceTemplate& tmpl, const std::vector<int>& regions,
+//! Uses tmpl.review (load_template fills it). Throws RenderError.
+std::vector<ShapeVisibility> measure_visibility(const FaceTemplate& tmpl,
                                                 const std::vector<std::pair<std::string, const Eigen::MatrixX3d*>>& shapes,
                                                 const render::FaceView& face, const VisibilityParams& params = {});
 
@@ -82,27 +92,26 @@ struct CoverageFigures {
   std::array<double, kFaceRegionCount> mean_distance_by_region{};  //!< over its covered skin
 };
 
-//! Figures of the fitted skin `V` (template topology, target frame) against the target's surface
+//! Figures of the fitted skin `V` (template topology, target frame; by tmpl.review's regions) against the target's surface
 //! (`target_V`, `target_F`): a skin vertex counts when it is skin and not hidden; `interocular`
 //! is the target's (target units). Vertices within `on_surface_iod` of the surface are on it; a
 //! hole is covered where a vertex lies within `hole_reach_iod` of its rim (a scan's small holes,
 //! where cameras saw nothing, are no missing part of the face; a nose cut away is).
-CoverageFigures measure_coverage(const FaceTemplate& tmpl, const std::vector<int>& regions, const Eigen::MatrixX3d& V,
-                                 const Eigen::MatrixX3d& target_V, const Eigen::MatrixX3i& target_F, double interocular,
-                                 double on_surface_iod = 0.01, double hole_reach_iod = 0.05);
+CoverageFigures measure_coverage(const FaceTemplate& tmpl, const Eigen::MatrixX3d& V, const Eigen::MatrixX3d& target_V,
+                                 const Eigen::MatrixX3i& target_F, double interocular, double on_surface_iod = 0.01,
+                                 double hole_reach_iod = 0.05);
 
 //! How much the fit stretched the template's skin: per skin triangle, the larger of its in-plane
 //! stretch and compression (the singular values σ1 ≥ σ2 of the map from the template's triangle,
 //! scaled by the fit's similarity, onto the fitted one: max(σ1, 1 / σ2)); per region the 90th
 //! percentile over its skin triangles. A person's face fitted onto another person's stays within
 //! about 1.5; a fit that drags the mouth corners or swaps the eyes tears far beyond.
-std::array<double, kFaceRegionCount> stretch_by_region(const FaceTemplate& tmpl, const std::vector<int>& regions,
-                                                       const Eigen::MatrixX3d& V, double scale);
+std::array<double, kFaceRegionCount> stretch_by_region(const FaceTemplate& tmpl, const Eigen::MatrixX3d& V, double scale);
 
 //! How rough the fitted skin is against the template's own: the mean angle between the normals of
 //! neighbouring skin triangles outside ears_side, on `V` over on the template's neutral. A fit that
 //! follows a noisy scan's noise is rough; smoothing keeps a right fit near 1.
-double roughness(const FaceTemplate& tmpl, const std::vector<int>& regions, const Eigen::MatrixX3d& V);
+double roughness(const FaceTemplate& tmpl, const Eigen::MatrixX3d& V);
 
 //! One reason to look at a target: the figure, where, how far over its limit.
 struct ReviewFlag {

@@ -36,10 +36,9 @@ ReviewFigures review_figures(const FaceTemplate& tmpl, const TargetResult& r, co
   f.landmark_residual_median_iod = r.landmark_residual_median_iod;
   f.folded_triangles = r.fit.folded_after;
   f.inside_out_triangles = r.fit.inside_out;
-  const std::vector<int> regions = face_regions(tmpl.neutral.V, tmpl.neutral.F, tmpl.landmarks);
-  f.coverage = measure_coverage(tmpl, regions, r.fit.V, r.cleaned.mesh.V, r.cleaned.mesh.F, r.fit.interocular);
-  f.stretch = stretch_by_region(tmpl, regions, r.fit.V, r.fit.similarity.scale);
-  f.roughness = roughness(tmpl, regions, r.fit.V);
+  f.coverage = measure_coverage(tmpl, r.fit.V, r.cleaned.mesh.V, r.cleaned.mesh.F, r.fit.interocular);
+  f.stretch = stretch_by_region(tmpl, r.fit.V, r.fit.similarity.scale);
+  f.roughness = roughness(tmpl, r.fit.V);
   std::vector<Eigen::MatrixX3d> expressions;
   std::vector<std::string> names;
   const std::vector<std::string>& wanted = params.visibility.expressions;
@@ -52,7 +51,7 @@ ReviewFigures review_figures(const FaceTemplate& tmpl, const TargetResult& r, co
   std::vector<std::pair<std::string, const Eigen::MatrixX3d*>> shapes = {{"neutral", &r.fit.V}};
   for (std::size_t k = 0; k < expressions.size(); ++k) shapes.emplace_back(names[k], &expressions[k]);
   const render::FaceView view = face_view(tmpl, r);
-  if (view.radius > 0) f.visibility = measure_visibility(tmpl, regions, shapes, view, params.visibility);
+  if (view.radius > 0) f.visibility = measure_visibility(tmpl, shapes, view, params.visibility);
   return f;
 }
 
@@ -189,10 +188,12 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
   const auto skin_count = std::count(tmpl.skin.begin(), tmpl.skin.end(), 1);
   r.snapped_fraction = skin_count > 0 ? static_cast<double>(r.fit.snapped) / static_cast<double>(skin_count) : 0;
   r.landmark_residual_median_iod = median_residual_iod(r.fit);
-  const auto t_review = Clock::now();
-  r.review = review_figures(tmpl, r, params);
-  r.review_flags = review_flags(r.review, params.quality);
-  r.seconds.emplace_back("review", since(t_review));
+  if (params.review) {
+    const auto t_review = Clock::now();
+    r.review = review_figures(tmpl, r, params);
+    r.review_flags = review_flags(r.review, params.quality);
+    r.seconds.emplace_back("review", since(t_review));
+  }
   return r;
 }
 

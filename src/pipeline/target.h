@@ -52,6 +52,9 @@ struct TargetParams {
   bool keep_contacts = true;
   //! When a fit is flagged for review.
   QualityGate quality;
+  //! Measure and gate the fit (TargetResult::review, review_flags); off where only the fitted
+  //! landmarks are wanted (`facexfer landmarks`).
+  bool review = true;
   //! Which expressions the review draws besides the neutral, and from where.
   VisibilityParams visibility;
   //! Detect on renders painted with the target's own colours when its file has them (a scan's

@@ -50,7 +50,9 @@ TargetLandmarks detect_target_landmarks(const std::string& mesh_path, const Face
   target.landmarks_source = "auto";
   target.detection_look = out.detection_look;
   target.outline = out.detection.outline;
-  out.landmarks = fit_prepared_target(*tmpl, std::move(target), params.fit).fitted_landmarks;
+  TargetParams fit_only = params.fit;
+  fit_only.review = false;  // only the fitted landmarks are wanted
+  out.landmarks = fit_prepared_target(*tmpl, std::move(target), fit_only).fitted_landmarks;
   for (Landmark& l : out.landmarks.points) l.triangle = -1, l.barycentric.setZero();  // they referred to the template
   out.refined = true;
   return out;

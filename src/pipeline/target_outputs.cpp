@@ -167,11 +167,11 @@ void write_preview(const FaceTemplate& tmpl, const TargetResult& r, const std::v
   detect::PreviewInput in;
   in.distance = r.fit.distance;              // the fit's own skin-to-target distances
   in.distance_scale = 0.02 * r.interocular;  // 2 % of the eye distance: about 2 mm on a person
+  const std::string flagged = r.review_flags.empty() ? "" : "FLAGGED: " + r.review_flags.front().figure;
   char title[256];
   std::snprintf(title, sizeof title, "%s   landmarks: %s   covered skin %.0f%%: distance %.3g, %.0f%% on target   %s",
                 r.name.c_str(), r.landmarks_source == "auto" ? "automatic" : "given", 100 * r.review.coverage.coverage,
-                r.review.coverage.mean_distance, 100 * r.review.coverage.on_surface,
-                r.review_flags.empty() ? "" : ("FLAGGED: " + r.review_flags.front().figure).c_str());
+                r.review.coverage.mean_distance, 100 * r.review.coverage.on_surface, flagged.c_str());
   in.title = title;
   if (!r.review.visibility.empty()) {
     const auto worst =

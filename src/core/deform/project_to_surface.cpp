@@ -1,6 +1,7 @@
 #include "core/deform/project_to_surface.h"
 
 #include "core/geometry/adjacency.h"
+#include "core/geometry/boundary_loops.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,22 +9,8 @@
 namespace fx {
 
 std::vector<char> border_triangles(const Eigen::MatrixX3i& F) {
-  // Edge (a, b) of triangle t is a border edge when no other triangle around a also has b.
-  const int n = F.rows() > 0 ? F.maxCoeff() + 1 : 0;
-  const Adjacency vf = vertex_face_adjacency(F, n);
-  std::vector<char> border(F.rows(), 0);
-  for (Eigen::Index t = 0; t < F.rows(); ++t)
-    for (int k = 0; k < 3 && !border[t]; ++k) {
-      const int a = F(t, k), b = F(t, (k + 1) % 3);
-      bool shared = false;
-      for (int u : vf[a])
-        if (u != t && (F(u, 0) == b || F(u, 1) == b || F(u, 2) == b)) {
-          shared = true;
-          break;
-        }
-      if (!shared) border[t] = 1;
-    }
-  return border;
+  const std::vector<unsigned char> edges = border_edges(F);
+  return {edges.begin(), edges.end()};  // any edge set: a border triangle
 }
 
 ProjectionResult project_to_surface(const Eigen::MatrixX3d& V, const Eigen::MatrixX3d& normals,

@@ -17,6 +17,13 @@ struct EdgeTopology {
 //! of a triangle that repeats a vertex are skipped).
 EdgeTopology edge_topology(const Eigen::MatrixX3i& F);
 
+//! Per triangle of F: bit k set when its edge opposite corner k (bc, ca, ab for k = 0, 1, 2) is a
+//! border edge (used by this triangle alone; degenerate edges are no border).
+std::vector<unsigned char> border_edges(const Eigen::MatrixX3i& F);
+
+//! Per vertex (vertex_count of them): on a border edge (border_edges).
+std::vector<char> border_vertices(const Eigen::MatrixX3i& F, int vertex_count);
+
 //! Loops of boundary edges (edges used by one triangle), each a vertex sequence following the
 //! triangles' orientation, each boundary edge used once; longest loop first. Where a vertex
 //! starts several boundary edges (bow-tie) the walk takes any of them, so such a vertex may

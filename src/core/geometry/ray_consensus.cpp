@@ -5,15 +5,18 @@
 
 #include <cassert>
 #include <cmath>
+#include <numbers>
 
 namespace fx {
 
+double distance_to_line(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d v = p - origin;
+  return (v - direction * direction.dot(v)).norm();
+}
+
 namespace {
 
-double distance_to_ray(const Ray& r, const Eigen::Vector3d& p) {
-  const Eigen::Vector3d v = p - r.origin;
-  return (v - r.direction * r.direction.dot(v)).norm();
-}
+double distance_to_ray(const Ray& r, const Eigen::Vector3d& p) { return distance_to_line(r.origin, r.direction, p); }
 
 Eigen::Vector3d least_squares_point(const std::vector<Ray>& rays, const std::vector<char>& use,
                                     const Eigen::Vector3d& prior) {
@@ -36,11 +39,11 @@ Eigen::Vector3d least_squares_point(const std::vector<Ray>& rays, const std::vec
 }  // namespace
 
 RayConsensus nearest_to_rays(const std::vector<Ray>& rays, const Eigen::Vector3d& prior, const RayConsensusParams& params) {
-  assert(params.outlier_distance > 0);
+  assert(params.outlier_distance > 0 && params.min_rays >= 1);
   RayConsensus out;
   out.inlier.assign(rays.size(), 1);
   out.inliers = static_cast<int>(rays.size());
-  const double min_sin = std::sin(params.min_angle_deg * 3.14159265358979323846 / 180.0);
+  const double min_sin = std::sin(params.min_angle_deg * std::numbers::pi / 180.0);
   while (out.inliers >= params.min_rays) {
     // Rays that all run nearly parallel fix only a line: its point nearest the prior.
     bool spread = false;

@@ -13,12 +13,15 @@ struct Ray {
   Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();  //!< unit
 };
 
+//! Distance of `p` from the line through `origin` along the unit vector `direction`.
+double distance_to_line(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, const Eigen::Vector3d& p);
+
 struct RayConsensusParams {
   //! A ray passing farther than this from the consensus point is an outlier (units of the rays'
   //! space; > 0). The farthest outlier is dropped and the point found again, until every ray left
   //! passes within it.
   double outlier_distance = 1.0;
-  //! Fewer rays left than this: no consensus.
+  //! Fewer rays left than this: no consensus (≥ 1).
   int min_rays = 2;
   //! Rays closer to parallel than this many degrees (all of them) fix no point along them: the
   //! consensus is then the point of their common line nearest `prior`.

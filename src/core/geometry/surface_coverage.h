@@ -2,6 +2,7 @@
 // open border.
 #pragma once
 
+#include "core/geometry/boundary_loops.h"
 #include "core/geometry/closest_point.h"
 
 #include <Eigen/Core>
@@ -9,10 +10,6 @@
 #include <vector>
 
 namespace fx {
-
-//! Per triangle of F: bit k set when its edge opposite corner k (bc, ca, ab for k = 0, 1, 2) is a
-//! border edge (used by this triangle alone; degenerate edges are no border).
-std::vector<unsigned char> border_edges(const Eigen::MatrixX3i& F);
 
 //! The surface's closest point to each of `points` and whether the surface covers the point
 //! there: its closest point lies inside the surface, not on an open border. A point beyond a

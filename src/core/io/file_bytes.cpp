@@ -2,6 +2,8 @@
 
 #include "core/errors.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
@@ -16,6 +18,12 @@
 #include <unistd.h>
 
 namespace fx {
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
 
 namespace {
 std::string os_error() { return std::strerror(errno); }

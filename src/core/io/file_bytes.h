@@ -6,6 +6,9 @@
 
 namespace fx {
 
+//! The file name's extension with its dot, in lower case (".obj"); "" without one.
+std::string lower_extension(const std::string& path);
+
 //! Reads a whole file into memory. Throws IoError naming the file when it cannot be read.
 std::string read_file_bytes(const std::string& path);
 

@@ -193,9 +193,7 @@ LandmarkSet read_vertex_landmarks(const std::string& path, const Mesh& mesh) {
 }
 
 LandmarkSet read_landmarks(const std::string& path, const Mesh* mesh) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  if (ext == ".pp") return read_picked_points(path);
+  if (lower_extension(path) == ".pp") return read_picked_points(path);
   const json doc = parse_json(path);
   if (is_vertex_file(doc)) {
     if (!mesh) throw InvalidInputError(path + ": landmarks given as vertex ids need their mesh");

@@ -11,14 +11,6 @@
 
 namespace fx {
 
-namespace {
-std::string lower_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext;
-}
-}  // namespace
-
 bool is_mesh_path(const std::string& path) {
   const std::string ext = lower_extension(path);
   return ext == ".obj" || ext == ".ply" || ext == ".glb" || ext == ".gltf";

@@ -16,12 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string lower_extension(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext;
-}
-
 // `name` as a file written in `referrer`: relative names are beside it. Some exporters write
 // Windows separators or absolute paths of the machine they ran on: the file name beside the
 // referrer is tried when the path as written does not exist.

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <Eigen/Geometry>
 
 #include <numbers>
@@ -42,6 +44,23 @@ TEST(BoundaryLoops, CountsNonManifoldEdges) {
   Eigen::MatrixX3i F(3, 3);
   F << 0, 1, 2, 1, 0, 3, 0, 1, 4;  // edge 0-1 used three times
   EXPECT_EQ(edge_topology(F).non_manifold_edges, 1);
+}
+
+TEST(BorderEdges, AClosedMeshHasNoneAGridHasItsRim) {
+  const Mesh cube = test::cube_mesh();
+  for (unsigned char b : border_edges(cube.F)) EXPECT_EQ(b, 0);
+  const Mesh grid = test::grid_mesh(4);  // 4 × 4 cells, two triangles each
+  int border = 0;
+  for (unsigned char b : border_edges(grid.F)) border += (b & 1) + (b >> 1 & 1) + (b >> 2 & 1);
+  EXPECT_EQ(border, 4 * 4);  // the rim: four sides of four cells
+  const std::vector<char> rim = border_vertices(grid.F, static_cast<int>(grid.V.rows()));
+  EXPECT_EQ(std::count(rim.begin(), rim.end(), 1), 4 * 4);  // the 16 vertices around a 5 × 5 grid
+  EXPECT_EQ(rim[6], 0);                                     // (1, 1) is inside
+  // A degenerate triangle: its collapsed edge is skipped, its other two are one edge used twice.
+  Eigen::MatrixX3i F(3, 3);
+  F << 0, 1, 2, 0, 2, 1, 3, 3, 4;
+  EXPECT_EQ(border_edges(F), (std::vector<unsigned char>{0, 0, 0}));
+  EXPECT_EQ(border_vertices(F, 5), (std::vector<char>{0, 0, 0, 0, 0}));
 }
 
 }  // namespace

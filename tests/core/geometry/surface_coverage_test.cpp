@@ -1,4 +1,4 @@
-// Tests of core/geometry/surface_coverage.cpp: border edges, and which points a surface covers.
+// Tests of core/geometry/surface_coverage.cpp: which points a surface covers.
 #include "core/geometry/surface_coverage.h"
 #include "test_support.h"
 
@@ -6,15 +6,6 @@
 
 namespace fx {
 namespace {
-
-TEST(BorderEdges, AClosedMeshHasNoneAGridHasItsRim) {
-  const Mesh cube = test::cube_mesh();
-  for (unsigned char b : border_edges(cube.F)) EXPECT_EQ(b, 0);
-  const Mesh grid = test::grid_mesh(4);  // 4 × 4 cells, two triangles each
-  int border = 0;
-  for (unsigned char b : border_edges(grid.F)) border += (b & 1) + (b >> 1 & 1) + (b >> 2 & 1);
-  EXPECT_EQ(border, 4 * 4);  // the rim: four sides of four cells
-}
 
 TEST(SurfaceCoverage, PointsOverTheSurfaceAreCoveredPointsBeyondItsBorderOrOverAHoleAreNot) {
   const Mesh grid = test::grid_mesh(8);  // the unit square in z = 0
