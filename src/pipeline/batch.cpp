@@ -109,6 +109,12 @@ TargetOutcome outcome_from_report(const BatchTarget& t, const fs::path& dir) {
     o.inside_out_triangles = r.contains("inside_out_triangles") ? r["inside_out_triangles"].value("after", 0) : 0;
     o.landmark_residual_median_iod = r.value("landmark_residual_median_iod", 0.0);
     const nlohmann::json& review = r.at("review");
+    if (review.is_array()) {  // a report written before the review gate (2026-12-25): its flags only
+      o.severity = review.empty() ? 0.0 : 1.0;
+      if (!review.empty()) o.reason = "complete output from an earlier run, flagged: ";
+      for (const auto& f : review) o.reason += f.get<std::string>() + "; ";
+      return o;
+    }
     o.severity = review.value("severity", 0.0);
     o.coverage = review.at("coverage").value("visible_skin", 0.0);
     o.surface_distance_mean_iod = review.at("covered_skin").value("mean_distance_iod", 0.0);

@@ -56,13 +56,11 @@ ReviewFlag above(std::string figure, std::string where, double value, double lim
   return f;
 }
 
+// Severities and stretches stay finite (JSON has no infinity): at most this.
+constexpr double kWorst = 1e3;
+
 ReviewFlag below(std::string figure, std::string where, double value, double limit, const std::string& what) {
-  ReviewFlag f{std::move(figure),
-               std::move(where),
-               value,
-               limit,
-               value > 0 ? limit / value : std::numeric_limits<double>::infinity(),
-               ""};
+  ReviewFlag f{std::move(figure), std::move(where), value, limit, limit / std::max(value, limit / kWorst), ""};
   f.text = what + (f.where.empty() ? "" : " (" + f.where + ")") + " " + number(value) + " < " + number(limit);
   return f;
 }
@@ -209,10 +207,10 @@ std::array<double, kFaceRegionCount> stretch_by_region(const FaceTemplate& tmpl,
     if (!in_plane(scale * T.row(F(t, 0)).transpose(), scale * T.row(F(t, 1)).transpose(), scale * T.row(F(t, 2)).transpose(),
                   A))
       continue;
-    double stretch = std::numeric_limits<double>::infinity();  // collapsed onto a line
+    double stretch = kWorst;  // collapsed onto a line
     if (in_plane(V.row(F(t, 0)), V.row(F(t, 1)), V.row(F(t, 2)), B)) {
       const Eigen::Vector2d s = Eigen::JacobiSVD<Eigen::Matrix2d>(B * A.inverse()).singularValues();
-      stretch = std::max(s(0), s(1) > 0 ? 1 / s(1) : std::numeric_limits<double>::infinity());
+      stretch = std::min(std::max(s(0), s(1) > 1 / kWorst ? 1 / s(1) : kWorst), kWorst);
     }
     values[static_cast<std::size_t>(review.regions[static_cast<std::size_t>(t)])].push_back(stretch);
   }

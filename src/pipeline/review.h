@@ -104,7 +104,7 @@ CoverageFigures measure_coverage(const FaceTemplate& tmpl, const Eigen::MatrixX3
 //! How much the fit stretched the template's skin: per skin triangle, the larger of its in-plane
 //! stretch and compression (the singular values σ1 ≥ σ2 of the map from the template's triangle,
 //! scaled by the fit's similarity, onto the fitted one: max(σ1, 1 / σ2)); per region the 90th
-//! percentile over its skin triangles. A person's face fitted onto another person's stays within
+//! percentile over its skin triangles (at most 1000: a triangle collapsed). A person's face fitted onto another person's stays within
 //! about 1.5; a fit that drags the mouth corners or swaps the eyes tears far beyond.
 std::array<double, kFaceRegionCount> stretch_by_region(const FaceTemplate& tmpl, const Eigen::MatrixX3d& V, double scale);
 
@@ -119,7 +119,8 @@ struct ReviewFlag {
   std::string where;   //!< a FaceRegion's name (and the shape, "lips on jawOpen"), or "" for the whole
   double value = 0;
   double limit = 0;
-  //! How far over: value / limit for an upper limit, limit / value for a lower one (> 1).
+  //! How far over: value / limit for an upper limit, limit / value for a lower one (> 1; at most
+  //! 1000, where the value is 0).
   double severity = 0;
   std::string text;  //!< one line for a person
 };

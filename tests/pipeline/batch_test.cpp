@@ -120,8 +120,18 @@ TEST_F(BatchRealData, GoodTargetsAreDoneBrokenOnesFailAndTheBatchGoesOn) {
   const BatchResult again = run_batch(*tmpl_, targets, nullptr, out, params);
   EXPECT_EQ(again.outcomes[0].status, TargetStatus::Skipped);
   EXPECT_NEAR(again.outcomes[0].surface_distance_mean_iod, r.outcomes[0].surface_distance_mean_iod, 1e-12);
+  EXPECT_NEAR(again.outcomes[0].coverage, r.outcomes[0].coverage, 1e-12);
+  EXPECT_NEAR(again.outcomes[0].severity, r.outcomes[0].severity, 1e-12);
   EXPECT_EQ(again.count(TargetStatus::Failed), 3);
   EXPECT_EQ(fs::last_write_time(coarse / "neutral.obj"), stamp);
+  // A report from before the review gate (its review a list of texts) resumes with its flags.
+  auto old = report;
+  old["status"] = "flagged";
+  old["review"] = nlohmann::json::array({"12 triangles inside-out on the target > 5"});
+  test::write_text((coarse / "report.json").string(), old.dump());
+  const BatchResult older = run_batch(*tmpl_, targets, nullptr, out, params);
+  EXPECT_EQ(older.outcomes[0].status, TargetStatus::Skipped);
+  EXPECT_NE(older.outcomes[0].reason.find("12 triangles inside-out"), std::string::npos) << older.outcomes[0].reason;
 }
 
 TEST_F(BatchRealData, ShardsMergedAreOneBatch) {

@@ -78,6 +78,13 @@ TEST(ReviewFlags, EachFlagNamesItsFigureRegionAndSeverityWorstFirst) {
   EXPECT_DOUBLE_EQ(flags[1].severity, 3.0);
   EXPECT_NEAR(severity_of(flags), 5.0, 1e-12);
   EXPECT_NE(flags_text(flags).find("; "), std::string::npos);
+  // Nothing covered: the severity stays finite (report.json has no infinity).
+  ReviewFigures none = f;
+  none.coverage.coverage_by_region.fill(0.0);
+  const std::vector<ReviewFlag> lacking = review_flags(none);
+  ASSERT_FALSE(lacking.empty());
+  EXPECT_EQ(lacking.front().figure, "coverage");
+  EXPECT_DOUBLE_EQ(lacking.front().severity, 1000);
   // The geometric inside-out count alone flags nothing.
   ReviewFigures clean = f;
   clean.coverage.coverage_by_region.fill(1.0);
@@ -196,6 +203,7 @@ TEST_F(LabelledDefects, TheRightFitPassesAndEveryWrongOneIsFlaggedForItsReason) 
   const TargetResult torso =
       fit(keep_triangles(head, [&](const Eigen::Vector3d& c) { return up_.dot(c) < chin - 0.1 * iod(); }), *truth_);
   EXPECT_TRUE(flagged_for(torso, "coverage")) << figures_of(torso);  // measured 0
+  EXPECT_DOUBLE_EQ(severity_of(torso.review_flags), 1000);           // finite: report.json has no infinity
 
   // Noise ten times the bench's (ict-07: 0.3 mm along the normals): 3 mm = 0.3 cm.
   Mesh noisy = head;
