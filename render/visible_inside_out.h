@@ -24,10 +24,11 @@ struct VisibleInsideOutParams {
   //! nostrils show), from above, from below-left and below-right.
   std::vector<ViewAngle> views = {{0, 0}, {35, 0}, {-35, 0}, {0, 30}, {0, -20}, {25, 25}, {-25, 25}};
   //! Orthographic images of this many pixels square, spanning `span` × FaceView::radius around its
-  //! centre. At 256 px over 3.2 × 1.05 inter-ocular distances a pixel is about 1.2 mm on a person:
-  //! a nostril's wall pressed inside-out covers tens of pixels.
+  //! centre. 2.2 × 1.05 inter-ocular distances frame the face to the ears as score_visible.py
+  //! does (2.2 × the face's half width), not the neck's open end below it; at 256 px a pixel is
+  //! then about 0.9 mm on a person, and a nostril's wall pressed inside-out covers tens of them.
   int size = 256;
-  double span = 3.2;
+  double span = 2.2;
   //! A pixel is inside-out when its triangle's normal points more than this beyond 90° away from
   //! the viewer (degrees): grazing triangles seen edge-on are neither.
   double facing_tolerance_deg = 5;

@@ -60,14 +60,15 @@ struct ShapeVisibility {
 };
 
 struct VisibilityParams {
-  //! The expressions drawn besides the neutral. The default set is the one that finds, on the dev
-  //! heads, what all 53 of ICT-FaceKit's find (docs/algorithms.md#the-review-gate): the jaw
-  //! open and to one side, the mouth to one side, funnelled, pursed, smiling, stretched and
-  //! rolled, both lids closed, the brows raised, a cheek puffed and the nose sneering (one side
-  //! of each pair: the template is symmetric). Names the template lacks are skipped; {"*"}: all.
-  std::vector<std::string> expressions = {"jawOpen",       "jawLeft",        "mouthLeft",      "mouthFunnel", "mouthPucker",
-                                          "mouthSmile_L",  "mouthStretch_L", "mouthRollLower", "eyeBlink_L",  "eyeBlink_R",
-                                          "browInnerUp_L", "cheekPuff_L",    "noseSneer_L"};
+  //! The expressions drawn besides the neutral: one of each kind, and both sides of the mouth's
+  //! (jaw open and to one side, the mouth to either side, closed, funnelled, pursed, smiling,
+  //! stretched and rolled, both lids closed, the brows raised, a cheek puffed, the nose
+  //! sneering). Drawing all 53 of ICT-FaceKit's costs about 4 s a target; how the set compares
+  //! with all 53 on the dev heads is in docs/algorithms.md#the-review-gate. Names the template
+  //! lacks are skipped; {"*"}: all.
+  std::vector<std::string> expressions = {"mouthRight",  "mouthClose",  "jawOpen",       "jawLeft",        "mouthLeft",
+                                          "mouthFunnel", "mouthPucker", "mouthSmile_L",  "mouthStretch_L", "mouthRollLower",
+                                          "eyeBlink_L",  "eyeBlink_R",  "browInnerUp_L", "cheekPuff_L",    "noseSneer_L"};
   render::VisibleInsideOutParams views;
 };
 
@@ -104,8 +105,8 @@ CoverageFigures measure_coverage(const FaceTemplate& tmpl, const Eigen::MatrixX3
 //! How much the fit stretched the template's skin: per skin triangle, the larger of its in-plane
 //! stretch and compression (the singular values σ1 ≥ σ2 of the map from the template's triangle,
 //! scaled by the fit's similarity, onto the fitted one: max(σ1, 1 / σ2)); per region the 90th
-//! percentile over its skin triangles (at most 1000: a triangle collapsed). A person's face fitted onto another person's stays within
-//! about 1.5; a fit that drags the mouth corners or swaps the eyes tears far beyond.
+//! percentile over its skin triangles (at most 1000: a triangle collapsed). A person's face fitted onto another person's
+//! stays within about 1.5; a fit that drags the mouth corners or swaps the eyes tears far beyond.
 std::array<double, kFaceRegionCount> stretch_by_region(const FaceTemplate& tmpl, const Eigen::MatrixX3d& V, double scale);
 
 //! How rough the fitted skin is against the template's own: the mean angle between the normals of

@@ -30,8 +30,10 @@ TEST(VisibleInsideOut, AnOutwardSphereHasNoneAndTheSameSphereTurnedIsAllInsideOu
   in.F = &s.F;
   in.face = facing_plus_z({2, -1, 5}, 1.0);
   const VisibleInsideOut outward = visible_inside_out(in);
-  // Seven views of a disc of radius 1 in an image spanning 3.2: about pi / 3.2^2 of 256^2 each.
-  EXPECT_NEAR(static_cast<double>(outward.scored_pixels) / (7 * 256.0 * 256.0), 3.14159 / (3.2 * 3.2), 0.02);
+  // Seven views of a disc of radius 1 in an image spanning `span`: about pi / span^2 of each.
+  const VisibleInsideOutParams p;
+  const double px = static_cast<double>(p.size) * p.size;
+  EXPECT_NEAR(static_cast<double>(outward.scored_pixels) / (7 * px), 3.14159 / (p.span * p.span), 0.02);
   EXPECT_EQ(outward.inside_out_pixels, 0);
   EXPECT_EQ(outward.per_10k(), 0);
   const Eigen::MatrixX3i inward = turned(s.F);
@@ -111,7 +113,7 @@ TEST(VisibleInsideOut, ViewsAreTurnedInTheFacesOwnFrame) {
   EXPECT_TRUE((left.eye - left.target).normalized().isApprox(Eigen::Vector3d::UnitX(), 1e-12));
   const Camera below = inside_out_camera(face, {0, 90});
   EXPECT_TRUE((below.eye - below.target).normalized().isApprox(-Eigen::Vector3d::UnitY(), 1e-12));
-  EXPECT_DOUBLE_EQ(front.ortho_height, 3.2 * 2.0);
+  EXPECT_DOUBLE_EQ(front.ortho_height, VisibleInsideOutParams{}.span * 2.0);
   // The same face turned: the views turn with it.
   face.direction = -Eigen::Vector3d::UnitX();
   const Camera turned_front = inside_out_camera(face, {0, 0});
