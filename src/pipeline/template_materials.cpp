@@ -6,6 +6,8 @@
 #include "core/io/mtl_io.h"
 #include "pipeline/builtin_template_materials.h"
 
+#include <Eigen/Geometry>
+#include <Eigen/QR>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -42,8 +44,14 @@ struct Look {
   std::optional<Eigen::Vector3d> base_color;
   std::optional<double> opacity;
   bool shell = false;
+  bool drop = false;       // left out of the .glb and the preview whatever --shells says
   std::string clear_over;  // the group whose cover in this one is clear (a cornea over the iris)
   double clear_opacity = 0.1;
+  // The disc of the group beneath that shows through the clear cover: its iris and pupil colours
+  // (none: the group beneath shows in its own colour) and the pupil's share of the disc's angle.
+  std::optional<Eigen::Vector3d> iris_color;
+  Eigen::Vector3d pupil_color{0.01, 0.01, 0.01};
+  double pupil_share = 0.35;
 };
 
 std::map<std::string, Look> parse_looks(const std::string& text, const std::string& source) {
@@ -69,7 +77,7 @@ std::map<std::string, Look> parse_looks(const std::string& text, const std::stri
         problem.append(name).append(": ").append(key).append(" ").append(what);
         return ParseError(source, problem, std::nullopt);
       };
-      if (key == "base_color") {
+      auto colour = [&] {
         if (!value.is_array() || value.size() != 3) throw bad("must be [r, g, b]");
         Eigen::Vector3d c;
         for (int k = 0; k < 3; ++k) {
@@ -77,7 +85,21 @@ std::map<std::string, Look> parse_looks(const std::string& text, const std::stri
             throw bad("components must be numbers in [0, 1]");
           c[k] = value[k].get<double>();
         }
-        look.base_color = c;
+        return c;
+      };
+      if (key == "base_color") {
+        look.base_color = colour();
+      } else if (key == "iris_color") {
+        look.iris_color = colour();
+      } else if (key == "pupil_color") {
+        look.pupil_color = colour();
+      } else if (key == "pupil_share") {
+        if (!value.is_number() || value.get<double>() <= 0 || value.get<double>() >= 1)
+          throw bad("must be a number between 0 and 1");
+        look.pupil_share = value.get<double>();
+      } else if (key == "drop") {
+        if (!value.is_boolean()) throw bad("must be true or false");
+        look.drop = value.get<bool>();
       } else if (key == "opacity") {
         if (!value.is_number() || value.get<double>() < 0 || value.get<double>() > 1)
           throw bad("must be a number in [0, 1]");
@@ -93,7 +115,9 @@ std::map<std::string, Look> parse_looks(const std::string& text, const std::stri
           throw bad("must be a number in [0, 1]");
         look.clear_opacity = value.get<double>();
       } else {
-        throw bad("is not a known key (base_color, opacity, shell, clear_over, clear_opacity)");
+        throw bad(
+            "is not a known key (base_color, opacity, shell, drop, clear_over, clear_opacity, iris_color, pupil_color, "
+            "pupil_share)");
       }
     }
     out.emplace(name, look);
@@ -118,11 +142,60 @@ std::optional<fs::path> find_mtl(const Mesh& neutral, const fs::path& template_d
   return std::nullopt;
 }
 
+// The least-squares sphere through the vertices of `triangles` (Kåsa 1976: linear in the centre
+// and r² − |c|²); none when they are too few or lie on no sphere (rms residual over 10 % of r: ICT's eyeball, its iris
+// dipped in, has 4.5 %).
+struct Sphere {
+  Eigen::Vector3d centre;
+  double radius;
+};
+std::optional<Sphere> fit_sphere(const Mesh& mesh, const std::vector<int>& triangles) {
+  std::vector<int> ids;
+  for (int t : triangles)
+    for (int j = 0; j < 3; ++j) ids.push_back(mesh.F(t, j));
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  if (ids.size() < 8) return std::nullopt;
+  Eigen::MatrixX4d A(static_cast<Eigen::Index>(ids.size()), 4);
+  Eigen::VectorXd b(A.rows());
+  for (Eigen::Index i = 0; i < A.rows(); ++i) {
+    const Eigen::Vector3d p = mesh.V.row(ids[i]).transpose();
+    A.row(i) << 2 * p.transpose(), 1.0;
+    b[i] = p.squaredNorm();
+  }
+  const Eigen::Vector4d x = A.colPivHouseholderQr().solve(b);
+  const Eigen::Vector3d centre = x.head<3>();
+  const double r2 = x[3] + centre.squaredNorm();
+  if (!(r2 > 0)) return std::nullopt;
+  const double radius = std::sqrt(r2);
+  double residual = 0;
+  for (int id : ids) residual += std::pow((mesh.V.row(id).transpose() - centre).norm() - radius, 2);
+  if (std::sqrt(residual / static_cast<double>(ids.size())) > 0.1 * radius) return std::nullopt;
+  return Sphere{centre, radius};
+}
+
+Eigen::Vector3d centroid(const Mesh& mesh, int t) {
+  return (mesh.V.row(mesh.F(t, 0)) + mesh.V.row(mesh.F(t, 1)) + mesh.V.row(mesh.F(t, 2))).transpose() / 3.0;
+}
+
+double area(const Mesh& mesh, int t) {
+  const Eigen::Vector3d a = mesh.V.row(mesh.F(t, 0)), b = mesh.V.row(mesh.F(t, 1)), c = mesh.V.row(mesh.F(t, 2));
+  return 0.5 * (b - a).cross(c - a).norm();
+}
+
 // A group whose look says `clear_over: B`, a shell over B (ICT's sclera over its eyeball):
 // where it stands off B by more than kBulge times its median gap (layer_gaps: the cornea's bulge)
 // it becomes a clear, glossy material of its own, "<name>.clear", through which B shows.
+// When B is a ball (ICT's eyeball), the bulge's profile about the ball's centre gives the limbus,
+// and the clear part is the round cap reaching kClearMargin past it (per-triangle gaps give a
+// ragged edge; past the limbus the ball's own finer edge shows through). With `iris_color`, the
+// part of B within the limbus becomes "<B>.iris", its middle (`pupil_share` of the limbus'
+// angle) and the ball's far half (what an opening in the iris shows) "<B>.pupil": the iris and
+// pupil that the template's textures would draw.
 void split_clear_covers(const Mesh& neutral, const std::map<std::string, Look>& looks, TemplateMaterials& out) {
   constexpr double kBulge = 3.0;
+  constexpr double kClearMargin = 1.15;
+  constexpr double kLimbusLevel = 0.15;
   const std::size_t named = out.materials.size();
   for (std::size_t a = 0; a < named; ++a) {
     const auto look = looks.find(out.materials[a].name);
@@ -134,6 +207,7 @@ void split_clear_covers(const Mesh& neutral, const std::map<std::string, Look>& 
                              ", which the template does not have");
       continue;
     }
+    const int beneath_id = static_cast<int>(b - out.materials.begin());
     std::vector<int> shell, beneath;
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     for (Eigen::Index t = 0; t < neutral.F.rows(); ++t) {
@@ -144,7 +218,7 @@ void split_clear_covers(const Mesh& neutral, const std::map<std::string, Look>& 
           lo = lo.cwiseMin(neutral.V.row(neutral.F(t, j)).transpose());
           hi = hi.cwiseMax(neutral.V.row(neutral.F(t, j)).transpose());
         }
-      } else if (k == static_cast<int>(b - out.materials.begin())) {
+      } else if (k == beneath_id) {
         beneath.push_back(static_cast<int>(t));
       }
     }
@@ -156,16 +230,83 @@ void split_clear_covers(const Mesh& neutral, const std::map<std::string, Look>& 
     if (met.size() < 2) continue;
     std::nth_element(met.begin(), met.begin() + static_cast<long>(met.size() / 2), met.end());
     const double bulge = kBulge * met[met.size() / 2];
+    std::vector<int> clear_part;
+    for (std::size_t i = 0; i < shell.size(); ++i)
+      if (std::isfinite(gaps[i]) && gaps[i] > bulge) clear_part.push_back(shell[i]);
+    if (clear_part.empty()) continue;
+
+    const std::optional<Sphere> ball = fit_sphere(neutral, beneath);
+    double limbus_cos = 2.0;  // cosine of the limbus' angle about `axis` (2: none found)
+    Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+    if (ball) {
+      for (int t : clear_part) axis += area(neutral, t) * (centroid(neutral, t) - ball->centre).normalized();
+      axis.normalize();
+      // The bulge's height over the ball along the shell, nearest the axis first; the limbus is
+      // where it has fallen to a quarter of the way from its top to the height the rest of the
+      // front keeps (ICT: 0.17 cm at the cornea's top, 0.03 over the front, limbus at 24°).
+      struct Sample {
+        double cos, height;
+        int triangle;
+      };
+      std::vector<Sample> by_angle;
+      for (int t : shell) {
+        const Eigen::Vector3d d = centroid(neutral, t) - ball->centre;
+        by_angle.push_back({axis.dot(d.normalized()), d.norm() - ball->radius, t});
+      }
+      std::sort(by_angle.begin(), by_angle.end(), [](const Sample& x, const Sample& y) { return x.cos > y.cos; });
+      auto median = [](std::vector<double> v) {
+        std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+        return v[v.size() / 2];
+      };
+      std::vector<double> front, top;
+      for (const Sample& x : by_angle)
+        if (x.cos > 0) front.push_back(x.height);
+      const std::size_t top_count = std::max<std::size_t>(3, by_angle.size() / 20);
+      for (std::size_t i = 0; i < std::min(top_count, by_angle.size()); ++i) top.push_back(by_angle[i].height);
+      const double rest = median(front), peak = median(top);
+      if (peak > rest) {
+        const double level = rest + kLimbusLevel * (peak - rest);
+        constexpr std::size_t kWindow = 9;  // triangles: the profile's median filter
+        for (std::size_t i = 0; i < by_angle.size(); ++i) {
+          std::vector<double> window;
+          for (std::size_t j = i; j < std::min(by_angle.size(), i + kWindow); ++j) window.push_back(by_angle[j].height);
+          if (median(window) <= level) break;
+          limbus_cos = by_angle[i].cos;
+        }
+        const double clear_cos = std::cos(std::min(M_PI, kClearMargin * std::acos(std::clamp(limbus_cos, -1.0, 1.0))));
+        clear_part.clear();
+        for (const Sample& x : by_angle)
+          if (x.cos >= clear_cos) clear_part.push_back(x.triangle);
+      }
+    }
     GlbMaterial clear = out.materials[a];
     clear.name += ".clear";
     clear.opacity = look->second.clear_opacity;
     clear.roughness = 0.05;
     clear.base_color_image.clear();
-    const int id = static_cast<int>(out.materials.size());
-    int count = 0;
-    for (std::size_t i = 0; i < shell.size(); ++i)
-      if (std::isfinite(gaps[i]) && gaps[i] > bulge) out.triangle_material[shell[i]] = id, ++count;
-    if (count > 0) out.materials.push_back(std::move(clear));
+    for (int t : clear_part) out.triangle_material[t] = static_cast<int>(out.materials.size());
+    out.materials.push_back(std::move(clear));
+
+    if (!ball || !look->second.iris_color || limbus_cos > 1) continue;
+    const double limbus = std::acos(limbus_cos);
+    const double pupil_cos = std::cos(look->second.pupil_share * limbus);
+    GlbMaterial iris = out.materials[beneath_id], pupil = iris;
+    iris.name += ".iris";
+    iris.base_color = *look->second.iris_color;
+    iris.base_color_image.clear();
+    pupil.name += ".pupil";
+    pupil.base_color = look->second.pupil_color;
+    pupil.base_color_image.clear();
+    const int iris_id = static_cast<int>(out.materials.size()), pupil_id = iris_id + 1;
+    for (int t : beneath) {
+      const double c = axis.dot((centroid(neutral, t) - ball->centre).normalized());
+      if (c >= pupil_cos || c < 0)  // the far half is what an opening in the iris shows
+        out.triangle_material[t] = pupil_id;
+      else if (c >= limbus_cos)
+        out.triangle_material[t] = iris_id;
+    }
+    out.materials.push_back(std::move(iris));
+    out.materials.push_back(std::move(pupil));
   }
 }
 
@@ -247,6 +388,7 @@ TemplateMaterials load_template_materials(const Mesh& neutral, const std::string
         if (params.shells == ShellMode::Opaque) g.opacity = 1.0;
       }
       if (look.opacity && !(look.shell && params.shells == ShellMode::Opaque)) g.opacity = *look.opacity;
+      if (look.drop) g.drop = true;
     }
     out.materials.push_back(std::move(g));
   }

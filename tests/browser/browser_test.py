@@ -6,8 +6,9 @@ the facexfer binary; then Chromium, with no network, opens report.html and viewe
 file:// and the test checks: no console errors, one table row per target, the viewer loads the
 .glb and its 53 expressions, the head is drawn (non-background pixels where the face is), and
 moving an expression slider (viewer.html?weights=jawOpen:1) changes the picture, the template's
-material groups arrive as the .glb's primitives, and the eyes show sclera-white pixels (the
-see-through shells blended over them, not opaque flaps), which the cheek does not.
+material groups arrive as the .glb's primitives, the eyes show sclera-white pixels (the
+see-through shells blended over them, not opaque flaps), which the cheek does not, and
+iris-coloured ones, and no dark band lies under them (the lash cards are left out).
 
 usage: browser_test.py FACEXFER_BINARY SHARED_DIR
 """
@@ -52,6 +53,39 @@ def whitish_fraction(shot, points):
     box = shot[y0:y1 + 1, x0:x1 + 1].astype(float)
     top, bottom = box.max(axis=2), box.min(axis=2)
     return float(((top > 130) & (top - bottom < 0.12 * top)).mean())
+
+
+def box_of(shot, points, below=0.0):
+    """The pixels of the points' bounding box; with `below`, the strip that many box heights tall
+    under it instead."""
+    xs, ys = [p[0] for p in points], [p[1] for p in points]
+    x0, x1 = int(max(0, min(xs))), int(min(shot.shape[1] - 1, max(xs)))
+    y0, y1 = int(max(0, min(ys))), int(min(shot.shape[0] - 1, max(ys)))
+    if below:
+        y0, y1 = y1 + 1, int(min(shot.shape[0] - 1, y1 + 1 + below * (y1 - y0)))
+    return shot[y0:y1 + 1, x0:x1 + 1].astype(float)
+
+
+def iris_fraction(shot, points):
+    """Share of the eye's box with the iris' colour: bluer than red by a margin (the built-in
+    look's grey-blue iris), where the sclera is grey and skin, lids and lashes are reddish."""
+    if len(points) < 3:
+        return 0.0
+    box = box_of(shot, points)
+    return float((box[..., 2] > box[..., 0] + 12).mean()) if box.size else 0.0
+
+
+def luminance(pixels):
+    return 0.2126 * pixels[..., 0] + 0.7152 * pixels[..., 1] + 0.0722 * pixels[..., 2]
+
+
+def under_eye_shade(shot, eye, cheek):
+    """How dark the strip under the eye's box is (half the box tall) against the cheek: its
+    10th-percentile luminance over the cheek's median (a band of lash cards drew it dark)."""
+    strip, patch = box_of(shot, eye, below=0.5), box_of(shot, cheek)
+    if not strip.size or not patch.size:
+        return 0.0
+    return float(np.percentile(luminance(strip), 10) / np.median(luminance(patch)))
 
 
 def main():
@@ -104,8 +138,10 @@ def main():
 
         materials = re.search(r'data-materials="([^"]*)"', dom)
         materials = materials.group(1).split(',') if materials else []
-        check(len(materials) == 14 and 'M_ScleraLeft' in materials and 'M_ScleraLeft.clear' in materials,
-              'viewer.html: one mesh per template material group and clear cornea (%d: %s)' % (len(materials), materials))
+        check(len(materials) == 17 and 'M_ScleraLeft' in materials and 'M_ScleraLeft.clear' in materials
+              and 'M_IrisLeft.iris' in materials and 'M_IrisRight.pupil' in materials and 'M_EyeLashes' not in materials,
+              'viewer.html: one mesh per template material group drawn, clear cornea, iris and pupil, no lash cards (%d: %s)'
+              % (len(materials), materials))
 
         # Where the fitted eyes and a cheek are on the picture (the page projects landmarks.json).
         dom, errors = chromium(['--dump-dom'], viewer + '&probe=1', profile)
@@ -131,10 +167,17 @@ def main():
             check(changed > 0.005, 'moving the jawOpen slider changes the picture (%.2f %% of pixels)' % (100 * changed))
             if pixels:
                 for eye in EYES:
-                    # measured: 40-42 % here; 5 % with --shells opaque, whose grey flaps cover the eyes
+                    # measured: 29-43 % here (40-42 % before the irises); 5 % with --shells opaque, whose grey flaps cover the eyes
                     white = whitish_fraction(shots[0], [pixels[n] for n in eye if n in pixels])
                     check(white > 0.15, 'sclera-white pixels in the eye around %s (%.0f %%)' % (eye[0], 100 * white))
+                    # measured: 18-22 % here; 0 % before the irises were drawn (black dots)
+                    iris = iris_fraction(shots[0], [pixels[n] for n in eye if n in pixels])
+                    check(iris > 0.1, 'iris-coloured pixels in the eye around %s (%.1f %%)' % (eye[0], 100 * iris))
                 cheek = [pixels[n] for n in CHEEK if n in pixels]
+                for eye in EYES:
+                    # measured: 0.92-0.93 here; 0.55-0.64 with the lash cards drawn (a dark band)
+                    shade = under_eye_shade(shots[0], [pixels[n] for n in eye if n in pixels], cheek)
+                    check(shade > 0.75, 'no dark band under the eye around %s (%.2f of the cheek)' % (eye[0], shade))
                 white = whitish_fraction(shots[0], cheek)
                 check(len(cheek) == len(CHEEK) and white < 0.02, 'the cheek is skin, not white (%.1f %%)' % (100 * white))
     print('%d failure(s)' % len(failures))
