@@ -77,6 +77,7 @@ VisibleInsideOut visible_inside_out(const VisibleInsideOutInput& in, const Visib
   const Eigen::MatrixX3d normal = face_normals(V, D);
   VisibleInsideOut out;
   out.inside_out_by_region.assign(static_cast<std::size_t>(std::max(in.region_count, 0)), 0);
+  if (params.per_triangle) out.by_triangle.assign(static_cast<std::size_t>(F.rows()), 0);
   if (D.rows() == 0) return out;
   const OffscreenRenderer renderer(V, D);
   RenderParams ids;
@@ -93,6 +94,7 @@ VisibleInsideOut visible_inside_out(const VisibleInsideOutInput& in, const Visib
       ++out.scored_pixels;
       if (!faces_away(normal.row(i).transpose(), towards_viewer, params.facing_tolerance_deg)) continue;
       ++out.inside_out_pixels;
+      if (params.per_triangle) ++out.by_triangle[t];
       if (in.region && (*in.region)[t] >= 0) ++out.inside_out_by_region[static_cast<std::size_t>((*in.region)[t])];
     }
   }

@@ -32,6 +32,8 @@ struct VisibleInsideOutParams {
   //! A pixel is inside-out when its triangle's normal points more than this beyond 90° away from
   //! the viewer (degrees): grazing triangles seen edge-on are neither.
   double facing_tolerance_deg = 5;
+  //! Also count the inside-out pixels per triangle (VisibleInsideOut::by_triangle).
+  bool per_triangle = false;
 };
 
 //! What to draw and what to count. V and F must outlive the call.
@@ -55,6 +57,8 @@ struct VisibleInsideOut {
   long scored_pixels = 0;      //!< scored pixels, all views
   //! inside_out_pixels by VisibleInsideOutInput::region (region_count entries).
   std::vector<long> inside_out_by_region;
+  //! With VisibleInsideOutParams::per_triangle, per F row: its inside-out pixels; else empty.
+  std::vector<int> by_triangle;
   //! inside_out_pixels per 10,000 scored pixels (0 when none is scored).
   double per_10k() const { return scored_pixels > 0 ? 1e4 * static_cast<double>(inside_out_pixels) / scored_pixels : 0; }
 };

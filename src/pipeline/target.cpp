@@ -179,12 +179,40 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
   r.fitted_landmarks = landmarks_on_target(tmpl, r.fit, params.fitted_landmark_gate_iod);
   for (const auto& s : r.fit.timings) r.seconds.emplace_back(s.stage, s.seconds);
 
+  r.interocular = r.fit.interocular;
+  const render::FaceView view = face_view(tmpl, r);
+  const bool repair = params.repair_visible && view.radius > 0 && !tmpl.review.skin.empty();
+  if (repair) {
+    const auto t_repair = Clock::now();
+    VisibleRepair neutral = repair_visible_inside_out(tmpl, r.fit.V, r.fit.similarity.apply(tmpl.neutral.V), view,
+                                                      r.interocular, params.visible_repair);
+    r.repair.neutral_before = neutral.pixels_before;
+    r.repair.neutral_after = neutral.pixels_after;
+    r.repair.neutral_vertices = static_cast<int>(neutral.rebuilt.size());
+    r.fit.V = std::move(neutral.V);
+    r.seconds.emplace_back("repair_neutral", since(t_repair));
+  }
+
   const auto t_transfer = Clock::now();
   r.transfer = prepare_expression_transfer(tmpl.neutral.V, tmpl.neutral.F, r.fit.V, r.fit.similarity, params.transfer);
   r.transfer_mode = params.transfer.mode;
   r.keep_contacts = params.keep_contacts;
   r.seconds.emplace_back("transfer", since(t_transfer));
-  r.interocular = r.fit.interocular;
+  if (repair) {
+    const auto t_repair = Clock::now();
+    r.expression_repairs.assign(tmpl.expressions.size(), {});
+    for (std::size_t k = 0; k < tmpl.expressions.size(); ++k) {
+      const Eigen::MatrixX3d shape = transferred_expression(tmpl, r, k);
+      const VisibleRepair e = repair_visible_inside_out(tmpl, shape, r.fit.similarity.apply(tmpl.expressions[k].V), view,
+                                                        r.interocular, params.visible_repair);
+      r.repair.expressions_before += e.pixels_before;
+      r.repair.expressions_after += e.pixels_after;
+      if (e.rebuilt.empty()) continue;
+      ++r.repair.expressions_repaired;
+      for (int v : e.rebuilt) r.expression_repairs[k].emplace_back(v, (e.V.row(v) - shape.row(v)).transpose());
+    }
+    r.seconds.emplace_back("repair_expressions", since(t_repair));
+  }
   const auto skin_count = std::count(tmpl.skin.begin(), tmpl.skin.end(), 1);
   r.snapped_fraction = skin_count > 0 ? static_cast<double>(r.fit.snapped) / static_cast<double>(skin_count) : 0;
   r.landmark_residual_median_iod = median_residual_iod(r.fit);
@@ -230,9 +258,12 @@ Eigen::MatrixX3d transferred_motion(const FaceTemplate& tmpl, const TargetResult
   const Eigen::MatrixX3d template_motion = expression - tmpl.neutral.V;
   Eigen::MatrixX3d motion = transfer_motion(r.transfer, template_motion);
   const TemplateContacts& c = tmpl.contacts;
-  if (!r.keep_contacts || c.params.touching <= 0) return motion;
-  return keep_contacts(tmpl.neutral.F, r.fit.V, motion, tmpl.neutral.V, template_motion, c.pairs.at(k), r.transfer, c.region,
-                       c.anchors, c.params);
+  if (r.keep_contacts && c.params.touching > 0)
+    motion = keep_contacts(tmpl.neutral.F, r.fit.V, motion, tmpl.neutral.V, template_motion, c.pairs.at(k), r.transfer,
+                           c.region, c.anchors, c.params);
+  if (k < r.expression_repairs.size())
+    for (const auto& [v, offset] : r.expression_repairs[k]) motion.row(v) += offset.transpose();
+  return motion;
 }
 
 Eigen::MatrixX3d transferred_expression(const FaceTemplate& tmpl, const TargetResult& r, std::size_t k) {

@@ -9,6 +9,7 @@
 #include "fit/fit_template.h"
 #include "pipeline/face_template.h"
 #include "pipeline/review.h"
+#include "pipeline/visible_repair.h"
 #include "render/camera.h"
 
 #include <string>
@@ -57,6 +58,10 @@ struct TargetParams {
   bool review = true;
   //! Which expressions the review draws besides the neutral, and from where.
   VisibilityParams visibility;
+  //! Rebuild, in the template's local shape, the skin a viewer would see inside-out on the fitted
+  //! neutral and on every transferred expression (repair_visible_inside_out).
+  bool repair_visible = true;
+  VisibleRepairParams visible_repair;
   //! Detect on renders painted with the target's own colours when its file has them (a scan's
   //! texture, vertex colours; detect::LandmarkParams::paint), else on the shaded geometry.
   bool paint_detection = true;
@@ -106,6 +111,16 @@ struct TargetResult {
   bool keep_contacts = false;
   //! The mode `transfer` was prepared with.
   TransferMode transfer_mode = TransferMode::Similarity;
+  //! Per template expression, the vertices repair_visible_inside_out rebuilt and by how much
+  //! (target units; added to its transferred motion); empty where nothing was.
+  std::vector<std::vector<std::pair<int, Eigen::Vector3d>>> expression_repairs;
+  //! What the repair did: inside-out skin pixels at its resolution before and after, on the
+  //! neutral and summed over the expressions, the neutral's vertices rebuilt and the expressions
+  //! changed.
+  struct RepairSummary {
+    long neutral_before = 0, neutral_after = 0, expressions_before = 0, expressions_after = 0;
+    int neutral_vertices = 0, expressions_repaired = 0;
+  } repair;
   ReviewFigures review;                                 //!< what the gate judged
   std::vector<ReviewFlag> review_flags;                 //!< the gate's findings, worst first; empty: passed
   double interocular = 0;                               //!< target's outer inter-ocular distance (target units)
