@@ -2,11 +2,13 @@
 
 #include "core/errors.h"
 #include "core/geometry/measures.h"
-#include "render/offscreen_renderer.h"
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -26,6 +28,78 @@ FaceFrame frame_of(const FaceView& face) {
   f.up = (face.up - f.out * f.out.dot(face.up)).normalized();
   f.left = f.up.cross(f.out);
   return f;
+}
+
+// The front-most of triangles `D` (rows of F) per pixel of an orthographic camera: a z-buffer of
+// triangle ids (index into D, −1 for none), as the renderer's id image but on the CPU. At 256 px
+// a head's 50k triangles cover one or two pixels each, so setting each up costs more than filling
+// it: OSMesa's llvmpipe took 15 ms a view for this, the loop below about 1. Pixel centres at
+// (i + 0.5, j + 0.5); a pixel is a triangle's when its centre lies inside or on an edge.
+std::vector<int> triangle_ids(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& D, const Camera& camera) {
+  const int w = camera.width, h = camera.height;
+  const Eigen::Matrix3d a = camera.axes();
+  const double top = camera.ortho_height / 2, right = top * w / h;
+  struct Projected {
+    double x, y, z;  // pixel x, pixel y (down), depth along the view
+  };
+  std::vector<Projected> P(static_cast<std::size_t>(V.rows()));
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    const Eigen::Vector3d c = a.transpose() * (V.row(v).transpose() - camera.eye);
+    P[static_cast<std::size_t>(v)] = {(c.x() / right + 1) * 0.5 * w, (1 - c.y() / top) * 0.5 * h, c.z()};
+  }
+  std::vector<int> ids(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), -1);
+  std::vector<double> depth(ids.size(), std::numeric_limits<double>::infinity());
+  for (Eigen::Index t = 0; t < D.rows(); ++t) {
+    const Projected& p0 = P[static_cast<std::size_t>(D(t, 0))];
+    const Projected& p1 = P[static_cast<std::size_t>(D(t, 1))];
+    const Projected& p2 = P[static_cast<std::size_t>(D(t, 2))];
+    const int x0 = std::max(0, static_cast<int>(std::ceil(std::min(p0.x, std::min(p1.x, p2.x)) - 0.5)));
+    const int x1 = std::min(w - 1, static_cast<int>(std::floor(std::max(p0.x, std::max(p1.x, p2.x)) - 0.5)));
+    if (x0 > x1) continue;  // no pixel centre in its box (small, or off the image)
+    const int y0 = std::max(0, static_cast<int>(std::ceil(std::min(p0.y, std::min(p1.y, p2.y)) - 0.5)));
+    const int y1 = std::min(h - 1, static_cast<int>(std::floor(std::max(p0.y, std::max(p1.y, p2.y)) - 0.5)));
+    if (y0 > y1) continue;
+    const double area = (p1.x - p0.x) * (p2.y - p0.y) - (p2.x - p0.x) * (p1.y - p0.y);
+    if (!(std::abs(area) > 1e-12)) continue;  // edge-on or collapsed: covers no pixel centre
+    // Along a row the barycentrics and the depth are linear in x: each row's span is where all
+    // three are ≥ 0, found at once rather than pixel by pixel.
+    const double inv = 1 / area;
+    const double a1 = (p2.y - p0.y) * inv, a2 = -(p1.y - p0.y) * inv, a0 = -(a1 + a2);
+    const double az = a0 * p0.z + a1 * p1.z + a2 * p2.z;
+    const std::array<double, 3> slope = {a0, a1, a2};
+    std::array<double, 3> inverse_slope{};
+    for (int k = 0; k < 3; ++k) inverse_slope[k] = slope[k] != 0 ? 1 / slope[k] : 0;
+    for (int y = y0; y <= y1; ++y) {
+      const double py = y + 0.5;
+      const double b1 = (-p0.x * (p2.y - p0.y) - (p2.x - p0.x) * (py - p0.y)) * inv;
+      const double b2 = ((p1.x - p0.x) * (py - p0.y) + p0.x * (p1.y - p0.y)) * inv;
+      const double b0 = 1 - b1 - b2;
+      double lo = x0 + 0.5, hi = x1 + 0.5;
+      bool empty = false;
+      const std::array<double, 3> offset = {b0, b1, b2};
+      for (int k = 0; k < 3; ++k) {
+        if (slope[k] > 0)
+          lo = std::max(lo, -offset[k] * inverse_slope[k]);
+        else if (slope[k] < 0)
+          hi = std::min(hi, -offset[k] * inverse_slope[k]);
+        else if (offset[k] < 0)
+          empty = true;
+      }
+      if (empty || lo > hi) continue;
+      const double bz = b0 * p0.z + b1 * p1.z + b2 * p2.z;
+      const int from = std::max(x0, static_cast<int>(std::ceil(lo - 0.5)));
+      const int to = std::min(x1, static_cast<int>(std::floor(hi - 0.5)));
+      const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
+      for (int x = from; x <= to; ++x) {
+        const double z = az * (x + 0.5) + bz;
+        const std::size_t i = row + static_cast<std::size_t>(x);
+        if (z < camera.near_plane || z > camera.far_plane || z >= depth[i]) continue;
+        depth[i] = z;
+        ids[i] = static_cast<int>(t);
+      }
+    }
+  }
+  return ids;
 }
 
 void check(const VisibleInsideOutInput& in) {
@@ -79,20 +153,22 @@ VisibleInsideOut visible_inside_out(const VisibleInsideOutInput& in, const Visib
   out.inside_out_by_region.assign(static_cast<std::size_t>(std::max(in.region_count, 0)), 0);
   if (params.per_triangle) out.by_triangle.assign(static_cast<std::size_t>(F.rows()), 0);
   if (D.rows() == 0) return out;
-  const OffscreenRenderer renderer(V, D);
-  RenderParams ids;
-  ids.shaded = false;
-  ids.depth = false;
+  // Per drawn triangle: counted (scored), and its F row; per view: whether it faces away.
+  std::vector<char> counted(drawn.size());
+  for (std::size_t i = 0; i < drawn.size(); ++i) counted[i] = !in.scored || (*in.scored)[static_cast<std::size_t>(drawn[i])];
+  std::vector<char> away(drawn.size());
   for (const ViewAngle& view : params.views) {
     const Camera camera = inside_out_camera(in.face, view, params);
     const Eigen::Vector3d towards_viewer = (camera.eye - camera.target).normalized();
-    const Render r = renderer.render(camera, ids);
-    for (const int i : r.triangle) {
-      if (i < 0) continue;
-      const auto t = static_cast<std::size_t>(drawn[static_cast<std::size_t>(i)]);
-      if (in.scored && !(*in.scored)[t]) continue;
+    for (std::size_t i = 0; i < drawn.size(); ++i)
+      away[i] =
+          faces_away(normal.row(static_cast<Eigen::Index>(i)).transpose(), towards_viewer, params.facing_tolerance_deg);
+    const std::vector<int> seen = triangle_ids(V, D, camera);
+    for (const int i : seen) {
+      if (i < 0 || !counted[static_cast<std::size_t>(i)]) continue;
       ++out.scored_pixels;
-      if (!faces_away(normal.row(i).transpose(), towards_viewer, params.facing_tolerance_deg)) continue;
+      if (!away[static_cast<std::size_t>(i)]) continue;
+      const auto t = static_cast<std::size_t>(drawn[static_cast<std::size_t>(i)]);
       ++out.inside_out_pixels;
       if (params.per_triangle) ++out.by_triangle[t];
       if (in.region && (*in.region)[t] >= 0) ++out.inside_out_by_region[static_cast<std::size_t>((*in.region)[t])];

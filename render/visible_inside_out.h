@@ -63,13 +63,13 @@ struct VisibleInsideOut {
   double per_10k() const { return scored_pixels > 0 ? 1e4 * static_cast<double>(inside_out_pixels) / scored_pixels : 0; }
 };
 
-//! Draws the opaque triangles from each of params.views (orthographic triangle-id renders,
-//! OSMesa) and counts, over the scored pixels, those whose front-most triangle faces away from the
+//! Draws the opaque triangles from each of params.views (orthographic triangle-id z-buffers, on
+//! the CPU: a head's triangles cover a pixel or two each at this size, and OSMesa spent 15 times
+//! as long setting them up) and counts, over the scored pixels, those whose front-most triangle faces away from the
 //! viewer: the dark patches of a render with back faces shaded, such as a template's nostril walls
 //! pressed inside-out onto a scan. Views are placed in the face's own frame, so every head is seen
 //! from the same places on itself. Throws InvalidInputError when V or F is null, a per-triangle
-//! vector has the wrong size, a region is out of range or the face radius is not positive;
-//! RenderError when rendering fails.
+//! vector has the wrong size, a region is out of range or the face radius is not positive.
 VisibleInsideOut visible_inside_out(const VisibleInsideOutInput& in, const VisibleInsideOutParams& params = {});
 
 //! The rule a pixel is inside-out by: its triangle's unit `normal` points more than

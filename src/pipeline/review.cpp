@@ -129,16 +129,20 @@ std::vector<ShapeVisibility> measure_visibility(const FaceTemplate& tmpl,
   std::vector<ShapeVisibility> out;
   for (const auto& [name, V] : shapes) {
     in.V = V;
-    const render::VisibleInsideOut v = render::visible_inside_out(in, params.views);
-    ShapeVisibility s;
-    s.shape = name;
-    s.per_10k = v.per_10k();
-    s.inside_out_pixels = v.inside_out_pixels;
-    s.skin_pixels = v.scored_pixels;
-    std::copy(v.inside_out_by_region.begin(), v.inside_out_by_region.end(), s.by_region.begin());
-    out.push_back(std::move(s));
+    out.push_back(shape_visibility(name, render::visible_inside_out(in, params.views)));
   }
   return out;
+}
+
+ShapeVisibility shape_visibility(const std::string& name, const render::VisibleInsideOut& drawn) {
+  ShapeVisibility s;
+  s.shape = name;
+  s.per_10k = drawn.per_10k();
+  s.inside_out_pixels = drawn.inside_out_pixels;
+  s.skin_pixels = drawn.scored_pixels;
+  std::copy_n(drawn.inside_out_by_region.begin(),
+              std::min<std::size_t>(drawn.inside_out_by_region.size(), s.by_region.size()), s.by_region.begin());
+  return s;
 }
 
 CoverageFigures measure_coverage(const FaceTemplate& tmpl, const Eigen::MatrixX3d& V, const Eigen::MatrixX3d& target_V,

@@ -72,6 +72,9 @@ struct VisibilityParams {
   render::VisibleInsideOutParams views;
 };
 
+//! One shape's figures from a render::visible_inside_out over tmpl.review's regions.
+ShapeVisibility shape_visibility(const std::string& name, const render::VisibleInsideOut& drawn);
+
 //! Draws the fitted `neutral` and each of `shapes` (name, positions; template topology) as a
 //! viewer would (render::visible_inside_out: the template's opaque groups, its skin scored, the
 //! see-through shells and lashes left out) around `face`, and counts the inside-out skin.

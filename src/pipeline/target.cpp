@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <iterator>
 #include <string>
 
 namespace fx::pipeline {
@@ -30,7 +31,8 @@ double median_residual_iod(const fit::FitResult& f) {
 
 }  // namespace
 
-ReviewFigures review_figures(const FaceTemplate& tmpl, const TargetResult& r, const TargetParams& params) {
+ReviewFigures review_figures(const FaceTemplate& tmpl, const TargetResult& r, const TargetParams& params,
+                             const std::vector<ShapeVisibility>* drawn) {
   ReviewFigures f;
   f.interocular = r.fit.interocular;
   f.landmark_residual_median_iod = r.landmark_residual_median_iod;
@@ -39,6 +41,10 @@ ReviewFigures review_figures(const FaceTemplate& tmpl, const TargetResult& r, co
   f.coverage = measure_coverage(tmpl, r.fit.V, r.cleaned.mesh.V, r.cleaned.mesh.F, r.fit.interocular);
   f.stretch = stretch_by_region(tmpl, r.fit.V, r.fit.similarity.scale);
   f.roughness = roughness(tmpl, r.fit.V);
+  if (drawn) {
+    f.visibility = *drawn;
+    return f;
+  }
   std::vector<Eigen::MatrixX3d> expressions;
   std::vector<std::string> names;
   const std::vector<std::string>& wanted = params.visibility.expressions;
@@ -182,10 +188,27 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
   r.interocular = r.fit.interocular;
   const render::FaceView view = face_view(tmpl, r);
   const bool repair = params.repair_visible && view.radius > 0 && !tmpl.review.skin.empty();
+  // Drawn as the review draws (its views and resolution), so that its last drawings are the
+  // review's visibility figures, over every expression.
+  VisibleRepairParams repair_params = params.visible_repair;
+  repair_params.views = params.visibility.views;
+  std::vector<ShapeVisibility> drawn;
+  const Eigen::MatrixX3d neutral_reference = repair ? r.fit.similarity.apply(tmpl.neutral.V) : Eigen::MatrixX3d();
+  const auto skin_count = std::count(tmpl.skin.begin(), tmpl.skin.end(), 1);
+  r.snapped_fraction = skin_count > 0 ? static_cast<double>(r.fit.snapped) / static_cast<double>(skin_count) : 0;
+  r.landmark_residual_median_iod = median_residual_iod(r.fit);
+  // The review judges the fit as it lies on the target, before the repair (which would rebuild a
+  // torn region in the template's shape and hide the tear from the stretch), and the outputs as a
+  // viewer sees them, after it.
+  if (params.review && repair) {
+    const auto t_review = Clock::now();
+    r.review = review_figures(tmpl, r, params, &drawn);
+    r.seconds.emplace_back("review", since(t_review));
+  }
   if (repair) {
     const auto t_repair = Clock::now();
-    VisibleRepair neutral = repair_visible_inside_out(tmpl, r.fit.V, r.fit.similarity.apply(tmpl.neutral.V), view,
-                                                      r.interocular, params.visible_repair);
+    VisibleRepair neutral = repair_visible_inside_out(tmpl, r.fit.V, neutral_reference, view, r.interocular, repair_params);
+    drawn.push_back(shape_visibility("neutral", neutral.seen));
     r.repair.neutral_before = neutral.pixels_before;
     r.repair.neutral_after = neutral.pixels_after;
     r.repair.neutral_vertices = static_cast<int>(neutral.rebuilt.size());
@@ -203,8 +226,22 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
     r.expression_repairs.assign(tmpl.expressions.size(), {});
     for (std::size_t k = 0; k < tmpl.expressions.size(); ++k) {
       const Eigen::MatrixX3d shape = transferred_expression(tmpl, r, k);
-      const VisibleRepair e = repair_visible_inside_out(tmpl, shape, r.fit.similarity.apply(tmpl.expressions[k].V), view,
-                                                        r.interocular, params.visible_repair);
+      VisibleRepair e = repair_visible_inside_out(tmpl, shape, r.fit.similarity.apply(tmpl.expressions[k].V), view,
+                                                  r.interocular, repair_params);
+      if (e.pixels_after > 0) {
+        // What the template's own expression shows too (ICT's mouthClose presses the lips'
+        // corners through each other) its shape cannot hide: the neutral's, which shows none, may.
+        VisibleRepair again = repair_visible_inside_out(tmpl, e.V, neutral_reference, view, r.interocular, repair_params);
+        if (again.pixels_after < e.pixels_after) {
+          std::vector<int> both;
+          std::set_union(e.rebuilt.begin(), e.rebuilt.end(), again.rebuilt.begin(), again.rebuilt.end(),
+                         std::back_inserter(both));
+          again.rebuilt = std::move(both);
+          again.pixels_before = e.pixels_before;
+          e = std::move(again);
+        }
+      }
+      drawn.push_back(shape_visibility(tmpl.expression_names[k], e.seen));
       r.repair.expressions_before += e.pixels_before;
       r.repair.expressions_after += e.pixels_after;
       if (e.rebuilt.empty()) continue;
@@ -213,10 +250,10 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
     }
     r.seconds.emplace_back("repair_expressions", since(t_repair));
   }
-  const auto skin_count = std::count(tmpl.skin.begin(), tmpl.skin.end(), 1);
-  r.snapped_fraction = skin_count > 0 ? static_cast<double>(r.fit.snapped) / static_cast<double>(skin_count) : 0;
-  r.landmark_residual_median_iod = median_residual_iod(r.fit);
-  if (params.review) {
+  if (params.review && repair) {
+    r.review.visibility = std::move(drawn);  // the repair's last drawings: every expression
+    r.review_flags = review_flags(r.review, params.quality);
+  } else if (params.review) {
     const auto t_review = Clock::now();
     r.review = review_figures(tmpl, r, params);
     r.review_flags = review_flags(r.review, params.quality);

@@ -156,8 +156,11 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
 //! The figures the quality gate judges `r` by (r.review, set by fit_prepared_target): the fit's
 //! own, what a viewer sees on the fitted neutral and the expressions params.visibility names
 //! (transferred), how much of the visible skin the target covers and how well the fit lies on
-//! what it covers, and the skin's stretch. Throws RenderError.
-ReviewFigures review_figures(const FaceTemplate& tmpl, const TargetResult& r, const TargetParams& params = {});
+//! what it covers, and the skin's stretch. With `drawn` (the neutral first, then expressions), the
+//! visibility is taken from it instead of drawn again: fit_prepared_target passes what the
+//! visible repair drew last, the neutral and all the expressions. Throws RenderError.
+ReviewFigures review_figures(const FaceTemplate& tmpl, const TargetResult& r, const TargetParams& params = {},
+                             const std::vector<ShapeVisibility>* drawn = nullptr);
 
 //! prepare_target, then fit_prepared_target: one target's whole computation. Writes nothing.
 //! Throws what those two throw.

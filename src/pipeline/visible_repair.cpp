@@ -17,6 +17,8 @@ render::VisibleInsideOut draw(const FaceTemplate& tmpl, const Eigen::MatrixX3d& 
   in.F = &tmpl.neutral.F;
   in.opaque = &tmpl.review.opaque;
   in.scored = &tmpl.review.skin;
+  in.region = &tmpl.review.regions;
+  in.region_count = kFaceRegionCount;
   in.face = face;
   render::VisibleInsideOutParams views = params.views;
   views.per_triangle = true;
@@ -73,6 +75,7 @@ VisibleRepair repair_visible_inside_out(const FaceTemplate& tmpl, const Eigen::M
   }
   for (std::size_t v = 0; v < rebuilt.size(); ++v)
     if (rebuilt[v]) out.rebuilt.push_back(static_cast<int>(v));
+  out.seen = std::move(seen);
   return out;
 }
 

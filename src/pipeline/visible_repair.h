@@ -16,16 +16,18 @@ struct FaceTemplate;
 
 struct VisibleRepairParams {
   //! Render–rebuild rounds at most; a round that does not lessen the inside-out pixels is undone.
-  int rounds = 3;
+  //! Four reach 0.32 IOD at most: on the dev heads a nostril bared by mouthRight needs that
+  //! (0.16 halves it), and a fifth round (0.64: most of the face) adds little.
+  int rounds = 4;
   //! The skin rebuilt in a round: within this many inter-ocular distances of a corner of a
-  //! triangle seen inside-out; each round after a first that leaves some reaches twice as far, to
+  //! triangle seen inside-out; each round after one that leaves some reaches twice as far, to
   //! take in what should hide them (an ear's rim, a nostril's wing, the lip above a crease).
   double reach_iod = 0.04;
-  //! The views (those of the review); coarser than the review's, as only where matters here: a
-  //! pixel is about 1.8 mm on a person.
+  //! The views: the review's, at its resolution (the cost is in the triangles, not the pixels:
+  //! 128 px costs the same and misses small patches the review then flags).
   render::VisibleInsideOutParams views = [] {
     render::VisibleInsideOutParams v;
-    v.size = 128;
+    v.size = 256;
     v.per_triangle = true;
     return v;
   }();
@@ -37,6 +39,8 @@ struct VisibleRepair {
   long pixels_after = 0;     //!< and after (at the repair's resolution)
   std::vector<int> rebuilt;  //!< the vertices rebuilt, ascending
   int rounds = 0;            //!< rounds kept
+  //! The last drawing of V (over tmpl.review's regions): what the review would measure.
+  render::VisibleInsideOut seen;
 };
 
 //! Draws `shape` (template topology, target frame) as render::visible_inside_out does for the

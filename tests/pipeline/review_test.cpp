@@ -163,12 +163,23 @@ Eigen::Vector3d LabelledDefects::up_ = Eigen::Vector3d::Zero();
 TEST_F(LabelledDefects, TheRightFitPassesAndEveryWrongOneIsFlaggedForItsReason) {
   const Mesh head = target();
   const TargetResult good = fit(head, *truth_);
-  // The right fit is flagged for nothing but what score_visible.py also sees on it: its nostrils
-  // turned on the mouth-corner shapes (2.8 per 10k on mouthRight; issue 29's defects to fix). None
-  // of the reasons the wrong fits below are flagged for.
-  for (const ReviewFlag& f : good.review_flags)
-    EXPECT_TRUE(f.figure == "visible_inside_out" && f.where.rfind("nostrils", 0) == 0) << figures_of(good);
-  ASSERT_EQ(good.review.visibility.size(), 1 + 15u);  // the neutral and the default expressions
+  // The right fit is flagged for nothing. Before the visible repair its nostrils turned on the
+  // mouth-corner shapes (2.8 per 10k on mouthRight, as score_visible.py also found).
+  EXPECT_TRUE(good.review_flags.empty()) << figures_of(good);
+  // The repair rebuilt some expressions, and what it rebuilt is in the transferred shapes.
+  EXPECT_GT(good.repair.expressions_repaired, 0);
+  EXPECT_LT(good.repair.expressions_after, good.repair.expressions_before);
+  for (std::size_t k = 0; k < good.expression_repairs.size(); ++k) {
+    if (good.expression_repairs[k].empty()) continue;
+    TargetResult unrepaired = good;
+    unrepaired.expression_repairs.clear();
+    const Eigen::MatrixX3d with = transferred_expression(*tmpl_, good, k);
+    const Eigen::MatrixX3d without = transferred_expression(*tmpl_, unrepaired, k);
+    const auto& [v, offset] = good.expression_repairs[k].front();
+    EXPECT_TRUE((with.row(v) - without.row(v)).transpose().isApprox(offset)) << tmpl_->expression_names[k];
+    break;
+  }
+  ASSERT_EQ(good.review.visibility.size(), 1 + tmpl_->expressions.size());  // the neutral and all, as the repair drew them
   EXPECT_GT(good.review.coverage.coverage, 0.95);
 
   // The eyes swapped: the subject's left eye points given as the right's and back.

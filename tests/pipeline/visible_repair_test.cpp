@@ -1,0 +1,87 @@
+// Tests of src/pipeline/visible_repair.cpp: skin seen inside-out rebuilt in the template's shape.
+#include "pipeline/visible_repair.h"
+#include "pipeline/face_template.h"
+#include "pipeline/target.h"
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace fx::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+
+class VisibleRepairTest : public ::testing::Test {
+protected:
+  static void SetUpTestSuite() {
+    const fs::path shared = test::shared_dir();
+    if (shared.empty()) return;
+    tmpl_ = new FaceTemplate(load_template((shared / "data/ict-facekit/template").string()));
+  }
+  static void TearDownTestSuite() {
+    delete tmpl_;
+    tmpl_ = nullptr;
+  }
+  void SetUp() override {
+    FX_REQUIRE_SHARED(shared);
+    ASSERT_NE(tmpl_, nullptr);
+  }
+  // The template's face view (its own frame) and inter-ocular distance.
+  static render::FaceView view(double& iod) {
+    TargetResult r;
+    r.fit.V = tmpl_->neutral.V;
+    const Landmark* ro = tmpl_->landmarks.find("right_eye_outer");
+    const Landmark* lo = tmpl_->landmarks.find("left_eye_outer");
+    iod = r.interocular = (lo->xyz - ro->xyz).norm();
+    return face_view(*tmpl_, r);
+  }
+  static FaceTemplate* tmpl_;
+};
+FaceTemplate* VisibleRepairTest::tmpl_ = nullptr;
+
+TEST_F(VisibleRepairTest, TheTemplateItselfIsLeftAsItIs) {
+  double iod = 0;
+  const render::FaceView face = view(iod);
+  const VisibleRepair r = repair_visible_inside_out(*tmpl_, tmpl_->neutral.V, tmpl_->neutral.V, face, iod);
+  EXPECT_EQ(r.pixels_before, 0);
+  EXPECT_TRUE(r.rebuilt.empty());
+  EXPECT_EQ(r.V, tmpl_->neutral.V);
+}
+
+// The nose's tip mirrored through its tangent plane: a dent whose triangles face into the head,
+// seen inside-out from the front and below. Rebuilt in the template's shape, it is a nose again;
+// what lies far from it does not move.
+TEST_F(VisibleRepairTest, ANoseTurnedInsideOutIsRebuiltAndTheRestStays) {
+  double iod = 0;
+  const render::FaceView face = view(iod);
+  const Landmark* tip = tmpl_->landmarks.find("nose_tip");
+  ASSERT_NE(tip, nullptr);
+  const Eigen::Vector3d c = tip->xyz, n = -face.direction.normalized();  // out of the face
+  Eigen::MatrixX3d dented = tmpl_->neutral.V;
+  const double radius = 0.2 * iod;
+  for (Eigen::Index v = 0; v < dented.rows(); ++v) {
+    const Eigen::Vector3d p = dented.row(v).transpose();
+    if ((p - c).norm() < radius) dented.row(v) = (p - 2 * (p - c).dot(n) * n).transpose();
+  }
+  const VisibleRepair r = repair_visible_inside_out(*tmpl_, dented, tmpl_->neutral.V, face, iod);
+  ASSERT_GT(r.pixels_before, 200);
+  EXPECT_LT(r.pixels_after, r.pixels_before / 10) << r.pixels_before << " -> " << r.pixels_after;
+  ASSERT_FALSE(r.rebuilt.empty());
+  EXPECT_GE(r.rounds, 1);
+  double moved_far = 0, tip_error = 0;
+  for (Eigen::Index v = 0; v < dented.rows(); ++v) {
+    const double from_tip = (tmpl_->neutral.V.row(v).transpose() - c).norm();
+    if (from_tip > 2 * radius + 8 * 0.04 * iod) moved_far = std::max(moved_far, (r.V.row(v) - dented.row(v)).norm());
+  }
+  EXPECT_EQ(moved_far, 0.0);  // beyond the farthest reach (three rounds: 0.04, 0.08, 0.16 IOD)
+  // The tip is out in front again, near where the template has it.
+  Eigen::Index tip_vertex = 0;
+  (tmpl_->neutral.V.rowwise() - c.transpose()).rowwise().squaredNorm().minCoeff(&tip_vertex);
+  tip_error = (r.V.row(tip_vertex) - tmpl_->neutral.V.row(tip_vertex)).norm();
+  EXPECT_LT(tip_error, 0.1 * iod);
+}
+
+}  // namespace
+}  // namespace fx::pipeline
