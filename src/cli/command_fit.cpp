@@ -45,6 +45,7 @@ pipeline::TargetParams target_params(const FitOptions& o) {
   params.transfer.mode = o.output.transfer;
   params.keep_contacts = !o.no_lid_contacts;
   params.paint_detection = !o.no_paint;
+  params.repair_visible = !o.no_repair;
   return params;
 }
 

@@ -99,6 +99,7 @@ struct FitOptions {
   bool snap_hidden_parts = false;
   bool no_paint = false;
   bool no_outline = false;
+  bool no_repair = false;
   bool quiet = false;
   OutputOptions output;
   std::string cache_dir;  //!< empty: cache_dir_or_default

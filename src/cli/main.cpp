@@ -84,6 +84,9 @@ void add_fit_stage_options(CLI::App* cmd, fx::cli::FitOptions& fit) {
   cmd->add_flag("--no-outline", fit.no_outline,
                 "Leave the detected jaw line out of the fit (by default its points are paired with the template's "
                 "own silhouette in each view)");
+  cmd->add_flag("--no-repair", fit.no_repair,
+                "Leave skin a viewer would see inside-out where the fit and the transfer put it (by default it is "
+                "rebuilt in the template's own shape there, on the neutral and on every expression)");
   cmd->add_flag("--no-paint", fit.no_paint,
                 "Detect landmarks on the shaded geometry, not on renders painted with the target's texture or "
                 "vertex colours");

@@ -169,9 +169,11 @@ CoverageFigures measure_coverage(const FaceTemplate& tmpl, const Eigen::MatrixX3
   long covered_total = 0, on_surface = 0;
   double distance_total = 0;
   const double on_surface_limit = on_surface_iod * interocular;
+  out.uncovered.assign(static_cast<std::size_t>(V.rows()), 0);
   for (std::size_t i = 0; i < counted.size(); ++i) {
     const auto r = static_cast<std::size_t>(vertex_region[static_cast<std::size_t>(counted[i])]);
     ++all[r];
+    if (!c.covered[i]) out.uncovered[static_cast<std::size_t>(counted[i])] = 1;
     if (!c.covered[i]) continue;
     ++covered[r], ++covered_total;
     distance[r] += c.closest[i].distance;

@@ -94,6 +94,9 @@ struct CoverageFigures {
   double mean_distance = 0;
   double on_surface = 0;
   std::array<double, kFaceRegionCount> mean_distance_by_region{};  //!< over its covered skin
+  //! Per vertex of V: 1 where visible skin has no target under it (beyond a mask's or a crop's
+  //! border), else 0. The preview draws it as not fitted, not as far off.
+  std::vector<char> uncovered;
 };
 
 //! Figures of the fitted skin `V` (template topology, target frame; by tmpl.review's regions) against the target's surface

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <chrono>
 #include <iterator>
+#include <limits>
 #include <string>
 
 namespace fx::pipeline {
@@ -212,6 +213,8 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
     r.repair.neutral_before = neutral.pixels_before;
     r.repair.neutral_after = neutral.pixels_after;
     r.repair.neutral_vertices = static_cast<int>(neutral.rebuilt.size());
+    // Rebuilt in the template's shape, not fitted: no distance to the target (the preview greys them).
+    for (int v : neutral.rebuilt) r.fit.distance[v] = std::numeric_limits<double>::quiet_NaN();
     r.fit.V = std::move(neutral.V);
     r.seconds.emplace_back("repair_neutral", since(t_repair));
   }

@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 
 namespace fx::pipeline {
 
@@ -172,7 +173,11 @@ Mesh fitted_mesh(const FaceTemplate& tmpl, const Eigen::MatrixX3d& V) {
 void write_preview(const FaceTemplate& tmpl, const TargetResult& r, const std::vector<Eigen::MatrixX3d>& motions,
                    const render::FaceView& view, const std::string& path) {
   detect::PreviewInput in;
-  in.distance = r.fit.distance;              // the fit's own skin-to-target distances
+  in.distance = r.fit.distance;  // the fit's own skin-to-target distances
+  // Skin with no target under it (beyond a mask's border) is not fitted, not far off: grey.
+  for (std::size_t v = 0; v < r.review.coverage.uncovered.size(); ++v)
+    if (r.review.coverage.uncovered[v] && static_cast<Eigen::Index>(v) < in.distance.size())
+      in.distance[static_cast<Eigen::Index>(v)] = std::numeric_limits<double>::quiet_NaN();
   in.distance_scale = 0.02 * r.interocular;  // 2 % of the eye distance: about 2 mm on a person
   const std::string flagged = r.review_flags.empty() ? "" : "FLAGGED: " + r.review_flags.front().figure;
   char title[256];
