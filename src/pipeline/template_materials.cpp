@@ -2,6 +2,7 @@
 
 #include "core/errors.h"
 #include "core/geometry/layer_gaps.h"
+#include "core/geometry/measures.h"
 #include "core/io/file_bytes.h"
 #include "core/io/mtl_io.h"
 #include "pipeline/builtin_template_materials.h"
@@ -178,11 +179,6 @@ Eigen::Vector3d centroid(const Mesh& mesh, int t) {
   return (mesh.V.row(mesh.F(t, 0)) + mesh.V.row(mesh.F(t, 1)) + mesh.V.row(mesh.F(t, 2))).transpose() / 3.0;
 }
 
-double area(const Mesh& mesh, int t) {
-  const Eigen::Vector3d a = mesh.V.row(mesh.F(t, 0)), b = mesh.V.row(mesh.F(t, 1)), c = mesh.V.row(mesh.F(t, 2));
-  return 0.5 * (b - a).cross(c - a).norm();
-}
-
 // A group whose look says `clear_over: B`, a shell over B (ICT's sclera over its eyeball):
 // where it stands off B by more than kBulge times its median gap (layer_gaps: the cornea's bulge)
 // it becomes a clear, glossy material of its own, "<name>.clear", through which B shows.
@@ -239,7 +235,8 @@ void split_clear_covers(const Mesh& neutral, const std::map<std::string, Look>& 
     double limbus_cos = 2.0;  // cosine of the limbus' angle about `axis` (2: none found)
     Eigen::Vector3d axis = Eigen::Vector3d::Zero();
     if (ball) {
-      for (int t : clear_part) axis += area(neutral, t) * (centroid(neutral, t) - ball->centre).normalized();
+      const Eigen::VectorXd areas = face_areas(neutral.V, neutral.F);
+      for (int t : clear_part) axis += areas[t] * (centroid(neutral, t) - ball->centre).normalized();
       axis.normalize();
       // The bulge's height over the ball along the shell, nearest the axis first; the limbus is
       // where it has fallen to a quarter of the way from its top to the height the rest of the

@@ -23,6 +23,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The template's triangles a .glb carries: those of every material not dropped (ICT's lashes).
+Eigen::Index drawn_triangles(const FaceTemplate& tmpl) {
+  Eigen::Index n = 0;
+  for (int k : tmpl.materials.triangle_material) n += k < 0 || !tmpl.materials.materials[static_cast<std::size_t>(k)].drop;
+  return n;
+}
+
 TEST(TargetRealData, ManualLandmarksFitLiesOnTheTargetInTemplateTopology) {
   FX_REQUIRE_SHARED(shared);
   const FaceTemplate tmpl = load_template((shared / "data/ict-facekit/template").string(), {.load_expressions = false});
@@ -53,16 +60,16 @@ TEST(TargetRealData, ManualLandmarksFitLiesOnTheTargetInTemplateTopology) {
   EXPECT_TRUE(fs::exists(dir.file("out/report.json")));
   EXPECT_TRUE(fs::exists(dir.file("out/landmarks.json")));
   // The template's materials: its .mtl shipped where neutral.obj's mtllib points, one .glb
-  // primitive per material group (and the clear corneas over the irises) with the see-through
-  // shells, the corneas and the lashes blended.
+  // primitive per material group drawn (the lash cards left out), the clear corneas, the irises
+  // and pupils, with the see-through shells and the corneas blended.
   ASSERT_EQ(fitted.material_libraries, std::vector<std::string>{"ICTFaceModelMaterial.mtl"});
   EXPECT_TRUE(fs::is_regular_file(dir.file("out/ICTFaceModelMaterial.mtl")));
   const GlbContents glb = read_glb(dir.file("out/ict-01.glb"));
-  ASSERT_EQ(glb.primitives.size(), 14u);
+  ASSERT_EQ(glb.primitives.size(), 12u - 1u + 2u * 3u);
   int blended = 0;
   for (const GlbPrimitive& p : glb.primitives) blended += p.blend;
-  EXPECT_EQ(blended, 3 + 2 + 1);  // shells, corneas, lashes
-  EXPECT_EQ(glb.F.rows(), tmpl.neutral.F.rows());
+  EXPECT_EQ(blended, 3 + 2);  // shells, corneas
+  EXPECT_EQ(glb.F.rows(), drawn_triangles(tmpl));
   // Fit error over the narrow face (vertices 0-6705) against the ground truth, in mm (cm x 10).
   double sum = 0;
   for (int v = 0; v < 6706; ++v) sum += (fitted.V.row(v) - gt.V.row(v)).norm() * 10;
@@ -177,7 +184,7 @@ TEST(SelfFit, TheTemplateInAnotherUnitPoseAndLayoutIsRecovered) {
   write_target(tmpl, r, dir.file("out"), {.preview = false});
   const GlbContents fitted_glb = read_glb(dir.file("out/target.glb"));
   EXPECT_EQ(fitted_glb.target_names, tmpl.expression_names);
-  EXPECT_EQ(fitted_glb.F.rows(), tmpl.neutral.F.rows());
+  EXPECT_EQ(fitted_glb.F.rows(), drawn_triangles(tmpl));
   const GlbContents overlay_glb = read_glb(dir.file(std::string("out/") + kOverlayGlb));
   EXPECT_TRUE(overlay_glb.target_names.empty());
   EXPECT_EQ(overlay_glb.F.rows(), r.cleaned.mesh.F.rows());
