@@ -7,7 +7,6 @@
 #include "core/io/mtl_io.h"
 #include "pipeline/builtin_template_materials.h"
 
-#include <Eigen/Geometry>
 #include <Eigen/QR>
 #include <nlohmann/json.hpp>
 
