@@ -286,7 +286,8 @@ void split_clear_covers(const Mesh& neutral, const std::map<std::string, Look>& 
     if (!ball || !look->second.iris_color || limbus_cos > 1) continue;
     const double limbus = std::acos(limbus_cos);
     const double pupil_cos = std::cos(look->second.pupil_share * limbus);
-    GlbMaterial iris = out.materials[beneath_id], pupil = iris;
+    GlbMaterial iris = out.materials[beneath_id];
+    GlbMaterial pupil = out.materials[beneath_id];
     iris.name += ".iris";
     iris.base_color = *look->second.iris_color;
     iris.base_color_image.clear();
