@@ -157,12 +157,13 @@ VisibleInsideOut visible_inside_out(const VisibleInsideOutInput& in, const Visib
   std::vector<char> counted(drawn.size());
   for (std::size_t i = 0; i < drawn.size(); ++i) counted[i] = !in.scored || (*in.scored)[static_cast<std::size_t>(drawn[i])];
   std::vector<char> away(drawn.size());
+  // faces_away's rule, its sine taken once (per triangle it cost as much as the drawing's setup).
+  const double away_below = -std::sin(params.facing_tolerance_deg * kDeg);
   for (const ViewAngle& view : params.views) {
     const Camera camera = inside_out_camera(in.face, view, params);
     const Eigen::Vector3d towards_viewer = (camera.eye - camera.target).normalized();
     for (std::size_t i = 0; i < drawn.size(); ++i)
-      away[i] =
-          faces_away(normal.row(static_cast<Eigen::Index>(i)).transpose(), towards_viewer, params.facing_tolerance_deg);
+      away[i] = normal.row(static_cast<Eigen::Index>(i)).dot(towards_viewer) < away_below;
     const std::vector<int> seen = triangle_ids(V, D, camera);
     for (const int i : seen) {
       if (i < 0 || !counted[static_cast<std::size_t>(i)]) continue;
