@@ -35,7 +35,12 @@ FaceFrame frame_of(const FaceView& face) {
 // a head's 50k triangles cover one or two pixels each, so setting each up costs more than filling
 // it: OSMesa's llvmpipe took 15 ms a view for this, the loop below about 1. Pixel centres at
 // (i + 0.5, j + 0.5); a pixel is a triangle's when its centre lies inside or on an edge.
-std::vector<int> triangle_ids(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& D, const Camera& camera) {
+// With `baseline` (the ids of a drawing of D from this camera) and `moving` (per row of D: a
+// corner moved since), only the box around what a moving triangle covers now or covered then is
+// drawn again; everywhere else the front-most triangle is the baseline's, as no triangle there
+// changed. The result is the same as a whole drawing.
+std::vector<int> triangle_ids(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& D, const Camera& camera,
+                              const std::vector<int>* baseline = nullptr, const std::vector<char>* moving = nullptr) {
   const int w = camera.width, h = camera.height;
   const Eigen::Matrix3d a = camera.axes();
   const double top = camera.ortho_height / 2, right = top * w / h;
@@ -47,17 +52,46 @@ std::vector<int> triangle_ids(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i&
     const Eigen::Vector3d c = a.transpose() * (V.row(v).transpose() - camera.eye);
     P[static_cast<std::size_t>(v)] = {(c.x() / right + 1) * 0.5 * w, (1 - c.y() / top) * 0.5 * h, c.z()};
   }
+  // The pixels drawn: all, or with a baseline the box around the moving triangles.
+  int left = 0, top_row = 0, right_col = w - 1, bottom = h - 1;
   std::vector<int> ids(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), -1);
+  if (baseline && moving) {
+    ids = *baseline;
+    left = w, top_row = h, right_col = -1, bottom = -1;
+    auto take = [&](int x0, int x1, int y0, int y1) {
+      left = std::min(left, std::max(0, x0)), right_col = std::max(right_col, std::min(w - 1, x1));
+      top_row = std::min(top_row, std::max(0, y0)), bottom = std::max(bottom, std::min(h - 1, y1));
+    };
+    for (std::size_t i = 0; i < ids.size(); ++i)
+      if (ids[i] >= 0 && (*moving)[static_cast<std::size_t>(ids[i])]) {
+        const int x = static_cast<int>(i % static_cast<std::size_t>(w)),
+                  y = static_cast<int>(i / static_cast<std::size_t>(w));
+        take(x, x, y, y);
+      }
+    for (Eigen::Index t = 0; t < D.rows(); ++t) {
+      if (!(*moving)[static_cast<std::size_t>(t)]) continue;
+      const Projected& p0 = P[static_cast<std::size_t>(D(t, 0))];
+      const Projected& p1 = P[static_cast<std::size_t>(D(t, 1))];
+      const Projected& p2 = P[static_cast<std::size_t>(D(t, 2))];
+      take(static_cast<int>(std::floor(std::min(p0.x, std::min(p1.x, p2.x)))),
+           static_cast<int>(std::ceil(std::max(p0.x, std::max(p1.x, p2.x)))),
+           static_cast<int>(std::floor(std::min(p0.y, std::min(p1.y, p2.y)))),
+           static_cast<int>(std::ceil(std::max(p0.y, std::max(p1.y, p2.y)))));
+    }
+    if (left > right_col || top_row > bottom) return ids;  // nothing moved in view
+    for (int y = top_row; y <= bottom; ++y)
+      std::fill_n(ids.begin() + static_cast<long>(y) * w + left, right_col - left + 1, -1);
+  }
   std::vector<double> depth(ids.size(), std::numeric_limits<double>::infinity());
   for (Eigen::Index t = 0; t < D.rows(); ++t) {
     const Projected& p0 = P[static_cast<std::size_t>(D(t, 0))];
     const Projected& p1 = P[static_cast<std::size_t>(D(t, 1))];
     const Projected& p2 = P[static_cast<std::size_t>(D(t, 2))];
-    const int x0 = std::max(0, static_cast<int>(std::ceil(std::min(p0.x, std::min(p1.x, p2.x)) - 0.5)));
-    const int x1 = std::min(w - 1, static_cast<int>(std::floor(std::max(p0.x, std::max(p1.x, p2.x)) - 0.5)));
-    if (x0 > x1) continue;  // no pixel centre in its box (small, or off the image)
-    const int y0 = std::max(0, static_cast<int>(std::ceil(std::min(p0.y, std::min(p1.y, p2.y)) - 0.5)));
-    const int y1 = std::min(h - 1, static_cast<int>(std::floor(std::max(p0.y, std::max(p1.y, p2.y)) - 0.5)));
+    const int x0 = std::max(left, static_cast<int>(std::ceil(std::min(p0.x, std::min(p1.x, p2.x)) - 0.5)));
+    const int x1 = std::min(right_col, static_cast<int>(std::floor(std::max(p0.x, std::max(p1.x, p2.x)) - 0.5)));
+    if (x0 > x1) continue;  // no pixel centre in its box (small, or off what is drawn)
+    const int y0 = std::max(top_row, static_cast<int>(std::ceil(std::min(p0.y, std::min(p1.y, p2.y)) - 0.5)));
+    const int y1 = std::min(bottom, static_cast<int>(std::floor(std::max(p0.y, std::max(p1.y, p2.y)) - 0.5)));
     if (y0 > y1) continue;
     const double area = (p1.x - p0.x) * (p2.y - p0.y) - (p2.x - p0.x) * (p1.y - p0.y);
     if (!(std::abs(area) > 1e-12)) continue;  // edge-on or collapsed: covers no pixel centre
@@ -113,6 +147,8 @@ void check(const VisibleInsideOutInput& in) {
       if (r < -1 || r >= in.region_count)
         throw InvalidInputError("visible_inside_out: region " + std::to_string(r) + " out of range");
   if (!(in.face.radius > 0)) throw InvalidInputError("visible_inside_out: the face's radius must be positive");
+  if (in.moved && in.moved->size() != static_cast<std::size_t>(in.V->rows()))
+    throw InvalidInputError("visible_inside_out: the moved list does not have one entry per vertex");
 }
 
 }  // namespace
@@ -159,12 +195,35 @@ VisibleInsideOut visible_inside_out(const VisibleInsideOutInput& in, const Visib
   std::vector<char> away(drawn.size());
   // faces_away's rule, its sine taken once (per triangle it cost as much as the drawing's setup).
   const double away_below = -std::sin(params.facing_tolerance_deg * kDeg);
+  // With a baseline drawing: the drawn triangles with a moved corner, and F rows → drawn index.
+  const bool incremental = in.baseline_ids && in.moved;
+  std::vector<char> moving;
+  std::vector<int> drawn_of(static_cast<std::size_t>(F.rows()), -1);
+  if (incremental) {
+    moving.resize(drawn.size());
+    for (std::size_t i = 0; i < drawn.size(); ++i) {
+      drawn_of[static_cast<std::size_t>(drawn[i])] = static_cast<int>(i);
+      for (int k = 0; k < 3; ++k)
+        moving[i] = moving[i] || (*in.moved)[static_cast<std::size_t>(D(static_cast<Eigen::Index>(i), k))];
+    }
+  }
+  std::size_t view_index = 0;
   for (const ViewAngle& view : params.views) {
     const Camera camera = inside_out_camera(in.face, view, params);
     const Eigen::Vector3d towards_viewer = (camera.eye - camera.target).normalized();
     for (std::size_t i = 0; i < drawn.size(); ++i)
       away[i] = normal.row(static_cast<Eigen::Index>(i)).dot(towards_viewer) < away_below;
-    const std::vector<int> seen = triangle_ids(V, D, camera);
+    std::vector<int> baseline;
+    if (incremental) {
+      baseline = (*in.baseline_ids)[view_index];
+      for (int& i : baseline) i = i >= 0 ? drawn_of[static_cast<std::size_t>(i)] : -1;
+    }
+    const std::vector<int> seen = incremental ? triangle_ids(V, D, camera, &baseline, &moving) : triangle_ids(V, D, camera);
+    ++view_index;
+    if (params.keep_ids) {
+      std::vector<int>& kept = out.ids.emplace_back(seen);
+      for (int& i : kept) i = i >= 0 ? drawn[static_cast<std::size_t>(i)] : -1;
+    }
     for (const int i : seen) {
       if (i < 0 || !counted[static_cast<std::size_t>(i)]) continue;
       ++out.scored_pixels;

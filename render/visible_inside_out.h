@@ -34,6 +34,8 @@ struct VisibleInsideOutParams {
   double facing_tolerance_deg = 5;
   //! Also count the inside-out pixels per triangle (VisibleInsideOut::by_triangle).
   bool per_triangle = false;
+  //! Keep each view's triangle ids (VisibleInsideOut::ids), as a later drawing's baseline.
+  bool keep_ids = false;
 };
 
 //! What to draw and what to count. V and F must outlive the call.
@@ -50,6 +52,13 @@ struct VisibleInsideOutInput {
   int region_count = 0;
   //! The face's front: its direction (camera → face), image up, centre and radius (> 0).
   FaceView face;
+  //! Optional, both or neither: the ids (VisibleInsideOut::ids) of a drawing of the same F with
+  //! the same face and params, whose vertices stood where V's do except where `moved` (per
+  //! vertex) is set. Only the box around what a moved vertex's triangles cover, now or then, is
+  //! drawn again: the result is the same as a whole drawing, for an expression that moves part of
+  //! a face at a fraction of the cost.
+  const std::vector<std::vector<int>>* baseline_ids = nullptr;
+  const std::vector<char>* moved = nullptr;
 };
 
 struct VisibleInsideOut {
@@ -59,6 +68,9 @@ struct VisibleInsideOut {
   std::vector<long> inside_out_by_region;
   //! With VisibleInsideOutParams::per_triangle, per F row: its inside-out pixels; else empty.
   std::vector<int> by_triangle;
+  //! With VisibleInsideOutParams::keep_ids, per view, per pixel (row by row from the top): the F
+  //! row in front, −1 for none.
+  std::vector<std::vector<int>> ids;
   //! inside_out_pixels per 10,000 scored pixels (0 when none is scored).
   double per_10k() const { return scored_pixels > 0 ? 1e4 * static_cast<double>(inside_out_pixels) / scored_pixels : 0; }
 };

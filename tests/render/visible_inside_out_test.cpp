@@ -120,6 +120,52 @@ TEST(VisibleInsideOut, ViewsAreTurnedInTheFacesOwnFrame) {
   EXPECT_TRUE((turned_front.eye - turned_front.target).normalized().isApprox(Eigen::Vector3d::UnitX(), 1e-12));
 }
 
+// A drawing against a baseline redraws only around what moved, and must equal a whole drawing:
+// a sphere and a second one behind it, a patch of the front one mirrored sideways (its
+// back faces bared).
+TEST(VisibleInsideOut, DrawingOnlyWhatMovedEqualsDrawingItAll) {
+  const Mesh a = test::sphere_mesh(1.0, 4, Eigen::Vector3d::Zero());
+  const Mesh b = test::sphere_mesh(0.5, 3, Eigen::Vector3d(0.3, 0.2, -1.2));
+  const Mesh s = test::concatenate(a, b);
+  VisibleInsideOutInput in;
+  in.F = &s.F;
+  in.face = facing_plus_z({0, 0, 0}, 1.0);
+  VisibleInsideOutParams p;
+  p.per_triangle = true;
+  p.keep_ids = true;
+  in.V = &s.V;
+  const VisibleInsideOut before = visible_inside_out(in, p);
+  ASSERT_EQ(before.ids.size(), p.views.size());
+  Eigen::MatrixX3d V = s.V;
+  std::vector<char> moved(static_cast<std::size_t>(V.rows()), 0);
+  for (Eigen::Index v = 0; v < a.V.rows(); ++v)
+    if ((V.row(v) - Eigen::RowVector3d(0.2, 0.3, 1)).norm() < 0.45) {
+      V(v, 0) = 0.4 - V(v, 0);  // mirrored across x = 0.2: its triangles now face into the sphere
+      moved[static_cast<std::size_t>(v)] = 1;
+    }
+  in.V = &V;
+  const VisibleInsideOut whole = visible_inside_out(in, p);
+  in.baseline_ids = &before.ids;
+  in.moved = &moved;
+  const VisibleInsideOut part = visible_inside_out(in, p);
+  long n_moved = 0;
+  for (char m : moved) n_moved += m;
+  ASSERT_GT(whole.inside_out_pixels, 100) << n_moved << " moved, scored " << whole.scored_pixels << " before "
+                                          << before.inside_out_pixels;
+  EXPECT_EQ(part.inside_out_pixels, whole.inside_out_pixels);
+  EXPECT_EQ(part.scored_pixels, whole.scored_pixels);
+  EXPECT_EQ(part.by_triangle, whole.by_triangle);
+  EXPECT_EQ(part.ids, whole.ids);
+  // Nothing moved: the baseline itself.
+  const std::vector<char> still(moved.size(), 0);
+  in.V = &s.V;
+  in.moved = &still;
+  EXPECT_EQ(visible_inside_out(in, p).ids, before.ids);
+  std::vector<char> short_list(3, 0);
+  in.moved = &short_list;
+  EXPECT_THROW(visible_inside_out(in, p), InvalidInputError);
+}
+
 TEST(VisibleInsideOut, BadInputIsRefused) {
   const Mesh s = test::sphere_mesh(1.0, 1, Eigen::Vector3d::Zero());
   VisibleInsideOutInput in;
