@@ -194,6 +194,7 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
   VisibleRepairParams repair_params = params.visible_repair;
   repair_params.views = params.visibility.views;
   std::vector<ShapeVisibility> drawn;
+  std::vector<std::vector<int>> neutral_ids;  // the repaired neutral's drawing, each view's ids
   const Eigen::MatrixX3d neutral_reference = repair ? r.fit.similarity.apply(tmpl.neutral.V) : Eigen::MatrixX3d();
   const auto skin_count = std::count(tmpl.skin.begin(), tmpl.skin.end(), 1);
   r.snapped_fraction = skin_count > 0 ? static_cast<double>(r.fit.snapped) / static_cast<double>(skin_count) : 0;
@@ -208,7 +209,9 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
   }
   if (repair) {
     const auto t_repair = Clock::now();
-    VisibleRepair neutral = repair_visible_inside_out(tmpl, r.fit.V, neutral_reference, view, r.interocular, repair_params);
+    VisibleRepairParams keep = repair_params;
+    keep.views.keep_ids = true;  // the expressions are drawn against it
+    VisibleRepair neutral = repair_visible_inside_out(tmpl, r.fit.V, neutral_reference, view, r.interocular, keep);
     drawn.push_back(shape_visibility("neutral", neutral.seen));
     r.repair.neutral_before = neutral.pixels_before;
     r.repair.neutral_after = neutral.pixels_after;
@@ -216,6 +219,7 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
     // Rebuilt in the template's shape, not fitted: no distance to the target (the preview greys them).
     for (int v : neutral.rebuilt) r.fit.distance[v] = std::numeric_limits<double>::quiet_NaN();
     r.fit.V = std::move(neutral.V);
+    neutral_ids = std::move(neutral.seen.ids);
     r.seconds.emplace_back("repair_neutral", since(t_repair));
   }
 
@@ -227,14 +231,16 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
   if (repair) {
     const auto t_repair = Clock::now();
     r.expression_repairs.assign(tmpl.expressions.size(), {});
+    const VisibleBaseline against_neutral{&r.fit.V, &neutral_ids};
     for (std::size_t k = 0; k < tmpl.expressions.size(); ++k) {
       const Eigen::MatrixX3d shape = transferred_expression(tmpl, r, k);
       VisibleRepair e = repair_visible_inside_out(tmpl, shape, r.fit.similarity.apply(tmpl.expressions[k].V), view,
-                                                  r.interocular, repair_params);
+                                                  r.interocular, repair_params, against_neutral);
       if (e.pixels_after > 0) {
         // What the template's own expression shows too (ICT's mouthClose presses the lips'
         // corners through each other) its shape cannot hide: the neutral's, which shows none, may.
-        VisibleRepair again = repair_visible_inside_out(tmpl, e.V, neutral_reference, view, r.interocular, repair_params);
+        VisibleRepair again =
+            repair_visible_inside_out(tmpl, e.V, neutral_reference, view, r.interocular, repair_params, against_neutral);
         if (again.pixels_after < e.pixels_after) {
           std::vector<int> both;
           std::set_union(e.rebuilt.begin(), e.rebuilt.end(), again.rebuilt.begin(), again.rebuilt.end(),

@@ -11,7 +11,7 @@ namespace fx::pipeline {
 namespace {
 
 render::VisibleInsideOut draw(const FaceTemplate& tmpl, const Eigen::MatrixX3d& V, const render::FaceView& face,
-                              const VisibleRepairParams& params) {
+                              const VisibleRepairParams& params, const VisibleBaseline& baseline) {
   render::VisibleInsideOutInput in;
   in.V = &V;
   in.F = &tmpl.neutral.F;
@@ -20,6 +20,18 @@ render::VisibleInsideOut draw(const FaceTemplate& tmpl, const Eigen::MatrixX3d& 
   in.region = &tmpl.review.regions;
   in.region_count = kFaceRegionCount;
   in.face = face;
+  std::vector<char> moved;
+  if (baseline.V && baseline.ids && baseline.V->rows() == V.rows()) {
+    moved.resize(static_cast<std::size_t>(V.rows()));
+    // A twentieth of a pixel: the template's expressions move every vertex a little, and a move
+    // that small changes no pixel but one whose centre lies on an edge.
+    const double pixel = params.views.span * face.radius / params.views.size;
+    const double still2 = 0.05 * pixel * 0.05 * pixel;
+    for (Eigen::Index v = 0; v < V.rows(); ++v)
+      moved[static_cast<std::size_t>(v)] = (V.row(v) - baseline.V->row(v)).squaredNorm() > still2;
+    in.baseline_ids = baseline.ids;
+    in.moved = &moved;
+  }
   render::VisibleInsideOutParams views = params.views;
   views.per_triangle = true;
   return render::visible_inside_out(in, views);
@@ -52,11 +64,11 @@ std::vector<char> region_around(const FaceTemplate& tmpl, const Eigen::MatrixX3d
 
 VisibleRepair repair_visible_inside_out(const FaceTemplate& tmpl, const Eigen::MatrixX3d& shape,
                                         const Eigen::MatrixX3d& reference, const render::FaceView& face, double interocular,
-                                        const VisibleRepairParams& params) {
+                                        const VisibleRepairParams& params, const VisibleBaseline& baseline) {
   assert(shape.rows() == tmpl.neutral.V.rows() && reference.rows() == shape.rows());
   VisibleRepair out;
   out.V = shape;
-  render::VisibleInsideOut seen = draw(tmpl, out.V, face, params);
+  render::VisibleInsideOut seen = draw(tmpl, out.V, face, params, baseline);
   out.pixels_before = out.pixels_after = seen.inside_out_pixels;
   std::vector<char> rebuilt(static_cast<std::size_t>(shape.rows()), 0);
   double reach = params.reach_iod * interocular;
@@ -65,7 +77,7 @@ VisibleRepair repair_visible_inside_out(const FaceTemplate& tmpl, const Eigen::M
     std::vector<char> known(region.size());
     for (std::size_t v = 0; v < region.size(); ++v) known[v] = !region[v];
     Eigen::MatrixX3d candidate = laplacian_edit(tmpl.neutral.F, out.V, known, reference);
-    render::VisibleInsideOut after = draw(tmpl, candidate, face, params);
+    render::VisibleInsideOut after = draw(tmpl, candidate, face, params, baseline);
     if (after.inside_out_pixels >= seen.inside_out_pixels) continue;  // undone; the next reaches farther
     out.V = std::move(candidate);
     seen = std::move(after);

@@ -43,6 +43,14 @@ struct VisibleRepair {
   render::VisibleInsideOut seen;
 };
 
+//! A drawing to draw against (render::VisibleInsideOutInput::baseline_ids): a shape of the same
+//! template and its ids from the same views (render::VisibleInsideOutParams::keep_ids), such as
+//! the repaired neutral's, against which an expression is redrawn only where it moves.
+struct VisibleBaseline {
+  const Eigen::MatrixX3d* V = nullptr;
+  const std::vector<std::vector<int>>* ids = nullptr;
+};
+
 //! Draws `shape` (template topology, target frame) as render::visible_inside_out does for the
 //! review (tmpl.review's opaque groups, its skin scored, around `face`) and, where skin is seen
 //! facing away, rebuilds the skin around it in the local shape of `reference` (the template's
@@ -50,9 +58,11 @@ struct VisibleRepair {
 //! (core/deform/laplacian: Sorkine et al. 2004), the rest fixed. The template itself shows no
 //! such pixel, so its local shape there is one that hides what it should. `interocular` is the
 //! target's (target units). Returns `shape` unchanged when nothing is seen inside-out.
-//! Preconditions: shape and reference have the template's vertex count; face.radius > 0.
+//! With `baseline`, each drawing redraws only around the vertices that differ from it (the same
+//! figures, for less). Preconditions: shape and reference have the template's vertex count;
+//! face.radius > 0.
 VisibleRepair repair_visible_inside_out(const FaceTemplate& tmpl, const Eigen::MatrixX3d& shape,
                                         const Eigen::MatrixX3d& reference, const render::FaceView& face, double interocular,
-                                        const VisibleRepairParams& params = {});
+                                        const VisibleRepairParams& params = {}, const VisibleBaseline& baseline = {});
 
 }  // namespace fx::pipeline
