@@ -5,8 +5,10 @@
 #include "detect/dlib_face_model.h"
 #include "pipeline/target_outputs.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <thread>
 
 namespace fx::cli {
 
@@ -86,7 +88,8 @@ pipeline::FaceTemplate prepare_template(const FitOptions& o, bool expressions, c
 }
 
 int run_fit(const FitOptions& o) {
-  const pipeline::TargetParams params = target_params(o);
+  pipeline::TargetParams params = target_params(o);
+  params.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));  // one target: all cores
   const pipeline::OutputParams output = output_params(o);
   pipeline::check_output_folder(o.out);  // refuse a foreign folder before the work
   const bool automatic = o.target_landmarks.empty();

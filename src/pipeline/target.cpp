@@ -10,10 +10,13 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <exception>
 #include <iterator>
 #include <limits>
 #include <string>
+#include <thread>
 
 namespace fx::pipeline {
 
@@ -232,30 +235,59 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
     const auto t_repair = Clock::now();
     r.expression_repairs.assign(tmpl.expressions.size(), {});
     const VisibleBaseline against_neutral{&r.fit.V, &neutral_ids};
-    for (std::size_t k = 0; k < tmpl.expressions.size(); ++k) {
-      const Eigen::MatrixX3d shape = transferred_expression(tmpl, r, k);
-      VisibleRepair e = repair_visible_inside_out(tmpl, shape, r.fit.similarity.apply(tmpl.expressions[k].V), view,
-                                                  r.interocular, repair_params, against_neutral);
-      if (e.pixels_after > 0) {
-        // What the template's own expression shows too (ICT's mouthClose presses the lips'
-        // corners through each other) its shape cannot hide: the neutral's, which shows none, may.
-        VisibleRepair again =
-            repair_visible_inside_out(tmpl, e.V, neutral_reference, view, r.interocular, repair_params, against_neutral);
-        if (again.pixels_after < e.pixels_after) {
-          std::vector<int> both;
-          std::set_union(e.rebuilt.begin(), e.rebuilt.end(), again.rebuilt.begin(), again.rebuilt.end(),
-                         std::back_inserter(both));
-          again.rebuilt = std::move(both);
-          again.pixels_before = e.pixels_before;
-          e = std::move(again);
+    // One expression's repair; they are independent (each reads the fit, none the others), so
+    // they run on params.threads threads and are merged in order.
+    struct Repaired {
+      VisibleRepair repair;
+      std::vector<std::pair<int, Eigen::Vector3d>> offsets;
+      std::exception_ptr error;
+    };
+    std::vector<Repaired> repaired(tmpl.expressions.size());
+    auto repair_one = [&](std::size_t k) {
+      try {
+        const Eigen::MatrixX3d shape = transferred_expression(tmpl, r, k);
+        VisibleRepair e = repair_visible_inside_out(tmpl, shape, r.fit.similarity.apply(tmpl.expressions[k].V), view,
+                                                    r.interocular, repair_params, against_neutral);
+        if (e.pixels_after > 0) {
+          // What the template's own expression shows too (ICT's mouthClose presses the lips'
+          // corners through each other) its shape cannot hide: the neutral's, which shows none, may.
+          VisibleRepair again =
+              repair_visible_inside_out(tmpl, e.V, neutral_reference, view, r.interocular, repair_params, against_neutral);
+          if (again.pixels_after < e.pixels_after) {
+            std::vector<int> both;
+            std::set_union(e.rebuilt.begin(), e.rebuilt.end(), again.rebuilt.begin(), again.rebuilt.end(),
+                           std::back_inserter(both));
+            again.rebuilt = std::move(both);
+            again.pixels_before = e.pixels_before;
+            e = std::move(again);
+          }
         }
+        for (int v : e.rebuilt) repaired[k].offsets.emplace_back(v, (e.V.row(v) - shape.row(v)).transpose());
+        repaired[k].repair = std::move(e);
+      } catch (...) {
+        repaired[k].error = std::current_exception();
       }
+    };
+    const std::size_t threads = std::min<std::size_t>(std::max(1, params.threads), repaired.size());
+    if (threads <= 1) {
+      for (std::size_t k = 0; k < repaired.size(); ++k) repair_one(k);
+    } else {
+      std::atomic<std::size_t> next{0};
+      std::vector<std::thread> pool;
+      for (std::size_t t = 0; t < threads; ++t)
+        pool.emplace_back([&] {
+          for (std::size_t k = next++; k < repaired.size(); k = next++) repair_one(k);
+        });
+      for (std::thread& t : pool) t.join();
+    }
+    for (std::size_t k = 0; k < repaired.size(); ++k) {
+      if (repaired[k].error) std::rethrow_exception(repaired[k].error);
+      const VisibleRepair& e = repaired[k].repair;
       drawn.push_back(shape_visibility(tmpl.expression_names[k], e.seen));
       r.repair.expressions_before += e.pixels_before;
       r.repair.expressions_after += e.pixels_after;
-      if (e.rebuilt.empty()) continue;
-      ++r.repair.expressions_repaired;
-      for (int v : e.rebuilt) r.expression_repairs[k].emplace_back(v, (e.V.row(v) - shape.row(v)).transpose());
+      if (!e.rebuilt.empty()) ++r.repair.expressions_repaired;
+      r.expression_repairs[k] = std::move(repaired[k].offsets);
     }
     r.seconds.emplace_back("repair_expressions", since(t_repair));
   }

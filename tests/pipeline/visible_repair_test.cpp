@@ -83,5 +83,33 @@ TEST_F(VisibleRepairTest, ANoseTurnedInsideOutIsRebuiltAndTheRestStays) {
   EXPECT_LT(tip_error, 0.1 * iod);
 }
 
+// The expressions' repairs on two threads are the one-thread ones, in the same order.
+TEST_F(VisibleRepairTest, TwoThreadsRepairAsOneDoes) {
+  FX_REQUIRE_SHARED(shared);
+  const fs::path c = shared / "bench/ict-dev/ict-04-coarse-zup";
+  const TargetInput input{"coarse", (c / "target.obj").string(), (c / "manual_landmarks.pp").string()};
+  TargetParams one;
+  TargetParams two;
+  two.threads = 2;
+  const TargetResult a = compute_target(*tmpl_, input, nullptr, one);
+  const TargetResult b = compute_target(*tmpl_, input, nullptr, two);
+  ASSERT_EQ(a.expression_repairs.size(), tmpl_->expressions.size());
+  EXPECT_GT(a.repair.expressions_repaired, 0);
+  EXPECT_EQ(a.repair.expressions_repaired, b.repair.expressions_repaired);
+  EXPECT_EQ(a.repair.expressions_before, b.repair.expressions_before);
+  ASSERT_EQ(a.review.visibility.size(), b.review.visibility.size());
+  for (std::size_t k = 0; k < a.review.visibility.size(); ++k) {
+    EXPECT_EQ(a.review.visibility[k].shape, b.review.visibility[k].shape);
+    EXPECT_EQ(a.review.visibility[k].inside_out_pixels, b.review.visibility[k].inside_out_pixels);
+  }
+  for (std::size_t k = 0; k < a.expression_repairs.size(); ++k) {
+    ASSERT_EQ(a.expression_repairs[k].size(), b.expression_repairs[k].size()) << tmpl_->expression_names[k];
+    for (std::size_t i = 0; i < a.expression_repairs[k].size(); ++i) {
+      EXPECT_EQ(a.expression_repairs[k][i].first, b.expression_repairs[k][i].first);
+      EXPECT_EQ(a.expression_repairs[k][i].second, b.expression_repairs[k][i].second);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace fx::pipeline
