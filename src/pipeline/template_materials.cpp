@@ -1,5 +1,6 @@
 #include "pipeline/template_materials.h"
 
+#include "core/deform/seat_lids.h"
 #include "core/errors.h"
 #include "core/geometry/layer_gaps.h"
 #include "core/geometry/measures.h"
@@ -7,7 +8,6 @@
 #include "core/io/mtl_io.h"
 #include "pipeline/builtin_template_materials.h"
 
-#include <Eigen/QR>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -142,36 +142,21 @@ std::optional<fs::path> find_mtl(const Mesh& neutral, const fs::path& template_d
   return std::nullopt;
 }
 
-// The least-squares sphere through the vertices of `triangles` (Kåsa 1976: linear in the centre
-// and r² − |c|²); none when they are too few or lie on no sphere (rms residual over 10 % of r: ICT's eyeball, its iris
-// dipped in, has 4.5 %).
-struct Sphere {
-  Eigen::Vector3d centre;
-  double radius;
-};
-std::optional<Sphere> fit_sphere(const Mesh& mesh, const std::vector<int>& triangles) {
+// The least-squares sphere through the vertices of `triangles` (fit_sphere, as the lid seating
+// fits a scan's eyeball); none when they lie on no sphere (rms residual over 10 % of r: ICT's
+// eyeball, its iris dipped in, has 4.5 %).
+std::optional<Sphere> ball_of(const Mesh& mesh, const std::vector<int>& triangles) {
   std::vector<int> ids;
   for (int t : triangles)
     for (int j = 0; j < 3; ++j) ids.push_back(mesh.F(t, j));
   std::sort(ids.begin(), ids.end());
   ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-  if (ids.size() < 8) return std::nullopt;
-  Eigen::MatrixX4d A(static_cast<Eigen::Index>(ids.size()), 4);
-  Eigen::VectorXd b(A.rows());
-  for (Eigen::Index i = 0; i < A.rows(); ++i) {
-    const Eigen::Vector3d p = mesh.V.row(ids[i]).transpose();
-    A.row(i) << 2 * p.transpose(), 1.0;
-    b[i] = p.squaredNorm();
-  }
-  const Eigen::Vector4d x = A.colPivHouseholderQr().solve(b);
-  const Eigen::Vector3d centre = x.head<3>();
-  const double r2 = x[3] + centre.squaredNorm();
-  if (!(r2 > 0)) return std::nullopt;
-  const double radius = std::sqrt(r2);
-  double residual = 0;
-  for (int id : ids) residual += std::pow((mesh.V.row(id).transpose() - centre).norm() - radius, 2);
-  if (std::sqrt(residual / static_cast<double>(ids.size())) > 0.1 * radius) return std::nullopt;
-  return Sphere{centre, radius};
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(ids.size());
+  for (int id : ids) points.emplace_back(mesh.V.row(id).transpose());
+  const Sphere s = fit_sphere(points);
+  if (!(s.radius > 0) || s.rms > 0.1 * s.radius) return std::nullopt;
+  return s;
 }
 
 Eigen::Vector3d centroid(const Mesh& mesh, int t) {
@@ -230,12 +215,12 @@ void split_clear_covers(const Mesh& neutral, const std::map<std::string, Look>& 
       if (std::isfinite(gaps[i]) && gaps[i] > bulge) clear_part.push_back(shell[i]);
     if (clear_part.empty()) continue;
 
-    const std::optional<Sphere> ball = fit_sphere(neutral, beneath);
+    const std::optional<Sphere> ball = ball_of(neutral, beneath);
     double limbus_cos = 2.0;  // cosine of the limbus' angle about `axis` (2: none found)
     Eigen::Vector3d axis = Eigen::Vector3d::Zero();
     if (ball) {
       const Eigen::VectorXd areas = face_areas(neutral.V, neutral.F);
-      for (int t : clear_part) axis += areas[t] * (centroid(neutral, t) - ball->centre).normalized();
+      for (int t : clear_part) axis += areas[t] * (centroid(neutral, t) - ball->center).normalized();
       axis.normalize();
       // The bulge's height over the ball along the shell, nearest the axis first; the limbus is
       // where it has fallen to a quarter of the way from its top to the height the rest of the
@@ -246,7 +231,7 @@ void split_clear_covers(const Mesh& neutral, const std::map<std::string, Look>& 
       };
       std::vector<Sample> by_angle;
       for (int t : shell) {
-        const Eigen::Vector3d d = centroid(neutral, t) - ball->centre;
+        const Eigen::Vector3d d = centroid(neutral, t) - ball->center;
         by_angle.push_back({axis.dot(d.normalized()), d.norm() - ball->radius, t});
       }
       std::sort(by_angle.begin(), by_angle.end(), [](const Sample& x, const Sample& y) { return x.cos > y.cos; });
@@ -296,7 +281,7 @@ void split_clear_covers(const Mesh& neutral, const std::map<std::string, Look>& 
     pupil.base_color_image.clear();
     const int iris_id = static_cast<int>(out.materials.size()), pupil_id = iris_id + 1;
     for (int t : beneath) {
-      const double c = axis.dot((centroid(neutral, t) - ball->centre).normalized());
+      const double c = axis.dot((centroid(neutral, t) - ball->center).normalized());
       if (c >= pupil_cos || c < 0)  // the far half is what an opening in the iris shows
         out.triangle_material[t] = pupil_id;
       else if (c >= limbus_cos)
