@@ -3,6 +3,7 @@
 #pragma once
 
 #include "render/camera.h"
+#include "render/zbuffer.h"
 
 #include <Eigen/Core>
 
@@ -38,6 +39,8 @@ struct VisibleInsideOutParams {
   bool keep_ids = false;
 };
 
+struct VisibleInsideOut;
+
 //! What to draw and what to count. V and F must outlive the call.
 struct VisibleInsideOutInput {
   const Eigen::MatrixX3d* V = nullptr;
@@ -52,14 +55,19 @@ struct VisibleInsideOutInput {
   int region_count = 0;
   //! The face's front: its direction (camera → face), image up, centre and radius (> 0).
   FaceView face;
-  //! Optional, both or neither: the ids (VisibleInsideOut::ids) of a drawing of the same F with
-  //! the same face and params, whose vertices stood where V's do except where `moved` (per
-  //! vertex) is set. Only the box around what a moved vertex's triangles cover, now or then, is
-  //! drawn again: the result is the same as a whole drawing, for an expression that moves part of
-  //! a face at a fraction of the cost.
-  const std::vector<std::vector<int>>* baseline_ids = nullptr;
+  //! Optional, both or neither: a drawing (with VisibleInsideOutParams::keep_ids) of the same F
+  //! with the same face and params, whose vertices stood where V's do except where `moved` (per
+  //! vertex) is set; the others within half a pixel (kStillMargin) of where they stood. Only the
+  //! 16 px tiles that a moved vertex's triangles cover now, or were in front in then, are drawn
+  //! again, from the triangles that meet them: the result is the same as a whole drawing, for an
+  //! expression that moves part of a face at a fraction of the cost.
+  const VisibleInsideOut* baseline = nullptr;
   const std::vector<char>* moved = nullptr;
 };
+
+//! Pixels: how far a vertex a later drawing treats as still (not VisibleInsideOutInput::moved)
+//! may stand from where it stood in the baseline.
+constexpr double kStillMargin = 0.5;
 
 struct VisibleInsideOut {
   long inside_out_pixels = 0;  //!< scored pixels whose surface faces away from the viewer, all views
@@ -71,6 +79,9 @@ struct VisibleInsideOut {
   //! With VisibleInsideOutParams::keep_ids, per view, per pixel (row by row from the top): the F
   //! row in front, −1 for none.
   std::vector<std::vector<int>> ids;
+  //! With keep_ids, per view: which triangles meet each tile (what a later drawing against this
+  //! one draws again where something moved).
+  std::vector<TriangleTiles> tiles;
   //! inside_out_pixels per 10,000 scored pixels (0 when none is scored).
   double per_10k() const { return scored_pixels > 0 ? 1e4 * static_cast<double>(inside_out_pixels) / scored_pixels : 0; }
 };

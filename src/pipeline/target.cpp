@@ -197,7 +197,7 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
   VisibleRepairParams repair_params = params.visible_repair;
   repair_params.views = params.visibility.views;
   std::vector<ShapeVisibility> drawn;
-  std::vector<std::vector<int>> neutral_ids;  // the repaired neutral's drawing, each view's ids
+  render::VisibleInsideOut neutral_drawing;  // the repaired neutral's, kept to draw the expressions against
   const Eigen::MatrixX3d neutral_reference = repair ? r.fit.similarity.apply(tmpl.neutral.V) : Eigen::MatrixX3d();
   const auto skin_count = std::count(tmpl.skin.begin(), tmpl.skin.end(), 1);
   r.snapped_fraction = skin_count > 0 ? static_cast<double>(r.fit.snapped) / static_cast<double>(skin_count) : 0;
@@ -222,7 +222,7 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
     // Rebuilt in the template's shape, not fitted: no distance to the target (the preview greys them).
     for (int v : neutral.rebuilt) r.fit.distance[v] = std::numeric_limits<double>::quiet_NaN();
     r.fit.V = std::move(neutral.V);
-    neutral_ids = std::move(neutral.seen.ids);
+    neutral_drawing = std::move(neutral.seen);
     r.seconds.emplace_back("repair_neutral", since(t_repair));
   }
 
@@ -234,7 +234,7 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
   if (repair) {
     const auto t_repair = Clock::now();
     r.expression_repairs.assign(tmpl.expressions.size(), {});
-    const VisibleBaseline against_neutral{&r.fit.V, &neutral_ids};
+    const VisibleBaseline against_neutral{&r.fit.V, &neutral_drawing};
     // One expression's repair; they are independent (each reads the fit, none the others), so
     // they run on params.threads threads and are merged in order.
     struct Repaired {

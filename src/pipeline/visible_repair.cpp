@@ -21,7 +21,7 @@ render::VisibleInsideOut draw(const FaceTemplate& tmpl, const Eigen::MatrixX3d& 
   in.region_count = kFaceRegionCount;
   in.face = face;
   std::vector<char> moved;
-  if (baseline.V && baseline.ids && baseline.V->rows() == V.rows()) {
+  if (baseline.V && baseline.drawing && baseline.V->rows() == V.rows()) {
     moved.resize(static_cast<std::size_t>(V.rows()));
     // A twentieth of a pixel: the template's expressions move every vertex a little, and a move
     // that small changes no pixel but one whose centre lies on an edge.
@@ -29,7 +29,7 @@ render::VisibleInsideOut draw(const FaceTemplate& tmpl, const Eigen::MatrixX3d& 
     const double still2 = 0.05 * pixel * 0.05 * pixel;
     for (Eigen::Index v = 0; v < V.rows(); ++v)
       moved[static_cast<std::size_t>(v)] = (V.row(v) - baseline.V->row(v)).squaredNorm() > still2;
-    in.baseline_ids = baseline.ids;
+    in.baseline = baseline.drawing;
     in.moved = &moved;
   }
   render::VisibleInsideOutParams views = params.views;

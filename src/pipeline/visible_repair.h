@@ -43,12 +43,12 @@ struct VisibleRepair {
   render::VisibleInsideOut seen;
 };
 
-//! A drawing to draw against (render::VisibleInsideOutInput::baseline_ids): a shape of the same
-//! template and its ids from the same views (render::VisibleInsideOutParams::keep_ids), such as
+//! A drawing to draw against (render::VisibleInsideOutInput::baseline): a shape of the same
+//! template and its drawing from the same views (render::VisibleInsideOutParams::keep_ids), such as
 //! the repaired neutral's, against which an expression is redrawn only where it moves.
 struct VisibleBaseline {
   const Eigen::MatrixX3d* V = nullptr;
-  const std::vector<std::vector<int>>* ids = nullptr;
+  const render::VisibleInsideOut* drawing = nullptr;  //!< drawn with keep_ids
 };
 
 //! Draws `shape` (template topology, target frame) as render::visible_inside_out does for the

@@ -145,7 +145,7 @@ TEST(VisibleInsideOut, DrawingOnlyWhatMovedEqualsDrawingItAll) {
     }
   in.V = &V;
   const VisibleInsideOut whole = visible_inside_out(in, p);
-  in.baseline_ids = &before.ids;
+  in.baseline = &before;
   in.moved = &moved;
   const VisibleInsideOut part = visible_inside_out(in, p);
   long n_moved = 0;
