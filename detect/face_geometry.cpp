@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -68,6 +69,24 @@ std::vector<Eigen::Vector3d> up_vectors(const Eigen::Vector3d& dir, int count) {
 }
 
 namespace {
+
+// A square colour render as from a camera whose up is turned a quarter (+90°) about its view
+// direction: the image turned, a pixel centre onto a pixel centre (new row j, column i shows old
+// row i, column size − 1 − j), its lights turned with it. `up` is the new camera's.
+render::Render quarter_turned(const render::Render& r, const Eigen::Vector3d& up) {
+  assert(r.width == r.height && r.rgb.size() == static_cast<std::size_t>(r.width) * r.height * 3);
+  render::Render t;
+  t.camera = r.camera;
+  t.camera.up = up;
+  t.width = r.width;
+  t.height = r.height;
+  t.rgb.resize(r.rgb.size());
+  const auto n = static_cast<std::size_t>(r.width);
+  for (std::size_t j = 0; j < n; ++j)
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t c = 0; c < 3; ++c) t.rgb[(j * n + i) * 3 + c] = r.rgb[(i * n + (n - 1 - j)) * 3 + c];
+  return t;
+}
 
 const ViewRecord* best_of(const std::vector<ViewRecord>& views) {
   const ViewRecord* best = nullptr;
@@ -136,8 +155,33 @@ ViewRecord DetectionScene::search(int size, const ViewScore& score, const std::s
     views.push_back({dir, up, s ? *s : std::nan(""), false});
   };
   const std::size_t first = views.size();
-  for (const auto& d : search_directions(true))
-    for (const auto& u : up_vectors(d, 4)) try_view(d, u);
+  // A square view turned a quarter about its direction is the same image turned, but for its
+  // lights (they stay with the camera): each direction is rendered for its first up and its
+  // image turned to screen the three others; the up that screens best, when it is not the first,
+  // is rendered and scored as it is. The others are recorded unscored.
+  for (const auto& d : search_directions(true)) {
+    const std::vector<Eigen::Vector3d> ups = up_vectors(d, 4);
+    auto render_from = [&](const Eigen::Vector3d& up) {
+      return search_renderer.render(render::frame_sphere(center, radius, d, up, {.width = size, .height = size}),
+                                    {.ids = false});
+    };
+    render::Render turned = render_from(ups[0]);
+    const auto direct = score(turned);
+    std::size_t screened_best = 0;
+    double screened_score = direct.value_or(-std::numeric_limits<double>::infinity());
+    for (std::size_t k = 1; k < ups.size(); ++k) {
+      turned = quarter_turned(turned, ups[k]);
+      const auto s = score(turned);
+      if (s && *s > screened_score) screened_best = k, screened_score = *s;
+    }
+    for (std::size_t k = 0; k < ups.size(); ++k) {
+      double recorded = std::nan("");
+      if (k == 0 && direct) recorded = *direct;
+      if (k != 0 && k == screened_best)
+        if (const auto s = score(render_from(ups[k]))) recorded = *s;
+      views.push_back({d, ups[k], recorded, false});
+    }
+  }
   if (!best_of(views)) {
     const std::size_t first_stage_end = views.size();
     for (const auto& d : search_directions(false))

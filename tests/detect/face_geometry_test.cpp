@@ -1,6 +1,7 @@
 // Tests of detect/face_geometry.cpp: redrawing an eye on the rim of its opening, on synthetic
 // depth images (no renderer, no learned model).
 #include "detect/face_geometry.h"
+#include "test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -78,6 +79,54 @@ TEST(SnapEyeToOpening, HoleShowingBackgroundIsNoOpening) {
   FaceDetection2D d = before;
   snap_eye_to_opening(r, d, kEye, kStep, LandmarkParams{});
   EXPECT_EQ(d.points, before.points);
+}
+
+}  // namespace
+}  // namespace fx::detect::internal
+
+namespace fx::detect::internal {
+namespace {
+
+// Pixels not of the background (RenderParams::background, 0.25 grey).
+std::vector<char> silhouette(const render::Render& r) {
+  std::vector<char> in(r.rgb.size() / 3);
+  for (std::size_t i = 0; i < in.size(); ++i) in[i] = std::abs(static_cast<int>(r.rgb[3 * i]) - 64) > 2;
+  return in;
+}
+
+// The orientation search renders each axis direction for its first up and screens the other
+// three on that image turned; the up that screens best is rendered itself. A turned image shows
+// what a render from its up shows (the lights aside, which stay with the camera): an asymmetric
+// mesh, so that a wrong turn shows in the silhouette.
+TEST(DetectionScene, SearchViewsAreScreenedOnTheFirstViewTurned) {
+  const Mesh s = test::concatenate(test::sphere_mesh(1.0, 3, Eigen::Vector3d::Zero()),
+                                   test::sphere_mesh(0.4, 2, Eigen::Vector3d(0.9, 0.5, 0.2)));
+  const DetectionScene scene(s.V, s.F, 100000);
+  std::vector<render::Render> seen;
+  std::vector<ViewRecord> views;
+  const ViewScore score = [&](const render::Render& r) {  // each image scores above the last
+    seen.push_back(r);
+    return std::optional<double>(static_cast<double>(seen.size()));
+  };
+  scene.search(64, score, "two spheres", views, /*refine=*/false);
+  ASSERT_EQ(views.size(), 24u);
+  // Per direction: the first up rendered, three turned, and the best screened (the last) rendered.
+  ASSERT_EQ(seen.size(), 30u);
+  for (std::size_t d = 0; d < 6; ++d)
+    for (std::size_t k = 0; k < 4; ++k) {
+      const ViewRecord& v = views[4 * d + k];
+      EXPECT_EQ(std::isnan(v.score), k == 1 || k == 2) << d << " " << k;
+      const render::Render direct = scene.renderer.render(
+          render::frame_sphere(scene.center, scene.radius, v.view_direction, v.up, {.width = 64, .height = 64}),
+          {.ids = false});
+      const std::vector<char> want = silhouette(direct), got = silhouette(seen[5 * d + k]);
+      ASSERT_EQ(want.size(), got.size());
+      std::size_t same = 0, covered = 0;
+      for (std::size_t i = 0; i < want.size(); ++i) same += want[i] == got[i], covered += want[i];
+      EXPECT_GT(covered, want.size() / 10) << d << " " << k;
+      EXPECT_GT(static_cast<double>(same), 0.99 * static_cast<double>(want.size())) << d << " " << k;
+      if (k == 3) EXPECT_EQ(seen[5 * d + 4].rgb, direct.rgb) << d;
+    }
 }
 
 }  // namespace

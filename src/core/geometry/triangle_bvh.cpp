@@ -17,6 +17,9 @@ TriangleBvh::TriangleBvh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) :
     centroids[f] = (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))).transpose() / 3.0;
   nodes_.reserve(2 * F.rows() / 4 + 2);
   if (F.rows() > 0) build(0, static_cast<int>(F.rows()), centroids);
+  corners_.resize(3 * order_.size());
+  for (std::size_t i = 0; i < order_.size(); ++i)
+    for (int k = 0; k < 3; ++k) corners_[3 * i + static_cast<std::size_t>(k)] = V.row(F(order_[i], k)).transpose();
 }
 
 int TriangleBvh::build(int begin, int end, std::vector<Eigen::Vector3d>& centroids) {
@@ -99,7 +102,10 @@ std::optional<RayHit> TriangleBvh::traverse(const Eigen::Vector3d& o, const Eige
     }
     for (int i = node.first; i < node.first + node.count; ++i) {
       const int f = order_[i];
-      const Eigen::Vector3d a = V_.row(F_(f, 0)), b = V_.row(F_(f, 1)), c = V_.row(F_(f, 2));
+      const auto corner = static_cast<std::size_t>(3 * i);
+      const Eigen::Vector3d& a = corners_[corner];
+      const Eigen::Vector3d& b = corners_[corner + 1];
+      const Eigen::Vector3d& c = corners_[corner + 2];
       const Eigen::Vector3d e1 = b - a, e2 = c - a, p = d.cross(e2);
       const double det = e1.dot(p);
       if (det == 0) continue;
@@ -173,7 +179,10 @@ ClosestPoint TriangleBvh::closest(const Eigen::Vector3d& p, double max_distance,
     for (int i = node.first; i < node.first + node.count; ++i) {
       const int f = order_[i];
       if (accept && !accept(f)) continue;
-      const Eigen::Vector3d a = V_.row(F_(f, 0)), b = V_.row(F_(f, 1)), c3 = V_.row(F_(f, 2));
+      const auto corner = static_cast<std::size_t>(3 * i);
+      const Eigen::Vector3d& a = corners_[corner];
+      const Eigen::Vector3d& b = corners_[corner + 1];
+      const Eigen::Vector3d& c3 = corners_[corner + 2];
       const ClosestPoint c = closest_point_on_triangle(p, a, b, c3);
       if (c.distance * c.distance > bound2) continue;
       // Triangles sharing the closest point (an edge or a corner) tie: the one whose centroid

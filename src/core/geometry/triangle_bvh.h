@@ -69,6 +69,9 @@ private:
   Eigen::MatrixX3i F_;
   std::vector<Node> nodes_;
   std::vector<int> order_;
+  //! Per entry of order_: its triangle's three corners, side by side, so that a leaf's
+  //! triangles are read from one run of memory rather than through F_ into V_'s columns.
+  std::vector<Eigen::Vector3d> corners_;
 };
 
 }  // namespace fx
