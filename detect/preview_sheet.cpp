@@ -6,6 +6,7 @@
 #include "detect/drawing.h"
 #include "render/offscreen_renderer.h"
 #include "render/visible_inside_out.h"
+#include "render/zbuffer.h"
 
 #include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
@@ -181,13 +182,34 @@ void fitted_panels(const PreviewInput& in, const Eigen::MatrixX3i& F, const Eige
   heat.copyTo(sheet(cv::Rect(2 * p.panel, kHeaderHeight, p.panel, p.panel)));
 }
 
+// The triangles of F on V that a render from `camera` can show: those in front at a pixel centre
+// of its id image (render/zbuffer, on the CPU), and every triangle sharing a corner with one, so
+// that each shown corner's normal is the whole mesh's. A head drawn small hides most of its
+// triangles (the back of the head, the mouth's inside), and OSMesa's cost is per triangle.
+Eigen::MatrixX3i shown_triangles(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const render::Camera& camera) {
+  const render::ZBuffer z = render::draw_zbuffer(render::project_vertices(V, camera), F, camera);
+  std::vector<char> corner(static_cast<std::size_t>(V.rows()), 0);
+  std::vector<char> in_front(static_cast<std::size_t>(F.rows()), 0);
+  for (int t : z.ids)
+    if (t >= 0) in_front[static_cast<std::size_t>(t)] = 1;
+  for (Eigen::Index t = 0; t < F.rows(); ++t)
+    if (in_front[static_cast<std::size_t>(t)])
+      for (int k = 0; k < 3; ++k) corner[static_cast<std::size_t>(F(t, k))] = 1;
+  std::vector<int> shown;
+  for (Eigen::Index t = 0; t < F.rows(); ++t)
+    if (corner[static_cast<std::size_t>(F(t, 0))] || corner[static_cast<std::size_t>(F(t, 1))] ||
+        corner[static_cast<std::size_t>(F(t, 2))])
+      shown.push_back(static_cast<int>(t));
+  return rows_of(F, shown);
+}
+
 // A contact sheet of the expressions under the panels, with the panels' framing so they compare
-// (fresh normals per expression).
+// (fresh normals per expression), each drawn from the triangles it can show.
 void expression_thumbnails(const PreviewInput& in, const Eigen::MatrixX3i& F, const Eigen::MatrixX3f* colours,
                            render::Camera small, const PreviewParams& p, cv::Mat& sheet) {
   small.width = small.height = p.thumb;
   for (std::size_t k = 0; k < in.expressions.size(); ++k) {
-    const render::OffscreenRenderer renderer(*in.expressions[k], F);
+    const render::OffscreenRenderer renderer(*in.expressions[k], shown_triangles(*in.expressions[k], F, small));
     const cv::Mat img = to_bgr(renderer.render(small, {.vertex_albedo = colours, .ids = false}));
     const int col = static_cast<int>(k) % p.columns, row = static_cast<int>(k) / p.columns;
     const cv::Rect cell(col * p.thumb, kHeaderHeight + p.panel + row * (p.thumb + kThumbLabelHeight), p.thumb, p.thumb);
