@@ -1,32 +1,89 @@
 #!/usr/bin/python3
-"""Performance of the whole pipeline, measured: per stage, scaling with target size, batch
-throughput. Prints markdown tables (machine, medians, peak memory, fitted slopes).
+"""Speed and memory of the whole pipeline, measured as a user runs it: medians with their spread
+(min–max), per stage (report.json `seconds`) and for the whole process (wall time, peak resident
+memory), against a baseline. Prints markdown tables; writes OUT/perf.json.
 
-  1. Per stage (report.json timings) on every ict-dev case, automatic landmarks, 53 expressions,
-     all outputs; and the 49k-vertex ict-01 five times (median).
-  2. Scaling: ict-04's target midpoint-subdivided by code to 29k ... 1.9M vertices (the same
-     surface), fitted with automatic landmarks; time and peak memory per size, and the slope k of
-     time ∝ size^k per stage (least squares in log-log over the sizes ≥ 29k); and the 1.9M mesh
-     cropped to its front 1M vertices, fitted three times (the 1M goal measured, not interpolated).
-  3. Batch throughput, -j 1 against -j 2, the ict-dev cases twice under other names.
+  1. `facexfer fit` on ict-01 (49k vertices) and scan-02, all outputs, `--repeats` times each.
+  2. Per head inside a batch: four copies of ict-01 in one `batch -j 1` (the template and the dlib
+     model loaded once), `--repeats` batches; per-head figures from each report.json.
+  3. A one-million-vertex target: ict-04 midpoint-subdivided by code four times (1.9M vertices,
+     the same surface), cropped to its front 1M vertices (a frontal scan of that density).
+  4. Throughput: the seven ict-dev cases twice under other names, `batch -j 1` against `-j 2`.
+  5. (`--parts scaling`, not by default) ict-04 subdivided 0–4 times: stages and memory per size.
 
-usage: perf_bench.py [--bench DIR] [--out DIR] [--binary PATH] [--max-level N] [--repeats N]
+The baseline is either a second binary measured in the same run (`--baseline-binary`, e.g. a
+build of the commit before a change: the fair comparison on a shared machine) or a stored
+OUT/perf.json of an earlier run (`--baseline-json`, default benchmarks/data/perf_baseline.json).
+
+usage: perf_bench.py [--binary PATH] [--baseline-binary PATH | --baseline-json FILE]
+                     [--repeats N] [--parts fit,batch,million,throughput,scaling] [--out DIR]
 """
-import argparse, json, os, re, statistics, subprocess, sys, time
+import argparse, json, os, re, shutil, statistics, subprocess, sys, time
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bench_common import read_obj_vertices  # noqa: E402
 
-STAGES = ['read_clean', 'landmarks', 'similarity', 'rbf_landmarks', 'rbf_dense', 'projection', 'slide', 'relaxation', 'smoothing', 'transfer',
-          'write_expressions', 'write_glb_landmarks', 'preview', 'total']
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+SHARED = os.path.join(ROOT, '..', 'shared')
 
 
 def timed(args):
+    """Runs a command under /usr/bin/time: (exit code, wall seconds, peak resident MiB, stderr)."""
     t0 = time.time()
     p = subprocess.run(['/usr/bin/time', '-v'] + args, capture_output=True, text=True)
     m = re.search(r'Maximum resident set size \(kbytes\): (\d+)', p.stderr)
     return p.returncode, time.time() - t0, int(m.group(1)) / 1024 if m else float('nan'), p.stderr
+
+
+def spread(values):
+    """{'median', 'min', 'max', 'n'} of a list of numbers."""
+    return {'median': statistics.median(values), 'min': min(values), 'max': max(values), 'n': len(values)}
+
+
+def stage_spreads(reports):
+    stages = []
+    for r in reports:
+        for s in r:
+            if s not in stages:
+                stages.append(s)
+    return {s: spread([r.get(s, 0.0) for r in reports]) for s in stages}
+
+
+def fit_runs(binary, target, out, cache, repeats):
+    seconds, walls, rss = [], [], []
+    for i in range(repeats):
+        o = os.path.join(out, 'run-%d' % i)
+        shutil.rmtree(o, ignore_errors=True)
+        code, wall, mem, err = timed([binary, 'fit', '--target', target, '--out', o, '-q', '--cache-dir', cache])
+        if code != 0:
+            raise RuntimeError('fit %s failed: %s' % (target, err[-800:]))
+        seconds.append(json.load(open(os.path.join(o, 'report.json')))['seconds'])
+        walls.append(wall)
+        rss.append(mem)
+    return {'stages': stage_spreads(seconds), 'wall': spread(walls), 'peak_mib': spread(rss)}
+
+
+def batch_heads(binary, target, out, cache, repeats, copies=4):
+    """Per-head seconds inside `batch -j 1` of `copies` copies of one target."""
+    folder = os.path.join(out, 'targets')
+    os.makedirs(folder, exist_ok=True)
+    for k in range(copies):
+        link = os.path.join(folder, 'head-%d%s' % (k, os.path.splitext(target)[1]))
+        if not os.path.lexists(link):
+            os.symlink(os.path.abspath(target), link)
+    seconds, walls, rss = [], [], []
+    for i in range(repeats):
+        o = os.path.join(out, 'run-%d' % i)
+        shutil.rmtree(o, ignore_errors=True)
+        code, wall, mem, err = timed([binary, 'batch', '--targets', folder, '--out', o, '-j', '1', '-q', '--cache-dir', cache])
+        if code != 0:
+            raise RuntimeError('batch failed: %s' % err[-800:])
+        for k in range(copies):
+            seconds.append(json.load(open(os.path.join(o, 'head-%d' % k, 'report.json')))['seconds'])
+        walls.append(wall / copies)
+        rss.append(mem)
+    return {'stages': stage_spreads(seconds), 'wall_per_head': spread(walls), 'peak_mib': spread(rss)}
 
 
 def read_faces(path):
@@ -53,21 +110,24 @@ def subdivide(V, F):
 
 
 def write_obj(path, V, F):
-    with open(path, 'w') as f:
+    with open(path + '.tmp', 'w') as f:
         f.write(''.join('v %.9g %.9g %.9g\n' % tuple(v) for v in V))
         f.write(''.join('f %d %d %d\n' % tuple(t) for t in F + 1))
+    os.replace(path + '.tmp', path)
 
 
-def fit(binary, target, out, cache, extra=()):
-    code, wall, rss, err = timed([binary, 'fit', '--target', target, '--out', out, '-q', '--cache-dir', cache] + list(extra))
-    if code != 0:
-        raise RuntimeError('fit %s failed: %s' % (target, err[-500:]))
-    return json.load(open(os.path.join(out, 'report.json')))['seconds'], wall, rss
-
-
-def million_target(a, V, F, case, cache, count=1000000, repeats=3):
-    """Crops (V, F) to the `count` vertices farthest along the face's forward direction (from the
-    case's true similarity), writes it, fits it `repeats` times; prints the median."""
+def million_mesh(out, count=1000000):
+    """ict-04 subdivided four times and cropped to the `count` vertices farthest along the face's
+    forward direction (from the case's true similarity); written once under OUT."""
+    path = os.path.join(out, 'million.obj')
+    if os.path.exists(path):
+        return path
+    case_dir = os.path.join(SHARED, 'bench', 'ict-dev', 'ict-04-coarse-zup')
+    case = json.load(open(os.path.join(case_dir, 'case.json')))
+    base = os.path.join(case_dir, 'target.obj')
+    V, F = read_obj_vertices(base), read_faces(base)
+    for _ in range(4):
+        V, F = subdivide(V, F)
     forward = np.array(case['similarity']['rotation']) @ np.array([0.0, 0.0, 1.0])
     proj = (V - V.mean(axis=0)) @ forward
     keep = proj >= np.sort(proj)[len(V) - count]
@@ -75,106 +135,161 @@ def million_target(a, V, F, case, cache, count=1000000, repeats=3):
     used = np.unique(faces)
     remap = np.full(len(V), -1, dtype=np.int64)
     remap[used] = np.arange(len(used))
-    path = os.path.join(a.out, 'million.obj')
-    if not os.path.exists(path):
-        write_obj(path, V[used], remap[faces])
-    runs = [fit(a.binary, path, os.path.join(a.out, 'million-out'), cache) for _ in range(repeats)]
-    print('\n## One-million-vertex target (the densest level cropped to its front %d vertices, %d triangles)\n' % (
-        len(used), len(faces)))
-    print('| stage | median of %d |' % repeats)
-    print('|---|---|')
-    for s in STAGES:
-        print('| %s | %.2f |' % (s, statistics.median(r[0].get(s, 0) for r in runs)))
-    print('\nprocess wall time %.1f s, peak memory %.0f MiB (goal ≤ 15 s, ≤ 2 GB)' % (
-        statistics.median(r[1] for r in runs), statistics.median(r[2] for r in runs)))
+    write_obj(path, V[used], remap[faces])
+    return path
 
 
-def main():
-    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    ap = argparse.ArgumentParser()
-    ap.add_argument('--bench', default=os.path.join(root, '..', 'shared', 'bench', 'ict-dev'))
-    ap.add_argument('--out', default=os.path.join(root, 'out', 'perf-bench'))
-    ap.add_argument('--binary', default=os.path.join(root, 'build', 'facexfer'))
-    ap.add_argument('--max-level', type=int, default=4, help='subdivision levels of ict-04 (4: 1.9M vertices)')
-    ap.add_argument('--repeats', type=int, default=5)
-    a = ap.parse_args()
-    os.makedirs(a.out, exist_ok=True)
-    cache = os.path.join(a.out, 'cache')
-    cases = sorted(d for d in os.listdir(a.bench) if os.path.isfile(os.path.join(a.bench, d, 'case.json')))
-    info = {c: json.load(open(os.path.join(a.bench, c, 'case.json'))) for c in cases}
-    target = {c: os.path.join(a.bench, c, info[c]['target']) for c in cases}
-    cpu = re.search(r'model name\s*: (.*)', open('/proc/cpuinfo').read())
-    print('Machine: %d cores, %s, %.0f GiB RAM; single thread unless said; template landmarks cached.\n' % (
-        os.cpu_count(), cpu.group(1) if cpu else '?', os.sysconf('SC_PAGE_SIZE') * os.sysconf('SC_PHYS_PAGES') / 2**30))
-    fit(a.binary, target[cases[0]], os.path.join(a.out, 'warm'), cache)  # fills the template cache
-
-    # 1. Per stage.
-    per_case = {c: fit(a.binary, target[c], os.path.join(a.out, 'stages', c), cache) for c in cases}
-    big = 'ict-01-scan-cm' if 'ict-01-scan-cm' in cases else cases[0]
-    runs = [fit(a.binary, target[big], os.path.join(a.out, 'stages-50k'), cache) for _ in range(a.repeats)]
-    print('## Per stage (seconds; automatic landmarks, 53 expressions, OBJ + glb + preview)\n')
-    print('| stage | median over the %d cases | %s (%d v), median of %d | goal |' % (
-        len(cases), big, info[big]['target_vertices'] if 'target_vertices' in info[big] else 0, a.repeats))
-    print('|---|---|---|---|')
-    for s in STAGES:
-        med_cases = statistics.median(r[0].get(s, 0) for r in per_case.values())
-        med_big = statistics.median(r[0].get(s, 0) for r in runs)
-        print('| %s | %.3f | %.3f | %s |' % (s, med_cases, med_big, '≤ 2.0 (full pipeline, 50k)' if s == 'total' else ''))
-    # The fit's stages and the transfer: every stage from the similarity to the transfer in STAGES.
-    fit_stages = STAGES[STAGES.index('similarity'):STAGES.index('transfer') + 1]
-    fit_transfer = statistics.median(sum(r[0].get(s, 0) for s in fit_stages) for r in runs)
-    print('\nfit + transfer alone (%s): %.2f s (goal ≤ 1.0 s); process wall time %.2f s, peak memory %.0f MiB\n' % (
-        big, fit_transfer, statistics.median(r[1] for r in runs), statistics.median(r[2] for r in runs)))
-
-    # 2. Scaling.
-    base = os.path.join(a.bench, 'ict-04-coarse-zup', 'target.obj')
+def scaling(binary, out, cache, levels=4):
+    """ict-04 midpoint-subdivided 0 … `levels` times (the same surface): per size the stages, wall
+    time and peak memory of one fit, and the slope k of time ∝ vertices^k per stage (least squares
+    in log-log over the sizes ≥ 20k)."""
+    base = os.path.join(SHARED, 'bench', 'ict-dev', 'ict-04-coarse-zup', 'target.obj')
     V, F = read_obj_vertices(base), read_faces(base)
-    sizes, rows = [], []
-    print('## Scaling: ict-04 subdivided (same surface), automatic landmarks, all outputs\n')
-    print('| vertices | triangles | ' + ' | '.join(STAGES) + ' | wall | peak memory |')
-    print('|---|---|' + '---|' * (len(STAGES) + 2))
-    for level in range(a.max_level + 1):
+    rows = []
+    for level in range(levels + 1):
         if level > 0:
             V, F = subdivide(V, F)
-        path = os.path.join(a.out, 'scaled-%d.obj' % level)
+        path = os.path.join(os.path.dirname(out), 'scaled-%d.obj' % level)
         if not os.path.exists(path):
             write_obj(path, V, F)
-        sec, wall, rss = fit(a.binary, path, os.path.join(a.out, 'scaled-out-%d' % level), cache)
-        sizes.append(len(V)); rows.append(sec)
-        print('| %d | %d | ' % (len(V), len(F)) + ' | '.join('%.2f' % sec.get(s, 0) for s in STAGES) +
-              ' | %.1f s | %.0f MiB |' % (wall, rss))
-    use = [i for i, n in enumerate(sizes) if n >= 20000]
-    print('\nslope k (time ∝ vertices^k, sizes ≥ 20k; goal k ≤ 1.2 per stage):\n')
-    print('| stage | k |')
-    print('|---|---|')
-    for s in STAGES:
-        t = np.array([max(rows[i].get(s, 0), 1e-4) for i in use]); n = np.array([sizes[i] for i in use], float)
-        k = np.polyfit(np.log(n), np.log(t), 1)[0] if len(use) >= 2 else float('nan')
-        print('| %s | %.2f |' % (s, k))
+        r = fit_runs(binary, path, os.path.join(out, 'level-%d' % level), cache, 1)
+        rows.append({'vertices': len(V), 'triangles': len(F), 'stages': {s: v['median'] for s, v in r['stages'].items()},
+                     'wall': r['wall']['median'], 'peak_mib': r['peak_mib']['median']})
+    use = [x for x in rows if x['vertices'] >= 20000]
+    slopes = {}
+    for s in rows[-1]['stages']:
+        t = np.array([max(x['stages'].get(s, 0), 1e-4) for x in use])
+        n = np.array([x['vertices'] for x in use], float)
+        slopes[s] = float(np.polyfit(np.log(n), np.log(t), 1)[0]) if len(use) >= 2 else float('nan')
+    return {'sizes': rows, 'slopes': slopes}
 
-    # 2b. A one-million-vertex target: the densest level cropped to its front 1M vertices (a frontal
-    # scan of that density), fitted a few times.
-    if len(V) > 1000000:
-        million_target(a, V, F, info['ict-04-coarse-zup'], cache)
 
-    # 3. Batch throughput.
-    lst = os.path.join(a.out, 'batch.csv')
+def throughput(binary, out, cache):
+    """Wall time of the ict-dev cases twice, batch -j 1 and -j 2."""
+    bench = os.path.join(SHARED, 'bench', 'ict-dev')
+    cases = sorted(d for d in os.listdir(bench) if os.path.isfile(os.path.join(bench, d, 'case.json')))
+    lst = os.path.join(out, 'batch.csv')
+    os.makedirs(out, exist_ok=True)
     with open(lst, 'w') as f:
         f.write('mesh,landmarks,name\n')
         for i in range(2):
             for c in cases:
-                f.write('%s,,%s-%d\n' % (target[c], c, i))
-    print('\n## Batch throughput (%d targets: the ict-dev cases twice)\n' % (2 * len(cases)))
-    print('| -j | wall | targets/min | peak memory |')
-    print('|---|---|---|---|')
-    walls = {}
+                target = json.load(open(os.path.join(bench, c, 'case.json')))['target']
+                f.write('%s,,%s-%d\n' % (os.path.join(bench, c, target), c, i))
+    result = {'targets': 2 * len(cases)}
     for j in (1, 2):
-        out = os.path.join(a.out, 'batch-j%d' % j)
-        subprocess.run(['rm', '-rf', out])
-        code, wall, rss, _ = timed([a.binary, 'batch', '--targets', lst, '--out', out, '-j', str(j), '-q', '--cache-dir', cache])
-        walls[j] = wall
-        print('| %d | %.1f s | %.1f | %.0f MiB |' % (j, wall, 60 * 2 * len(cases) / wall, rss))
-    print('\n-j 2 throughput / -j 1: %.2fx (goal ≥ 1.8x)' % (walls[1] / walls[2]))
+        o = os.path.join(out, 'j%d' % j)
+        shutil.rmtree(o, ignore_errors=True)
+        code, wall, mem, err = timed([binary, 'batch', '--targets', lst, '--out', o, '-j', str(j), '-q', '--cache-dir', cache])
+        if code != 0:
+            raise RuntimeError('batch -j %d failed: %s' % (j, err[-800:]))
+        result['j%d' % j] = {'wall': wall, 'peak_mib': mem}
+    result['speedup'] = result['j1']['wall'] / result['j2']['wall']
+    return result
+
+
+def measure(binary, out, repeats, parts):
+    cache = os.path.join(out, 'cache')
+    ict01 = os.path.join(SHARED, 'bench', 'ict-dev', 'ict-01-scan-cm', 'target.obj')
+    scan02 = os.path.join(SHARED, 'bench', 'scan-dev', 'scan-02-frontal-mm', 'target.ply')
+    fit_runs(binary, ict01, os.path.join(out, 'warm'), cache, 1)  # fills the template cache
+    r = {'binary': binary}
+    if 'fit' in parts:
+        r['fit_ict01'] = fit_runs(binary, ict01, os.path.join(out, 'fit-ict01'), cache, repeats)
+        r['fit_scan02'] = fit_runs(binary, scan02, os.path.join(out, 'fit-scan02'), cache, repeats)
+    if 'batch' in parts:
+        r['batch_ict01'] = batch_heads(binary, ict01, os.path.join(out, 'batch-ict01'), cache, max(1, repeats // 2))
+    if 'million' in parts:
+        r['million'] = fit_runs(binary, million_mesh(os.path.dirname(out)), os.path.join(out, 'million'), cache, 3)
+    if 'throughput' in parts:
+        r['throughput'] = throughput(binary, os.path.join(out, 'throughput'), cache)
+    if 'scaling' in parts:
+        r['scaling'] = scaling(binary, os.path.join(out, 'scaling'), cache)
+    return r
+
+
+def fmt(s, unit=''):
+    return '%.2f%s (%.2f–%.2f)' % (s['median'], unit, s['min'], s['max'])
+
+
+def report(now, base):
+    """Markdown tables of `now` against `base` (either may lack a part)."""
+    def both(key):
+        return key in now and (base is None or key in base)
+    for key, title in (('fit_ict01', '`facexfer fit` on ict-01 (49k vertices), all outputs'),
+                       ('fit_scan02', '`facexfer fit` on scan-02, all outputs'),
+                       ('batch_ict01', 'per head inside `batch -j 1` (4 copies of ict-01), all outputs'),
+                       ('million', 'a 1M-vertex target (ict-04 subdivided, cropped), `facexfer fit`, all outputs')):
+        if not both(key):
+            continue
+        n, b = now[key], base[key] if base else None
+        print('\n### %s\n' % title)
+        print('Seconds, median (min–max) over %d runs%s.\n' % (
+            n['stages']['total']['n'], '' if b is None else '; baseline over %d' % b['stages']['total']['n']))
+        print('| stage | baseline | now |' if b else '| stage | now |')
+        print('|---|---|---|' if b else '|---|---|')
+        stages = list(n['stages'])
+        if b:
+            stages += [s for s in b['stages'] if s not in stages]
+        for s in sorted(stages, key=lambda s: (s == 'total', -max(n['stages'].get(s, {'median': 0})['median'],
+                                                                  (b['stages'].get(s, {'median': 0})['median'] if b else 0)))):
+            cells = [fmt(x['stages'][s]) if s in x['stages'] else '—' for x in ([b, n] if b else [n])]
+            print('| %s | %s |' % (s, ' | '.join(cells)))
+        whole = 'wall' if 'wall' in n else 'wall_per_head'
+        label = 'process wall time' if whole == 'wall' else 'batch wall time per head'
+        print('| %s | %s |' % (label, ' | '.join(fmt(x[whole], ' s') for x in ([b, n] if b else [n]))))
+        print('| peak memory (MiB) | %s |' % ' | '.join(
+            '%.0f (%.0f–%.0f)' % (x['peak_mib']['median'], x['peak_mib']['min'], x['peak_mib']['max']) for x in ([b, n] if b else [n])))
+    if both('throughput'):
+        print('\n### Throughput: the 7 ict-dev cases twice (%d targets)\n' % now['throughput']['targets'])
+        print('| | -j 1 wall | -j 2 wall | -j 2 / -j 1 | peak memory -j 2 |')
+        print('|---|---|---|---|---|')
+        for name, x in (('baseline', base), ('now', now)):
+            if x and 'throughput' in x:
+                t = x['throughput']
+                print('| %s | %.1f s | %.1f s | %.2f× | %.0f MiB |' % (name, t['j1']['wall'], t['j2']['wall'], t['speedup'],
+                                                                      t['j2']['peak_mib']))
+
+
+def report_scaling(now):
+    rows = now['scaling']['sizes']
+    stages = [s for s in rows[-1]['stages'] if s != 'total'] + ['total']
+    print('\n### Scaling: ict-04 subdivided (the same surface), one fit each\n')
+    print('| vertices | triangles | ' + ' | '.join(stages) + ' | wall | peak memory |')
+    print('|---|---|' + '---|' * (len(stages) + 2))
+    for x in rows:
+        print('| %d | %d | ' % (x['vertices'], x['triangles']) + ' | '.join('%.2f' % x['stages'].get(s, 0) for s in stages) +
+              ' | %.1f s | %.0f MiB |' % (x['wall'], x['peak_mib']))
+    print('\nslope k (time ∝ vertices^k, sizes ≥ 20k): ' +
+          ', '.join('%s %.2f' % (s, now['scaling']['slopes'][s]) for s in stages if s in now['scaling']['slopes']))
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument('--binary', default=os.path.join(ROOT, 'build', 'facexfer'))
+    ap.add_argument('--baseline-binary', help='a second build, measured in the same run')
+    ap.add_argument('--baseline-json', default=os.path.join(ROOT, 'benchmarks', 'data', 'perf_baseline.json'))
+    ap.add_argument('--repeats', type=int, default=5)
+    ap.add_argument('--parts', default='fit,batch,million,throughput')
+    ap.add_argument('--out', default=os.path.join(ROOT, 'out', 'perf-bench'))
+    a = ap.parse_args()
+    parts = set(a.parts.split(','))
+    os.makedirs(a.out, exist_ok=True)
+    cpu = re.search(r'model name\s*: (.*)', open('/proc/cpuinfo').read())
+    print('Machine: %d cores, %s, %.0f GiB RAM. Template landmarks cached; each process single-target.\n' % (
+        os.cpu_count(), cpu.group(1) if cpu else '?', os.sysconf('SC_PAGE_SIZE') * os.sysconf('SC_PHYS_PAGES') / 2**30))
+    base = None
+    if a.baseline_binary:
+        base = measure(a.baseline_binary, os.path.join(a.out, 'baseline'), a.repeats, parts)
+    elif a.baseline_json and os.path.exists(a.baseline_json):
+        base = json.load(open(a.baseline_json))
+        print('Baseline: %s (stored)\n' % a.baseline_json)
+    now = measure(a.binary, os.path.join(a.out, 'now'), a.repeats, parts)
+    with open(os.path.join(a.out, 'perf.json'), 'w') as f:
+        json.dump({'now': now, 'baseline': base}, f, indent=1)
+    report(now, base)
+    if 'scaling' in now:
+        report_scaling(now)
 
 
 if __name__ == '__main__':

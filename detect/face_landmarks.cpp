@@ -370,7 +370,7 @@ void detect_in_views(const internal::DetectionScene& scene, const Eigen::MatrixX
 
 LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const DlibFaceModel& model,
                                 const LandmarkParams& params, const std::string& what, const render::SurfaceLook* look,
-                                const SearchMesh* search) {
+                                const SearchMesh* search, const TriangleBvh* surface) {
   LandmarkResult result;
   // 1. Orientation: the candidate view dlib's face detector trusts most (on a coarse stand-in of
   // a dense mesh: nothing is back-projected from these views), on the shaded geometry.
@@ -379,7 +379,8 @@ LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
       params.search_size,
       [&](const Render& r) { return model.face_score(r.rgb.data(), r.width, r.height, params.min_score); }, what,
       result.views, /*refine=*/true);
-  const TriangleBvh bvh(V, F);
+  std::optional<TriangleBvh> own;
+  const TriangleBvh& bvh = surface ? *surface : own.emplace(V, F);
   // The views after the search painted with the surface's own colours when it has them (a
   // scan's photograph shows the eyes, brows and lips the shape hardly does); where the detector
   // does not find the face in them, on the shaded geometry.

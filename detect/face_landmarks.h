@@ -1,6 +1,7 @@
 // facexfer — automatic 3D facial landmarks: render, detect in 2D, back-project, fuse views.
 #pragma once
 
+#include "core/geometry/triangle_bvh.h"
 #include "core/landmarks.h"
 #include "detect/dlib_face_model.h"
 #include "render/offscreen_renderer.h"
@@ -155,10 +156,12 @@ struct LandmarkResult {
 //! shaded when no face is found in them. `search`, optional, is what the orientation search
 //! renders instead of the mesh (a coarse mesh this one was subdivided from). Throws NoFaceError
 //! ("no face found in <what> after N views"), RenderError when rendering fails (or `look` does
-//! not fit the mesh).
+//! not fit the mesh). `surface`, optional, is a hierarchy of exactly V and F the caller keeps
+//! (built here when null).
 LandmarkResult detect_landmarks(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const DlibFaceModel& model,
                                 const LandmarkParams& params = {}, const std::string& what = "mesh",
-                                const render::SurfaceLook* look = nullptr, const SearchMesh* search = nullptr);
+                                const render::SurfaceLook* look = nullptr, const SearchMesh* search = nullptr,
+                                const TriangleBvh* surface = nullptr);
 
 //! Pixel positions (x right, y down) of the landmarks' 3D points through `camera`, one row per
 //! point in set order.

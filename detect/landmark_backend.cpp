@@ -25,10 +25,10 @@ namespace {
 
 LandmarkResult run_backend(LandmarkBackend backend, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
                            const DlibFaceModel* model, const std::string& what, const render::SurfaceLook* look,
-                           const SearchMesh* search = nullptr) {
+                           const SearchMesh* search = nullptr, const TriangleBvh* surface = nullptr) {
   if (backend == LandmarkBackend::Geometric) return detect_landmarks_geometric(V, F, {}, what, search);
   if (!model) throw InvalidInputError(what + ": the dlib landmark backend needs its model loaded");
-  return detect_landmarks(V, F, *model, {}, what, look, search);
+  return detect_landmarks(V, F, *model, {}, what, look, search, surface);
 }
 
 }  // namespace
@@ -36,9 +36,10 @@ LandmarkResult run_backend(LandmarkBackend backend, const Eigen::MatrixX3d& V, c
 namespace {
 
 // Moves every landmark of `r`, found on a stand-in of the mesh (V, F), to the closest point of
-// the mesh itself.
-void onto_mesh(LandmarkResult& r, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
-  const TriangleBvh surface(V, F);
+// the mesh itself (`given`: its hierarchy, when the caller has one).
+void onto_mesh(LandmarkResult& r, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const TriangleBvh* given) {
+  std::optional<TriangleBvh> own;
+  const TriangleBvh& surface = given ? *given : own.emplace(V, F);
   for (Landmark& l : r.landmarks.points) {
     const ClosestPoint c = surface.closest(l.xyz);
     if (c.triangle < 0) continue;
@@ -52,16 +53,17 @@ void onto_mesh(LandmarkResult& r, const Eigen::MatrixX3d& V, const Eigen::Matrix
 
 LandmarkResult detect_landmarks_with(LandmarkBackend backend, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
                                      const DlibFaceModel* model, const std::string& what, const BackendParams& params,
-                                     const render::SurfaceLook* look) {
+                                     const render::SurfaceLook* look, const TriangleBvh* surface) {
   if (F.rows() > params.max_triangles) {
     // Every view rasterises every triangle: a dense scan is detected on a clustered stand-in of
     // it, and each point then moved to the closest point of the mesh itself.
     const ClusteredMesh coarse = cluster_vertices(V, F, {.target_triangles = params.max_triangles});
     LandmarkResult r = run_backend(backend, coarse.V, coarse.F, model, what, nullptr);
-    onto_mesh(r, V, F);
+    onto_mesh(r, V, F, surface);
     return r;
   }
-  if (F.rows() == 0 || F.rows() >= params.min_triangles) return run_backend(backend, V, F, model, what, look);
+  if (F.rows() == 0 || F.rows() >= params.min_triangles)
+    return run_backend(backend, V, F, model, what, look, nullptr, surface);
   // A coarse mesh: detected on its Loop subdivision, painted alike.
   Subdivision s = loop_subdivide(V, F);
   render::SurfaceLook finer = look ? subdivided_look(*look, F, s) : render::SurfaceLook{};
@@ -75,7 +77,7 @@ LandmarkResult detect_landmarks_with(LandmarkBackend backend, const Eigen::Matri
   const SearchMesh as_it_is{&V, &F};
   try {
     LandmarkResult r = run_backend(backend, s.V, s.F, model, what, look ? &finer : nullptr, &as_it_is);
-    onto_mesh(r, V, F);
+    onto_mesh(r, V, F, surface);
     return r;
   } catch (const NoFaceError&) {
     // dlib's face detector is near its threshold on some coarse heads, and a millimetre of

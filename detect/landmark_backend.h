@@ -52,6 +52,6 @@ struct BackendParams {
 //! throws (NoFaceError, RenderError, IoError for a missing cascade).
 LandmarkResult detect_landmarks_with(LandmarkBackend backend, const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
                                      const DlibFaceModel* model, const std::string& what, const BackendParams& params = {},
-                                     const render::SurfaceLook* look = nullptr);
+                                     const render::SurfaceLook* look = nullptr, const TriangleBvh* surface = nullptr);
 
 }  // namespace fx::detect

@@ -73,11 +73,15 @@ Pairs dense_pairs(const Eigen::MatrixX3d& X, const Eigen::MatrixX3d& N, const st
 
 // The fit's view of the target: the surface with what the dense stages test against it.
 struct TargetSurface {
-  SurfaceIndex index;
+  std::unique_ptr<const SurfaceIndex> own;  // when the caller gives none
+  const SurfaceIndex& index;
   Eigen::MatrixX3d normals;  // per triangle
   std::vector<char> border;  // triangles on the target's open border
-  TargetSurface(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F)
-      : index(V, F), normals(face_normals(V, F)), border(border_triangles(F)) {}
+  TargetSurface(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const SurfaceIndex* given)
+      : own(given ? nullptr : std::make_unique<const SurfaceIndex>(V, F)),
+        index(given ? *given : *own),
+        normals(face_normals(V, F)),
+        border(border_triangles(F)) {}
 };
 
 // Landmark pairs by name: the template's point, the target's point.
@@ -553,7 +557,7 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
   const std::vector<char>& skin = *in.skin;
   const LandmarkPairs lm = pair_landmarks(in, params);
   r.landmark_pairs = static_cast<int>(lm.names.size());
-  const TargetSurface target(*in.target_V, *in.target_F);
+  const TargetSurface target(*in.target_V, *in.target_F, in.target_index);
   std::vector<int> skin_ids;
   for (int v = 0; v < static_cast<int>(TV.rows()); ++v)
     if (skin[v]) skin_ids.push_back(v);

@@ -10,6 +10,7 @@
 #include "core/deform/similarity.h"
 #include "core/deform/slide_on_surface.h"
 #include "core/deform/tuck_behind_target.h"
+#include "core/geometry/closest_point.h"
 #include "core/landmarks.h"
 #include "fit/outline_pairs.h"
 #include "fit/refine_similarity.h"
@@ -242,6 +243,9 @@ struct FitInput {
   //! Optional, #V: each template vertex's mirror image across the template's plane of left–right
   //! symmetry, −1 where it has none (mirror_partners), for FitParams::mirror_icp_pairs.
   const std::vector<int>* mirror = nullptr;
+  //! Optional: a spatial index of exactly target_V and target_F the caller keeps (built here
+  //! when null).
+  const SurfaceIndex* target_index = nullptr;
 };
 
 struct StageTime {

@@ -145,9 +145,8 @@ ShapeVisibility shape_visibility(const std::string& name, const render::VisibleI
   return s;
 }
 
-CoverageFigures measure_coverage(const FaceTemplate& tmpl, const Eigen::MatrixX3d& V, const Eigen::MatrixX3d& target_V,
-                                 const Eigen::MatrixX3i& target_F, double interocular, double on_surface_iod,
-                                 double hole_reach_iod) {
+CoverageFigures measure_coverage(const FaceTemplate& tmpl, const Eigen::MatrixX3d& V, const SurfaceIndex& target,
+                                 double interocular, double on_surface_iod, double hole_reach_iod) {
   // Each vertex's region: the first of its triangles' (any: regions are large against a triangle).
   const Eigen::MatrixX3i& F = tmpl.neutral.F;
   const std::vector<int>& regions = review_of(tmpl).regions;
@@ -161,8 +160,7 @@ CoverageFigures measure_coverage(const FaceTemplate& tmpl, const Eigen::MatrixX3
       counted.push_back(static_cast<int>(v));
   Eigen::MatrixX3d P(static_cast<Eigen::Index>(counted.size()), 3);
   for (std::size_t i = 0; i < counted.size(); ++i) P.row(static_cast<Eigen::Index>(i)) = V.row(counted[i]);
-  const SurfaceIndex index(target_V, target_F);
-  const SurfaceCoverage c = surface_coverage(index, border_edges(target_F), P, hole_reach_iod * interocular);
+  const SurfaceCoverage c = surface_coverage(target, border_edges(target.F()), P, hole_reach_iod * interocular);
   CoverageFigures out;
   std::array<long, kFaceRegionCount> all{}, covered{};
   std::array<double, kFaceRegionCount> distance{};

@@ -3,6 +3,7 @@
 // them into flags with a region and a severity.
 #pragma once
 
+#include "core/geometry/closest_point.h"
 #include "core/landmarks.h"
 #include "render/camera.h"
 #include "render/visible_inside_out.h"
@@ -100,13 +101,12 @@ struct CoverageFigures {
 };
 
 //! Figures of the fitted skin `V` (template topology, target frame; by tmpl.review's regions) against the target's surface
-//! (`target_V`, `target_F`): a skin vertex counts when it is skin and not hidden; `interocular`
+//! (`target`, its index): a skin vertex counts when it is skin and not hidden; `interocular`
 //! is the target's (target units). Vertices within `on_surface_iod` of the surface are on it; a
 //! hole is covered where a vertex lies within `hole_reach_iod` of its rim (a scan's small holes,
 //! where cameras saw nothing, are no missing part of the face; a nose cut away is).
-CoverageFigures measure_coverage(const FaceTemplate& tmpl, const Eigen::MatrixX3d& V, const Eigen::MatrixX3d& target_V,
-                                 const Eigen::MatrixX3i& target_F, double interocular, double on_surface_iod = 0.01,
-                                 double hole_reach_iod = 0.05);
+CoverageFigures measure_coverage(const FaceTemplate& tmpl, const Eigen::MatrixX3d& V, const SurfaceIndex& target,
+                                 double interocular, double on_surface_iod = 0.01, double hole_reach_iod = 0.05);
 
 //! How much the fit stretched the template's skin: per skin triangle, the larger of its in-plane
 //! stretch and compression (the singular values σ1 ≥ σ2 of the map from the template's triangle,

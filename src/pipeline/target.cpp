@@ -42,7 +42,10 @@ ReviewFigures review_figures(const FaceTemplate& tmpl, const TargetResult& r, co
   f.landmark_residual_median_iod = r.landmark_residual_median_iod;
   f.folded_triangles = r.fit.folded_after;
   f.inside_out_triangles = r.fit.inside_out;
-  f.coverage = measure_coverage(tmpl, r.fit.V, r.cleaned.mesh.V, r.cleaned.mesh.F, r.fit.interocular);
+  std::shared_ptr<const SurfaceIndex> own;
+  const SurfaceIndex& target =
+      r.surface ? *r.surface : *(own = std::make_shared<SurfaceIndex>(r.cleaned.mesh.V, r.cleaned.mesh.F));
+  f.coverage = measure_coverage(tmpl, r.fit.V, target, r.fit.interocular);
   f.stretch = stretch_by_region(tmpl, r.fit.V, r.fit.similarity.scale);
   f.roughness = roughness(tmpl, r.fit.V);
   if (drawn) {
@@ -81,13 +84,13 @@ LandmarkSet landmarks_on_target(const FaceTemplate& tmpl, const fit::FitResult& 
   return out;
 }
 
-LandmarkSet detected_landmarks(const CleanResult& cleaned, const detect::DlibFaceModel* model, const TargetParams& params,
-                               const std::string& what, const render::SurfaceLook* look, std::string& detection_look,
-                               std::vector<OutlinePoint>& outline) {
+LandmarkSet detected_landmarks(const CleanResult& cleaned, const SurfaceIndex& surface, const detect::DlibFaceModel* model,
+                               const TargetParams& params, const std::string& what, const render::SurfaceLook* look,
+                               std::string& detection_look, std::vector<OutlinePoint>& outline) {
   if (!model && params.backend == detect::LandmarkBackend::Dlib)
     throw InvalidInputError(what + ": no target landmarks given and no detector loaded");
   detect::LandmarkResult lr =
-      detect::detect_landmarks_with(params.backend, cleaned.mesh.V, cleaned.mesh.F, model, what, {}, look);
+      detect::detect_landmarks_with(params.backend, cleaned.mesh.V, cleaned.mesh.F, model, what, {}, look, &surface.bvh());
   detection_look = detection_look_name(lr, look);
   outline = std::move(lr.outline);
   for (Landmark& l : lr.landmarks.points)  // triangle ids of the file, not of the cleaned surface
@@ -140,6 +143,7 @@ PreparedTarget prepare_target(const TargetInput& input, const detect::DlibFaceMo
   const auto start = Clock::now();
   const Mesh mesh = read_mesh(input.mesh);
   t.cleaned = clean_mesh(mesh, {}, input.mesh);
+  t.surface = std::make_shared<const SurfaceIndex>(t.cleaned.mesh.V, t.cleaned.mesh.F);
   t.seconds_read_clean = since(start);
   const auto t_landmarks = Clock::now();
   if (!input.landmarks.empty()) {
@@ -148,8 +152,8 @@ PreparedTarget prepare_target(const TargetInput& input, const detect::DlibFaceMo
   } else {
     const detect::DecodedLook look =
         params.paint_detection ? surface_look_of(mesh, input.mesh, t.cleaned, t.colour_problems) : detect::DecodedLook{};
-    t.landmarks = detected_landmarks(t.cleaned, model, params, input.mesh, look.look.empty() ? nullptr : &look.look,
-                                     t.detection_look, t.outline);
+    t.landmarks = detected_landmarks(t.cleaned, *t.surface, model, params, input.mesh,
+                                     look.look.empty() ? nullptr : &look.look, t.detection_look, t.outline);
     t.landmarks_source = "auto";
   }
   t.seconds_landmarks = since(t_landmarks);
@@ -161,6 +165,7 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
   r.name = std::move(target.name);
   r.mesh_path = std::move(target.mesh_path);
   r.cleaned = std::move(target.cleaned);
+  r.surface = std::move(target.surface);
   r.landmarks = std::move(target.landmarks);
   r.landmarks_source = std::move(target.landmarks_source);
   r.detection_look = std::move(target.detection_look);
@@ -177,6 +182,7 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
   in.template_landmarks = automatic ? &tmpl.auto_landmarks : &tmpl.landmarks;
   in.target_V = &r.cleaned.mesh.V;
   in.target_F = &r.cleaned.mesh.F;
+  in.target_index = r.surface.get();
   in.target_landmarks = &r.landmarks;
   in.hidden = &tmpl.hidden;
   in.hidden_skin_exposure = &tmpl.hidden_skin_exposure;
@@ -300,6 +306,7 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
     r.review_flags = review_flags(r.review, params.quality);
     r.seconds.emplace_back("review", since(t_review));
   }
+  r.surface.reset();  // the outputs do not need it, and on a dense scan it is large
   return r;
 }
 

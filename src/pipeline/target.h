@@ -4,6 +4,7 @@
 
 #include "core/clean/clean_mesh.h"
 #include "core/deform/expression_transfer.h"
+#include "core/geometry/closest_point.h"
 #include "detect/landmark_backend.h"
 #include "detect/surface_look.h"
 #include "fit/fit_template.h"
@@ -12,6 +13,7 @@
 #include "pipeline/visible_repair.h"
 #include "render/camera.h"
 
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -76,7 +78,9 @@ struct PreparedTarget {
   std::string name;
   //! TargetInput::mesh.
   std::string mesh_path;
-  CleanResult cleaned;    //!< the surface to fit (cleaned.mesh) and what cleaning removed
+  CleanResult cleaned;  //!< the surface to fit (cleaned.mesh) and what cleaning removed
+  //! cleaned.mesh's spatial index, built once and shared by the detection, the fit and the review.
+  std::shared_ptr<const SurfaceIndex> surface;
   LandmarkSet landmarks;  //!< target frame; triangle ids refer to the file's triangles
   //! Detected landmarks only: the jaw line as each view's rays (detect::LandmarkResult::outline).
   std::vector<OutlinePoint> outline;
@@ -99,6 +103,8 @@ struct TargetResult {
   //! TargetInput::mesh.
   std::string mesh_path;
   CleanResult cleaned;  //!< the target surface the template was fitted to
+  //! cleaned.mesh's spatial index (PreparedTarget::surface) while it is fitted; null after.
+  std::shared_ptr<const SurfaceIndex> surface;
   //! The fitted neutral and its metrics.
   fit::FitResult fit;
   LandmarkSet landmarks;  //!< the target's, as used by the fit (target frame)
