@@ -16,6 +16,7 @@
 #include <map>
 #include <mutex>
 #include <new>
+#include <numeric>
 #include <regex>
 #include <sstream>
 #include <thread>
@@ -261,6 +262,20 @@ int BatchResult::count(TargetStatus s) const {
       std::count_if(outcomes.begin(), outcomes.end(), [&](const TargetOutcome& o) { return o.status == s; }));
 }
 
+std::vector<std::size_t> processing_order(const std::vector<BatchTarget>& targets, int threads) {
+  std::vector<std::size_t> order(targets.size());
+  std::iota(order.begin(), order.end(), 0);
+  if (threads <= 1) return order;
+  std::vector<std::uintmax_t> size(targets.size(), 0);
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    std::error_code ec;
+    const std::uintmax_t bytes = fs::file_size(targets[i].mesh, ec);
+    size[i] = ec ? 0 : bytes;
+  }
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return size[a] > size[b]; });
+  return order;
+}
+
 BatchResult run_batch(const FaceTemplate& tmpl, const std::vector<BatchTarget>& targets, const detect::DlibFaceModel* model,
                       const std::string& out_dir, const BatchParams& params, BatchFiles* files) {
   const auto start = Clock::now();
@@ -276,8 +291,10 @@ BatchResult run_batch(const FaceTemplate& tmpl, const std::vector<BatchTarget>& 
   std::mutex report_mutex;
   BatchProgress progress;
   progress.remaining = static_cast<int>(targets.size());
+  const std::vector<std::size_t> order = processing_order(targets, params.threads);
   auto work = [&] {
-    for (std::size_t i = next++; i < targets.size(); i = next++) {
+    for (std::size_t n = next++; n < order.size(); n = next++) {
+      const std::size_t i = order[n];
       const TargetOutcome o = process_target(tmpl, targets[i], model, fs::path(out_dir) / targets[i].name, params);
 #ifdef __GLIBC__
       // Hand the target's freed memory back: without this glibc keeps the per-thread arenas'

@@ -125,6 +125,12 @@ struct BatchFiles {
   ReportResult report;
 };
 
+//! The order a batch's workers take `targets` in: as listed with one worker; with several, the
+//! largest files first (longest processing time first, Graham 1969), so that the batch ends on
+//! small targets rather than with one worker left on a dense scan. A file that cannot be read
+//! counts as empty (its error is reported when it is processed). Outcomes keep the list's order.
+std::vector<std::size_t> processing_order(const std::vector<BatchTarget>& targets, int threads);
+
 //! Runs every target into `out_dir/<name>/` (compute_target, then write_target). A target that
 //! throws is recorded as Failed with its message and the batch goes on; output folders appear
 //! complete or not at all, so a killed batch rerun with `resume` finishes the rest. `model` is

@@ -180,6 +180,23 @@ TEST_F(BatchRealData, ShardsMergedAreOneBatch) {
   EXPECT_THROW(merge_shards(out), InvalidInputError);
 }
 
+// One worker takes the targets as listed; several take the largest files first, ties and
+// unreadable files (size 0) in list order.
+TEST(Batch, WorkersTakeTheLargestFilesFirst) {
+  test::TempDir dir;
+  test::write_text(dir.file("small.obj"), "v 0 0 0\n");
+  test::write_text(dir.file("large.obj"), std::string(5000, '#') + "\n");
+  test::write_text(dir.file("medium.obj"), std::string(300, '#') + "\n");
+  test::write_text(dir.file("medium2.obj"), std::string(300, '#') + "\n");
+  const std::vector<BatchTarget> t = {{"s", dir.file("small.obj"), "", 0},
+                                      {"gone", dir.file("missing.obj"), "", 1},
+                                      {"m", dir.file("medium.obj"), "", 2},
+                                      {"l", dir.file("large.obj"), "", 3},
+                                      {"m2", dir.file("medium2.obj"), "", 4}};
+  EXPECT_EQ(processing_order(t, 1), (std::vector<std::size_t>{0, 1, 2, 3, 4}));
+  EXPECT_EQ(processing_order(t, 2), (std::vector<std::size_t>{3, 2, 4, 0, 1}));
+}
+
 TEST(Batch, ListsAFolderWithUniqueNamesAndShardsPartitionIt) {
   test::TempDir dir;
   for (const char* f : {"b.obj", "a.obj", "a.ply", "notes.txt"}) test::write_text(dir.file(f), "");
