@@ -10,6 +10,10 @@
 #include <iostream>
 #include <map>
 
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
 namespace {
 
 using fx::detect::LandmarkBackend;
@@ -270,9 +274,23 @@ int run(int argc, char** argv) {
   return fx::cli::kUsage;
 }
 
+// A target allocates and frees large arrays many times over (a dense scan's edge lists,
+// hierarchies, z-buffers): kept in the heap below 32 MiB (glibc's largest mmap threshold) and not
+// trimmed at each free, they are reused instead of handed back and faulted in afresh (on a
+// 1M-vertex scan the cleaning took 7.4 s, 5.4 s with this; peak memory +6 %). A batch still hands
+// memory back after each target (malloc_trim).
+void keep_freed_memory() {
+#ifdef __GLIBC__
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, 256 << 20);
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  keep_freed_memory();
   try {
     return run(argc, argv);
   } catch (...) {  // only setting the options up can throw here (out of memory): a bug or worse

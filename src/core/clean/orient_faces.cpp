@@ -122,8 +122,11 @@ OrientResult orient_outward(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F
     r.turned_outward += static_cast<int>(faces_of[c].size());
     ++r.pieces_turned_outward;
   }
-  for (const ManifoldEdge& e : manifold_edges(oriented))
-    if (e.same_direction && orient[components.face_component[e.t]]) ++r.inconsistent_edges;
+  // The same edges in the oriented triangles: an edge's two triangles run alike when they did
+  // before and neither or both were turned, or when they did not and exactly one was.
+  for (const ManifoldEdge& e : edges)
+    if (e.same_direction == (r.turned[e.t] == r.turned[e.u]) && orient[components.face_component[e.t]])
+      ++r.inconsistent_edges;
   return r;
 }
 

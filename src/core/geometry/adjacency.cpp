@@ -79,8 +79,8 @@ std::vector<ManifoldEdge> manifold_edges(const Eigen::MatrixX3i& F) {
       if (a == b) continue;
       entries.push_back({(std::uint64_t(std::min(a, b)) << 32) | std::uint32_t(std::max(a, b)), static_cast<int>(f), a < b});
     }
-  std::sort(entries.begin(), entries.end(),
-            [](const Entry& x, const Entry& y) { return x.key != y.key ? x.key < y.key : x.face < y.face; });
+  sort_edge_entries(
+      entries, [](const Entry& e) { return e.key; }, [](const Entry& e) { return e.face; });
   std::vector<ManifoldEdge> out;
   for (std::size_t i = 0; i < entries.size();) {
     std::size_t j = i;

@@ -3,6 +3,8 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -23,6 +25,26 @@ Adjacency vertex_face_adjacency(const Eigen::MatrixX3i& F, int vertex_count);
 //! For each of `vertex_count` vertices, its distinct edge neighbours in F (ascending, never the
 //! vertex itself). Precondition: F's indices lie in [0, vertex_count).
 Adjacency vertex_vertex_adjacency(const Eigen::MatrixX3i& F, int vertex_count);
+
+//! Sorts edge entries by `key(e)` (lower vertex << 32 | higher vertex, as the edge lists here
+//! make them), then by `face(e)`, in linear time: a counting sort by the lower vertex, then each
+//! vertex's few entries sorted. A global sort of a dense scan's 6M edge entries cost the cleaning
+//! more than a second, several times over.
+template <class Entry, class Key, class Face>
+void sort_edge_entries(std::vector<Entry>& entries, Key key, Face face) {
+  std::size_t buckets = 0;
+  for (const Entry& e : entries) buckets = std::max<std::size_t>(buckets, (key(e) >> 32) + 1);
+  std::vector<std::size_t> start(buckets + 1, 0);
+  for (const Entry& e : entries) ++start[(key(e) >> 32) + 1];
+  for (std::size_t b = 0; b < buckets; ++b) start[b + 1] += start[b];
+  std::vector<Entry> sorted(entries.size());
+  std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+  for (const Entry& e : entries) sorted[fill[key(e) >> 32]++] = e;
+  auto before = [&](const Entry& x, const Entry& y) { return key(x) != key(y) ? key(x) < key(y) : face(x) < face(y); };
+  for (std::size_t b = 0; b < buckets; ++b)
+    std::sort(sorted.begin() + static_cast<long>(start[b]), sorted.begin() + static_cast<long>(start[b + 1]), before);
+  entries = std::move(sorted);
+}
 
 //! An edge that exactly two triangles use: `t` and `u` (t < u), and whether both run along it in
 //! the same direction — consistently wound neighbours run along their shared edge in opposite

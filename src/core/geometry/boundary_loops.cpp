@@ -1,5 +1,7 @@
 #include "core/geometry/boundary_loops.h"
 
+#include "core/geometry/adjacency.h"
+
 #include <algorithm>
 #include <unordered_map>
 
@@ -22,7 +24,8 @@ std::vector<std::pair<std::uint64_t, Edge>> directed_edges(const Eigen::MatrixX3
       const std::uint64_t key = (std::uint64_t(std::min(a, b)) << 32) | std::uint32_t(std::max(a, b));
       e.push_back({key, {a, b, static_cast<int>(f), k}});
     }
-  std::sort(e.begin(), e.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  sort_edge_entries(
+      e, [](const auto& x) { return x.first; }, [](const auto& x) { return x.second.t; });
   return e;
 }
 }  // namespace

@@ -46,3 +46,42 @@ TEST(MarkedPieces, ConnectedPiecesOfTheMarkedVerticesInOrder) {
 
 }  // namespace
 }  // namespace fx
+
+namespace fx {
+namespace {
+
+// The linear-time edge sort orders as a global sort by (key, face) does, on entries with many
+// repeated lower vertices, repeated keys and faces out of order.
+TEST(SortEdgeEntries, OrdersAsAGlobalSortByKeyThenFace) {
+  struct Entry {
+    std::uint64_t key;
+    int face;
+  };
+  std::vector<Entry> entries;
+  std::uint32_t state = 12345;
+  auto next = [&](std::uint32_t n) {
+    state = state * 1664525u + 1013904223u;
+    return ((state >> 8) & 0xffffffu) % n;
+  };
+  for (int i = 0; i < 5000; ++i) {
+    const std::uint32_t a = next(300), b = a + 1 + next(40);
+    entries.push_back({(std::uint64_t(a) << 32) | b, static_cast<int>(next(1000))});
+  }
+  std::vector<Entry> expected = entries;
+  std::sort(expected.begin(), expected.end(),
+            [](const Entry& x, const Entry& y) { return x.key != y.key ? x.key < y.key : x.face < y.face; });
+  sort_edge_entries(
+      entries, [](const Entry& e) { return e.key; }, [](const Entry& e) { return e.face; });
+  ASSERT_EQ(entries.size(), expected.size());
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    EXPECT_EQ(entries[i].key, expected[i].key) << i;
+    EXPECT_EQ(entries[i].face, expected[i].face) << i;
+  }
+  std::vector<Entry> none;
+  sort_edge_entries(
+      none, [](const Entry& e) { return e.key; }, [](const Entry& e) { return e.face; });
+  EXPECT_TRUE(none.empty());
+}
+
+}  // namespace
+}  // namespace fx
