@@ -10,25 +10,28 @@
 namespace fx {
 
 TriangleBvh::TriangleBvh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) : V_(V), F_(F) {
-  order_.resize(F.rows());
-  std::iota(order_.begin(), order_.end(), 0);
-  std::vector<Eigen::Vector3d> centroids(F.rows());
+  // Centroids travel with their triangles' ids: the partitions below read them in order, not
+  // through the ids (on a dense scan, random reads were most of the build).
+  std::vector<Centroid> items(static_cast<std::size_t>(F.rows()));
   for (Eigen::Index f = 0; f < F.rows(); ++f)
-    centroids[f] = (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))).transpose() / 3.0;
+    items[static_cast<std::size_t>(f)] = {(V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))).transpose() / 3.0,
+                                          static_cast<int>(f)};
   nodes_.reserve(2 * F.rows() / 4 + 2);
-  if (F.rows() > 0) build(0, static_cast<int>(F.rows()), centroids);
+  if (F.rows() > 0) build(0, static_cast<int>(F.rows()), items);
+  order_.resize(items.size());
+  for (std::size_t i = 0; i < items.size(); ++i) order_[i] = items[i].face;
   corners_.resize(3 * order_.size());
   for (std::size_t i = 0; i < order_.size(); ++i)
     for (int k = 0; k < 3; ++k) corners_[3 * i + static_cast<std::size_t>(k)] = V.row(F(order_[i], k)).transpose();
 }
 
-int TriangleBvh::build(int begin, int end, std::vector<Eigen::Vector3d>& centroids) {
+int TriangleBvh::build(int begin, int end, std::vector<Centroid>& items) {
   const int index = static_cast<int>(nodes_.size());
   nodes_.push_back({});
   Eigen::Vector3d clo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), chi = -clo;
   for (int i = begin; i < end; ++i) {
-    clo = clo.cwiseMin(centroids[order_[i]]);
-    chi = chi.cwiseMax(centroids[order_[i]]);
+    clo = clo.cwiseMin(items[static_cast<std::size_t>(i)].c);
+    chi = chi.cwiseMax(items[static_cast<std::size_t>(i)].c);
   }
   const int n = end - begin;
   int axis;
@@ -37,8 +40,8 @@ int TriangleBvh::build(int begin, int end, std::vector<Eigen::Vector3d>& centroi
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     for (int i = begin; i < end; ++i)
       for (int k = 0; k < 3; ++k) {
-        lo = lo.cwiseMin(V_.row(F_(order_[i], k)).transpose());
-        hi = hi.cwiseMax(V_.row(F_(order_[i], k)).transpose());
+        lo = lo.cwiseMin(V_.row(F_(items[static_cast<std::size_t>(i)].face, k)).transpose());
+        hi = hi.cwiseMax(V_.row(F_(items[static_cast<std::size_t>(i)].face, k)).transpose());
       }
     nodes_[index].lo = lo;
     nodes_[index].hi = hi;
@@ -47,10 +50,13 @@ int TriangleBvh::build(int begin, int end, std::vector<Eigen::Vector3d>& centroi
     return index;
   }
   const int mid = begin + n / 2;
-  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
-                   [&](int a, int b) { return centroids[a][axis] < centroids[b][axis]; });
-  const int left = build(begin, mid, centroids);
-  const int right = build(mid, end, centroids);
+  // Ties by id, so that the tree does not depend on how the partition met equal centroids.
+  std::nth_element(items.begin() + begin, items.begin() + mid, items.begin() + end,
+                   [axis](const Centroid& a, const Centroid& b) {
+                     return a.c[axis] != b.c[axis] ? a.c[axis] < b.c[axis] : a.face < b.face;
+                   });
+  const int left = build(begin, mid, items);
+  const int right = build(mid, end, items);
   // An inner node's box is its children's union: every corner is read once, at the leaves.
   nodes_[index].lo = nodes_[left].lo.cwiseMin(nodes_[right].lo);
   nodes_[index].hi = nodes_[left].hi.cwiseMax(nodes_[right].hi);

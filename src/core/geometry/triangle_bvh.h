@@ -61,7 +61,11 @@ private:
     int first = 0;  // leaf: first index into order_; inner: right child (left is next node)
     int count = 0;  // > 0 for leaves
   };
-  int build(int begin, int end, std::vector<Eigen::Vector3d>& centroids);
+  struct Centroid {
+    Eigen::Vector3d c;
+    int face;
+  };
+  int build(int begin, int end, std::vector<Centroid>& items);
   template <bool AnyHit>
   std::optional<RayHit> traverse(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, double t_max) const;
 
