@@ -65,29 +65,11 @@ Adjacency vertex_vertex_adjacency(const Eigen::MatrixX3i& F, int vertex_count) {
 }
 
 std::vector<ManifoldEdge> manifold_edges(const Eigen::MatrixX3i& F) {
-  // Sort the undirected edges (vertex pair, then triangle); a run of exactly two is manifold.
-  struct Entry {
-    std::uint64_t key;
-    int face;
-    bool ascending;  // the triangle runs from the lower vertex to the higher
-  };
-  std::vector<Entry> entries;
-  entries.reserve(static_cast<std::size_t>(F.rows()) * 3);
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const int a = F(f, k), b = F(f, (k + 1) % 3);
-      if (a == b) continue;
-      entries.push_back({(std::uint64_t(std::min(a, b)) << 32) | std::uint32_t(std::max(a, b)), static_cast<int>(f), a < b});
-    }
-  sort_edge_entries(
-      entries, [](const Entry& e) { return e.key; }, [](const Entry& e) { return e.face; });
   std::vector<ManifoldEdge> out;
-  for (std::size_t i = 0; i < entries.size();) {
-    std::size_t j = i;
-    while (j < entries.size() && entries[j].key == entries[i].key) ++j;
-    if (j - i == 2) out.push_back({entries[i].face, entries[i + 1].face, entries[i].ascending == entries[i + 1].ascending});
-    i = j;
-  }
+  for_each_edge(F, [&](int, int, std::span<const EdgeUse> uses) {
+    if (uses.size() == 2)
+      out.push_back({uses[0].face, uses[1].face, (uses[0].from < uses[0].to) == (uses[1].from < uses[1].to)});
+  });
   return out;
 }
 

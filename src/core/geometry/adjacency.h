@@ -26,24 +26,43 @@ Adjacency vertex_face_adjacency(const Eigen::MatrixX3i& F, int vertex_count);
 //! vertex itself). Precondition: F's indices lie in [0, vertex_count).
 Adjacency vertex_vertex_adjacency(const Eigen::MatrixX3i& F, int vertex_count);
 
-//! Sorts edge entries by `key(e)` (lower vertex << 32 | higher vertex, as the edge lists here
-//! make them), then by `face(e)`, in linear time: a counting sort by the lower vertex, then each
-//! vertex's few entries sorted. A global sort of a dense scan's 6M edge entries cost the cleaning
-//! more than a second, several times over.
-template <class Entry, class Key, class Face>
-void sort_edge_entries(std::vector<Entry>& entries, Key key, Face face) {
-  std::size_t buckets = 0;
-  for (const Entry& e : entries) buckets = std::max<std::size_t>(buckets, (key(e) >> 32) + 1);
-  std::vector<std::size_t> start(buckets + 1, 0);
-  for (const Entry& e : entries) ++start[(key(e) >> 32) + 1];
-  for (std::size_t b = 0; b < buckets; ++b) start[b + 1] += start[b];
-  std::vector<Entry> sorted(entries.size());
-  std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-  for (const Entry& e : entries) sorted[fill[key(e) >> 32]++] = e;
-  auto before = [&](const Entry& x, const Entry& y) { return key(x) != key(y) ? key(x) < key(y) : face(x) < face(y); };
-  for (std::size_t b = 0; b < buckets; ++b)
-    std::sort(sorted.begin() + static_cast<long>(start[b]), sorted.begin() + static_cast<long>(start[b + 1]), before);
-  entries = std::move(sorted);
+//! One use of an undirected edge: triangle `face` runs along it from `from` to `to`, the edge
+//! opposite its corner `corner`.
+struct EdgeUse {
+  int face, corner, from, to;
+};
+
+//! Calls visit(lo, hi, uses) for every edge {lo < hi} of F, in ascending (lo, hi), with its uses
+//! in ascending (face, corner); degenerate edges (a == b) are skipped. Linear in F: each vertex's
+//! triangles (vertex_face_adjacency) hold its edges, so no global sort of the 3·#F half-edges is
+//! needed (on a 2M-triangle scan the sort took 0.7 s a call, and cleaning, fit and review call it
+//! several times).
+template <class Visit>
+void for_each_edge(const Eigen::MatrixX3i& F, Visit visit) {
+  const int n = F.rows() > 0 ? F.maxCoeff() + 1 : 0;
+  const Adjacency faces = vertex_face_adjacency(F, n);
+  std::vector<std::pair<int, EdgeUse>> local;  // (hi, use)
+  for (int lo = 0; lo < n; ++lo) {
+    local.clear();
+    for (const int f : faces[lo])
+      for (int k = 0; k < 3; ++k) {
+        const int a = F(f, (k + 1) % 3), b = F(f, (k + 2) % 3);
+        if (a != b && std::min(a, b) == lo) local.push_back({std::max(a, b), EdgeUse{f, k, a, b}});
+      }
+    std::sort(local.begin(), local.end(), [](const auto& x, const auto& y) {
+      return x.first != y.first
+                 ? x.first < y.first
+                 : (x.second.face != y.second.face ? x.second.face < y.second.face : x.second.corner < y.second.corner);
+    });
+    std::vector<EdgeUse> uses;
+    for (std::size_t i = 0; i < local.size();) {
+      std::size_t j = i;
+      uses.clear();
+      while (j < local.size() && local[j].first == local[i].first) uses.push_back(local[j++].second);
+      visit(lo, local[i].first, std::span<const EdgeUse>(uses));
+      i = j;
+    }
+  }
 }
 
 //! An edge that exactly two triangles use: `t` and `u` (t < u), and whether both run along it in

@@ -7,6 +7,8 @@
 
 #include <Eigen/Geometry>
 
+#include <array>
+#include <map>
 #include <numbers>
 #include <random>
 #include <set>
@@ -50,37 +52,38 @@ TEST(MarkedPieces, ConnectedPiecesOfTheMarkedVerticesInOrder) {
 namespace fx {
 namespace {
 
-// The linear-time edge sort orders as a global sort by (key, face) does, on entries with many
-// repeated lower vertices, repeated keys and faces out of order.
-TEST(SortEdgeEntries, OrdersAsAGlobalSortByKeyThenFace) {
-  struct Entry {
-    std::uint64_t key;
-    int face;
-  };
-  std::vector<Entry> entries;
+// Every edge once, in ascending (lo, hi), with all its uses in ascending (face, corner), as a map
+// over all half-edges gives them; on random triangles over few vertices (edges used by one, two
+// and many triangles, some triangles degenerate).
+TEST(ForEachEdge, VisitsEveryEdgeInOrderWithAllItsUses) {
+  Eigen::MatrixX3i F(400, 3);
   std::uint32_t state = 12345;
   auto next = [&](std::uint32_t n) {
     state = state * 1664525u + 1013904223u;
-    return ((state >> 8) & 0xffffffu) % n;
+    return static_cast<int>(((state >> 8) & 0xffffffu) % n);
   };
-  for (int i = 0; i < 5000; ++i) {
-    const std::uint32_t a = next(300), b = a + 1 + next(40);
-    entries.push_back({(std::uint64_t(a) << 32) | b, static_cast<int>(next(1000))});
+  for (Eigen::Index t = 0; t < F.rows(); ++t) F.row(t) << next(60), next(60), next(60);
+  std::map<std::pair<int, int>, std::vector<std::array<int, 4>>> expected;
+  for (int t = 0; t < F.rows(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int a = F(t, (k + 1) % 3), b = F(t, (k + 2) % 3);
+      if (a != b) expected[{std::min(a, b), std::max(a, b)}].push_back({t, k, a, b});
+    }
+  std::vector<std::pair<std::pair<int, int>, std::vector<std::array<int, 4>>>> seen;
+  for_each_edge(F, [&](int lo, int hi, std::span<const EdgeUse> uses) {
+    auto& e = seen.emplace_back(std::make_pair(lo, hi), std::vector<std::array<int, 4>>{});
+    for (const EdgeUse& u : uses) e.second.push_back({u.face, u.corner, u.from, u.to});
+  });
+  ASSERT_EQ(seen.size(), expected.size());
+  std::size_t i = 0;
+  for (const auto& [edge, uses] : expected) {
+    EXPECT_EQ(seen[i].first, edge) << i;
+    EXPECT_EQ(seen[i].second, uses) << i;
+    ++i;
   }
-  std::vector<Entry> expected = entries;
-  std::sort(expected.begin(), expected.end(),
-            [](const Entry& x, const Entry& y) { return x.key != y.key ? x.key < y.key : x.face < y.face; });
-  sort_edge_entries(
-      entries, [](const Entry& e) { return e.key; }, [](const Entry& e) { return e.face; });
-  ASSERT_EQ(entries.size(), expected.size());
-  for (std::size_t i = 0; i < entries.size(); ++i) {
-    EXPECT_EQ(entries[i].key, expected[i].key) << i;
-    EXPECT_EQ(entries[i].face, expected[i].face) << i;
-  }
-  std::vector<Entry> none;
-  sort_edge_entries(
-      none, [](const Entry& e) { return e.key; }, [](const Entry& e) { return e.face; });
-  EXPECT_TRUE(none.empty());
+  int visits = 0;
+  for_each_edge(Eigen::MatrixX3i(0, 3), [&](int, int, std::span<const EdgeUse>) { ++visits; });
+  EXPECT_EQ(visits, 0);
 }
 
 }  // namespace
