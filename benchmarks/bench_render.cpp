@@ -3,6 +3,7 @@
 #include "core/io/obj_io.h"
 #include "render/offscreen_renderer.h"
 #include "render/visible_inside_out.h"
+#include "render/zbuffer.h"
 
 #include <benchmark/benchmark.h>
 
@@ -109,23 +110,31 @@ void BM_OsmesaBoxThumbnail(benchmark::State& state) {
   const fx::render::OffscreenRenderer renderer(V, F);
   for (auto _ : state) benchmark::DoNotOptimize(renderer.render(front(128), {.ids = false}));
 }
-// The id and depth images of a detection view of the 49k-vertex ict-01 scan (98k triangles), on
-// the CPU (render/zbuffer), and the same view's colour image by OSMesa.
-void BM_IdImagesIct01DetectionView(benchmark::State& state) {
-  const fx::Mesh m = fx::read_obj(shared("bench/ict-dev/ict-01-scan-cm/target.obj"));
-  const fx::render::OffscreenRenderer renderer(m.V, m.F);
-  const fx::render::Camera camera =
+// A detection view of the 49k-vertex ict-01 scan (98k triangles), 512 px: its id and depth
+// images by OSMesa (an id pass and an exact ray per pixel) and by the CPU z-buffer
+// (render/zbuffer), and its colour image by OSMesa.
+struct Ict01View {
+  fx::Mesh m = fx::read_obj(shared("bench/ict-dev/ict-01-scan-cm/target.obj"));
+  fx::render::Camera camera =
       fx::render::frame_points(m.V, -Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(), {.width = 512, .height = 512});
-  for (auto _ : state) benchmark::DoNotOptimize(renderer.render(camera, {.shaded = false}));
+};
+void BM_IdImagesIct01DetectionView(benchmark::State& state) {
+  const Ict01View v;
+  const fx::render::OffscreenRenderer renderer(v.m.V, v.m.F);
+  for (auto _ : state) benchmark::DoNotOptimize(renderer.render(v.camera, {.shaded = false}));
+}
+void BM_ZBufferIct01DetectionView(benchmark::State& state) {
+  const Ict01View v;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(fx::render::draw_zbuffer(fx::render::project_vertices(v.m.V, v.camera), v.m.F, v.camera));
 }
 void BM_OsmesaIct01DetectionViewColour(benchmark::State& state) {
-  const fx::Mesh m = fx::read_obj(shared("bench/ict-dev/ict-01-scan-cm/target.obj"));
-  const fx::render::OffscreenRenderer renderer(m.V, m.F);
-  const fx::render::Camera camera =
-      fx::render::frame_points(m.V, -Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(), {.width = 512, .height = 512});
-  for (auto _ : state) benchmark::DoNotOptimize(renderer.render(camera, {.ids = false}));
+  const Ict01View v;
+  const fx::render::OffscreenRenderer renderer(v.m.V, v.m.F);
+  for (auto _ : state) benchmark::DoNotOptimize(renderer.render(v.camera, {.ids = false}));
 }
 BENCHMARK(BM_IdImagesIct01DetectionView)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ZBufferIct01DetectionView)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OsmesaIct01DetectionViewColour)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OsmesaIctThumbnail)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OsmesaIctThumbnailNewRenderer)->Unit(benchmark::kMillisecond);

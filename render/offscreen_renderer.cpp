@@ -1,7 +1,5 @@
 #include "render/offscreen_renderer.h"
 
-#include "render/zbuffer.h"
-
 #include "core/errors.h"
 #include "core/geometry/measures.h"
 
@@ -62,6 +60,15 @@ void main() {
   color = vec4(min(a * mix(1.0, d, shading) + vec3(s * shading), vec3(1.0)), 1.0);
 })";
 
+// The triangle id + 1 in the four 8-bit channels (exact: no dithering, no blending).
+const char* kIdFragment = R"(#version 330 core
+out vec4 color;
+void main() {
+  uint id = uint(gl_PrimitiveID) + 1u;
+  color = vec4(float(id & 255u), float((id >> 8) & 255u), float((id >> 16) & 255u),
+               float((id >> 24) & 255u)) / 255.0;
+})";
+
 GLuint compile(GLenum type, const char* source) {
   const GLuint s = glCreateShader(type);
   glShaderSource(s, 1, &source, nullptr);
@@ -96,7 +103,7 @@ struct ThreadContext {
   OSMesaContext context = nullptr;
   std::vector<std::uint8_t> buffer;
   int width = 0, height = 0;
-  GLuint shaded = 0;
+  GLuint shaded = 0, ids = 0;
 
   ThreadContext() {
     context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
@@ -112,7 +119,10 @@ struct ThreadContext {
     }
     if (!OSMesaMakeCurrent(context, buffer.data(), GL_UNSIGNED_BYTE, w, h))
       throw RenderError("render: OSMesaMakeCurrent failed for " + std::to_string(w) + "x" + std::to_string(h));
-    if (!shaded) shaded = link(kVertexShader, kShadedFragment);
+    if (!shaded) {
+      shaded = link(kVertexShader, kShadedFragment);
+      ids = link(kVertexShader, kIdFragment);
+    }
   }
 };
 
@@ -348,25 +358,48 @@ void shaded_pass(const ThreadContext& ctx, const DrawCall& draw, const Geometry&
   }
 }
 
-// The triangle-id and depth images, drawn on the CPU (render/zbuffer): exact in double precision,
-// and faster than a second OSMesa pass (whose per-triangle set-up dominates at a pixel or two a
-// triangle) with a ray per pixel for the depth.
-void id_images(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, bool depth, Render& out) {
-  ZBuffer z = draw_zbuffer(project_vertices(V, out.camera), F, out.camera);
-  if (depth) {
-    out.depth.resize(z.keys.size());
-    for (std::size_t i = 0; i < z.keys.size(); ++i)
-      out.depth[i] =
-          z.ids[i] >= 0 ? static_cast<float>(depth_of_key(z.keys[i], out.camera)) : std::numeric_limits<float>::infinity();
+// The triangle-id image: each triangle drawn in its id + 1 as a 32-bit colour (0: background).
+void id_pass(const ThreadContext& ctx, const DrawCall& draw, const Geometry& g, Eigen::Index triangles, Render& out) {
+  glClearColor(0, 0, 0, 0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  draw(ctx.ids, g, Eigen::Vector3f::Zero());
+  const int w = out.width, h = out.height;
+  out.triangle.resize(static_cast<std::size_t>(w) * h);
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* row = ctx.buffer.data() + static_cast<std::size_t>(h - 1 - y) * w * 4;
+    for (int x = 0; x < w; ++x) {
+      const std::uint8_t* p = row + static_cast<std::size_t>(x) * 4;
+      const std::uint32_t id = p[0] | (p[1] << 8) | (p[2] << 16) | (std::uint32_t(p[3]) << 24);
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      out.triangle[i] = static_cast<int>(id) - 1;
+      if (id != 0 && out.triangle[i] >= triangles) throw RenderError("render: corrupt triangle id");
+    }
   }
-  out.triangle = std::move(z.ids);
 }
 
-// The colour image: the mesh uploaded relative to the camera and drawn by OSMesa.
-void shaded_image(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& normals,
-                  const Camera& camera, const RenderParams& params, Render& out) {
+// Exact depth at every pixel centre over a triangle: the camera ray against it, in double precision.
+void exact_depth(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, Render& out) {
+  const int w = out.width, h = out.height;
+  out.depth.assign(static_cast<std::size_t>(w) * h, std::numeric_limits<float>::infinity());
+  const Eigen::Vector3d forward = out.camera.axes().col(2);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      if (out.triangle[i] < 0) continue;
+      if (auto sp = back_project(out, V, F, x + 0.5, y + 0.5))
+        out.depth[i] = static_cast<float>((sp->position - out.camera.eye).dot(forward));
+    }
+}
+
+}  // namespace
+
+Render OffscreenRenderer::render(const Camera& camera, const RenderParams& params) const {
+  const Eigen::Index nv = impl_->V.rows(), nf = impl_->F.rows();
+  if (params.vertex_albedo && params.vertex_albedo->rows() != nv)
+    throw RenderError("render: " + std::to_string(params.vertex_albedo->rows()) + " vertex colours for " +
+                      std::to_string(nv) + " vertices");
+  if (params.look) check_look(*params.look, nv, nf);
   const int w = camera.width, h = camera.height;
-  const Eigen::Index nf = F.rows();
   ThreadContext& ctx = thread_context();
   ctx.make_current(w, h);
 
@@ -374,11 +407,11 @@ void shaded_image(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const Ei
   // even for meshes far from the origin (scans in mm with large offsets).
   const Eigen::Vector3d origin = camera.target;
   Geometry indexed;
-  indexed.positions = (V.rowwise() - origin.transpose()).cast<float>();
-  indexed.normals = normals.cast<float>();
+  indexed.positions = (impl_->V.rowwise() - origin.transpose()).cast<float>();
+  indexed.normals = impl_->normals.cast<float>();
   indexed.indices.resize(static_cast<std::size_t>(nf) * 3);
   for (Eigen::Index t = 0; t < nf; ++t)
-    for (int k = 0; k < 3; ++k) indexed.indices[3 * t + k] = static_cast<GLuint>(F(t, k));
+    for (int k = 0; k < 3; ++k) indexed.indices[3 * t + k] = static_cast<GLuint>(impl_->F(t, k));
   indexed.runs.push_back({-1, 0, static_cast<GLsizei>(indexed.indices.size())});
   if (params.vertex_albedo && !params.look) indexed.albedo = *params.vertex_albedo;
   Eigen::Affine3d shift = Eigen::Affine3d::Identity();
@@ -393,27 +426,22 @@ void shaded_image(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const Ei
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
 
-  if (params.look)
-    shaded_pass(ctx, draw, painted_geometry(indexed.positions, indexed.normals, F, *params.look, params.albedo), params,
-                out);
-  else
-    shaded_pass(ctx, draw, indexed, params, out);
-}
-
-}  // namespace
-
-Render OffscreenRenderer::render(const Camera& camera, const RenderParams& params) const {
-  const Eigen::Index nv = impl_->V.rows(), nf = impl_->F.rows();
-  if (params.vertex_albedo && params.vertex_albedo->rows() != nv)
-    throw RenderError("render: " + std::to_string(params.vertex_albedo->rows()) + " vertex colours for " +
-                      std::to_string(nv) + " vertices");
-  if (params.look) check_look(*params.look, nv, nf);
   Render out;
   out.camera = camera;
-  out.width = camera.width;
-  out.height = camera.height;
-  if (params.shaded) shaded_image(impl_->V, impl_->F, impl_->normals, camera, params, out);
-  if (params.ids) id_images(impl_->V, impl_->F, params.depth, out);
+  out.width = w;
+  out.height = h;
+  if (params.shaded) {
+    if (params.look)
+      shaded_pass(ctx, draw, painted_geometry(indexed.positions, indexed.normals, impl_->F, *params.look, params.albedo),
+                  params, out);
+    else
+      shaded_pass(ctx, draw, indexed, params, out);
+  }
+  if (params.ids) {
+    indexed.albedo.resize(0, 3);
+    id_pass(ctx, draw, indexed, nf, out);
+    if (params.depth) exact_depth(impl_->V, impl_->F, out);
+  }
   return out;
 }
 

@@ -144,8 +144,8 @@ namespace fx::pipeline {
 
 //! Bump when the detector's results change, so cached template landmarks are recomputed (4: the
 //! ray fix of 2026-12-21 moved them by up to 6e-15 cm, which the fit's later stages amplify; 6:
-//! the id images drawn on the CPU moved two eye points by a pixel).
-inline constexpr const char* kTemplateLandmarksVersion = "facexfer-template-landmarks-6";
+//! id images drawn on the CPU moved two eye points by a pixel; 7: OSMesa's id images again).
+inline constexpr const char* kTemplateLandmarksVersion = "facexfer-template-landmarks-7";
 
 //! Fills `tmpl.auto_landmarks` by running the automatic detector on the template's skin (`model`
 //! is needed for dlib). With a `cache_dir`, the result is kept there (`template-<hash>.json`,

@@ -50,11 +50,10 @@ int TriangleBvh::build(int begin, int end, std::vector<Centroid>& items) {
     return index;
   }
   const int mid = begin + n / 2;
-  // Ties by id, so that the tree does not depend on how the partition met equal centroids.
+  // The same comparisons on the same sequence as over the ids before: the same tree (ties
+  // broken otherwise moved the template's landmarks by 1e-6 cm, which the fit amplifies).
   std::nth_element(items.begin() + begin, items.begin() + mid, items.begin() + end,
-                   [axis](const Centroid& a, const Centroid& b) {
-                     return a.c[axis] != b.c[axis] ? a.c[axis] < b.c[axis] : a.face < b.face;
-                   });
+                   [axis](const Centroid& a, const Centroid& b) { return a.c[axis] < b.c[axis]; });
   const int left = build(begin, mid, items);
   const int right = build(mid, end, items);
   // An inner node's box is its children's union: every corner is read once, at the leaves.
