@@ -61,6 +61,8 @@ def fit_runs(binary, target, out, cache, repeats):
         seconds.append(json.load(open(os.path.join(o, 'report.json')))['seconds'])
         walls.append(wall)
         rss.append(mem)
+        if i + 1 < repeats:
+            shutil.rmtree(o, ignore_errors=True)  # the last run's outputs are kept to look at
     return {'stages': stage_spreads(seconds), 'wall': spread(walls), 'peak_mib': spread(rss)}
 
 
@@ -83,6 +85,7 @@ def batch_heads(binary, target, out, cache, repeats, copies=4):
             seconds.append(json.load(open(os.path.join(o, 'head-%d' % k, 'report.json')))['seconds'])
         walls.append(wall / copies)
         rss.append(mem)
+        shutil.rmtree(o, ignore_errors=True)
     return {'stages': stage_spreads(seconds), 'wall_per_head': spread(walls), 'peak_mib': spread(rss)}
 
 
@@ -184,6 +187,7 @@ def throughput(binary, out, cache):
         if code != 0:
             raise RuntimeError('batch -j %d failed: %s' % (j, err[-800:]))
         result['j%d' % j] = {'wall': wall, 'peak_mib': mem}
+        shutil.rmtree(o, ignore_errors=True)  # 14 targets' outputs: 4 GB
     result['speedup'] = result['j1']['wall'] / result['j2']['wall']
     return result
 
