@@ -107,7 +107,7 @@ std::optional<RayHit> TriangleBvh::traverse(const Eigen::Vector3d& o, const Eige
     }
     for (int i = node.first; i < node.first + node.count; ++i) {
       const int f = order_[i];
-      const auto corner = static_cast<std::size_t>(3 * i);
+      const std::size_t corner = 3 * static_cast<std::size_t>(i);
       const Eigen::Vector3d& a = corners_[corner];
       const Eigen::Vector3d& b = corners_[corner + 1];
       const Eigen::Vector3d& c = corners_[corner + 2];
@@ -184,7 +184,7 @@ ClosestPoint TriangleBvh::closest(const Eigen::Vector3d& p, double max_distance,
     for (int i = node.first; i < node.first + node.count; ++i) {
       const int f = order_[i];
       if (accept && !accept(f)) continue;
-      const auto corner = static_cast<std::size_t>(3 * i);
+      const std::size_t corner = 3 * static_cast<std::size_t>(i);
       const Eigen::Vector3d& a = corners_[corner];
       const Eigen::Vector3d& b = corners_[corner + 1];
       const Eigen::Vector3d& c3 = corners_[corner + 2];
