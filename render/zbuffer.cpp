@@ -193,7 +193,8 @@ TriangleTiles bin_triangles(const std::vector<ScreenVertex>& P, const Eigen::Mat
 }
 
 std::vector<int> redraw_moving(const std::vector<ScreenVertex>& P, const Eigen::MatrixX3i& F, const Camera& camera,
-                               std::vector<int> baseline, const TriangleTiles& bins, const std::vector<char>& moving) {
+                               const std::vector<int>& baseline, const TriangleTiles& bins,
+                               const std::vector<char>& moving) {
   const int w = camera.width, h = camera.height;
   const auto tile_count = static_cast<std::size_t>(bins.columns) * static_cast<std::size_t>(bins.rows);
   std::vector<char> dirty(tile_count, 0);
@@ -207,8 +208,8 @@ std::vector<int> redraw_moving(const std::vector<ScreenVertex>& P, const Eigen::
     if (moving[t]) moving_rows.push_back(static_cast<int>(t));
   const TriangleTiles now = bin_triangles(P, F, moving_rows, 0, w, h);
   for (std::size_t k = 0; k < tile_count; ++k) dirty[k] = dirty[k] || now.start[k + 1] > now.start[k];
-  const std::vector<int> before = baseline;
-  ZBuffer z{w, h, std::move(baseline), std::vector<double>(static_cast<std::size_t>(w) * static_cast<std::size_t>(h))};
+  const std::vector<int>& before = baseline;
+  ZBuffer z{w, h, baseline, std::vector<double>(static_cast<std::size_t>(w) * static_cast<std::size_t>(h))};
   const KeyRange range = key_range(camera);
   std::vector<int> drawn_in(moving.size(), -1);  // per triangle: the tile it was last drawn in
   auto draw = [&](int t, const PixelRect& rect) {

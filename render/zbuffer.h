@@ -61,6 +61,6 @@ TriangleTiles bin_triangles(const std::vector<ScreenVertex>& P, const Eigen::Mat
 //! those not wholly behind all that (the back of a head, behind its face). The result is
 //! draw_zbuffer's whenever the still triangles did not move at all.
 std::vector<int> redraw_moving(const std::vector<ScreenVertex>& P, const Eigen::MatrixX3i& F, const Camera& camera,
-                               std::vector<int> baseline, const TriangleTiles& bins, const std::vector<char>& moving);
+                               const std::vector<int>& baseline, const TriangleTiles& bins, const std::vector<char>& moving);
 
 }  // namespace fx::render

@@ -42,6 +42,7 @@ void for_each_edge(const Eigen::MatrixX3i& F, Visit visit) {
   const int n = F.rows() > 0 ? F.maxCoeff() + 1 : 0;
   const Adjacency faces = vertex_face_adjacency(F, n);
   std::vector<std::pair<int, EdgeUse>> local;  // (hi, use)
+  std::vector<EdgeUse> uses;
   for (int lo = 0; lo < n; ++lo) {
     local.clear();
     for (const int f : faces[lo])
@@ -54,7 +55,6 @@ void for_each_edge(const Eigen::MatrixX3i& F, Visit visit) {
                  ? x.first < y.first
                  : (x.second.face != y.second.face ? x.second.face < y.second.face : x.second.corner < y.second.corner);
     });
-    std::vector<EdgeUse> uses;
     for (std::size_t i = 0; i < local.size();) {
       std::size_t j = i;
       uses.clear();

@@ -29,7 +29,10 @@ std::vector<unsigned char> border_edges(const Eigen::MatrixX3i& F) {
 }
 
 std::vector<char> border_vertices(const Eigen::MatrixX3i& F, int vertex_count) {
-  const std::vector<unsigned char> border = border_edges(F);
+  return border_vertices(F, vertex_count, border_edges(F));
+}
+
+std::vector<char> border_vertices(const Eigen::MatrixX3i& F, int vertex_count, const std::vector<unsigned char>& border) {
   std::vector<char> out(static_cast<std::size_t>(vertex_count), 0);
   for (Eigen::Index t = 0; t < F.rows(); ++t)
     for (int k = 0; k < 3; ++k)

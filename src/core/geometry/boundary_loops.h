@@ -23,6 +23,9 @@ std::vector<unsigned char> border_edges(const Eigen::MatrixX3i& F);
 
 //! Per vertex (vertex_count of them): on a border edge (border_edges).
 std::vector<char> border_vertices(const Eigen::MatrixX3i& F, int vertex_count);
+//! The same from F's border edges as border_edges gave them (one flag byte per triangle), for a
+//! caller that has them already.
+std::vector<char> border_vertices(const Eigen::MatrixX3i& F, int vertex_count, const std::vector<unsigned char>& border);
 
 //! Loops of boundary edges (edges used by one triangle), each a vertex sequence following the
 //! triangles' orientation, each boundary edge used once; longest loop first. Where a vertex

@@ -10,7 +10,7 @@ SurfaceCoverage surface_coverage(const SurfaceIndex& surface, const std::vector<
   assert(border.size() == static_cast<std::size_t>(F.rows()));
   // A closest point at a corner lies on the border when the corner does, even when this
   // triangle's own edges there are interior (a fan whose other side is open).
-  const std::vector<char> border_vertex = border_vertices(F, static_cast<int>(surface.V().rows()));
+  const std::vector<char> border_vertex = border_vertices(F, static_cast<int>(surface.V().rows()), border);
   SurfaceCoverage out;
   out.closest.resize(static_cast<std::size_t>(points.rows()));
   out.covered.assign(static_cast<std::size_t>(points.rows()), 0);
