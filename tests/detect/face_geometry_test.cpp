@@ -125,7 +125,9 @@ TEST(DetectionScene, SearchViewsAreScreenedOnTheFirstViewTurned) {
       for (std::size_t i = 0; i < want.size(); ++i) same += want[i] == got[i], covered += want[i];
       EXPECT_GT(covered, want.size() / 10) << d << " " << k;
       EXPECT_GT(static_cast<double>(same), 0.99 * static_cast<double>(want.size())) << d << " " << k;
-      if (k == 3) EXPECT_EQ(seen[5 * d + 4].rgb, direct.rgb) << d;
+      if (k == 3) {
+        EXPECT_EQ(seen[5 * d + 4].rgb, direct.rgb) << d;
+      }
     }
 }
 

@@ -57,7 +57,9 @@ TEST(ZBuffer, TheNearerTriangleWinsWhateverTheOrderAndDepthsAreExact) {
     EXPECT_GE(z.ids[centre], 2);
     EXPECT_NEAR(depth_of_key(z.keys[centre], c), 9.0, 1e-9);
     for (std::size_t i = 0; i < z.ids.size(); ++i)
-      if (z.ids[i] == 0 || z.ids[i] == 1) EXPECT_NEAR(depth_of_key(z.keys[i], c), 10.0, 1e-9) << i;
+      if (z.ids[i] == 0 || z.ids[i] == 1) {
+        EXPECT_NEAR(depth_of_key(z.keys[i], c), 10.0, 1e-9) << i;
+      }
     // The squares listed the other way round: each pixel shows the same square (which of its
     // two triangles takes a pixel centre on their shared edge goes by their rows).
     Eigen::MatrixX3i reversed = m.F.colwise().reverse();
