@@ -7,11 +7,13 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <map>
 
 #ifdef __GLIBC__
 #include <malloc.h>
+#include <unistd.h>
 #endif
 
 namespace {
@@ -242,11 +244,19 @@ int run_mapping_errors(const std::function<int()>& run) {
   }
 }
 
+// What --version says of the memory set-up (use_huge_pages): whether large arrays are advised into
+// huge pages.
+std::string memory_setup() {
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  const bool on = tunables && std::string(tunables).find("glibc.malloc.hugetlb=1") != std::string::npos;
+  return on ? "transparent huge pages advised (glibc.malloc.hugetlb=1)" : "4 KiB pages (glibc.malloc.hugetlb not 1)";
+}
+
 // The command line: parse, run the command it names.
 int run(int argc, char** argv) {
   CLI::App app{"facexfer — retarget facial expressions between face meshes of any topology"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("facexfer ") + fx::config::kVersion);
+  app.set_version_flag("--version", std::string("facexfer ") + fx::config::kVersion + "\nmemory: " + memory_setup());
   fx::cli::InfoOptions info;
   fx::cli::CleanOptions clean;
   fx::cli::LandmarksOptions landmarks;
@@ -287,9 +297,33 @@ void keep_freed_memory() {
 #endif
 }
 
+// The arrays of a dense target in transparent huge pages (glibc's `glibc.malloc.hugetlb=1`
+// tunable: malloc advises MADV_HUGEPAGE on what it maps). On this kind of virtual machine a fault
+// per 4 KiB page was a fifth of a 1M-vertex fit (526k faults, 2.5 s of system time building one
+// hierarchy; 15k with huge pages). Tunables are read only at start-up, so the process restarts
+// itself once with the tunable added. Set GLIBC_TUNABLES=glibc.malloc.hugetlb=0 to run without
+// (e.g. under valgrind, which would not follow the restart).
+void use_huge_pages(char** argv) {
+#if defined(__GLIBC__) && defined(__linux__)
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  const std::string before = tunables ? tunables : "";
+  if (before.find("glibc.malloc.hugetlb") != std::string::npos) return;  // set: by the restart or the user
+  const std::string with = before.empty() ? "glibc.malloc.hugetlb=1" : before + ":glibc.malloc.hugetlb=1";
+  if (setenv("GLIBC_TUNABLES", with.c_str(), 1) != 0) return;
+  execv("/proc/self/exe", argv);  // returns only when it fails: go on as we are
+  if (tunables)
+    setenv("GLIBC_TUNABLES", before.c_str(), 1);
+  else
+    unsetenv("GLIBC_TUNABLES");
+#else
+  (void)argv;
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  use_huge_pages(argv);
   keep_freed_memory();
   try {
     return run(argc, argv);

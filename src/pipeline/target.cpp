@@ -142,8 +142,10 @@ PreparedTarget prepare_target(const TargetInput& input, const detect::DlibFaceMo
   t.mesh_path = input.mesh;
   const auto start = Clock::now();
   const Mesh mesh = read_mesh(input.mesh);
-  t.cleaned = clean_mesh(mesh, {}, input.mesh);
-  t.surface = std::make_shared<const SurfaceIndex>(t.cleaned.mesh.V, t.cleaned.mesh.F);
+  CleanParams cleaning;
+  cleaning.orient_params.threads = params.threads;
+  t.cleaned = clean_mesh(mesh, cleaning, input.mesh);
+  t.surface = std::make_shared<const SurfaceIndex>(t.cleaned.mesh.V, t.cleaned.mesh.F, params.threads);
   t.seconds_read_clean = since(start);
   const auto t_landmarks = Clock::now();
   if (!input.landmarks.empty()) {

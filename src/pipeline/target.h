@@ -64,8 +64,9 @@ struct TargetParams {
   //! neutral and on every transferred expression (repair_visible_inside_out).
   bool repair_visible = true;
   VisibleRepairParams visible_repair;
-  //! Threads for the work of one target that splits (the expressions' visible repair). 1 in a
-  //! batch, whose workers already use the cores; `facexfer fit` and `compare` use all of them.
+  //! Threads for the work of one target that splits (the expressions' visible repair, the
+  //! spatial indices of a dense target): the outputs are the same for any count. 1 in a batch,
+  //! whose workers already use the cores; `facexfer fit` and `compare` use all of them.
   int threads = 1;
   //! Detect on renders painted with the target's own colours when its file has them (a scan's
   //! texture, vertex colours; detect::LandmarkParams::paint), else on the shaded geometry.

@@ -59,6 +59,26 @@ TEST(Cli, HelpAndUsage) {
   EXPECT_EQ(run("info a.obj b.obj").code, 2);
 }
 
+// main restarts itself once with glibc's huge-page tunable added to what the user set, and
+// leaves it alone when the user chose (hugetlb=0: e.g. under valgrind); --version reports it.
+TEST(Cli, RestartsWithHugePagesUnlessTheUserChose) {
+  ::unsetenv("GLIBC_TUNABLES");
+  const CommandResult plain = run("--version");
+  ASSERT_EQ(plain.code, 0) << plain.out;
+  EXPECT_NE(plain.out.find("facexfer "), std::string::npos) << plain.out;
+  EXPECT_NE(plain.out.find("huge pages advised"), std::string::npos) << plain.out;
+  ::setenv("GLIBC_TUNABLES", "glibc.malloc.check=0", 1);  // the user's own tunables stay
+  const CommandResult kept = run("--version");
+  EXPECT_NE(kept.out.find("huge pages advised"), std::string::npos) << kept.out;
+  ::setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=0", 1);
+  const CommandResult off = run("--version");
+  EXPECT_EQ(off.code, 0);
+  EXPECT_NE(off.out.find("4 KiB pages"), std::string::npos) << off.out;
+  ::unsetenv("GLIBC_TUNABLES");
+  // Exit codes and arguments pass through the restart.
+  EXPECT_EQ(run("frobnicate").code, 2);
+}
+
 TEST(Cli, InfoAndCleanOnAGoodMesh) {
   test::TempDir dir;
   test::write_text(dir.file("soup.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 4 5 6\n");

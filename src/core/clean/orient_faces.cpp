@@ -114,7 +114,7 @@ OrientResult orient_outward(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F
     if (closed) {
       inward = signed_volume6(V, oriented, faces_of[c]) < 0;
     } else {
-      if (!bvh) bvh = std::make_unique<TriangleBvh>(V, oriented);
+      if (!bvh) bvh = std::make_unique<TriangleBvh>(V, oriented, params.threads);
       inward = front_escape_advantage(V, oriented, faces_of[c], *bvh, directions, params.samples, eps) < 0;
     }
     if (!inward) continue;

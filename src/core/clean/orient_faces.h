@@ -15,6 +15,8 @@ struct OrientParams {
   //! each side of the triangle).
   int samples = 64;
   int directions = 64;
+  //! Threads that build the hierarchy the rays are cast against (the same one for any count).
+  int threads = 1;
 };
 
 struct OrientResult {

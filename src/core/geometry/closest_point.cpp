@@ -27,10 +27,11 @@ struct SurfaceIndex::Impl {
   PointCloud vertices;
   std::unique_ptr<Tree> vertex_tree;
   std::vector<int> vertex_triangle;
-  Impl(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) : triangles(V, F) {}
+  Impl(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, int threads) : triangles(V, F, threads) {}
 };
 
-SurfaceIndex::SurfaceIndex(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) : impl_(std::make_unique<Impl>(V, F)) {
+SurfaceIndex::SurfaceIndex(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, int threads)
+    : impl_(std::make_unique<Impl>(V, F, threads)) {
   Impl& m = *impl_;
   m.vertices.pts.resize(V.rows());
   for (Eigen::Index v = 0; v < V.rows(); ++v) m.vertices.pts[v] = V.row(v).transpose();

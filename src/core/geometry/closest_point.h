@@ -19,8 +19,9 @@ namespace fx {
 //! Immutable after construction: safe to query from several threads.
 class SurfaceIndex {
 public:
-  //! Builds both indices over copies of V and F. Precondition: F indexes rows of V.
-  SurfaceIndex(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F);
+  //! Builds both indices over copies of V and F, the triangles' on up to `threads` threads (the
+  //! same index for any count). Precondition: F indexes rows of V.
+  SurfaceIndex(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, int threads = 1);
   ~SurfaceIndex();
   SurfaceIndex(const SurfaceIndex&) = delete;
   SurfaceIndex& operator=(const SurfaceIndex&) = delete;

@@ -5,11 +5,13 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <exception>
 #include <numeric>
+#include <thread>
 
 namespace fx {
 
-TriangleBvh::TriangleBvh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) : V_(V), F_(F) {
+TriangleBvh::TriangleBvh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, int threads) : V_(V), F_(F) {
   // Centroids travel with their triangles' ids: the partitions below read them in order, not
   // through the ids (on a dense scan, random reads were most of the build).
   std::vector<Centroid> items(static_cast<std::size_t>(F.rows()));
@@ -17,7 +19,7 @@ TriangleBvh::TriangleBvh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) :
     items[static_cast<std::size_t>(f)] = {(V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))).transpose() / 3.0,
                                           static_cast<int>(f)};
   nodes_.reserve(2 * F.rows() / 4 + 2);
-  if (F.rows() > 0) build(0, static_cast<int>(F.rows()), items);
+  if (F.rows() > 0) build(0, static_cast<int>(F.rows()), items, nodes_, std::max(1, threads));
   order_.resize(items.size());
   for (std::size_t i = 0; i < items.size(); ++i) order_[i] = items[i].face;
   corners_.resize(3 * order_.size());
@@ -25,9 +27,9 @@ TriangleBvh::TriangleBvh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) :
     for (int k = 0; k < 3; ++k) corners_[3 * i + static_cast<std::size_t>(k)] = V.row(F(order_[i], k)).transpose();
 }
 
-int TriangleBvh::build(int begin, int end, std::vector<Centroid>& items) {
-  const int index = static_cast<int>(nodes_.size());
-  nodes_.push_back({});
+int TriangleBvh::build(int begin, int end, std::vector<Centroid>& items, std::vector<Node>& nodes, int threads) const {
+  const int index = static_cast<int>(nodes.size());
+  nodes.push_back({});
   Eigen::Vector3d clo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), chi = -clo;
   for (int i = begin; i < end; ++i) {
     clo = clo.cwiseMin(items[static_cast<std::size_t>(i)].c);
@@ -43,10 +45,10 @@ int TriangleBvh::build(int begin, int end, std::vector<Centroid>& items) {
         lo = lo.cwiseMin(V_.row(F_(items[static_cast<std::size_t>(i)].face, k)).transpose());
         hi = hi.cwiseMax(V_.row(F_(items[static_cast<std::size_t>(i)].face, k)).transpose());
       }
-    nodes_[index].lo = lo;
-    nodes_[index].hi = hi;
-    nodes_[index].first = begin;
-    nodes_[index].count = n;
+    nodes[index].lo = lo;
+    nodes[index].hi = hi;
+    nodes[index].first = begin;
+    nodes[index].count = n;
     return index;
   }
   const int mid = begin + n / 2;
@@ -54,12 +56,41 @@ int TriangleBvh::build(int begin, int end, std::vector<Centroid>& items) {
   // broken otherwise moved the template's landmarks by 1e-6 cm, which the fit amplifies).
   std::nth_element(items.begin() + begin, items.begin() + mid, items.begin() + end,
                    [axis](const Centroid& a, const Centroid& b) { return a.c[axis] < b.c[axis]; });
-  const int left = build(begin, mid, items);
-  const int right = build(mid, end, items);
+  // Below this many triangles a thread costs more than it saves.
+  constexpr int kParallelTriangles = 1 << 16;
+  int left, right;
+  if (threads > 1 && n >= kParallelTriangles) {
+    std::vector<Node> right_nodes;
+    right_nodes.reserve(static_cast<std::size_t>(end - mid) / 2 + 2);
+    std::exception_ptr error;
+    std::thread other([&] {
+      try {
+        build(mid, end, items, right_nodes, threads / 2);
+      } catch (...) {
+        error = std::current_exception();
+      }
+    });
+    try {
+      left = build(begin, mid, items, nodes, threads - threads / 2);
+    } catch (...) {
+      other.join();
+      throw;
+    }
+    other.join();
+    if (error) std::rethrow_exception(error);
+    // The right subtree follows the left in preorder: its inner nodes' child indices shift.
+    right = static_cast<int>(nodes.size());
+    for (Node& node : right_nodes)
+      if (node.count == 0) node.first += right;
+    nodes.insert(nodes.end(), right_nodes.begin(), right_nodes.end());
+  } else {
+    left = build(begin, mid, items, nodes, 1);
+    right = build(mid, end, items, nodes, 1);
+  }
   // An inner node's box is its children's union: every corner is read once, at the leaves.
-  nodes_[index].lo = nodes_[left].lo.cwiseMin(nodes_[right].lo);
-  nodes_[index].hi = nodes_[left].hi.cwiseMax(nodes_[right].hi);
-  nodes_[index].first = right;
+  nodes[index].lo = nodes[left].lo.cwiseMin(nodes[right].lo);
+  nodes[index].hi = nodes[left].hi.cwiseMax(nodes[right].hi);
+  nodes[index].first = right;
   return index;
 }
 

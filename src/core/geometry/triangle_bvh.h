@@ -28,8 +28,9 @@ struct RayHit {
 //! construction, so one instance may be queried from several threads. Distances are in units of V.
 class TriangleBvh {
 public:
-  //! Precondition: F indexes rows of V (an empty F gives an empty hierarchy: no hits).
-  TriangleBvh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F);
+  //! Precondition: F indexes rows of V (an empty F gives an empty hierarchy: no hits). Built on
+  //! up to `threads` threads (subtrees of large nodes in parallel): the same tree for any count.
+  TriangleBvh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, int threads = 1);
 
   //! Closest hit of the ray origin + t · direction with t in (t_min, t_max), either side of the
   //! triangle; nullopt when none. `direction` need not be unit (t scales with it).
@@ -65,7 +66,10 @@ private:
     Eigen::Vector3d c;
     int face;
   };
-  int build(int begin, int end, std::vector<Centroid>& items);
+  //! Builds the subtree of items[begin, end) into `nodes` (preorder) and returns its root's index
+  //! there; with threads > 1 a large node's right subtree is built on another thread into a
+  //! vector of its own, then appended (the preorder, hence the tree, is the serial one).
+  int build(int begin, int end, std::vector<Centroid>& items, std::vector<Node>& nodes, int threads) const;
   template <bool AnyHit>
   std::optional<RayHit> traverse(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, double t_max) const;
 

@@ -136,5 +136,40 @@ TEST(TriangleBvh, ClosestPointMatchesBruteForceWithFilterAndLimit) {
   }
 }
 
+// Built on several threads (subtrees appended after the left ones, their child indices shifted),
+// the hierarchy is the serial one: every query answers the same, to the bit, and a few of them
+// agree with testing every triangle. 327,680 triangles: nested parallel splits at four threads.
+TEST(TriangleBvh, BuiltOnThreadsAnswersExactlyAsBuiltOnOne) {
+  const Mesh sphere = test::sphere_mesh(1.0, 7, Eigen::Vector3d(0.1, -0.2, 0.3));
+  ASSERT_GT(sphere.triangle_count(), 4 * 65536);
+  const TriangleBvh serial(sphere.V, sphere.F, 1), parallel(sphere.V, sphere.F, 4), odd(sphere.V, sphere.F, 3);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  for (int i = 0; i < 400; ++i) {
+    const Eigen::Vector3d q(u(rng), u(rng), u(rng)), d(u(rng), u(rng), u(rng));
+    const ClosestPoint a = serial.closest(q), b = parallel.closest(q), c = odd.closest(q);
+    ASSERT_GE(a.triangle, 0);
+    EXPECT_EQ(a.triangle, b.triangle);
+    EXPECT_EQ(a.triangle, c.triangle);
+    EXPECT_EQ(a.distance, b.distance);
+    EXPECT_EQ(a.distance, c.distance);
+    const std::optional<RayHit> ha = serial.intersect(q, d), hb = parallel.intersect(q, d);
+    ASSERT_EQ(ha.has_value(), hb.has_value());
+    if (ha) {
+      EXPECT_EQ(ha->triangle, hb->triangle);
+      EXPECT_EQ(ha->t, hb->t);
+    }
+    EXPECT_EQ(serial.occluded(q, d), parallel.occluded(q, d));
+    if (i % 100 == 0) {
+      double all = std::numeric_limits<double>::infinity();
+      for (int t = 0; t < sphere.triangle_count(); ++t)
+        all = std::min(all, closest_point_on_triangle(q, sphere.V.row(sphere.F(t, 0)), sphere.V.row(sphere.F(t, 1)),
+                                                      sphere.V.row(sphere.F(t, 2)))
+                                .distance);
+      EXPECT_NEAR(b.distance, all, 1e-12);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace fx
