@@ -55,13 +55,20 @@ pipeline::OutputParams output_params(const FitOptions& o) {
   const OutputOptions& out = o.output;
   pipeline::OutputParams params;
   params.expressions = !out.no_expressions;
-  params.ply = out.ply;
-  params.glb = !out.no_glb;
+  if (!out.formats.empty()) {
+    auto chosen = [&](const char* format) { return std::ranges::find(out.formats, format) != out.formats.end(); };
+    params.obj = chosen("obj");
+    params.ply = chosen("ply");
+    params.glb = chosen("glb");
+    params.preview = chosen("preview");
+  }
+  params.ply = params.ply || out.ply;
+  params.glb = params.glb && !out.no_glb;
   params.animation_csv = out.animation;
   params.sweep_frames = out.sweep_frames;
   params.fps = out.fps;
   params.frames = out.frames;
-  params.preview = !out.no_preview;
+  params.preview = params.preview && !out.no_preview;
   return params;
 }
 
@@ -90,7 +97,8 @@ pipeline::FaceTemplate prepare_template(const FitOptions& o, bool expressions, c
 int run_fit(const FitOptions& o) {
   pipeline::TargetParams params = target_params(o);
   params.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));  // one target: all cores
-  const pipeline::OutputParams output = output_params(o);
+  pipeline::OutputParams output = output_params(o);
+  output.threads = params.threads;
   pipeline::check_output_folder(o.out);  // refuse a foreign folder before the work
   const bool automatic = o.target_landmarks.empty();
   const auto model = load_model_if_needed(o.backend, automatic);

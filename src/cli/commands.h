@@ -62,6 +62,8 @@ struct LandmarksOptions {
 
 //! What fit and batch write per target (see pipeline::OutputParams).
 struct OutputOptions {
+  //! --outputs: of obj, ply, glb, preview; empty: the library's defaults (obj, glb, preview).
+  std::vector<std::string> formats;
   bool no_expressions = false;
   bool ply = false;
   bool no_glb = false;

@@ -110,8 +110,14 @@ void add_fit_stage_options(CLI::App* cmd, fx::cli::FitOptions& fit) {
 // What the fit writes.
 void add_output_options(CLI::App* cmd, fx::cli::OutputOptions& out) {
   cmd->add_flag("--no-expressions", out.no_expressions, "Fit the neutral only (no expressions, no .glb morph targets)");
-  cmd->add_flag("--ply", out.ply, "Also write neutral.ply and expressions/<name>.ply");
-  cmd->add_flag("--no-glb", out.no_glb, "Do not write <target>.glb");
+  cmd->add_option("--outputs", out.formats,
+                  "Files to write per target, comma-separated, of: obj (neutral.obj, expressions/*.obj), ply, glb "
+                  "(<target>.glb, overlay/), preview (preview.png); default obj,glb,preview. report.json and the "
+                  "landmarks are always written")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"obj", "ply", "glb", "preview"}));
+  cmd->add_flag("--ply", out.ply, "Also write neutral.ply and expressions/<name>.ply (adds ply to --outputs)");
+  cmd->add_flag("--no-glb", out.no_glb, "Do not write <target>.glb (takes glb from --outputs)");
   cmd->add_option("--transfer", out.transfer, "Expression transfer: similarity (global) or local (per-vertex frames)")
       ->transform(CLI::CheckedTransformer(std::map<std::string, fx::TransferMode>{
           {"similarity", fx::TransferMode::Similarity}, {"local", fx::TransferMode::LocalFrames}}))
@@ -121,7 +127,7 @@ void add_output_options(CLI::App* cmd, fx::cli::OutputOptions& out) {
       ->check(CLI::Range(2, 100000));
   cmd->add_option("--fps", out.fps, "Animation frames per second")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_flag("--frames", out.frames, "Also write frames/frame_NNNNN.obj for every animation frame");
-  cmd->add_flag("--no-previews", out.no_preview, "Do not render preview.png");
+  cmd->add_flag("--no-previews", out.no_preview, "Do not render preview.png (takes preview from --outputs)");
 }
 
 void add_fit_options(CLI::App* cmd, fx::cli::FitOptions& fit) {

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -179,8 +180,11 @@ void write_row(std::ostringstream& html, const TargetOutcome& o, const std::stri
   num(o.seconds, 1, true);
   html << "<td>";
   if (ok) {
-    html << "<a href=\"" << n << "/neutral.obj\">neutral.obj</a> · <a href=\"" << n << "/" << n
-         << ".glb\">glb</a> · <a href=\"" << n << "/report.json\">report</a>";
+    // The files this batch's --outputs chose.
+    const fs::path folder = fs::path(out_dir) / o.target.name;
+    for (const std::string& file : std::array<std::string, 3>{"neutral.obj", "neutral.ply", o.target.name + ".glb"})
+      if (fs::exists(folder / file)) html << "<a href=\"" << n << "/" << escape(file) << "\">" << escape(file) << "</a> · ";
+    html << "<a href=\"" << n << "/report.json\">report</a>";
     if (viewer) html << " · <a href=\"viewer.html?target=" << n << "\">3D viewer</a>";
   } else {
     html << "<span title=\"" << escape(o.target.mesh) << "\">" << escape(fs::path(o.target.mesh).filename().string())

@@ -16,6 +16,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <optional>
+#include <thread>
 
 namespace fx::pipeline {
 
@@ -240,26 +242,35 @@ Mesh one_folder_down(const FaceTemplate& tmpl, const Mesh& out) {
   return down;
 }
 
-// neutral.obj and expressions/<name>.obj (and .ply); returns the expressions' target-frame motions.
-std::vector<Eigen::MatrixX3d> write_meshes(const FaceTemplate& tmpl, const TargetResult& r, const fs::path& dir,
-                                           const OutputParams& o, Mesh& out) {
-  const ObjFormatter obj(out, {.significant_digits = o.significant_digits});  // faces, UVs, groups formatted once
-  obj.write(r.fit.V, (dir / "neutral.obj").string());
-  ship_material_files(tmpl, dir);
-  if (o.ply) write_mesh(out, (dir / "neutral.ply").string());
-  const std::size_t count = o.expressions ? tmpl.expressions.size() : 0;
+// The expressions' target-frame motions (every output carries them, whatever the formats).
+std::vector<Eigen::MatrixX3d> expression_motions(const FaceTemplate& tmpl, const TargetResult& r, const OutputParams& o) {
   std::vector<Eigen::MatrixX3d> motions;
-  if (count == 0) return motions;
+  if (!o.expressions) return motions;
+  motions.reserve(tmpl.expressions.size());
+  for (std::size_t k = 0; k < tmpl.expressions.size(); ++k) motions.push_back(transferred_motion(tmpl, r, k));
+  return motions;
+}
+
+// neutral and expressions/<name> as OBJ and PLY, as chosen.
+void write_meshes(const FaceTemplate& tmpl, const TargetResult& r, const fs::path& dir, const OutputParams& o,
+                  const std::vector<Eigen::MatrixX3d>& motions, Mesh& out) {
+  // Faces, UVs and groups formatted once for all the OBJ files.
+  std::optional<ObjFormatter> obj, down;
+  if (o.obj) {
+    obj.emplace(out, WriteParams{.significant_digits = o.significant_digits});
+    obj->write(r.fit.V, (dir / "neutral.obj").string());
+    ship_material_files(tmpl, dir);
+  }
+  if (o.ply) write_mesh(out, (dir / "neutral.ply").string());
+  if (motions.empty() || (!o.obj && !o.ply)) return;
   fs::create_directory(dir / "expressions");
-  const ObjFormatter down(one_folder_down(tmpl, out), {.significant_digits = o.significant_digits});
-  for (std::size_t k = 0; k < count; ++k) {
-    motions.push_back(transferred_motion(tmpl, r, k));
-    out.V = r.fit.V + motions.back();
+  if (o.obj) down.emplace(one_folder_down(tmpl, out), WriteParams{.significant_digits = o.significant_digits});
+  for (std::size_t k = 0; k < motions.size(); ++k) {
+    out.V = r.fit.V + motions[k];
     const fs::path stem = dir / "expressions" / tmpl.expression_names[k];
-    down.write(out.V, stem.string() + ".obj");
+    if (o.obj) down->write(out.V, stem.string() + ".obj");
     if (o.ply) write_mesh(out, stem.string() + ".ply");
   }
-  return motions;
 }
 
 MorphAnimation animation_of(const FaceTemplate& tmpl, const OutputParams& o, std::size_t count) {
@@ -322,7 +333,29 @@ void write_target(const FaceTemplate& tmpl, TargetResult& r, const std::string& 
   StagedFolder folder(out_dir);
   const fs::path dir = folder.path();
   Mesh out = fitted_mesh(tmpl, r.fit.V);
-  const std::vector<Eigen::MatrixX3d> motions = write_meshes(tmpl, r, dir, o, out);
+  const std::vector<Eigen::MatrixX3d> motions = expression_motions(tmpl, r, o);
+  // The preview (a render) and the files (formatting, compression) read the same shapes and write
+  // apart: with a second thread the preview is drawn while the files are written.
+  double preview_seconds = 0;
+  std::exception_ptr preview_error;
+  auto draw_preview = [&] {
+    try {
+      const auto t_preview = Clock::now();
+      write_preview(tmpl, r, motions, view, (dir / "preview.png").string());
+      preview_seconds = since(t_preview);
+    } catch (...) {
+      preview_error = std::current_exception();
+    }
+  };
+  std::thread preview;
+  if (o.preview && o.threads > 1) preview = std::thread(draw_preview);
+  struct JoinAtExit {
+    std::thread& t;
+    ~JoinAtExit() {
+      if (t.joinable()) t.join();
+    }
+  } join_preview{preview};
+  write_meshes(tmpl, r, dir, o, motions, out);
   r.seconds.emplace_back("write_expressions", since(start));
 
   const auto t_glb = Clock::now();
@@ -333,9 +366,12 @@ void write_target(const FaceTemplate& tmpl, TargetResult& r, const std::string& 
   write_landmarks_json(r.landmarks, (dir / "target_landmarks.json").string());
   r.seconds.emplace_back("write_glb_landmarks", since(t_glb));
   if (o.preview) {
-    const auto t_preview = Clock::now();
-    write_preview(tmpl, r, motions, view, (dir / "preview.png").string());
-    r.seconds.emplace_back("preview", since(t_preview));
+    if (preview.joinable())
+      preview.join();
+    else
+      draw_preview();
+    if (preview_error) std::rethrow_exception(preview_error);
+    r.seconds.emplace_back("preview", preview_seconds);  // on its own thread: overlapping the stages above
   }
   r.seconds.emplace_back("total", compute_seconds + since(start));  // all but the report itself
   // report.json last: its presence marks a complete folder (see is_target_output).

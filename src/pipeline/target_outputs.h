@@ -11,11 +11,11 @@ namespace fx::pipeline {
 //! own, so that no target name can collide with it (`<name>.glb` sits beside `overlay/`).
 inline constexpr const char* kOverlayGlb = "overlay/target.glb";
 
-//! What goes into a target's folder besides neutral.obj, landmarks.json, target_landmarks.json
-//! and report.json.
+//! What goes into a target's folder besides landmarks.json, target_landmarks.json and report.json.
 struct OutputParams {
-  bool expressions = true;  //!< expressions/<name>.obj for every template expression
-  bool ply = false;         //!< also neutral.ply and expressions/<name>.ply
+  bool expressions = true;  //!< every template expression, in each mesh format chosen below
+  bool obj = true;          //!< neutral.obj and expressions/<name>.obj (with the template's .mtl and maps)
+  bool ply = false;         //!< neutral.ply and expressions/<name>.ply
   bool glb = true;          //!< <name>.glb (neutral + expressions as named morph targets) and kOverlayGlb
   //! kOverlayGlb (the viewer's overlay) of a denser target is a clustered stand-in of this many triangles.
   int overlay_triangles = 200000;
@@ -26,10 +26,14 @@ struct OutputParams {
   bool preview = true;        //!< preview.png: target + landmarks, fit, distance heat map, expressions
   //! The measured size and time behind it: docs/algorithms.md#measured-reasons-for-the-defaults.
   int significant_digits = 9;  //!< of coordinates in OBJ files: finer than any scan, and smaller files
+  //! > 1: the preview is drawn on a thread of its own while the files are written (the same
+  //! files). 1 in a batch, whose workers already use the cores.
+  int threads = 1;
 };
 
-//! Writes `out_dir`: `neutral.obj` (template topology, vertex order, faces, UVs, groups; target
-//! frame and units), `expressions/<name>.obj`, `<name>.glb`, `overlay/target.glb`, `landmarks.json`
+//! Writes `out_dir` (each mesh file as `params` choose): `neutral.obj` (template topology, vertex
+//! order, faces, UVs, groups; target frame and units), `expressions/<name>.obj`, `<name>.glb`,
+//! `overlay/target.glb`, `landmarks.json`
 //! (`r.fitted_landmarks`), `target_landmarks.json` (the landmarks the fit used), `preview.png`
 //! and, last, `report.json` — as one folder that appears complete or not at all. An earlier
 //! output there is replaced; any other existing folder is refused (IoError) before anything is

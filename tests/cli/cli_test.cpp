@@ -57,6 +57,9 @@ TEST(Cli, HelpAndUsage) {
   EXPECT_EQ(run("frobnicate").code, 2);
   EXPECT_EQ(run("clean only-one-arg.obj").code, 2);  // no -o
   EXPECT_EQ(run("info a.obj b.obj").code, 2);
+  const CommandResult format = run("fit --target t.obj --out o --outputs obj,fbx");  // not a format we write
+  EXPECT_EQ(format.code, 2);
+  EXPECT_NE(format.out.find("fbx"), std::string::npos) << format.out;
 }
 
 // main restarts itself once with glibc's huge-page tunable added to what the user set, and

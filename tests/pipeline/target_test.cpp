@@ -70,6 +70,16 @@ TEST(TargetRealData, ManualLandmarksFitLiesOnTheTargetInTemplateTopology) {
   for (const GlbPrimitive& p : glb.primitives) blended += p.blend;
   EXPECT_EQ(blended, 3 + 2);  // shells, corneas
   EXPECT_EQ(glb.F.rows(), drawn_triangles(tmpl));
+  // The formats chosen (--outputs ply): PLY only, the same vertices; no OBJ, glb or preview.
+  write_target(tmpl, r, dir.file("ply"), {.obj = false, .ply = true, .glb = false, .preview = false});
+  EXPECT_FALSE(fs::exists(dir.file("ply/neutral.obj")));
+  EXPECT_FALSE(fs::exists(dir.file("ply/ICTFaceModelMaterial.mtl")));
+  EXPECT_FALSE(fs::exists(dir.file("ply/ict-01.glb")));
+  EXPECT_FALSE(fs::exists(dir.file("ply/preview.png")));
+  EXPECT_TRUE(fs::exists(dir.file("ply/report.json")));
+  const Mesh as_ply = read_mesh(dir.file("ply/neutral.ply"));
+  ASSERT_EQ(as_ply.vertex_count(), fitted.vertex_count());
+  EXPECT_LT((as_ply.V - fitted.V).cwiseAbs().maxCoeff(), 1e-5);
   // Fit error over the narrow face (vertices 0-6705) against the ground truth, in mm (cm x 10).
   double sum = 0;
   for (int v = 0; v < 6706; ++v) sum += (fitted.V.row(v) - gt.V.row(v)).norm() * 10;
