@@ -47,6 +47,7 @@ int run_batch(const BatchOptions& o) {
   pipeline::BatchParams params;
   params.target = target_params(o.fit);
   params.output = output_params(o.fit);
+  params.target.threads = params.output.threads = o.target_threads;
   params.threads = o.threads;
   params.resume = !o.no_resume;
   params.shard = shard_of(o.shard);

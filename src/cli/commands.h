@@ -114,6 +114,9 @@ struct BatchOptions {
   std::string targets;
   std::string out;
   int threads = 1;
+  //! Threads within each target (TargetParams::threads, OutputParams::threads): jobs × this many
+  //! threads run at once, so the default keeps one per job.
+  int target_threads = 1;
   std::string shard;  //!< "K/N", checked by main.cpp
   bool no_resume = false;
 };

@@ -197,6 +197,11 @@ CLI::App* add_batch(CLI::App& app, fx::cli::BatchOptions& batch) {
   cmd->add_option("-j,--jobs", batch.threads, "Targets processed in parallel")
       ->capture_default_str()
       ->check(CLI::Range(1, 1024));
+  cmd->add_option("--target-threads", batch.target_threads,
+                  "Threads within each target (expression repairs, dense targets' indices, the preview beside the "
+                  "files): jobs x this many run at once; the outputs are the same for any count")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
   cmd->add_option("--shard", batch.shard, "K/N: process only shard K of N (stable split by target name)")->check(kShard);
   cmd->add_flag("--no-resume", batch.no_resume, "Redo targets whose output is already complete");
   add_fit_options(cmd, batch.fit);

@@ -1,7 +1,9 @@
 // Tests of src/pipeline/visible_repair.cpp: skin seen inside-out rebuilt in the template's shape.
 #include "pipeline/visible_repair.h"
+#include "core/io/file_bytes.h"
 #include "pipeline/face_template.h"
 #include "pipeline/target.h"
+#include "pipeline/target_outputs.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
@@ -109,6 +111,14 @@ TEST_F(VisibleRepairTest, TwoThreadsRepairAsOneDoes) {
       EXPECT_EQ(a.expression_repairs[k][i].second, b.expression_repairs[k][i].second);
     }
   }
+  EXPECT_EQ(a.fit.V, b.fit.V);
+  // Written with the preview on a thread of its own beside the files: the same files.
+  test::TempDir dir;
+  TargetResult a_out = a, b_out = b;
+  write_target(*tmpl_, a_out, dir.file("one"), {.glb = false});
+  write_target(*tmpl_, b_out, dir.file("two"), {.glb = false, .threads = 2});
+  for (const char* file : {"neutral.obj", "expressions/jawOpen.obj", "preview.png"})
+    EXPECT_EQ(read_file_bytes(dir.file("one/") + file), read_file_bytes(dir.file("two/") + file)) << file;
 }
 
 }  // namespace
