@@ -308,14 +308,35 @@ void keep_freed_memory() {
 #endif
 }
 
+// `batch` with more than one job (-j N, -jN, --jobs N, --jobs=N), read off the raw arguments
+// before they are parsed.
+bool batch_with_several_jobs(int argc, char** argv) {
+  bool batch = false;
+  int jobs = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    batch = batch || a == "batch";
+    if ((a == "-j" || a == "--jobs") && i + 1 < argc)
+      jobs = std::atoi(argv[i + 1]);
+    else if (a.rfind("--jobs=", 0) == 0)
+      jobs = std::atoi(a.c_str() + 7);
+    else if (a.rfind("-j", 0) == 0 && a.size() > 2 && a[2] != '-')
+      jobs = std::atoi(a.c_str() + 2);
+  }
+  return batch && jobs > 1;
+}
+
 // The arrays of a dense target in transparent huge pages (glibc's `glibc.malloc.hugetlb=1`
 // tunable: malloc advises MADV_HUGEPAGE on what it maps). On this kind of virtual machine a fault
 // per 4 KiB page was a fifth of a 1M-vertex fit (526k faults, 2.5 s of system time building one
-// hierarchy; 15k with huge pages). Tunables are read only at start-up, so the process restarts
-// itself once with the tunable added. Set GLIBC_TUNABLES=glibc.malloc.hugetlb=0 to run without
-// (e.g. under valgrind, which would not follow the restart).
-void use_huge_pages(char** argv) {
+// hierarchy; 15k with huge pages); `fit` on a 50k head took 5.1 s instead of 5.8. Not for a
+// batch of several jobs: its workers' 2 MiB page faults contend (14 heads at -j 2: 39.0 s, 35.9 s
+// without). Tunables are read only at start-up, so the process restarts itself once with the
+// tunable added. Set GLIBC_TUNABLES=glibc.malloc.hugetlb=0 to run without (e.g. under valgrind,
+// which would not follow the restart).
+void use_huge_pages(int argc, char** argv) {
 #if defined(__GLIBC__) && defined(__linux__)
+  if (batch_with_several_jobs(argc, argv)) return;
   const char* tunables = std::getenv("GLIBC_TUNABLES");
   const std::string before = tunables ? tunables : "";
   if (before.find("glibc.malloc.hugetlb") != std::string::npos) return;  // set: by the restart or the user
@@ -327,14 +348,14 @@ void use_huge_pages(char** argv) {
   else
     unsetenv("GLIBC_TUNABLES");
 #else
-  (void)argv;
+  (void)argc, (void)argv;
 #endif
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  use_huge_pages(argv);
+  use_huge_pages(argc, argv);
   keep_freed_memory();
   try {
     return run(argc, argv);

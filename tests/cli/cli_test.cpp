@@ -78,6 +78,12 @@ TEST(Cli, RestartsWithHugePagesUnlessTheUserChose) {
   EXPECT_EQ(off.code, 0);
   EXPECT_NE(off.out.find("4 KiB pages"), std::string::npos) << off.out;
   ::unsetenv("GLIBC_TUNABLES");
+  // Not for a batch of several jobs (their huge-page faults contend).
+  for (const char* jobs : {"-j 2", "-j2", "--jobs 2", "--jobs=2"}) {
+    const CommandResult batch = run(std::string("--version batch ") + jobs);
+    EXPECT_NE(batch.out.find("4 KiB pages"), std::string::npos) << jobs << ": " << batch.out;
+  }
+  EXPECT_NE(run("--version batch -j 1").out.find("huge pages advised"), std::string::npos);
   // Exit codes and arguments pass through the restart.
   EXPECT_EQ(run("frobnicate").code, 2);
 }
