@@ -8,6 +8,8 @@ stacked callee over caller. Debian 12 packages no flame graph tool, hence this o
 
 Functions under `--min-percent` of the samples are left out (with their callees); names are
 shortened (arguments and templates dropped) for reading, and given whole in each box's tooltip.
+Stacks perf could not unwind to `_start` or a thread's `clone3` are towers rooted at their
+outermost known frame.
 """
 import argparse, html, re, sys, zlib
 from collections import defaultdict
@@ -20,17 +22,24 @@ def read_stacks(lines):
         line = line.rstrip('\n')
         if not line.strip():
             if frames:
-                stacks[tuple(reversed(frames))] += 1
+                stacks[folded(frames)] += 1
             frames = []
         elif line.startswith((' ', '\t')):
             parts = line.strip().split(None, 1)
             if len(parts) == 2:
                 name = re.sub(r'\+0x[0-9a-f]+$', '', parts[1].rsplit(' (', 1)[0])
-                frames.append(name if name != '[unknown]' else '?')
+                frames.append(name)
         # a sample's header line (command, pid, time, event) starts at column 0: skipped
     if frames:
-        stacks[tuple(reversed(frames))] += 1
+        stacks[folded(frames)] += 1
     return stacks
+
+
+def folded(frames):
+    """Outermost first, unknown frames (JIT code) left out. A stack perf could not unwind to its
+    root (`_start`, or `clone3` for a thread) keeps its outermost known frame as its root: a tower
+    of its own, not grafted onto a guessed caller."""
+    return tuple(f for f in reversed(frames) if f != '[unknown]')
 
 
 def short(name):
