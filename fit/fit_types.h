@@ -1,0 +1,314 @@
+// facexfer — what the fit reads, its parameters and what it returns.
+#pragma once
+
+#include "core/deform/bilateral_smoothing.h"
+#include "core/deform/close_lips.h"
+#include "core/deform/project_to_surface.h"
+#include "core/deform/rbf_warp.h"
+#include "core/deform/relax_folds.h"
+#include "core/deform/seat_lids.h"
+#include "core/deform/similarity.h"
+#include "core/deform/slide_on_surface.h"
+#include "core/deform/tuck_behind_target.h"
+#include "core/geometry/closest_point.h"
+#include "core/landmarks.h"
+#include "fit/outline_pairs.h"
+#include "fit/refine_similarity.h"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace fx::fit {
+
+struct FitParams {
+  //! Detected iBUG jaw-line points (0–16) follow the 2D silhouette, not a fixed place on the
+  //! skin: with automatic landmarks leave them out of the fit (they stay in landmarks.json).
+  bool ignore_jaw_contour = false;
+  //! Also leave out the brows (iBUG 17–26): on untextured renders the detector has little to
+  //! see there and their place varies with the brow ridge.
+  bool ignore_brows = false;
+  //! Pair the target's outline points (FitInput::target_outline: the detected jaw line as rays)
+  //! with the template's own silhouette seen from their cameras (pair_outline), anew in every
+  //! ICP round of the similarity, weighing together as much as the landmarks (landmark
+  //! marching). Only points on the target's own outline count (outline_on_target), and a point
+  //! with no template silhouette vertex within `outline_gate_iod` inter-ocular distances of its
+  //! ray is left out; one within `outline_dead_zone_iod` already lies on it as far as the
+  //! detector can tell. Measured over four turned runs (docs/accuracy.md, "The jaw line as an
+  //! outline"): scan-dev visible fit −0.10 ± 0.03 mm, ict-dev +0.02 ± 0.00 mm. In the dense warp
+  //! too (its RBF pulled by them) it measured no better on scan-dev and 0.02 mm worse on ict-dev.
+  bool outline = true;
+  double outline_gate_iod = 0.05;  //!< IOD
+  //! IOD: dlib draws its jaw line a pixel or two off the outline it sees (on the template itself
+  //! the paired vertices end about 0.02 IOD from their rays); pulled into that, the template
+  //! fitted onto itself shrank by 0.12 %. 0.03 measured alike on scan-dev, worse on foreign-dev.
+  double outline_dead_zone_iod = 0.02;
+  //! Landmarks below this confidence (0..1, when known) are left out.
+  double min_landmark_confidence = 0.0;
+  //! Weigh each landmark pair in the similarity by its confidences (the target's and the
+  //! template's, when known: the detector's agreement between views), normalised to a mean of 1.
+  //! Off: measured no better (scan-dev visible +0.05, ict-dev −0.01 mm; docs/accuracy.md,
+  //! "Several views, one consensus") — views agree as well on a point dlib misplaces as on one it
+  //! places well.
+  bool confidence_weights = false;
+  //! Dense closest-point rounds that refine the landmark similarity (ICP with a robust loss), at
+  //! most this many: they end when a round moves the template's samples by less than
+  //! `icp_tolerance_iod` on average (or a round finds fewer than 10 pairs). Run to convergence
+  //! rather than for a fixed few rounds: the placement keeps improving with detected landmarks
+  //! and loses nothing with exact ones (docs/algorithms.md#measured-reasons-for-the-defaults).
+  int similarity_icp_rounds = 10;
+  //! IOD: the mean sample motion that ends the ICP rounds.
+  double icp_tolerance_iod = 0.002;
+  int icp_samples = 1500;  //!< template skin points used per ICP round (and their mirror images)
+  //! With FitInput::mirror: the ICP's samples come with their mirror images, and a round keeps a
+  //! sample's pair only when its mirror image found one too. A target the scanner saw more of on
+  //! one side (cameras in front of a head turned aside, a hole, a crop) otherwise pulls the
+  //! template towards that side: on scan-dev's frontal scan the fitted plane of symmetry ended
+  //! 3.7° off, 0.4° with mirrored pairs (docs/algorithms.md#measured-reasons-for-the-defaults).
+  bool mirror_icp_pairs = true;
+  //! Warp the template by an RBF through the landmark pairs. Off for detected landmarks: their
+  //! few millimetres of inconsistent noise bend the template more than they help
+  //! (docs/algorithms.md#measured-reasons-for-the-defaults).
+  bool landmark_rbf = true;
+  //! Landmark RBF: smoothing λ in inter-ocular distances (with the Gaussian kernel it is used
+  //! as it is, unscaled). Manual landmarks are near exact (small value); detected ones carry a few
+  //! millimetres of noise and should only guide (≈ 0.5).
+  double landmark_regularization_iod = 0.02;
+  //! Kernel of the landmark RBF. Linear (biharmonic, with affine part) extrapolates the face's
+  //! displacements across the head; Gaussian (width in inter-ocular distances, no affine part)
+  //! keeps them local, leaving regions far from landmarks to the similarity and dense steps.
+  RbfKernel landmark_kernel = RbfKernel::Linear;
+  //! IOD: the Gaussian kernel's width.
+  double landmark_gaussian_width_iod = 0.8;
+  //! With fewer landmark pairs than this (e.g. the 9 named points a person picks), a biharmonic
+  //! warp extrapolates their small errors across the head: use the local Gaussian kernel with
+  //! `sparse_landmark_regularization_iod` instead, which fits a person's few points better
+  //! (docs/algorithms.md#measured-reasons-for-the-defaults).
+  int sparse_landmark_count = 20;
+  //! λ of that Gaussian landmark RBF; used unscaled (the Gaussian kernel is dimensionless),
+  //! despite the name.
+  double sparse_landmark_regularization_iod = 0.5;
+  //! Coarse-to-fine dense RBF levels: centres per level (farthest-point samples of the skin).
+  std::vector<int> rbf_levels = {100, 300, 1000};
+  //! RBF fits per level, each re-pairing the centres (a level stops with fewer than 8 pairs).
+  int iterations_per_level = 2;
+  //! Dense correspondence gate: farthest accepted closest point per level, in inter-ocular
+  //! distances, shrinking from the first level to the last.
+  double gate_first_iod = 0.25;
+  //! IOD; the gates of the levels in between are interpolated linearly.
+  double gate_last_iod = 0.06;
+  //! IOD: λ of the dense (linear-kernel) RBFs.
+  double dense_regularization_iod = 0.01;
+  ProjectionParams projection;  //!< max_distance is set from `projection_gate_iod`
+  //! In IOD.
+  double projection_gate_iod = 0.1;  //!< farthest a skin vertex may be snapped
+  //! After projection, slide the snapped skin along the target until its displacement from the
+  //! rest shape is smoothest (slide_on_surface): undoes the bunching of closest-point
+  //! projection (docs/algorithms.md#measured-reasons-for-the-defaults).
+  bool slide = true;
+  //! The slide's rounds and solver.
+  SlideParams slide_params;
+  //! The rest shape the slide restores and folds are judged against: the template after the
+  //! landmark warp only (true), or after the dense closest-point warp too (false). The dense
+  //! warp's closest points carry tangential errors wherever the template meets the target at a
+  //! slant; with exact landmarks the landmark warp has already placed the template so that these
+  //! are small and the dense shape is the better rest, with detected landmarks (similarity only)
+  //! they are not (docs/algorithms.md#the-rest-shape). The dense warp still gives the projection
+  //! its starting points.
+  bool rest_before_dense_warp = false;
+  //! With rest_before_dense_warp: place that rest shape by the similarity that best maps it onto
+  //! the densely warped template (Umeyama over the skin that pulled the warp). The ICP's
+  //! similarity is fitted to closest points over the whole skin and its scale drifts where the
+  //! target covers only part of it (a frontal scan: the template shrinks onto what is there,
+  //! which brings more of it into reach); the dense warp has laid the shown skin on the target,
+  //! so its best similarity is where the template sits. The slide restores the rest shape's
+  //! spacing, and a rest 3 % too small spaces the face 3 % too tight (docs/accuracy.md, "The
+  //! rest shape placed by the dense warp").
+  bool rest_placed_by_dense_warp = true;
+  //! A hidden part (FitInput::hidden) counts as present on the target when at least this
+  //! fraction of its vertices, on the densely warped template, find a target point within
+  //! `part_gate_iod` inter-ocular distances whose normal agrees with theirs (within 60°): a scan's
+  //! surface closing over a nostril or between the lips faces another way than the walls behind it.
+  //! Measured (docs/algorithms.md#measured-reasons-for-the-defaults): on ict-dev's targets, which
+  //! have every part, 0.47–0.79 of the sampled vertices of each large part find it; on
+  //! scan-dev's, at most 0.15.
+  double part_presence = 0.25;
+  //! Hidden parts of fewer vertices than this are not tested: a few samples cannot tell a
+  //! cavity from a surface closing over it (the ICT template's two ear-canal floors, of 2 and 3
+  //! vertices, came out absent on 5 of ict-dev's 7 targets, which have them, and on 4 of them
+  //! decimated to 2.5k vertices). They are not snapped: like an absent part they keep the
+  //! template's shape, hanging from the fitted skin around them (FitResult::untested_parts).
+  int min_tested_part = 16;
+  double part_gate_iod = 0.03;
+  //! ... and whose exposure (core/geometry/exposure.h) exceeds the template's own there
+  //! (FitInput::hidden_skin_exposure) by at most this: the target's surface there is as hidden as
+  //! the template's, a cavity like it, not a surface closing over one.
+  double part_exposure_margin = 0.25;
+  //! Finally let every fitted triangle that lies on the target inside-out go behind it
+  //! (tuck_behind_target; distances of `tuck_params` are in inter-ocular distances here), then
+  //! relax what that folded with the tucked vertices off the target; up to `tuck_cycles` times
+  //! (each cycle catches what the relaxation turned back). What a cycle changes is kept piece by
+  //! connected piece, only where it leaves fewer triangles inside-out or folded, so more cycles
+  //! never add faults by the fit's own measure. Measured (score.py, score_foreign.py, one run
+  //! each): 3 / 6 / 10 cycles give scan-dev 19 / 12 / 12 inside-out triangles and foreign-dev
+  //! 176 / 149 / 143 (33 and 192 when a cycle was kept whole or not at all); ict-dev flips
+  //! against the ground truth, which the fit cannot see (tucked walls take the template's shape,
+  //! not the identity's), 82 with 6 cycles and 93 with 10, where its bound is 85
+  //! (docs/accuracy.md, "The tuck decided piece by piece").
+  bool tuck = true;
+  TuckParams tuck_params;
+  int tuck_cycles = 6;
+  //! FitResult::inside_out counts triangles with every corner within this many IODs of the
+  //! target (0.5 mm at a typical 90 mm between the outer eye corners, as score_foreign.py does).
+  double inside_out_on_surface_iod = 0.0055;
+  //! Where the target's lips are one surface (its inner lips judged absent: a scan), close the
+  //! template's lips on it (close_lips) through FitInput::inner_lip, after the slide and before
+  //! the relaxation: otherwise the absent inner lips keep the template's parted shape and the
+  //! fitted lips stand open over the scan's closed ones (the real scan: inner-lip gap 0.048 IOD,
+  //! its teeth showing; closed, 0.006).
+  bool close_lips = true;
+  //! The closure's rings; its depth is set from `lip_depth_iod`.
+  LipClosureParams lip_closure;
+  //! IOD: how far behind the target's surface the lips' contact lines meet.
+  double lip_depth_iod = 0.01;
+  //! IOD: the lips close only where the target's surface passes this close to the midpoint of
+  //! the fitted contact lines (LipClosureParams::max_seam_distance): measured on the benches'
+  //! closed mouths 0.000–0.036 (scan-01's mouth has a scanner's hole), while a mouth open by
+  //! a jaw's drop leaves it a tenth of an IOD or more in the air.
+  double lip_seam_gate_iod = 0.05;
+  //! Where the target's eyes are closed over (a scan: the surface seen through the lid margin
+  //! lies near it and fits a sphere, where an open socket lies deep; LidSeatParams), seat the
+  //! template's lid margins (FitInput::lid_margins) in the crease where the target's lids rise
+  //! from it and put the template's eyeballs on it (seat_lids), after the lips: otherwise the
+  //! slide lets the margins wander over the scanned eyeball, which it sees as more skin. (The
+  //! hidden-part test finds the inner lid margins present on every bench target: it cannot tell.)
+  bool seat_lids = true;
+  //! Its rings; its lengths are set from the `lid_*_iod` values below (rays start 0.2 IOD in
+  //! front of the margin).
+  LidSeatParams lid_seat;
+  //! IOD: the closed-over eye's surface — how far behind the loop it may lie on average (an open
+  //! socket's lies 0.26–0.32 deep on ict-dev and the MakeHuman heads, a scan's −0.07–0.0), and
+  //! the sphere it must fit (an eyeball is about 12 mm in radius: 0.13 IOD).
+  double lid_max_recess_iod = 0.1, lid_min_radius_iod = 0.05, lid_max_rms_iod = 0.01;
+  //! IOD: how far the lid stands in front of the sphere where the crease is, and the walk's step.
+  double lid_rise_iod = 0.005, lid_step_iod = 0.004;
+  //! Relax folds (relax_folds) after the slide, and again after smoothing.
+  bool relax = true;
+  //! The relaxation's rounds and solves.
+  RelaxParams relax_params;
+  //! Bilateral normal smoothing, with re-projection onto the target.
+  bool smooth = true;
+  //! The smoothing's widths and rounds.
+  BilateralParams smoothing;
+};
+
+//! What the fit reads (not owned; every pointer must be set).
+struct FitInput {
+  const Eigen::MatrixX3d* template_V = nullptr;  //!< template neutral, #V by 3
+  const Eigen::MatrixX3i* template_F = nullptr;  //!< its triangles
+  const std::vector<char>* skin = nullptr;       //!< #V: vertices that lie on the outer skin
+  //! Template frame; triangle and barycentric (on template_F) let them be read off the fit.
+  const LandmarkSet* template_landmarks = nullptr;
+  const Eigen::MatrixX3d* target_V = nullptr;  //!< target surface (cleaned)
+  //! Its triangles (indexing target_V).
+  const Eigen::MatrixX3i* target_F = nullptr;
+  //! Target frame; paired with the template's by name.
+  const LandmarkSet* target_landmarks = nullptr;
+  //! #V, optional: skin vertices no camera sees on the template (nostril walls, inner lips, the
+  //! lids' inner margins), which a target may lack — a scan closes them over. Each connected part
+  //! of them is fitted to the target only if the target has its counterpart there (FitParams::
+  //! part_presence); otherwise it keeps its own shape behind the target's surface.
+  const std::vector<char>* hidden = nullptr;
+  //! #V, optional with `hidden`: each hidden vertex's exposure (core/geometry/exposure.h) on the
+  //! template's skin alone — what a target that has the part shows there (FitParams::
+  //! part_exposure_margin). Without it, 0 is assumed.
+  const std::vector<double>* hidden_skin_exposure = nullptr;
+  //! #V, optional with `hidden`: skin around the hidden parts that is a little more exposed (the
+  //! entrances of nostrils and mouth). Where a part is absent, the fringe joined to it is treated
+  //! as absent too: a scanner sees only the first millimetres into a nostril, and its shallow
+  //! surface there is no place for the template's wall.
+  const std::vector<char>* hidden_fringe = nullptr;
+  //! Optional: 8 template vertices on the lips' contact line, iBUG 60–67 order (the inner mouth
+  //! contour: right corner, three upper, left corner, three lower), for FitParams::close_lips.
+  const std::vector<int>* inner_lip = nullptr;
+  //! Optional: per eye, 6 template vertices on the lid margin, iBUG 36–41 / 42–47 order (outer
+  //! corner, two upper, inner corner, two lower), for FitParams::seat_lids.
+  const std::vector<std::array<int, 6>>* lid_margins = nullptr;
+  //! Optional: the target's outline points (the detector's jaw line, as each view's rays), target
+  //! frame, for FitParams::outline.
+  const std::vector<OutlinePoint>* target_outline = nullptr;
+  //! Optional, #V: each template vertex's mirror image across the template's plane of left–right
+  //! symmetry, −1 where it has none (mirror_partners), for FitParams::mirror_icp_pairs.
+  const std::vector<int>* mirror = nullptr;
+  //! Optional: a spatial index of exactly target_V and target_F the caller keeps (built here
+  //! when null).
+  const SurfaceIndex* target_index = nullptr;
+};
+
+struct StageTime {
+  //! "similarity", "rbf_landmarks", … "measures" (fit/README.md lists them).
+  std::string stage;
+  //! Wall time of the stage.
+  double seconds = 0;
+};
+
+struct FitResult {
+  Eigen::MatrixX3d V;     //!< template topology, target frame and units
+  Similarity similarity;  //!< template → target
+  //! The rest shape's placement (FitParams::rest_placed_by_dense_warp): the template → target
+  //! similarity the rest shape has (with the landmark RBF on, the one applied around its
+  //! warp), `similarity` where it was not re-placed.
+  Similarity rest_similarity;
+  //! The robust landmark-only refinement, before ICP.
+  SimilarityFitResult similarity_fit;
+  //! Per landmark pair: distance of the template's landmark on the fit (or, without a template
+  //! triangle, moved by the similarity) to the target's, target units.
+  std::vector<std::pair<std::string, double>> landmark_residuals;  //!< after the fit, target units
+  //! Pairs used (after the jaw, brow and confidence filters).
+  int landmark_pairs = 0;
+  //! The target's outline points (FitInput::target_outline), those of them on its own outline
+  //! (outline_on_target: not on a crop's or a mask's border), those paired with the template's
+  //! silhouette in the last ICP round, and the paired vertices' mean distance from their rays
+  //! after it (target units; 0 when none was paired).
+  int outline_points = 0, outline_usable = 0, outline_pairs = 0;
+  double outline_residual = 0;
+  int similarity_icp_rounds = 0;  //!< ICP rounds run (they end on convergence)
+  int snapped = 0;                //!< skin vertices on the target
+  //! Hidden template parts (FitInput::hidden) the target has no counterpart of, and their skin
+  //! vertices: not snapped, rebuilt in the template's shape behind the target's surface.
+  int absent_parts = 0, absent_vertices = 0;
+  //! Hidden parts too small to test (FitParams::min_tested_part) and their vertices: fitted like
+  //! absent parts, not counted among them.
+  int untested_parts = 0, untested_vertices = 0;
+  std::vector<char> absent;   //!< #V: vertices of absent and untested parts and of absent parts' fringes
+  int unsnapped = 0;          //!< skin vertices that followed the warp (no trustworthy target)
+  bool lips_closed = false;   //!< FitParams::close_lips closed the lips on the target
+  int lids_seated = 0;        //!< eyes whose lid margins FitParams::seat_lids seated in the target's crease
+  std::vector<EyeSeat> eyes;  //!< per FitInput::lid_margins entry, when seat_lids ran
+  //! Dirichlet energy of the skin's displacement from the rest shape (the warped template) before
+  //! and after the slide (squared target units; 0 when the slide is off).
+  double slide_energy_before = 0, slide_energy_after = 0;
+  int slide_rounds = 0;
+  //! Skin triangles turned over or collapsed against the rest shape's normals, before the
+  //! relaxation and at the end.
+  int folded_before_relax = 0;
+  int folded_after = 0;
+  //! Skin triangles lying on the target inside-out (inside_out_on_target: every corner within
+  //! `inside_out_on_surface_iod`, facing against it) before the tuck and at the end, and the
+  //! vertices the tuck moved behind the target's surface.
+  int inside_out_before_tuck = 0, inside_out = 0, tucked = 0;
+  double mean_distance = 0;  //!< skin vertices to the target surface, target units
+  Eigen::VectorXd distance;  //!< per vertex: that distance for skin vertices, NaN for the rest
+  //! Largest of those distances, target units.
+  double max_distance = 0;
+  //! Target units: the template's outer eye corners (iBUG 36 and 45) scaled by the similarity,
+  //! or a stand-in from the landmarks' spread when the template lacks them.
+  double interocular = 0;  //!< target units (scaled template landmarks 36–45)
+  //! Per stage, in order.
+  std::vector<StageTime> timings;
+};
+
+}  // namespace fx::fit
