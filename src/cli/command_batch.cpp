@@ -15,9 +15,7 @@ namespace fx::cli {
 namespace {
 
 pipeline::Shard shard_of(const std::string& s) {
-  pipeline::Shard shard;
-  if (!s.empty()) std::sscanf(s.c_str(), "%d/%d", &shard.index, &shard.count);  // checked by main.cpp
-  return shard;
+  return s.empty() ? pipeline::Shard{} : pipeline::parse_shard(s).value();  // checked by main.cpp
 }
 
 void print_progress(const pipeline::BatchProgress& p, const pipeline::TargetOutcome& last) {

@@ -107,14 +107,14 @@ int run_fit(const FitOptions& o) {
   std::string name = std::filesystem::path(o.out).lexically_normal().filename().string();
   if (name.empty() || name == ".") name = std::filesystem::path(o.target).stem().string();
   pipeline::TargetResult r = pipeline::compute_target(tmpl, {name, o.target, o.target_landmarks}, model.get(), params);
-  pipeline::write_target(tmpl, r, o.out, output);
+  const pipeline::StageSeconds written = pipeline::write_target(tmpl, r, o.out, output);
   if (!o.quiet) {
     std::printf(
         "%s: %d landmark pairs (%s%s%s), surface distance mean %.4g max %.4g, folds %d -> %d, %d skin vertices "
         "followed the warp, %zu expressions, %.2f s -> %s\n",
         o.target.c_str(), r.fit.landmark_pairs, r.landmarks_source.c_str(), r.detection_look.empty() ? "" : ", ",
         r.detection_look.c_str(), r.fit.mean_distance, r.fit.max_distance, r.fit.folded_before_relax, r.fit.folded_after,
-        r.fit.unsnapped, output.expressions ? tmpl.expressions.size() : std::size_t{0}, r.seconds.back().second,
+        r.fit.unsnapped, output.expressions ? tmpl.expressions.size() : std::size_t{0}, written.back().second,
         o.out.c_str());
     for (const pipeline::ReviewFlag& flag : r.review_flags) std::printf("  review: %s\n", flag.text.c_str());
     for (const std::string& p : r.colour_problems) std::printf("  colour: %s\n", p.c_str());

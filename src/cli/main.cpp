@@ -3,6 +3,7 @@
 #include "cli/exit_codes.h"
 #include "core/config.h"
 #include "core/errors.h"
+#include "pipeline/batch.h"
 
 #include <CLI/CLI.hpp>
 
@@ -33,11 +34,7 @@ CLI::Option* add_backend(CLI::App* cmd, LandmarkBackend& backend) {
 // K/N with 1 <= K <= N.
 const CLI::Validator kShard(
     [](std::string& s) {
-      int k = 0, n = 0;
-      char slash = 0, extra = 0;
-      if (std::sscanf(s.c_str(), "%d%c%d%c", &k, &slash, &n, &extra) != 3 || slash != '/' || n < 1 || k < 1 || k > n)
-        return std::string("use K/N with 1 <= K <= N, e.g. 2/8");
-      return std::string();
+      return fx::pipeline::parse_shard(s) ? std::string() : std::string("use K/N with 1 <= K <= N, e.g. 2/8");
     },
     "K/N");
 

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -226,6 +227,14 @@ std::vector<BatchTarget> list_targets(const std::string& folder_or_csv) {
   name_targets(out);
   for (std::size_t i = 0; i < out.size(); ++i) out[i].index = static_cast<int>(i);
   return out;
+}
+
+std::optional<Shard> parse_shard(const std::string& text) {
+  int k = 0, n = 0;
+  char slash = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &k, &slash, &n, &extra) != 3 || slash != '/' || n < 1 || k < 1 || k > n)
+    return std::nullopt;
+  return Shard{k, n};
 }
 
 bool in_shard(const std::string& name, const Shard& shard) {

@@ -5,6 +5,7 @@
 #include "pipeline/target_outputs.h"
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,9 @@ struct Shard {
   //! ≥ 1; 1 is the whole collection.
   int count = 1;
 };
+
+//! "K/N" (1 ≤ K ≤ N, nothing else) as a Shard; nullopt for anything else.
+std::optional<Shard> parse_shard(const std::string& text);
 
 //! Deterministic split of a collection: target `name` belongs to shard `index` when the FNV-1a
 //! hash of its name is `index - 1` modulo `count`. Stable when targets are added or removed,

@@ -24,6 +24,9 @@ class DlibFaceModel;
 
 namespace fx::pipeline {
 
+//! Seconds per named stage, in order.
+using StageSeconds = std::vector<std::pair<std::string, double>>;
+
 //! Which target, and where its landmarks come from.
 struct TargetInput {
   std::string name;       //!< names the target in its outputs (`<name>.glb`, the preview's title)
@@ -131,12 +134,12 @@ struct TargetResult {
     long neutral_before = 0, neutral_after = 0, expressions_before = 0, expressions_after = 0;
     int neutral_vertices = 0, expressions_repaired = 0;
   } repair;
-  ReviewFigures review;                                 //!< what the gate judged
-  std::vector<ReviewFlag> review_flags;                 //!< the gate's findings, worst first; empty: passed
-  double interocular = 0;                               //!< target's outer inter-ocular distance (target units)
-  double landmark_residual_median_iod = 0;              //!< median landmark residual after the fit, in IODs
-  double snapped_fraction = 0;                          //!< of the template's skin vertices, on the target
-  std::vector<std::pair<std::string, double>> seconds;  //!< per stage (writing appends its own)
+  ReviewFigures review;                     //!< what the gate judged
+  std::vector<ReviewFlag> review_flags;     //!< the gate's findings, worst first; empty: passed
+  double interocular = 0;                   //!< target's outer inter-ocular distance (target units)
+  double landmark_residual_median_iod = 0;  //!< median landmark residual after the fit, in IODs
+  double snapped_fraction = 0;              //!< of the template's skin vertices, on the target
+  StageSeconds seconds;                     //!< per stage of the computation (write_target returns its own)
   //! Sum of `seconds`.
   double total_seconds() const;
 };

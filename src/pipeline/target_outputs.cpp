@@ -101,7 +101,8 @@ nlohmann::json review_json(const TargetResult& r) {
 }
 
 // report.json (docs/formats.md has the schema).
-nlohmann::json report_json(const FaceTemplate& tmpl, const TargetResult& r, int expressions, const render::FaceView& view) {
+nlohmann::json report_json(const FaceTemplate& tmpl, const TargetResult& r, const StageSeconds& written, int expressions,
+                           const render::FaceView& view) {
   using nlohmann::json;
   const fit::FitResult& f = r.fit;
   const CleanReport& cleaning = r.cleaned.report;
@@ -109,6 +110,7 @@ nlohmann::json report_json(const FaceTemplate& tmpl, const TargetResult& r, int 
   for (const auto& [name, d] : f.landmark_residuals) residuals[name] = d;
   json timings = json::object();
   for (const auto& [stage, s] : r.seconds) timings[stage] = s;
+  for (const auto& [stage, s] : written) timings[stage] = s;
   json eyes = json::array();
   for (const EyeSeat& e : f.eyes)
     eyes.push_back({{"seated", e.seated},
@@ -325,7 +327,9 @@ void check_output_folder(const std::string& out_dir) {
     throw IoError(out_dir, "exists and is not an earlier output of this tool; not replacing it");
 }
 
-void write_target(const FaceTemplate& tmpl, TargetResult& r, const std::string& out_dir, const OutputParams& o) {
+StageSeconds write_target(const FaceTemplate& tmpl, const TargetResult& r, const std::string& out_dir,
+                          const OutputParams& o) {
+  StageSeconds seconds;
   check_output_folder(out_dir);
   const double compute_seconds = r.total_seconds();
   const auto start = Clock::now();
@@ -356,7 +360,7 @@ void write_target(const FaceTemplate& tmpl, TargetResult& r, const std::string& 
     }
   } join_preview{preview};
   write_meshes(tmpl, r, dir, o, motions, out);
-  r.seconds.emplace_back("write_expressions", since(start));
+  seconds.emplace_back("write_expressions", since(start));
 
   const auto t_glb = Clock::now();
   const MorphAnimation animation = animation_of(tmpl, o, motions.size());
@@ -364,20 +368,21 @@ void write_target(const FaceTemplate& tmpl, TargetResult& r, const std::string& 
   if (o.frames && !animation.times.empty()) write_frames(tmpl, r, dir, o, out, motions, animation);
   write_landmarks_json(r.fitted_landmarks, (dir / "landmarks.json").string());
   write_landmarks_json(r.landmarks, (dir / "target_landmarks.json").string());
-  r.seconds.emplace_back("write_glb_landmarks", since(t_glb));
+  seconds.emplace_back("write_glb_landmarks", since(t_glb));
   if (o.preview) {
     if (preview.joinable())
       preview.join();
     else
       draw_preview();
     if (preview_error) std::rethrow_exception(preview_error);
-    r.seconds.emplace_back("preview", preview_seconds);  // on its own thread: overlapping the stages above
+    seconds.emplace_back("preview", preview_seconds);  // on its own thread: overlapping the stages above
   }
-  r.seconds.emplace_back("total", compute_seconds + since(start));  // all but the report itself
+  seconds.emplace_back("total", compute_seconds + since(start));  // all but the report itself
   // report.json last: its presence marks a complete folder (see is_target_output).
   write_file_atomic((dir / "report.json").string(),
-                    report_json(tmpl, r, static_cast<int>(motions.size()), view).dump(1) + "\n");
+                    report_json(tmpl, r, seconds, static_cast<int>(motions.size()), view).dump(1) + "\n");
   folder.publish(&replaceable_output);
+  return seconds;
 }
 
 }  // namespace fx::pipeline

@@ -37,10 +37,12 @@ struct OutputParams {
 //! (`r.fitted_landmarks`), `target_landmarks.json` (the landmarks the fit used), `preview.png`
 //! and, last, `report.json` — as one folder that appears complete or not at all. An earlier
 //! output there is replaced; any other existing folder is refused (IoError) before anything is
-//! written. Appends its stages and "total" to `r.seconds`. Throws IoError (refused folder, a
+//! written. Returns its stages' seconds and "total" (the target's stages and these), which
+//! report.json lists after `r.seconds`. Throws IoError (refused folder, a
 //! write that fails), ParseError/InvalidInputError for a bad animation CSV, RenderError for the
 //! preview.
-void write_target(const FaceTemplate& tmpl, TargetResult& r, const std::string& out_dir, const OutputParams& params = {});
+StageSeconds write_target(const FaceTemplate& tmpl, const TargetResult& r, const std::string& out_dir,
+                          const OutputParams& params = {});
 
 //! Throws IoError when `out_dir` exists and may not be replaced by write_target (call before the
 //! work, so a refused folder costs nothing).

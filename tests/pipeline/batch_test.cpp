@@ -182,6 +182,15 @@ TEST_F(BatchRealData, ShardsMergedAreOneBatch) {
 
 // One worker takes the targets as listed; several take the largest files first, ties and
 // unreadable files (size 0) in list order.
+// "K/N" with 1 <= K <= N and nothing else, read once (the CLI's check and the batch use it).
+TEST(Batch, ParseShardReadsKOfNAndNothingElse) {
+  const std::optional<Shard> s = parse_shard("2/8");
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->index, 2);
+  EXPECT_EQ(s->count, 8);
+  for (const char* bad : {"0/3", "4/3", "2/8x", "2-8", "a/b", "", "3/0", "-1/2"}) EXPECT_FALSE(parse_shard(bad)) << bad;
+}
+
 TEST(Batch, WorkersTakeTheLargestFilesFirst) {
   test::TempDir dir;
   test::write_text(dir.file("small.obj"), "v 0 0 0\n");

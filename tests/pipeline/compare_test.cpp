@@ -27,8 +27,12 @@ TEST(Compare, IdenticalLandmarksAreZeroAndAMovedOneShowsAlone) {
   EXPECT_EQ(same.neutral_max, 0.0);
   EXPECT_EQ(same.expressions_max, 0.0);
   EXPECT_EQ(same.expressions, 53);
-  // The template's 68 landmarks, refined by the fit, lie near the given (true) ones.
-  for (const LandmarkDifference& d : same.landmarks) EXPECT_GE(d.fitted_distance, 0.0) << d.name;
+  // Every one of the template's 68 landmarks has a point refined by the fit (fitted_distance −1:
+  // none), and each lies near the given (true) one.
+  for (const LandmarkDifference& d : same.landmarks) {
+    EXPECT_NE(d.fitted_distance, -1.0) << d.name;
+    EXPECT_LT(d.fitted_distance, 0.25 * same.interocular) << d.name;
+  }
   EXPECT_LT(same.fitted_landmark_mean, 0.1 * same.interocular);
   // Moving one landmark by 1 unit shows up in that landmark only; the refined points are the
   // automatic side's fitted landmarks.

@@ -51,7 +51,18 @@ TEST(TargetRealData, ManualLandmarksFitLiesOnTheTargetInTemplateTopology) {
   const TargetParams params;  // named: GCC 12 warns (falsely) on the temporary's vectors
   TargetResult r = compute_target(tmpl, {"ict-01", cdir + "/target.obj", dir.file("gt.json")}, nullptr, params);
   EXPECT_FALSE(fs::exists(dir.file("out")));  // computing writes nothing
-  write_target(tmpl, r, dir.file("out"));
+  const std::size_t stages = r.seconds.size();
+  const StageSeconds written = write_target(tmpl, r, dir.file("out"));
+  EXPECT_EQ(r.seconds.size(), stages);  // the result is not written to
+  ASSERT_FALSE(written.empty());
+  EXPECT_EQ(written.front().first, "write_expressions");
+  EXPECT_EQ(written.back().first, "total");
+  EXPECT_GE(written.back().second, r.total_seconds());
+  {
+    std::ifstream report(dir.file("out/report.json"));
+    const auto seconds = nlohmann::json::parse(report).at("seconds");
+    EXPECT_TRUE(seconds.contains("similarity") && seconds.contains("write_expressions") && seconds.contains("total"));
+  }
   const Mesh fitted = read_mesh(dir.file("out/neutral.obj"));
   EXPECT_EQ(fitted.vertex_count(), tmpl.neutral.vertex_count());
   EXPECT_EQ(fitted.polygons.vertices, tmpl.neutral.polygons.vertices);

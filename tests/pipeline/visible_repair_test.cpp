@@ -114,9 +114,8 @@ TEST_F(VisibleRepairTest, TwoThreadsRepairAsOneDoes) {
   EXPECT_EQ(a.fit.V, b.fit.V);
   // Written with the preview on a thread of its own beside the files: the same files.
   test::TempDir dir;
-  TargetResult a_out = a, b_out = b;
-  write_target(*tmpl_, a_out, dir.file("one"), {.glb = false});
-  write_target(*tmpl_, b_out, dir.file("two"), {.glb = false, .threads = 2});
+  write_target(*tmpl_, a, dir.file("one"), {.glb = false});
+  write_target(*tmpl_, b, dir.file("two"), {.glb = false, .threads = 2});
   for (const char* file : {"neutral.obj", "expressions/jawOpen.obj", "preview.png"})
     EXPECT_EQ(read_file_bytes(dir.file("one/") + file), read_file_bytes(dir.file("two/") + file)) << file;
 }
