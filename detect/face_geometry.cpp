@@ -3,6 +3,7 @@
 #include "core/errors.h"
 #include "core/geometry/bounding_box.h"
 
+#include "core/geometry/median.h"
 #include "core/geometry/vertex_clustering.h"
 
 #include <Eigen/Geometry>
@@ -204,8 +205,7 @@ Eigen::Vector3d geometric_median(const std::vector<Eigen::Vector3d>& pts) {
     std::vector<double> c;
     c.reserve(pts.size());
     for (const auto& p : pts) c.push_back(p(a));
-    std::nth_element(c.begin(), c.begin() + c.size() / 2, c.end());
-    m(a) = c[c.size() / 2];
+    m(a) = median(std::move(c));
   }
   for (int it = 0; it < 50; ++it) {
     Eigen::Vector3d num = Eigen::Vector3d::Zero();
@@ -220,11 +220,6 @@ Eigen::Vector3d geometric_median(const std::vector<Eigen::Vector3d>& pts) {
     m = next;
   }
   return m;
-}
-
-double median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
 }
 
 namespace {
@@ -257,8 +252,8 @@ public:
       for (int x = x0; x <= x1; ++x)
         if (inside(x, y) && std::isfinite(r_.depth_at(x, y))) depths.push_back(r_.depth_at(x, y));
     if (depths.size() < kMinWindowPixels) return std::nan("");
-    std::nth_element(depths.begin(), depths.begin() + depths.size() / 4, depths.end());
-    return depths[depths.size() / 4];
+    const std::size_t quartile = depths.size() / 4;
+    return nth_smallest(std::move(depths), quartile);
   }
   void mark_deep(double threshold) {
     for (int y = y0; y <= y1; ++y)

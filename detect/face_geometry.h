@@ -66,7 +66,6 @@ struct DetectionScene {
 
 //! Geometric median (Weiszfeld), started from the component-wise median.
 Eigen::Vector3d geometric_median(const std::vector<Eigen::Vector3d>& pts);
-double median(std::vector<double> v);
 
 //! Redraws one eye's six iBUG points (corners `a`, `b`, upper `up1`, `up2`, lower `lo1`, `lo2`)
 //! on the rim of the opening into its socket, when a depth pocket of plausible size lies near

@@ -3,6 +3,7 @@
 #include "detect/face_geometry.h"
 
 #include "core/errors.h"
+#include "core/geometry/median.h"
 #include "core/geometry/mirror_symmetry.h"
 #include "core/geometry/ray_consensus.h"
 #include "core/geometry/triangle_bvh.h"
@@ -22,7 +23,6 @@ namespace fx::detect {
 namespace {
 
 using internal::geometric_median;
-using internal::median;
 using internal::onto_rim;
 using internal::snap_eye_to_opening;
 using render::Camera;

@@ -15,6 +15,8 @@ add_library(facexfer_core STATIC
   io/csv_rows.cpp
   io/weights_csv.cpp
   geometry/bounding_box.cpp
+  geometry/fit_sphere.cpp
+  geometry/median.cpp
   geometry/measures.cpp
   geometry/adjacency.cpp
   geometry/boundary_loops.cpp

@@ -3,6 +3,7 @@
 #include "core/errors.h"
 #include "core/geometry/adjacency.h"
 #include "core/geometry/measures.h"
+#include "core/geometry/median.h"
 #include "core/geometry/surface_coverage.h"
 #include "pipeline/face_template.h"
 #include "pipeline/template_materials.h"
@@ -222,9 +223,7 @@ std::array<double, kFaceRegionCount> stretch_by_region(const FaceTemplate& tmpl,
   for (std::size_t r = 0; r < values.size(); ++r) {
     std::vector<double>& v = values[r];
     if (v.empty()) continue;
-    const auto k = static_cast<std::ptrdiff_t>(0.9 * static_cast<double>(v.size() - 1));
-    std::nth_element(v.begin(), v.begin() + k, v.end());
-    out[r] = v[static_cast<std::size_t>(k)];
+    out[r] = nth_smallest(v, static_cast<std::size_t>(0.9 * static_cast<double>(v.size() - 1)));
   }
   return out;
 }

@@ -1,6 +1,7 @@
 #include "pipeline/target.h"
 
 #include "core/errors.h"
+#include "core/geometry/median.h"
 #include "core/io/landmark_io.h"
 #include "core/io/mesh_io.h"
 #include "core/io/surface_colour.h"
@@ -29,8 +30,7 @@ double median_residual_iod(const fit::FitResult& f) {
   std::vector<double> residuals;
   for (const auto& [name, d] : f.landmark_residuals) residuals.push_back(d);
   if (residuals.empty()) return 0;
-  std::nth_element(residuals.begin(), residuals.begin() + residuals.size() / 2, residuals.end());
-  return residuals[residuals.size() / 2] / (f.interocular > 0 ? f.interocular : 1);
+  return median(std::move(residuals)) / (f.interocular > 0 ? f.interocular : 1);
 }
 
 }  // namespace

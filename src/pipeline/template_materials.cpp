@@ -4,6 +4,7 @@
 #include "core/errors.h"
 #include "core/geometry/layer_gaps.h"
 #include "core/geometry/measures.h"
+#include "core/geometry/median.h"
 #include "core/io/file_bytes.h"
 #include "core/io/mtl_io.h"
 #include "pipeline/builtin_template_materials.h"
@@ -208,8 +209,7 @@ void split_clear_covers(const Mesh& neutral, const std::map<std::string, Look>& 
     for (double g : gaps)
       if (std::isfinite(g)) met.push_back(g);
     if (met.size() < 2) continue;
-    std::nth_element(met.begin(), met.begin() + static_cast<long>(met.size() / 2), met.end());
-    const double bulge = kBulge * met[met.size() / 2];
+    const double bulge = kBulge * median(met);
     std::vector<int> clear_part;
     for (std::size_t i = 0; i < shell.size(); ++i)
       if (std::isfinite(gaps[i]) && gaps[i] > bulge) clear_part.push_back(shell[i]);
@@ -235,10 +235,6 @@ void split_clear_covers(const Mesh& neutral, const std::map<std::string, Look>& 
         by_angle.push_back({axis.dot(d.normalized()), d.norm() - ball->radius, t});
       }
       std::sort(by_angle.begin(), by_angle.end(), [](const Sample& x, const Sample& y) { return x.cos > y.cos; });
-      auto median = [](std::vector<double> v) {
-        std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-        return v[v.size() / 2];
-      };
       std::vector<double> front, top;
       for (const Sample& x : by_angle)
         if (x.cos > 0) front.push_back(x.height);

@@ -4,7 +4,7 @@ facexfer_add_test(core_io_tests LABELS "core;io"
           io/landmark_io_test.cpp io/weights_csv_test.cpp io/mtl_io_test.cpp io/surface_colour_test.cpp)
 facexfer_add_test(core_tests LABELS "core"
   SOURCES mesh_test.cpp landmarks_test.cpp
-          geometry/measures_test.cpp geometry/bounding_box_test.cpp geometry/adjacency_test.cpp
+          geometry/measures_test.cpp geometry/bounding_box_test.cpp geometry/median_test.cpp geometry/fit_sphere_test.cpp geometry/adjacency_test.cpp
           geometry/boundary_loops_test.cpp geometry/triangle_bvh_test.cpp geometry/closest_point_test.cpp
           geometry/vertex_clustering_test.cpp geometry/exposure_test.cpp geometry/layer_gaps_test.cpp geometry/mirror_symmetry_test.cpp
           geometry/close_pairs_test.cpp geometry/edge_path_test.cpp geometry/ray_consensus_test.cpp geometry/silhouette_test.cpp geometry/loop_subdivision_test.cpp

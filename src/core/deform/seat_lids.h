@@ -2,6 +2,7 @@
 #pragma once
 
 #include "core/geometry/closest_point.h"
+#include "core/geometry/fit_sphere.h"
 
 #include <Eigen/Core>
 
@@ -70,12 +71,5 @@ LidSeating seat_lids(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const
                      const std::vector<char>& skin, const std::vector<char>& absent,
                      const std::vector<std::array<int, 6>>& eyes, const SurfaceIndex& target, const LidSeatParams& params);
 
-//! Least-squares sphere through points (algebraic fit: |p|² = 2 c·p + (r² − |c|²)), with the RMS
-//! of the points' distances to it. Needs 4 points not on one plane (radius 0 otherwise).
-struct Sphere {
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();
-  double radius = 0, rms = 0;
-};
-Sphere fit_sphere(const std::vector<Eigen::Vector3d>& points);
 
 }  // namespace fx
