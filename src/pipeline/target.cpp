@@ -14,10 +14,12 @@
 #include <atomic>
 #include <chrono>
 #include <exception>
+#include <functional>
 #include <iterator>
 #include <limits>
 #include <string>
 #include <thread>
+#include <tuple>
 
 namespace fx::pipeline {
 
@@ -162,7 +164,10 @@ PreparedTarget prepare_target(const TargetInput& input, const detect::DlibFaceMo
   return t;
 }
 
-TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target, const TargetParams& params) {
+namespace {
+
+// The prepared target's parts, moved into the result, with their stages' seconds.
+TargetResult result_of(PreparedTarget& target) {
   TargetResult r;
   r.name = std::move(target.name);
   r.mesh_path = std::move(target.mesh_path);
@@ -173,10 +178,14 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
   r.detection_look = std::move(target.detection_look);
   r.colour_problems = std::move(target.colour_problems);
   r.seconds = {{"read_clean", target.seconds_read_clean}, {"landmarks", target.seconds_landmarks}};
+  return r;
+}
 
-  // Pair like with like: detected target landmarks with the template's detected ones, so the
-  // detector's systematic offsets on untextured renders cancel out.
-  const bool automatic = r.landmarks_source == "auto" && !tmpl.auto_landmarks.points.empty();
+// What the fit reads: the template's parts and the cleaned target's. `automatic`: detected
+// target landmarks, paired like with like with the template's detected ones, so that the
+// detector's systematic offsets on untextured renders cancel out, and the detected outline.
+fit::FitInput fit_input(const FaceTemplate& tmpl, const TargetResult& r, const std::vector<OutlinePoint>& outline,
+                        bool automatic) {
   fit::FitInput in;
   in.template_V = &tmpl.neutral.V;
   in.template_F = &tmpl.neutral.F;
@@ -192,24 +201,127 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
   if (tmpl.inner_lip.size() == 8) in.inner_lip = &tmpl.inner_lip;
   in.lid_margins = &tmpl.lid_margins;
   if (!tmpl.mirror.empty()) in.mirror = &tmpl.mirror;
-  if (automatic && !target.outline.empty()) in.target_outline = &target.outline;
-  r.fit = fit::fit_template(in, automatic ? params.fit_detected : params.fit_given);
+  if (automatic && !outline.empty()) in.target_outline = &outline;
+  return in;
+}
+
+// Runs work(k) for every k < count on up to `threads` threads, each once.
+void for_each_index(std::size_t count, int threads, const std::function<void(std::size_t)>& work) {
+  const std::size_t pool_size = std::min<std::size_t>(std::max(1, threads), count);
+  if (pool_size <= 1) {
+    for (std::size_t k = 0; k < count; ++k) work(k);
+    return;
+  }
+  std::atomic<std::size_t> next{0};
+  std::vector<std::thread> pool;
+  for (std::size_t t = 0; t < pool_size; ++t)
+    pool.emplace_back([&] {
+      for (std::size_t k = next++; k < count; k = next++) work(k);
+    });
+  for (std::thread& t : pool) t.join();
+}
+
+// How the visible repair draws: as the review does (its views and resolution), so that its last
+// drawings are the review's visibility figures, over every expression.
+struct RepairSetting {
+  render::FaceView view;
+  VisibleRepairParams params;
+  Eigen::MatrixX3d neutral_reference;  //!< the template's neutral placed by the fit's similarity
+};
+
+// The fitted neutral's repair: r.fit.V rebuilt where a viewer sees it inside-out (no distance to
+// the target there: the preview greys them); returns its drawing, to draw the expressions against.
+render::VisibleInsideOut repair_neutral(const FaceTemplate& tmpl, const RepairSetting& setting, TargetResult& r,
+                                        std::vector<ShapeVisibility>& drawn) {
+  VisibleRepairParams keep = setting.params;
+  keep.views.keep_ids = true;  // the expressions are drawn against it
+  VisibleRepair neutral =
+      repair_visible_inside_out(tmpl, r.fit.V, setting.neutral_reference, setting.view, r.interocular, keep);
+  drawn.push_back(shape_visibility("neutral", neutral.seen));
+  r.repair.neutral_before = neutral.pixels_before;
+  r.repair.neutral_after = neutral.pixels_after;
+  r.repair.neutral_vertices = static_cast<int>(neutral.rebuilt.size());
+  for (int v : neutral.rebuilt) r.fit.distance[v] = std::numeric_limits<double>::quiet_NaN();
+  r.fit.V = std::move(neutral.V);
+  return std::move(neutral.seen);
+}
+
+// One expression's repair: in its own template shape, then, where that still shows some (ICT's
+// mouthClose presses the lips' corners through each other), in the neutral's, which shows none.
+// Returns the repair and the rebuilt vertices' offsets from the transferred shape.
+std::pair<VisibleRepair, std::vector<std::pair<int, Eigen::Vector3d>>> repair_expression(
+    const FaceTemplate& tmpl, const TargetResult& r, std::size_t k, const RepairSetting& setting,
+    const VisibleBaseline& against_neutral) {
+  const Eigen::MatrixX3d shape = transferred_expression(tmpl, r, k);
+  VisibleRepair e = repair_visible_inside_out(tmpl, shape, r.fit.similarity.apply(tmpl.expressions[k].V), setting.view,
+                                              r.interocular, setting.params, against_neutral);
+  if (e.pixels_after > 0) {
+    VisibleRepair again = repair_visible_inside_out(tmpl, e.V, setting.neutral_reference, setting.view, r.interocular,
+                                                    setting.params, against_neutral);
+    if (again.pixels_after < e.pixels_after) {
+      std::vector<int> both;
+      std::set_union(e.rebuilt.begin(), e.rebuilt.end(), again.rebuilt.begin(), again.rebuilt.end(),
+                     std::back_inserter(both));
+      again.rebuilt = std::move(both);
+      again.pixels_before = e.pixels_before;
+      e = std::move(again);
+    }
+  }
+  std::vector<std::pair<int, Eigen::Vector3d>> offsets;
+  for (int v : e.rebuilt) offsets.emplace_back(v, (e.V.row(v) - shape.row(v)).transpose());
+  return {std::move(e), std::move(offsets)};
+}
+
+// Every expression's repair against the repaired neutral's drawing, independent of each other (each
+// reads the fit, none the others): on `threads` threads, merged in order into r.
+void repair_expressions(const FaceTemplate& tmpl, const RepairSetting& setting,
+                        const render::VisibleInsideOut& neutral_drawing, int threads, TargetResult& r,
+                        std::vector<ShapeVisibility>& drawn) {
+  const VisibleBaseline against_neutral{&r.fit.V, &neutral_drawing};
+  struct Repaired {
+    VisibleRepair repair;
+    std::vector<std::pair<int, Eigen::Vector3d>> offsets;
+    std::exception_ptr error;
+  };
+  std::vector<Repaired> repaired(tmpl.expressions.size());
+  for_each_index(repaired.size(), threads, [&](std::size_t k) {
+    try {
+      std::tie(repaired[k].repair, repaired[k].offsets) = repair_expression(tmpl, r, k, setting, against_neutral);
+    } catch (...) {
+      repaired[k].error = std::current_exception();
+    }
+  });
+  r.expression_repairs.assign(tmpl.expressions.size(), {});
+  for (std::size_t k = 0; k < repaired.size(); ++k) {
+    if (repaired[k].error) std::rethrow_exception(repaired[k].error);
+    const VisibleRepair& e = repaired[k].repair;
+    drawn.push_back(shape_visibility(tmpl.expression_names[k], e.seen));
+    r.repair.expressions_before += e.pixels_before;
+    r.repair.expressions_after += e.pixels_after;
+    if (!e.rebuilt.empty()) ++r.repair.expressions_repaired;
+    r.expression_repairs[k] = std::move(repaired[k].offsets);
+  }
+}
+
+}  // namespace
+
+TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target, const TargetParams& params) {
+  TargetResult r = result_of(target);
+  const bool automatic = r.landmarks_source == "auto" && !tmpl.auto_landmarks.points.empty();
+  r.fit =
+      fit::fit_template(fit_input(tmpl, r, target.outline, automatic), automatic ? params.fit_detected : params.fit_given);
   r.fitted_landmarks = landmarks_on_target(tmpl, r.fit, params.fitted_landmark_gate_iod);
   for (const auto& s : r.fit.timings) r.seconds.emplace_back(s.stage, s.seconds);
-
   r.interocular = r.fit.interocular;
-  const render::FaceView view = face_view(tmpl, r);
-  const bool repair = params.repair_visible && view.radius > 0 && !tmpl.review.skin.empty();
-  // Drawn as the review draws (its views and resolution), so that its last drawings are the
-  // review's visibility figures, over every expression.
-  VisibleRepairParams repair_params = params.visible_repair;
-  repair_params.views = params.visibility.views;
-  std::vector<ShapeVisibility> drawn;
-  render::VisibleInsideOut neutral_drawing;  // the repaired neutral's, kept to draw the expressions against
-  const Eigen::MatrixX3d neutral_reference = repair ? r.fit.similarity.apply(tmpl.neutral.V) : Eigen::MatrixX3d();
   const auto skin_count = std::count(tmpl.skin.begin(), tmpl.skin.end(), 1);
   r.snapped_fraction = skin_count > 0 ? static_cast<double>(r.fit.snapped) / static_cast<double>(skin_count) : 0;
   r.landmark_residual_median_iod = median_residual_iod(r.fit);
+
+  RepairSetting setting{face_view(tmpl, r), params.visible_repair, {}};
+  const bool repair = params.repair_visible && setting.view.radius > 0 && !tmpl.review.skin.empty();
+  setting.params.views = params.visibility.views;
+  if (repair) setting.neutral_reference = r.fit.similarity.apply(tmpl.neutral.V);
+  std::vector<ShapeVisibility> drawn;
   // The review judges the fit as it lies on the target, before the repair (which would rebuild a
   // torn region in the template's shape and hide the tear from the stretch), and the outputs as a
   // viewer sees them, after it.
@@ -218,22 +330,12 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
     r.review = review_figures(tmpl, r, params, &drawn);
     r.seconds.emplace_back("review", since(t_review));
   }
+  render::VisibleInsideOut neutral_drawing;  // the repaired neutral's, to draw the expressions against
   if (repair) {
     const auto t_repair = Clock::now();
-    VisibleRepairParams keep = repair_params;
-    keep.views.keep_ids = true;  // the expressions are drawn against it
-    VisibleRepair neutral = repair_visible_inside_out(tmpl, r.fit.V, neutral_reference, view, r.interocular, keep);
-    drawn.push_back(shape_visibility("neutral", neutral.seen));
-    r.repair.neutral_before = neutral.pixels_before;
-    r.repair.neutral_after = neutral.pixels_after;
-    r.repair.neutral_vertices = static_cast<int>(neutral.rebuilt.size());
-    // Rebuilt in the template's shape, not fitted: no distance to the target (the preview greys them).
-    for (int v : neutral.rebuilt) r.fit.distance[v] = std::numeric_limits<double>::quiet_NaN();
-    r.fit.V = std::move(neutral.V);
-    neutral_drawing = std::move(neutral.seen);
+    neutral_drawing = repair_neutral(tmpl, setting, r, drawn);
     r.seconds.emplace_back("repair_neutral", since(t_repair));
   }
-
   const auto t_transfer = Clock::now();
   r.transfer = prepare_expression_transfer(tmpl.neutral.V, tmpl.neutral.F, r.fit.V, r.fit.similarity, params.transfer);
   r.transfer_mode = params.transfer.mode;
@@ -241,62 +343,7 @@ TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target
   r.seconds.emplace_back("transfer", since(t_transfer));
   if (repair) {
     const auto t_repair = Clock::now();
-    r.expression_repairs.assign(tmpl.expressions.size(), {});
-    const VisibleBaseline against_neutral{&r.fit.V, &neutral_drawing};
-    // One expression's repair; they are independent (each reads the fit, none the others), so
-    // they run on params.threads threads and are merged in order.
-    struct Repaired {
-      VisibleRepair repair;
-      std::vector<std::pair<int, Eigen::Vector3d>> offsets;
-      std::exception_ptr error;
-    };
-    std::vector<Repaired> repaired(tmpl.expressions.size());
-    auto repair_one = [&](std::size_t k) {
-      try {
-        const Eigen::MatrixX3d shape = transferred_expression(tmpl, r, k);
-        VisibleRepair e = repair_visible_inside_out(tmpl, shape, r.fit.similarity.apply(tmpl.expressions[k].V), view,
-                                                    r.interocular, repair_params, against_neutral);
-        if (e.pixels_after > 0) {
-          // What the template's own expression shows too (ICT's mouthClose presses the lips'
-          // corners through each other) its shape cannot hide: the neutral's, which shows none, may.
-          VisibleRepair again =
-              repair_visible_inside_out(tmpl, e.V, neutral_reference, view, r.interocular, repair_params, against_neutral);
-          if (again.pixels_after < e.pixels_after) {
-            std::vector<int> both;
-            std::set_union(e.rebuilt.begin(), e.rebuilt.end(), again.rebuilt.begin(), again.rebuilt.end(),
-                           std::back_inserter(both));
-            again.rebuilt = std::move(both);
-            again.pixels_before = e.pixels_before;
-            e = std::move(again);
-          }
-        }
-        for (int v : e.rebuilt) repaired[k].offsets.emplace_back(v, (e.V.row(v) - shape.row(v)).transpose());
-        repaired[k].repair = std::move(e);
-      } catch (...) {
-        repaired[k].error = std::current_exception();
-      }
-    };
-    const std::size_t threads = std::min<std::size_t>(std::max(1, params.threads), repaired.size());
-    if (threads <= 1) {
-      for (std::size_t k = 0; k < repaired.size(); ++k) repair_one(k);
-    } else {
-      std::atomic<std::size_t> next{0};
-      std::vector<std::thread> pool;
-      for (std::size_t t = 0; t < threads; ++t)
-        pool.emplace_back([&] {
-          for (std::size_t k = next++; k < repaired.size(); k = next++) repair_one(k);
-        });
-      for (std::thread& t : pool) t.join();
-    }
-    for (std::size_t k = 0; k < repaired.size(); ++k) {
-      if (repaired[k].error) std::rethrow_exception(repaired[k].error);
-      const VisibleRepair& e = repaired[k].repair;
-      drawn.push_back(shape_visibility(tmpl.expression_names[k], e.seen));
-      r.repair.expressions_before += e.pixels_before;
-      r.repair.expressions_after += e.pixels_after;
-      if (!e.rebuilt.empty()) ++r.repair.expressions_repaired;
-      r.expression_repairs[k] = std::move(repaired[k].offsets);
-    }
+    repair_expressions(tmpl, setting, neutral_drawing, params.threads, r, drawn);
     r.seconds.emplace_back("repair_expressions", since(t_repair));
   }
   if (params.review && repair) {

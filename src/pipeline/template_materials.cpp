@@ -164,19 +164,129 @@ Eigen::Vector3d centroid(const Mesh& mesh, int t) {
   return (mesh.V.row(mesh.F(t, 0)) + mesh.V.row(mesh.F(t, 1)) + mesh.V.row(mesh.F(t, 2))).transpose() / 3.0;
 }
 
-// A group whose look says `clear_over: B`, a shell over B (ICT's sclera over its eyeball):
-// where it stands off B by more than kBulge times its median gap (layer_gaps: the cornea's bulge)
-// it becomes a clear, glossy material of its own, "<name>.clear", through which B shows.
-// When B is a ball (ICT's eyeball), the bulge's profile about the ball's centre gives the limbus,
-// and the clear part is the round cap reaching kClearMargin past it (per-triangle gaps give a
-// ragged edge; past the limbus the ball's own finer edge shows through). With `iris_color`, the
-// part of B within the limbus becomes "<B>.iris", its middle (`pupil_share` of the limbus'
-// angle) and the ball's far half (what an opening in the iris shows) "<B>.pupil": the iris and
-// pupil that the template's textures would draw.
-void split_clear_covers(const Mesh& neutral, const std::map<std::string, Look>& looks, TemplateMaterials& out) {
+// The triangles of material `a` (the shell) and of `beneath_id`, and the shell's extent.
+struct Layers {
+  std::vector<int> shell, beneath;
+  double extent = 0;  //!< the shell's bounding-box diagonal
+};
+
+Layers layers_of(const Mesh& neutral, const TemplateMaterials& out, std::size_t a, int beneath_id) {
+  Layers l;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (Eigen::Index t = 0; t < neutral.F.rows(); ++t) {
+    const int k = out.triangle_material[t];
+    if (k == static_cast<int>(a)) {
+      l.shell.push_back(static_cast<int>(t));
+      for (int j = 0; j < 3; ++j) {
+        lo = lo.cwiseMin(neutral.V.row(neutral.F(t, j)).transpose());
+        hi = hi.cwiseMax(neutral.V.row(neutral.F(t, j)).transpose());
+      }
+    } else if (k == beneath_id) {
+      l.beneath.push_back(static_cast<int>(t));
+    }
+  }
+  l.extent = (hi - lo).norm();
+  return l;
+}
+
+// The shell's triangles standing off the layer beneath by more than kBulge times the shell's
+// median gap (layer_gaps: the cornea's bulge); none when fewer than two gaps are measured.
+std::vector<int> bulging_part(const Mesh& neutral, const Layers& l) {
   constexpr double kBulge = 3.0;
+  const std::vector<double> gaps = layer_gaps(neutral.V, neutral.F, l.shell, l.beneath, l.extent);
+  std::vector<double> met;
+  for (double g : gaps)
+    if (std::isfinite(g)) met.push_back(g);
+  if (met.size() < 2) return {};
+  const double bulge = kBulge * median(met);
+  std::vector<int> part;
+  for (std::size_t i = 0; i < l.shell.size(); ++i)
+    if (std::isfinite(gaps[i]) && gaps[i] > bulge) part.push_back(l.shell[i]);
+  return part;
+}
+
+// The limbus on a ball beneath: the bulge's axis from the ball's centre, and the cosine of the
+// limbus' angle about it (2: none found). The bulge's height over the ball along the shell,
+// nearest the axis first; the limbus is where it has fallen to kLimbusLevel of the way from its
+// top to the height the rest of the front keeps (ICT: 0.17 cm at the cornea's top, 0.03 over the
+// front, limbus at 24°). With a limbus, the clear part becomes the round cap reaching
+// kClearMargin past it (per-triangle gaps give a ragged edge; past the limbus the ball's own
+// finer edge shows through).
+struct Limbus {
+  Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+  double cos = 2.0;
+};
+
+Limbus limbus_of(const Mesh& neutral, const std::vector<int>& shell, const Sphere& ball, std::vector<int>& clear_part) {
   constexpr double kClearMargin = 1.15;
   constexpr double kLimbusLevel = 0.15;
+  constexpr std::size_t kWindow = 9;  // triangles: the profile's median filter
+  Limbus l;
+  const Eigen::VectorXd areas = face_areas(neutral.V, neutral.F);
+  for (int t : clear_part) l.axis += areas[t] * (centroid(neutral, t) - ball.center).normalized();
+  l.axis.normalize();
+  struct Sample {
+    double cos, height;
+    int triangle;
+  };
+  std::vector<Sample> by_angle;
+  for (int t : shell) {
+    const Eigen::Vector3d d = centroid(neutral, t) - ball.center;
+    by_angle.push_back({l.axis.dot(d.normalized()), d.norm() - ball.radius, t});
+  }
+  std::sort(by_angle.begin(), by_angle.end(), [](const Sample& x, const Sample& y) { return x.cos > y.cos; });
+  std::vector<double> front, top;
+  for (const Sample& x : by_angle)
+    if (x.cos > 0) front.push_back(x.height);
+  const std::size_t top_count = std::max<std::size_t>(3, by_angle.size() / 20);
+  for (std::size_t i = 0; i < std::min(top_count, by_angle.size()); ++i) top.push_back(by_angle[i].height);
+  const double rest = median(front), peak = median(top);
+  if (peak <= rest) return l;
+  const double level = rest + kLimbusLevel * (peak - rest);
+  for (std::size_t i = 0; i < by_angle.size(); ++i) {
+    std::vector<double> window;
+    for (std::size_t j = i; j < std::min(by_angle.size(), i + kWindow); ++j) window.push_back(by_angle[j].height);
+    if (median(window) <= level) break;
+    l.cos = by_angle[i].cos;
+  }
+  const double clear_cos = std::cos(std::min(M_PI, kClearMargin * std::acos(std::clamp(l.cos, -1.0, 1.0))));
+  clear_part.clear();
+  for (const Sample& x : by_angle)
+    if (x.cos >= clear_cos) clear_part.push_back(x.triangle);
+  return l;
+}
+
+// The part of the ball within the limbus as "<B>.iris", its middle (`pupil_share` of the
+// limbus' angle) and the ball's far half (what an opening in the iris shows) as "<B>.pupil".
+void add_iris_and_pupil(const Mesh& neutral, const std::vector<int>& beneath, int beneath_id, const Sphere& ball,
+                        const Limbus& limbus, const Look& look, TemplateMaterials& out) {
+  const double pupil_cos = std::cos(look.pupil_share * std::acos(limbus.cos));
+  GlbMaterial iris = out.materials[beneath_id];
+  GlbMaterial pupil = out.materials[beneath_id];
+  iris.name += ".iris";
+  iris.base_color = *look.iris_color;
+  iris.base_color_image.clear();
+  pupil.name += ".pupil";
+  pupil.base_color = look.pupil_color;
+  pupil.base_color_image.clear();
+  const int iris_id = static_cast<int>(out.materials.size()), pupil_id = iris_id + 1;
+  for (int t : beneath) {
+    const double c = limbus.axis.dot((centroid(neutral, t) - ball.center).normalized());
+    if (c >= pupil_cos || c < 0)  // the far half is what an opening in the iris shows
+      out.triangle_material[t] = pupil_id;
+    else if (c >= limbus.cos)
+      out.triangle_material[t] = iris_id;
+  }
+  out.materials.push_back(std::move(iris));
+  out.materials.push_back(std::move(pupil));
+}
+
+// A group whose look says `clear_over: B`, a shell over B (ICT's sclera over its eyeball):
+// where it bulges off B (bulging_part: the cornea) it becomes a clear, glossy material of its
+// own, "<name>.clear", through which B shows; on a ball B (ICT's eyeball) the clear part is the
+// cap past the limbus (limbus_of), and with `iris_color` B's iris and pupil are drawn
+// (add_iris_and_pupil): what the template's textures would draw.
+void split_clear_covers(const Mesh& neutral, const std::map<std::string, Look>& looks, TemplateMaterials& out) {
   const std::size_t named = out.materials.size();
   for (std::size_t a = 0; a < named; ++a) {
     const auto look = looks.find(out.materials[a].name);
@@ -189,73 +299,12 @@ void split_clear_covers(const Mesh& neutral, const std::map<std::string, Look>& 
       continue;
     }
     const int beneath_id = static_cast<int>(b - out.materials.begin());
-    std::vector<int> shell, beneath;
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-    for (Eigen::Index t = 0; t < neutral.F.rows(); ++t) {
-      const int k = out.triangle_material[t];
-      if (k == static_cast<int>(a)) {
-        shell.push_back(static_cast<int>(t));
-        for (int j = 0; j < 3; ++j) {
-          lo = lo.cwiseMin(neutral.V.row(neutral.F(t, j)).transpose());
-          hi = hi.cwiseMax(neutral.V.row(neutral.F(t, j)).transpose());
-        }
-      } else if (k == beneath_id) {
-        beneath.push_back(static_cast<int>(t));
-      }
-    }
-    if (shell.empty() || beneath.empty()) continue;
-    const std::vector<double> gaps = layer_gaps(neutral.V, neutral.F, shell, beneath, (hi - lo).norm());
-    std::vector<double> met;
-    for (double g : gaps)
-      if (std::isfinite(g)) met.push_back(g);
-    if (met.size() < 2) continue;
-    const double bulge = kBulge * median(met);
-    std::vector<int> clear_part;
-    for (std::size_t i = 0; i < shell.size(); ++i)
-      if (std::isfinite(gaps[i]) && gaps[i] > bulge) clear_part.push_back(shell[i]);
+    const Layers layers = layers_of(neutral, out, a, beneath_id);
+    if (layers.shell.empty() || layers.beneath.empty()) continue;
+    std::vector<int> clear_part = bulging_part(neutral, layers);
     if (clear_part.empty()) continue;
-
-    const std::optional<Sphere> ball = ball_of(neutral, beneath);
-    double limbus_cos = 2.0;  // cosine of the limbus' angle about `axis` (2: none found)
-    Eigen::Vector3d axis = Eigen::Vector3d::Zero();
-    if (ball) {
-      const Eigen::VectorXd areas = face_areas(neutral.V, neutral.F);
-      for (int t : clear_part) axis += areas[t] * (centroid(neutral, t) - ball->center).normalized();
-      axis.normalize();
-      // The bulge's height over the ball along the shell, nearest the axis first; the limbus is
-      // where it has fallen to a quarter of the way from its top to the height the rest of the
-      // front keeps (ICT: 0.17 cm at the cornea's top, 0.03 over the front, limbus at 24°).
-      struct Sample {
-        double cos, height;
-        int triangle;
-      };
-      std::vector<Sample> by_angle;
-      for (int t : shell) {
-        const Eigen::Vector3d d = centroid(neutral, t) - ball->center;
-        by_angle.push_back({axis.dot(d.normalized()), d.norm() - ball->radius, t});
-      }
-      std::sort(by_angle.begin(), by_angle.end(), [](const Sample& x, const Sample& y) { return x.cos > y.cos; });
-      std::vector<double> front, top;
-      for (const Sample& x : by_angle)
-        if (x.cos > 0) front.push_back(x.height);
-      const std::size_t top_count = std::max<std::size_t>(3, by_angle.size() / 20);
-      for (std::size_t i = 0; i < std::min(top_count, by_angle.size()); ++i) top.push_back(by_angle[i].height);
-      const double rest = median(front), peak = median(top);
-      if (peak > rest) {
-        const double level = rest + kLimbusLevel * (peak - rest);
-        constexpr std::size_t kWindow = 9;  // triangles: the profile's median filter
-        for (std::size_t i = 0; i < by_angle.size(); ++i) {
-          std::vector<double> window;
-          for (std::size_t j = i; j < std::min(by_angle.size(), i + kWindow); ++j) window.push_back(by_angle[j].height);
-          if (median(window) <= level) break;
-          limbus_cos = by_angle[i].cos;
-        }
-        const double clear_cos = std::cos(std::min(M_PI, kClearMargin * std::acos(std::clamp(limbus_cos, -1.0, 1.0))));
-        clear_part.clear();
-        for (const Sample& x : by_angle)
-          if (x.cos >= clear_cos) clear_part.push_back(x.triangle);
-      }
-    }
+    const std::optional<Sphere> ball = ball_of(neutral, layers.beneath);
+    const Limbus limbus = ball ? limbus_of(neutral, layers.shell, *ball, clear_part) : Limbus{};
     GlbMaterial clear = out.materials[a];
     clear.name += ".clear";
     clear.opacity = look->second.clear_opacity;
@@ -263,28 +312,8 @@ void split_clear_covers(const Mesh& neutral, const std::map<std::string, Look>& 
     clear.base_color_image.clear();
     for (int t : clear_part) out.triangle_material[t] = static_cast<int>(out.materials.size());
     out.materials.push_back(std::move(clear));
-
-    if (!ball || !look->second.iris_color || limbus_cos > 1) continue;
-    const double limbus = std::acos(limbus_cos);
-    const double pupil_cos = std::cos(look->second.pupil_share * limbus);
-    GlbMaterial iris = out.materials[beneath_id];
-    GlbMaterial pupil = out.materials[beneath_id];
-    iris.name += ".iris";
-    iris.base_color = *look->second.iris_color;
-    iris.base_color_image.clear();
-    pupil.name += ".pupil";
-    pupil.base_color = look->second.pupil_color;
-    pupil.base_color_image.clear();
-    const int iris_id = static_cast<int>(out.materials.size()), pupil_id = iris_id + 1;
-    for (int t : beneath) {
-      const double c = axis.dot((centroid(neutral, t) - ball->center).normalized());
-      if (c >= pupil_cos || c < 0)  // the far half is what an opening in the iris shows
-        out.triangle_material[t] = pupil_id;
-      else if (c >= limbus_cos)
-        out.triangle_material[t] = iris_id;
-    }
-    out.materials.push_back(std::move(iris));
-    out.materials.push_back(std::move(pupil));
+    if (ball && look->second.iris_color && limbus.cos <= 1)
+      add_iris_and_pupil(neutral, layers.beneath, beneath_id, *ball, limbus, look->second, out);
   }
 }
 
