@@ -85,12 +85,11 @@ struct FitParams {
   double landmark_gaussian_width_iod = 0.8;
   //! With fewer landmark pairs than this (e.g. the 9 named points a person picks), a biharmonic
   //! warp extrapolates their small errors across the head: use the local Gaussian kernel with
-  //! `sparse_landmark_regularization_iod` instead, which fits a person's few points better
+  //! `sparse_landmark_regularization` instead, which fits a person's few points better
   //! (docs/algorithms.md#measured-reasons-for-the-defaults).
   int sparse_landmark_count = 20;
-  //! λ of that Gaussian landmark RBF; used unscaled (the Gaussian kernel is dimensionless),
-  //! despite the name.
-  double sparse_landmark_regularization_iod = 0.5;
+  //! λ of that Gaussian landmark RBF, dimensionless (the Gaussian kernel is).
+  double sparse_landmark_regularization = 0.5;
   //! Coarse-to-fine dense RBF levels: centres per level (farthest-point samples of the skin).
   std::vector<int> rbf_levels = {100, 300, 1000};
   //! RBF fits per level, each re-pairing the centres (a level stops with fewer than 8 pairs).
@@ -118,8 +117,8 @@ struct FitParams {
   //! are small and the dense shape is the better rest, with detected landmarks (similarity only)
   //! they are not (docs/algorithms.md#the-rest-shape). The dense warp still gives the projection
   //! its starting points.
-  bool rest_before_dense_warp = false;
-  //! With rest_before_dense_warp: place that rest shape by the similarity that best maps it onto
+  bool rest_from_landmark_warp = false;
+  //! With rest_from_landmark_warp: place that rest shape by the similarity that best maps it onto
   //! the densely warped template (Umeyama over the skin that pulled the warp). The ICP's
   //! similarity is fitted to closest points over the whole skin and its scale drifts where the
   //! target covers only part of it (a frontal scan: the template shrinks onto what is there,
@@ -127,7 +126,7 @@ struct FitParams {
   //! so its best similarity is where the template sits. The slide restores the rest shape's
   //! spacing, and a rest 3 % too small spaces the face 3 % too tight (docs/accuracy.md, "The
   //! rest shape placed by the dense warp").
-  bool rest_placed_by_dense_warp = true;
+  bool place_rest_on_dense_warp = true;
   //! A hidden part (FitInput::hidden) counts as present on the target when at least this
   //! fraction of its vertices, on the densely warped template, find a target point within
   //! `part_gate_iod` inter-ocular distances whose normal agrees with theirs (within 60°): a scan's
@@ -258,7 +257,7 @@ struct StageTime {
 struct FitResult {
   Eigen::MatrixX3d V;     //!< template topology, target frame and units
   Similarity similarity;  //!< template → target
-  //! The rest shape's placement (FitParams::rest_placed_by_dense_warp): the template → target
+  //! The rest shape's placement (FitParams::place_rest_on_dense_warp): the template → target
   //! similarity the rest shape has (with the landmark RBF on, the one applied around its
   //! warp), `similarity` where it was not re-placed.
   Similarity rest_similarity;

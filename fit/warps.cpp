@@ -15,7 +15,7 @@ Eigen::MatrixX3d warp_by_landmarks(Eigen::MatrixX3d X, const LandmarkPairs& lm, 
   const bool sparse = static_cast<int>(lm.names.size()) < params.sparse_landmark_count;
   const RbfKernel kernel = sparse ? RbfKernel::Gaussian : params.landmark_kernel;
   const bool gaussian = kernel == RbfKernel::Gaussian;
-  const double lambda = sparse ? params.sparse_landmark_regularization_iod : params.landmark_regularization_iod;
+  const double lambda = sparse ? params.sparse_landmark_regularization : params.landmark_regularization_iod;
   const RbfWarp w = fit_rbf(c, lm.to - c,
                             {.kernel = kernel,
                              .regularization = lambda * (gaussian ? 1.0 : iod),

@@ -35,7 +35,7 @@ struct RestShape {
 
 //! `rest` (placed by `placed`) moved by the similarity that best maps it onto the densely warped
 //! template `warped` over the skin that pulled the warp (`pulling`; Umeyama), or left as it is
-//! with fewer than kMinLandmarkPairs (FitParams::rest_placed_by_dense_warp).
+//! with fewer than kMinLandmarkPairs (FitParams::place_rest_on_dense_warp).
 RestShape rest_on_warp(const Eigen::MatrixX3d& rest, const Eigen::MatrixX3d& warped, const std::vector<int>& pulling,
                        const Similarity& placed);
 

@@ -112,10 +112,10 @@ int run_fit(const FitOptions& o) {
     std::printf(
         "%s: %d landmark pairs (%s%s%s), surface distance mean %.4g max %.4g, folds %d -> %d, %d skin vertices "
         "followed the warp, %zu expressions, %.2f s -> %s\n",
-        o.target.c_str(), r.fit.landmark_pairs, r.landmarks_source.c_str(), r.detection_look.empty() ? "" : ", ",
-        r.detection_look.c_str(), r.fit.mean_distance, r.fit.max_distance, r.fit.folded_before_relax, r.fit.folded_after,
-        r.fit.unsnapped, output.expressions ? tmpl.expressions.size() : std::size_t{0}, written.back().second,
-        o.out.c_str());
+        o.target.c_str(), r.fit.landmark_pairs, pipeline::landmarks_source_text(r.landmark_source, r.landmark_file).c_str(),
+        r.detection_look.empty() ? "" : ", ", r.detection_look.c_str(), r.fit.mean_distance, r.fit.max_distance,
+        r.fit.folded_before_relax, r.fit.folded_after, r.fit.unsnapped,
+        output.expressions ? tmpl.expressions.size() : std::size_t{0}, written.back().second, o.out.c_str());
     for (const pipeline::ReviewFlag& flag : r.review_flags) std::printf("  review: %s\n", flag.text.c_str());
     for (const std::string& p : r.colour_problems) std::printf("  colour: %s\n", p.c_str());
   }

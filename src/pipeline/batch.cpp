@@ -84,7 +84,7 @@ TargetOutcome outcome_of(const BatchTarget& t, const TargetResult& r) {
   o.status = r.review_flags.empty() ? TargetStatus::Done : TargetStatus::Flagged;
   o.reason = flags_text(r.review_flags);
   o.severity = severity_of(r.review_flags);
-  o.landmarks_source = r.landmarks_source;
+  o.landmarks_source = landmarks_source_text(r.landmark_source, r.landmark_file);
   o.landmark_confidence = mean_named_confidence(r.landmarks);
   const double iod = r.interocular > 0 ? r.interocular : 1;
   o.surface_distance_mean_iod = r.review.coverage.mean_distance / iod;

@@ -236,7 +236,7 @@ std::vector<int> template_mirror(const FaceTemplate& tmpl) {
   return mirror_map(tmpl.neutral.V, tmpl.neutral.F, centre / pairs, across.normalized(), iod);
 }
 
-TemplateContacts find_template_contacts(const FaceTemplate& tmpl, const ContactOptions& options) {
+TemplateContacts find_template_contacts(const FaceTemplate& tmpl, const TemplateContactParams& options) {
   TemplateContacts c;
   const Eigen::Index n = tmpl.neutral.V.rows();
   c.region.assign(n, 0);

@@ -18,7 +18,7 @@ namespace fx::pipeline {
 //! all in the template's inter-ocular distances (its outer eye corners). Only the eyes: the
 //! lips' contacts in ICT's mouth shapes belong to corrective shapes (mouthClose alone presses the
 //! lips through each other), and keeping them measured worse (docs/algorithms.md#expression-transfer).
-struct ContactOptions {
+struct TemplateContactParams {
   //! The region: skin within this of an eye's centre (the mean of its six iBUG points).
   double eye_radius_iod = 0.3;
   //! Two region vertices touch in an expression when they come this close, having been
@@ -53,7 +53,7 @@ struct TemplateParams {
   //! Where the material groups' looks come from and how shells are written.
   MaterialParams materials;
   //! The expressions' contacts the transfer keeps (FaceTemplate::contacts).
-  ContactOptions contacts;
+  TemplateContactParams contacts;
 };
 
 //! The contacts of a template's expressions (find_template_contacts): found once per template,
@@ -113,10 +113,10 @@ struct FaceTemplate {
   TemplateReview review;
 };
 
-//! The contacts of `tmpl`'s expressions around its eyes (ContactOptions), with the template's
+//! The contacts of `tmpl`'s expressions around its eyes (TemplateContactParams), with the template's
 //! given landmarks (`tmpl.landmarks`: six iBUG points per eye, the outer corners for the scale).
 //! Without them, or without expressions, params.touching is 0 and nothing is kept.
-TemplateContacts find_template_contacts(const FaceTemplate& tmpl, const ContactOptions& options = {});
+TemplateContacts find_template_contacts(const FaceTemplate& tmpl, const TemplateContactParams& options = {});
 
 //! The template's mirror images (FaceTemplate::mirror): the plane of symmetry through the
 //! midpoints of its given left–right landmark pairs (eye and mouth corners), refined on the

@@ -128,7 +128,7 @@ fit::FitParams detected_landmark_fit_params(fit::FitParams given) {
   given.landmark_regularization_iod = 0.5;  // if switched back on: guide, do not interpolate
   given.landmark_kernel = RbfKernel::Gaussian;
   given.rbf_levels = {100, 300};
-  given.rest_before_dense_warp = true;
+  given.rest_from_landmark_warp = true;
   return given;
 }
 
@@ -152,13 +152,14 @@ PreparedTarget prepare_target(const TargetInput& input, const detect::DlibFaceMo
   const auto t_landmarks = Clock::now();
   if (!input.landmarks.empty()) {
     t.landmarks = read_landmarks(input.landmarks, &mesh);
-    t.landmarks_source = input.landmarks;
+    t.landmark_source = LandmarkSource::File;
+    t.landmark_file = input.landmarks;
   } else {
     const detect::DecodedLook look =
         params.paint_detection ? surface_look_of(mesh, input.mesh, t.cleaned, t.colour_problems) : detect::DecodedLook{};
     t.landmarks = detected_landmarks(t.cleaned, *t.surface, model, params, input.mesh,
                                      look.look.empty() ? nullptr : &look.look, t.detection_look, t.outline);
-    t.landmarks_source = "auto";
+    t.landmark_source = LandmarkSource::Detected;
   }
   t.seconds_landmarks = since(t_landmarks);
   return t;
@@ -174,7 +175,8 @@ TargetResult result_of(PreparedTarget& target) {
   r.cleaned = std::move(target.cleaned);
   r.surface = std::move(target.surface);
   r.landmarks = std::move(target.landmarks);
-  r.landmarks_source = std::move(target.landmarks_source);
+  r.landmark_source = target.landmark_source;
+  r.landmark_file = std::move(target.landmark_file);
   r.detection_look = std::move(target.detection_look);
   r.colour_problems = std::move(target.colour_problems);
   r.seconds = {{"read_clean", target.seconds_read_clean}, {"landmarks", target.seconds_landmarks}};
@@ -307,7 +309,7 @@ void repair_expressions(const FaceTemplate& tmpl, const RepairSetting& setting,
 
 TargetResult fit_prepared_target(const FaceTemplate& tmpl, PreparedTarget target, const TargetParams& params) {
   TargetResult r = result_of(target);
-  const bool automatic = r.landmarks_source == "auto" && !tmpl.auto_landmarks.points.empty();
+  const bool automatic = r.landmark_source == LandmarkSource::Detected && !tmpl.auto_landmarks.points.empty();
   r.fit =
       fit::fit_template(fit_input(tmpl, r, target.outline, automatic), automatic ? params.fit_detected : params.fit_given);
   r.fitted_landmarks = landmarks_on_target(tmpl, r.fit, params.fitted_landmark_gate_iod);

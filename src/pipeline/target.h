@@ -27,6 +27,17 @@ namespace fx::pipeline {
 //! Seconds per named stage, in order.
 using StageSeconds = std::vector<std::pair<std::string, double>>;
 
+//! Where a target's landmarks came from.
+enum class LandmarkSource {
+  Detected,  //!< the detector's, on the target's renders
+  File,      //!< a file given with the target
+};
+
+//! As report.json and the summaries write it: "auto" for detected landmarks, else the file.
+inline std::string landmarks_source_text(LandmarkSource source, const std::string& file) {
+  return source == LandmarkSource::Detected ? "auto" : file;
+}
+
 //! Which target, and where its landmarks come from.
 struct TargetInput {
   std::string name;       //!< names the target in its outputs (`<name>.glb`, the preview's title)
@@ -88,7 +99,8 @@ struct PreparedTarget {
   LandmarkSet landmarks;  //!< target frame; triangle ids refer to the file's triangles
   //! Detected landmarks only: the jaw line as each view's rays (detect::LandmarkResult::outline).
   std::vector<OutlinePoint> outline;
-  std::string landmarks_source;  //!< "auto" (detected) or the landmark file
+  LandmarkSource landmark_source = LandmarkSource::Detected;
+  std::string landmark_file;  //!< with LandmarkSource::File
   //! What the detector's views showed: "texture" (the file's colour images), "vertex colours",
   //! "shaded" (the geometry alone), or "" when the landmarks were given.
   std::string detection_look;
@@ -97,7 +109,7 @@ struct PreparedTarget {
   //! Wall time of the two steps.
   double seconds_read_clean = 0, seconds_landmarks = 0;
   //! True when the landmarks came from the detector.
-  bool detected() const { return landmarks_source == "auto"; }
+  bool detected() const { return landmark_source == LandmarkSource::Detected; }
 };
 
 //! Everything known about one fitted target: what the outputs are written from.
@@ -115,8 +127,9 @@ struct TargetResult {
   //! The template's own landmarks where the fit put them (target frame): the best estimate of
   //! the target's landmarks. Only those on the target surface (TargetParams::fitted_landmark_gate_iod).
   LandmarkSet fitted_landmarks;
-  std::string landmarks_source;  //!< "auto" or the landmark file
-  std::string detection_look;    //!< PreparedTarget::detection_look
+  LandmarkSource landmark_source = LandmarkSource::Detected;  //!< PreparedTarget::landmark_source
+  std::string landmark_file;                                  //!< with LandmarkSource::File
+  std::string detection_look;                                 //!< PreparedTarget::detection_look
   //! PreparedTarget::colour_problems.
   std::vector<std::string> colour_problems;
   ExpressionTransfer transfer;  //!< template-frame motion → target-frame motion

@@ -47,7 +47,7 @@ TargetLandmarks detect_target_landmarks(const std::string& mesh_path, const Face
     return out;
   }
   target.landmarks = out.detection.landmarks;
-  target.landmarks_source = "auto";
+  target.landmark_source = LandmarkSource::Detected;
   target.detection_look = out.detection_look;
   target.outline = out.detection.outline;
   TargetParams fit_only = params.fit;

@@ -128,7 +128,7 @@ nlohmann::json report_json(const FaceTemplate& tmpl, const TargetResult& r, cons
         {"expression_pixels_before", r.repair.expressions_before},
         {"expression_pixels_after", r.repair.expressions_after},
         {"expressions_repaired", r.repair.expressions_repaired}}},
-      {"landmarks_source", r.landmarks_source},
+      {"landmarks_source", landmarks_source_text(r.landmark_source, r.landmark_file)},
       {"detection_look", r.detection_look.empty() ? json(nullptr) : json(r.detection_look)},
       {"colour_problems", r.colour_problems},
       {"landmark_pairs", f.landmark_pairs},
@@ -186,8 +186,9 @@ void write_preview(const FaceTemplate& tmpl, const TargetResult& r, const std::v
   const std::string flagged = r.review_flags.empty() ? "" : "FLAGGED: " + r.review_flags.front().figure;
   char title[256];
   std::snprintf(title, sizeof title, "%s   landmarks: %s   covered skin %.0f%%: distance %.3g, %.0f%% on target   %s",
-                r.name.c_str(), r.landmarks_source == "auto" ? "automatic" : "given", 100 * r.review.coverage.coverage,
-                r.review.coverage.mean_distance, 100 * r.review.coverage.on_surface, flagged.c_str());
+                r.name.c_str(), r.landmark_source == LandmarkSource::Detected ? "automatic" : "given",
+                100 * r.review.coverage.coverage, r.review.coverage.mean_distance, 100 * r.review.coverage.on_surface,
+                flagged.c_str());
   in.title = title;
   if (!r.review.visibility.empty()) {
     const auto worst =

@@ -250,7 +250,7 @@ TEST(FitTemplate, AnAbsentPartTakesItsFringeButASmallOneDoesNot) {
 
 // Landmarks that put the template 6 % too large (and no ICP to mend it): the dense warp lays the
 // template on the target, and the rest shape the slide restores is placed where the warp put
-// the template, at the true scale, not at the landmarks' (FitParams::rest_placed_by_dense_warp).
+// the template, at the true scale, not at the landmarks' (FitParams::place_rest_on_dense_warp).
 TEST(FitTemplate, TheRestShapeIsPlacedWhereTheDenseWarpPutTheTemplate) {
   const Similarity S = known();
   Similarity too_large = S;
@@ -261,14 +261,14 @@ TEST(FitTemplate, TheRestShapeIsPlacedWhereTheDenseWarpPutTheTemplate) {
   FitParams params;
   params.similarity_icp_rounds = 0;
   params.landmark_rbf = false;
-  params.rest_before_dense_warp = true;
+  params.rest_from_landmark_warp = true;
   params.rbf_levels = {40, 120};
   FitInput in{&tmpl.V, &tmpl.F, &skin, &c.tl, &c.target.V, &c.target.F, &c.gl};
   const FitResult placed = fit_template(in, params);
   EXPECT_NEAR(placed.similarity.scale, too_large.scale, 1e-6 * S.scale);
   EXPECT_NEAR(placed.rest_similarity.scale, S.scale, 0.005 * S.scale);
   EXPECT_LT((placed.rest_similarity.t - S.t).norm(), 0.005 * S.scale);
-  params.rest_placed_by_dense_warp = false;
+  params.place_rest_on_dense_warp = false;
   const FitResult kept = fit_template(in, params);
   EXPECT_EQ(kept.rest_similarity.scale, kept.similarity.scale);
   EXPECT_NEAR(kept.rest_similarity.scale, too_large.scale, 1e-6 * S.scale);

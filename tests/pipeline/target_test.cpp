@@ -209,7 +209,8 @@ TEST(SelfFit, TheTemplateInAnotherUnitPoseAndLayoutIsRecovered) {
   const GlbContents overlay_glb = read_glb(dir.file(std::string("out/") + kOverlayGlb));
   EXPECT_TRUE(overlay_glb.target_names.empty());
   EXPECT_EQ(overlay_glb.F.rows(), r.cleaned.mesh.F.rows());
-  EXPECT_EQ(r.landmarks_source, "auto");
+  EXPECT_EQ(r.landmark_source, LandmarkSource::Detected);
+  EXPECT_EQ(landmarks_source_text(r.landmark_source, r.landmark_file), "auto");
   EXPECT_EQ(r.detection_look, "shaded");  // an OBJ with no texture
   // The detected jaw line reaches the fit as outline points, nearly all on the head's own
   // outline; on the template itself few are farther from the template's silhouette than the
