@@ -6,10 +6,13 @@ add_library(facexfer_core STATIC
   io/file_bytes.cpp
   io/text_scan.cpp
   io/obj_io.cpp
+  io/ply_header.cpp
   io/ply_io.cpp
+  io/ply_write.cpp
   io/mesh_io.cpp
   io/landmark_io.cpp
-  io/gltf_io.cpp
+  io/gltf_read.cpp
+  io/gltf_write.cpp
   io/mtl_io.cpp
   io/surface_colour.cpp
   io/csv_rows.cpp

@@ -2,6 +2,7 @@
 
 #include "core/errors.h"
 #include "core/io/file_bytes.h"
+#include "core/io/ply_header.h"
 #include "core/io/text_scan.h"
 
 #include <algorithm>
@@ -17,147 +18,14 @@ namespace fx {
 
 namespace {
 
-enum class Type { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
-
-int type_size(Type t) {
-  switch (t) {
-    case Type::Int8:
-    case Type::UInt8: return 1;
-    case Type::Int16:
-    case Type::UInt16: return 2;
-    case Type::Int32:
-    case Type::UInt32:
-    case Type::Float32: return 4;
-    case Type::Float64: return 8;
-  }
-  return 0;
-}
-
-bool is_integer(Type t) { return t != Type::Float32 && t != Type::Float64; }
-
-bool parse_type(std::string_view s, Type& t) {
-  static const std::pair<const char*, Type> names[] = {
-      {"char", Type::Int8},     {"int8", Type::Int8},       {"uchar", Type::UInt8},    {"uint8", Type::UInt8},
-      {"short", Type::Int16},   {"int16", Type::Int16},     {"ushort", Type::UInt16},  {"uint16", Type::UInt16},
-      {"int", Type::Int32},     {"int32", Type::Int32},     {"uint", Type::UInt32},    {"uint32", Type::UInt32},
-      {"float", Type::Float32}, {"float32", Type::Float32}, {"double", Type::Float64}, {"float64", Type::Float64}};
-  for (const auto& [name, type] : names)
-    if (s == name) {
-      t = type;
-      return true;
-    }
-  return false;
-}
-
-struct Property {
-  std::string name;
-  Type type = Type::Float32;
-  bool is_list = false;
-  Type count_type = Type::UInt8;
-};
-
-struct Element {
-  std::string name;
-  std::int64_t count = 0;
-  std::vector<Property> properties;
-};
-
-enum class Format { Ascii, BinaryLE, BinaryBE };
-
-struct Header {
-  Format format = Format::Ascii;
-  std::vector<Element> elements;
-  std::size_t body_offset = 0;
-};
-
-std::vector<std::string_view> split_words(std::string_view line) {
-  std::vector<std::string_view> w;
-  const char* p = line.data();
-  const char* end = p + line.size();
-  for (;;) {
-    p = detail::skip_blanks(p, end);
-    if (p == end) break;
-    const char* q = detail::skip_token(p, end);
-    w.emplace_back(p, q - p);
-    p = q;
-  }
-  return w;
-}
-
-Header parse_header(std::string_view data, const std::string& name, const ReadParams& params) {
-  if (data.empty()) throw ParseError(name, "empty file", std::nullopt);
-  Header h;
-  std::size_t pos = 0;
-  std::int64_t line = 0;
-  bool have_format = false;
-  auto fail = [&](const std::string& problem) -> void { throw ParseError(name, problem, line); };
-  for (;;) {
-    ++line;
-    if (pos >= data.size()) fail("header has no end_header line");
-    std::size_t eol = data.find('\n', pos);
-    if (eol == std::string_view::npos) eol = data.size();
-    std::string_view l = data.substr(pos, eol - pos);
-    pos = eol + 1;
-    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
-    if (line == 1) {
-      if (l != "ply") fail("not a PLY file (first line must be 'ply')");
-      continue;
-    }
-    if (detail::find_invalid_text_byte(l) >= 0) fail("header contains binary or non-UTF-8 bytes");
-    const auto w = split_words(l);
-    if (w.empty()) continue;
-    if (w[0] == "comment" || w[0] == "obj_info") continue;
-    if (w[0] == "end_header") {
-      if (!have_format) fail("header has no format line");
-      h.body_offset = std::min(pos, data.size());
-      return h;
-    }
-    if (w[0] == "format") {
-      if (w.size() < 2) fail("format line without a format");
-      if (w[1] == "ascii")
-        h.format = Format::Ascii;
-      else if (w[1] == "binary_little_endian")
-        h.format = Format::BinaryLE;
-      else if (w[1] == "binary_big_endian")
-        h.format = Format::BinaryBE;
-      else
-        fail("unknown PLY format '" + std::string(w[1]) + "'");
-      if (w.size() >= 3 && w[2] != "1.0") fail("unsupported PLY version '" + std::string(w[2]) + "'");
-      have_format = true;
-    } else if (w[0] == "element") {
-      if (w.size() != 3) fail("element line must be 'element NAME COUNT'");
-      Element e;
-      e.name = std::string(w[1]);
-      std::int64_t count = -1;
-      const auto* end = w[2].data() + w[2].size();
-      auto r = std::from_chars(w[2].data(), end, count);
-      if (r.ec != std::errc() || r.ptr != end || count < 0) fail("invalid element count '" + std::string(w[2]) + "'");
-      if (count > params.max_elements)
-        fail("element " + e.name + " claims " + std::string(w[2]) + " entries, above the limit of " +
-             std::to_string(params.max_elements));
-      e.count = count;
-      h.elements.push_back(std::move(e));
-    } else if (w[0] == "property") {
-      if (h.elements.empty()) fail("property before any element");
-      Property p;
-      if (w.size() >= 2 && w[1] == "list") {
-        if (w.size() != 5) fail("list property must be 'property list COUNT_TYPE ITEM_TYPE NAME'");
-        if (!parse_type(w[2], p.count_type) || !is_integer(p.count_type))
-          fail("invalid list count type '" + std::string(w[2]) + "'");
-        if (!parse_type(w[3], p.type)) fail("unknown property type '" + std::string(w[3]) + "'");
-        p.is_list = true;
-        p.name = std::string(w[4]);
-      } else {
-        if (w.size() != 3) fail("property line must be 'property TYPE NAME'");
-        if (!parse_type(w[1], p.type)) fail("unknown property type '" + std::string(w[1]) + "'");
-        p.name = std::string(w[2]);
-      }
-      h.elements.back().properties.push_back(std::move(p));
-    } else {
-      fail("unknown header line '" + std::string(w[0]) + "'");
-    }
-  }
-}
+using ply::Element;
+using ply::Format;
+using ply::Header;
+using ply::is_integer;
+using ply::parse_header;
+using ply::Property;
+using ply::Type;
+using ply::type_size;
 
 // Body readers share one interface so the element loop is written once.
 class BinaryBody {
@@ -507,15 +375,6 @@ Mesh read_body(Body& body, const Header& h, const std::string& name, const ReadP
   return assemble_mesh(d, name);
 }
 
-template <class T>
-void put(std::string& out, T v, bool big_endian) {
-  unsigned char b[sizeof(T)];
-  std::memcpy(b, &v, sizeof(T));
-  if (big_endian != (std::endian::native == std::endian::big))
-    for (std::size_t i = 0; i < sizeof(T) / 2; ++i) std::swap(b[i], b[sizeof(T) - 1 - i]);
-  out.append(reinterpret_cast<const char*>(b), sizeof(T));
-}
-
 }  // namespace
 
 Mesh parse_ply(std::string_view bytes, const std::string& name, const ReadParams& params) {
@@ -546,79 +405,6 @@ Mesh parse_ply(std::string_view bytes, const std::string& name, const ReadParams
 Mesh read_ply(const std::string& path, const ReadParams& params) {
   const std::string bytes = read_file_bytes(path);
   return parse_ply(bytes, path, params);
-}
-
-std::string format_ply(const Mesh& mesh, const WriteParams& params) {
-  const bool ascii = params.ply_encoding == PlyEncoding::Ascii;
-  const bool be = params.ply_encoding == PlyEncoding::BinaryBigEndian;
-  const bool dbl = params.ply_double;
-  const Polygons* P = mesh.polygons.empty() ? nullptr : &mesh.polygons;
-  const int faces = P ? P->count() : mesh.triangle_count();
-  int max_corners = 3;
-  if (P)
-    for (int p = 0; p < P->count(); ++p) max_corners = std::max(max_corners, P->size(p));
-  const bool uvs = params.write_uvs && P && P->has_uvs() && mesh.UV.rows() > 0;
-  const char* count_type = max_corners > 255 ? "int" : "uchar";
-
-  std::string out;
-  out.reserve(256 + mesh.vertex_count() * (dbl ? 24 : 12) + faces * (uvs ? 80 : 20));
-  out += "ply\nformat ";
-  out += ascii ? "ascii" : be ? "binary_big_endian" : "binary_little_endian";
-  out += " 1.0\ncomment written by facexfer\nelement vertex " + std::to_string(mesh.vertex_count()) + "\n";
-  for (const char* axis : {"x", "y", "z"}) out += std::string("property ") + (dbl ? "double " : "float ") + axis + "\n";
-  out += "element face " + std::to_string(faces) + "\n";
-  out += std::string("property list ") + count_type + " int vertex_indices\n";
-  if (uvs) out += std::string("property list ") + count_type + (dbl ? " double" : " float") + " texcoord\n";
-  out += "end_header\n";
-
-  detail::TextOut text(ascii ? mesh.vertex_count() * 40 + faces * 40 : 0);
-  auto real = [&](double v) {
-    if (ascii)
-      text << detail::num(dbl ? v : static_cast<double>(static_cast<float>(v)));
-    else if (dbl)
-      put<double>(out, v, be);
-    else
-      put<float>(out, static_cast<float>(v), be);
-  };
-  auto count = [&](int n) {
-    if (ascii)
-      text << detail::num(n);
-    else if (max_corners > 255)
-      put<std::int32_t>(out, n, be);
-    else
-      put<std::uint8_t>(out, static_cast<std::uint8_t>(n), be);
-  };
-  auto index = [&](int v) {
-    if (ascii)
-      text << detail::num(v);
-    else
-      put<std::int32_t>(out, v, be);
-  };
-  auto sep = [&](char c) {
-    if (ascii) text << c;
-  };
-  for (int v = 0; v < mesh.vertex_count(); ++v) {
-    real(mesh.V(v, 0)), sep(' '), real(mesh.V(v, 1)), sep(' '), real(mesh.V(v, 2)), sep('\n');
-  }
-  for (int f = 0; f < faces; ++f) {
-    const int n = P ? P->size(f) : 3;
-    count(n);
-    for (int c = 0; c < n; ++c) sep(' '), index(P ? P->vertices[P->offsets[f] + c] : mesh.F(f, c));
-    if (uvs) {
-      sep(' '), count(2 * n);
-      for (int c = 0; c < n; ++c) {
-        const int t = P->uvs[P->offsets[f] + c];
-        sep(' '), real(t >= 0 ? mesh.UV(t, 0) : 0.0), sep(' '), real(t >= 0 ? mesh.UV(t, 1) : 0.0);
-      }
-    }
-    sep('\n');
-  }
-  if (ascii) out += text.take();
-  return out;
-}
-
-void write_ply(const Mesh& mesh, const std::string& path, const WriteParams& params) {
-  write_file_atomic(path, format_ply(mesh, params));
 }
 
 }  // namespace fx
