@@ -2,7 +2,7 @@
 find_package(Ceres REQUIRED)
 
 add_library(facexfer_fit STATIC
-  refine_similarity.cpp outline_pairs.cpp dense_pairs.cpp landmark_pairs.cpp fit_similarity.cpp warps.cpp
+  fit_types.cpp refine_similarity.cpp outline_pairs.cpp dense_pairs.cpp landmark_pairs.cpp fit_similarity.cpp warps.cpp
   absent_parts.cpp project_skin.cpp slide_skin.cpp closures.cpp skin_triangles.cpp relax_and_smooth.cpp
   tuck_cycles.cpp measure_fit.cpp fit_template.cpp)
 facexfer_module(fit ${PROJECT_SOURCE_DIR})

@@ -14,16 +14,16 @@
 namespace fx::fit {
 
 //! The template's lips closed on a target whose lips are one surface (close_lips through
-//! FitInput::inner_lip, FitParams::lip_closure with its depth and seam gate from the `_iod`
-//! lengths): when FitParams::close_lips, the template has its 8 contact-line vertices and some
-//! part is `absent` (inner lips judged absent). Otherwise X unchanged, not closed, none moved.
+//! FitInput::inner_lip, FitParams::lips in target units): when enabled, the template has its 8
+//! contact-line vertices and some part is `absent` (inner lips judged absent). Otherwise X
+//! unchanged, not closed, none moved.
 LipClosure close_target_lips(const Eigen::MatrixX3d& X, const FitInput& in, const Eigen::MatrixX3d& rest,
                              const std::vector<char>& absent, int absent_vertices, const TargetSurface& target, double iod,
                              const FitParams& params);
 
 //! The template's lid margins (FitInput::lid_margins) seated where the target's eyes are closed
-//! over (seat_lids, FitParams::lid_seat with its lengths from the `lid_*_iod` values, rays from
-//! 0.2 IOD in front of the margin), when FitParams::seat_lids. Otherwise X unchanged, no eyes.
+//! over (seat_lids, FitParams::lids in target units), when enabled. Otherwise X unchanged, no
+//! eyes.
 LidSeating seat_target_lids(const Eigen::MatrixX3d& X, const FitInput& in, const Eigen::MatrixX3d& rest,
                             const std::vector<char>& absent, const TargetSurface& target, double iod,
                             const FitParams& params);

@@ -24,6 +24,66 @@
 
 namespace fx::fit {
 
+//! Stage 4 (project_skin): skin vertices onto the target, lengths in inter-ocular distances.
+struct ProjectionStageParams {
+  double gate_iod = 0.1;  //!< farthest a skin vertex may be snapped
+  ProjectionMode mode = ProjectionMode::ClosestPoint;
+  double min_normal_dot = 0.5;  //!< ProjectionParams::min_normal_dot
+  bool reject_border = true;    //!< ProjectionParams::reject_border
+  //! project_to_surface's parameters for a target of inter-ocular distance `iod`.
+  ProjectionParams in_target_units(double iod) const;
+};
+
+//! Stage 6 (close_target_lips): where the target's lips are one surface (its inner lips judged
+//! absent: a scan), the template's lips closed on it (close_lips) through FitInput::inner_lip,
+//! after the slide and before the relaxation; otherwise the absent inner lips keep the template's
+//! parted shape and the fitted lips stand open over the scan's closed ones. Lengths in
+//! inter-ocular distances.
+struct LipStageParams {
+  bool enabled = true;
+  double depth_iod = 0.01;  //!< how far behind the target's surface the contact lines meet
+  //! The lips close only where the target's surface passes this close to the midpoint of the
+  //! fitted contact lines: a closed mouth's lies on it, a mouth open by a jaw's drop leaves it
+  //! a tenth of an IOD or more in the air (docs/experiments.md, "Lips closed on a scan").
+  double seam_gate_iod = 0.05;
+  int rings = 2;         //!< LipClosureParams::rings
+  int absent_reach = 3;  //!< LipClosureParams::absent_reach
+  LipClosureParams in_target_units(double iod) const;
+};
+
+//! Stage 7 (seat_target_lids): where the target's eyes are closed over (a scan: the surface seen
+//! through the lid margin lies near it and fits a sphere, where an open socket lies deep), the
+//! template's lid margins (FitInput::lid_margins) seated in the crease where the target's lids
+//! rise from it, its eyeballs put on it (seat_lids). Lengths in inter-ocular distances.
+struct LidStageParams {
+  bool enabled = true;
+  //! The closed-over eye's surface: how far behind the loop it may lie on average, and the
+  //! sphere it must fit (an eyeball is about 12 mm in radius: 0.13 IOD; docs/experiments.md,
+  //! "Lids seated on a scan").
+  double max_recess_iod = 0.1, min_radius_iod = 0.05, max_rms_iod = 0.01;
+  //! How far the lid stands in front of the sphere where the crease is, and the walk's step.
+  double rise_iod = 0.005, step_iod = 0.004;
+  double ray_start_iod = 0.2;     //!< rays start this far in front of the margin
+  int rings = 4;                  //!< LidSeatParams::rings
+  double corner_sector_deg = 45;  //!< LidSeatParams::corner_sector_deg
+  LidSeatParams in_target_units(double iod) const;
+};
+
+//! Stage 10 (tuck_cycles): every fitted triangle lying on the target inside-out goes behind it
+//! (tuck_behind_target), what that folded is relaxed with the tucked vertices off the target, up
+//! to `cycles` times, each cycle's changes kept piece by connected piece only where they leave
+//! fewer faults (docs/experiments.md, "The tuck decided piece by piece"). Lengths in
+//! inter-ocular distances.
+struct TuckStageParams {
+  bool enabled = true;
+  int cycles = 6;
+  double on_surface_iod = 0.01;   //!< TuckParams::on_surface: what counts as lying on the target
+  double other_layer_iod = 0.01;  //!< TuckParams::other_layer
+  double margin_iod = 0.01;       //!< TuckParams::margin: how far behind the surface tucked vertices go
+  int rounds = 4;                 //!< TuckParams::rounds
+  TuckParams in_target_units(double iod) const;
+};
+
 struct FitParams {
   //! Detected iBUG jaw-line points (0–16) follow the 2D silhouette, not a fixed place on the
   //! skin: with automatic landmarks leave them out of the fit (they stay in landmarks.json).
@@ -101,9 +161,8 @@ struct FitParams {
   double gate_last_iod = 0.06;
   //! IOD: λ of the dense (linear-kernel) RBFs.
   double dense_regularization_iod = 0.01;
-  ProjectionParams projection;  //!< max_distance is set from `projection_gate_iod`
-  //! In IOD.
-  double projection_gate_iod = 0.1;  //!< farthest a skin vertex may be snapped
+  //! Stage 4: the projection of the skin onto the target.
+  ProjectionStageParams projection;
   //! After projection, slide the snapped skin along the target until its displacement from the
   //! rest shape is smoothest (slide_on_surface): undoes the bunching of closest-point
   //! projection (docs/algorithms.md#measured-reasons-for-the-defaults).
@@ -146,54 +205,15 @@ struct FitParams {
   //! (FitInput::hidden_skin_exposure) by at most this: the target's surface there is as hidden as
   //! the template's, a cavity like it, not a surface closing over one.
   double part_exposure_margin = 0.25;
-  //! Finally let every fitted triangle that lies on the target inside-out go behind it
-  //! (tuck_behind_target; distances of `tuck_params` are in inter-ocular distances here), then
-  //! relax what that folded with the tucked vertices off the target; up to `tuck_cycles` times
-  //! (each cycle catches what the relaxation turned back). What a cycle changes is kept piece by
-  //! connected piece, only where it leaves fewer triangles inside-out or folded, so more cycles
-  //! never add faults by the fit's own measure. Measured (score.py, score_foreign.py, one run
-  //! each): 3 / 6 / 10 cycles give scan-dev 19 / 12 / 12 inside-out triangles and foreign-dev
-  //! 176 / 149 / 143 (33 and 192 when a cycle was kept whole or not at all); ict-dev flips
-  //! against the ground truth, which the fit cannot see (tucked walls take the template's shape,
-  //! not the identity's), 82 with 6 cycles and 93 with 10, where its bound is 85
-  //! (docs/accuracy.md, "The tuck decided piece by piece").
-  bool tuck = true;
-  TuckParams tuck_params;
-  int tuck_cycles = 6;
+  //! Stage 10: the tuck of skin lying on the target inside-out.
+  TuckStageParams tuck;
   //! FitResult::inside_out counts triangles with every corner within this many IODs of the
   //! target (0.5 mm at a typical 90 mm between the outer eye corners, as score_foreign.py does).
   double inside_out_on_surface_iod = 0.0055;
-  //! Where the target's lips are one surface (its inner lips judged absent: a scan), close the
-  //! template's lips on it (close_lips) through FitInput::inner_lip, after the slide and before
-  //! the relaxation: otherwise the absent inner lips keep the template's parted shape and the
-  //! fitted lips stand open over the scan's closed ones (the real scan: inner-lip gap 0.048 IOD,
-  //! its teeth showing; closed, 0.006).
-  bool close_lips = true;
-  //! The closure's rings; its depth is set from `lip_depth_iod`.
-  LipClosureParams lip_closure;
-  //! IOD: how far behind the target's surface the lips' contact lines meet.
-  double lip_depth_iod = 0.01;
-  //! IOD: the lips close only where the target's surface passes this close to the midpoint of
-  //! the fitted contact lines (LipClosureParams::max_seam_distance): measured on the benches'
-  //! closed mouths 0.000–0.036 (scan-01's mouth has a scanner's hole), while a mouth open by
-  //! a jaw's drop leaves it a tenth of an IOD or more in the air.
-  double lip_seam_gate_iod = 0.05;
-  //! Where the target's eyes are closed over (a scan: the surface seen through the lid margin
-  //! lies near it and fits a sphere, where an open socket lies deep; LidSeatParams), seat the
-  //! template's lid margins (FitInput::lid_margins) in the crease where the target's lids rise
-  //! from it and put the template's eyeballs on it (seat_lids), after the lips: otherwise the
-  //! slide lets the margins wander over the scanned eyeball, which it sees as more skin. (The
-  //! hidden-part test finds the inner lid margins present on every bench target: it cannot tell.)
-  bool seat_lids = true;
-  //! Its rings; its lengths are set from the `lid_*_iod` values below (rays start 0.2 IOD in
-  //! front of the margin).
-  LidSeatParams lid_seat;
-  //! IOD: the closed-over eye's surface — how far behind the loop it may lie on average (an open
-  //! socket's lies 0.26–0.32 deep on ict-dev and the MakeHuman heads, a scan's −0.07–0.0), and
-  //! the sphere it must fit (an eyeball is about 12 mm in radius: 0.13 IOD).
-  double lid_max_recess_iod = 0.1, lid_min_radius_iod = 0.05, lid_max_rms_iod = 0.01;
-  //! IOD: how far the lid stands in front of the sphere where the crease is, and the walk's step.
-  double lid_rise_iod = 0.005, lid_step_iod = 0.004;
+  //! Stage 6: the lips closed where the target's are one surface.
+  LipStageParams lips;
+  //! Stage 7: the lids seated where the target's eyes are closed over.
+  LidStageParams lids;
   //! Relax folds (relax_folds) after the slide, and again after smoothing.
   bool relax = true;
   //! The relaxation's rounds and solves.
@@ -231,10 +251,10 @@ struct FitInput {
   //! surface there is no place for the template's wall.
   const std::vector<char>* hidden_fringe = nullptr;
   //! Optional: 8 template vertices on the lips' contact line, iBUG 60–67 order (the inner mouth
-  //! contour: right corner, three upper, left corner, three lower), for FitParams::close_lips.
+  //! contour: right corner, three upper, left corner, three lower), for FitParams::lips.
   const std::vector<int>* inner_lip = nullptr;
   //! Optional: per eye, 6 template vertices on the lid margin, iBUG 36–41 / 42–47 order (outer
-  //! corner, two upper, inner corner, two lower), for FitParams::seat_lids.
+  //! corner, two upper, inner corner, two lower), for FitParams::lids.
   const std::vector<std::array<int, 6>>* lid_margins = nullptr;
   //! Optional: the target's outline points (the detector's jaw line, as each view's rays), target
   //! frame, for FitParams::outline.
@@ -284,8 +304,8 @@ struct FitResult {
   int untested_parts = 0, untested_vertices = 0;
   std::vector<char> absent;   //!< #V: vertices of absent and untested parts and of absent parts' fringes
   int unsnapped = 0;          //!< skin vertices that followed the warp (no trustworthy target)
-  bool lips_closed = false;   //!< FitParams::close_lips closed the lips on the target
-  int lids_seated = 0;        //!< eyes whose lid margins FitParams::seat_lids seated in the target's crease
+  bool lips_closed = false;   //!< FitParams::lips closed the lips on the target
+  int lids_seated = 0;        //!< eyes whose lid margins FitParams::lids seated in the target's crease
   std::vector<EyeSeat> eyes;  //!< per FitInput::lid_margins entry, when seat_lids ran
   //! Dirichlet energy of the skin's displacement from the rest shape (the warped template) before
   //! and after the slide (squared target units; 0 when the slide is off).

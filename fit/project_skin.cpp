@@ -8,8 +8,7 @@ namespace fx::fit {
 ProjectionResult project_skin(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, const std::vector<char>& skin,
                               const std::vector<char>& absent, const TargetSurface& target, double iod,
                               const FitParams& params) {
-  ProjectionParams pp = params.projection;
-  pp.max_distance = params.projection_gate_iod * iod;
+  const ProjectionParams pp = params.projection.in_target_units(iod);
   std::vector<char> movable = skin;  // absent parts are not snapped
   for (std::size_t v = 0; v < movable.size(); ++v) movable[v] = movable[v] && !absent[v];
   ProjectionResult proj =

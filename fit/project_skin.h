@@ -12,7 +12,7 @@
 namespace fx::fit {
 
 //! Skin vertices of X (not `absent`) onto the target where a trustworthy closest point exists
-//! (project_to_surface, within FitParams::projection_gate_iod · `iod`, normals agreeing); the
+//! (project_to_surface, within FitParams::projection.gate_iod · `iod`, normals agreeing); the
 //! rest of the skin follows their displacement harmonically (harmonic_fill). X is updated; the
 //! projection's result (which vertices were snapped) is returned.
 ProjectionResult project_skin(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, const std::vector<char>& skin,

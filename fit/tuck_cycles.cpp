@@ -35,8 +35,7 @@ int tuck(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, const Eigen::MatrixX3d
          const Eigen::MatrixX3d& reference_normals, const std::vector<char>& checked, const std::vector<char>& skin,
          const std::vector<char>& snapped, const TargetSurface& target, double iod, const FitParams& params,
          const Faults& faults) {
-  TuckParams tp = params.tuck_params;
-  tp.on_surface *= iod, tp.margin *= iod, tp.other_layer *= iod;
+  const TuckParams tp = params.tuck.in_target_units(iod);
   const int n = static_cast<int>(X.rows());
   const Adjacency vv = vertex_vertex_adjacency(TF, n), vf = vertex_face_adjacency(TF, n);
   std::vector<int> all(TF.rows());
@@ -47,7 +46,7 @@ int tuck(Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, const Eigen::MatrixX3d
   // What the tuck starts from: X's inside-out triangles (by the tuck's own distance), kept up to
   // date around what each cycle moves instead of searched for over every triangle.
   std::vector<int> inside_out = inside_out_on_target(X, TF, checked, target.index, target.normals, tp.on_surface);
-  for (int cycle = 0; cycle < params.tuck_cycles; ++cycle) {
+  for (int cycle = 0; cycle < params.tuck.cycles; ++cycle) {
     const Eigen::MatrixX3d before_cycle = X;
     TuckResult tucked = tuck_behind_target(X, TF, rest, checked, skin, target.index, target.normals, tp, &inside_out);
     X = std::move(tucked.V);
@@ -99,7 +98,7 @@ TuckedSkin tuck_cycles(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& TF, co
                        const SkinTriangles& triangles, const std::vector<char>& skin, const std::vector<char>& snapped,
                        const TargetSurface& target, double iod, const FitParams& params) {
   TuckedSkin out{X, inside_out_count(X, TF, triangles, target, iod, params), 0};
-  if (!params.tuck || out.inside_out_before == 0) return out;
+  if (!params.tuck.enabled || out.inside_out_before == 0) return out;
   const double on_surface = params.inside_out_on_surface_iod * iod;
   const std::vector<char>& checked = triangles.checked;
   out.tucked = tuck(out.V, TF, rest, triangles.reference_normals, checked, skin, snapped, target, iod, params,

@@ -20,9 +20,9 @@ struct TuckedSkin {
 };
 
 //! Triangles of X lying on the target inside-out go behind it (tuck_behind_target, distances of
-//! FitParams::tuck_params in inter-ocular distances `iod`); what that folds is relaxed with the
+//! FitParams::tuck in inter-ocular distances `iod`); what that folds is relaxed with the
 //! tucked vertices off the target; again for what the relaxation turned back, up to
-//! FitParams::tuck_cycles times. The relaxation can turn more triangles back than the tuck moved
+//! FitParams::tuck.cycles times. The relaxation can turn more triangles back than the tuck moved
 //! away, and the fit must not end worse than it was: after each cycle, each connected piece of
 //! vertices where the cycle's mesh differs from the best one is taken into the best only if it
 //! leaves fewer faults (skin triangles inside-out or folded) among the triangles it touches.

@@ -19,8 +19,8 @@ void apply_fit_options(const FitOptions& o, fit::FitParams& p, bool detected) {
   p.slide = !o.no_slide;
   p.relax = !o.no_relax;
   p.smooth = !o.no_smooth;
-  p.tuck = !o.no_tuck;
-  p.seat_lids = !o.no_seat_lids;
+  p.tuck.enabled = !o.no_tuck;
+  p.lids.enabled = !o.no_seat_lids;
   p.outline = !o.no_outline;
   if (o.snap_hidden_parts) p.part_presence = 0;
   p.projection.mode = o.projection;

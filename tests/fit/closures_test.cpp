@@ -24,14 +24,14 @@ TEST(Closures, NotApplicableLeavesTheShape) {
   in.inner_lip = &line;
   EXPECT_FALSE(close_target_lips(m.V, in, m.V, absent, 0, target, 1.0, {}).closed);  // nothing absent
   FitParams off;
-  off.close_lips = false;
+  off.lips.enabled = false;
   EXPECT_EQ(close_target_lips(m.V, in, m.V, absent, 10, target, 1.0, off).V, m.V);
   const LidSeating lids = seat_target_lids(m.V, in, m.V, absent, target, 1.0, {});
   EXPECT_EQ(lids.V, m.V);
   EXPECT_TRUE(lids.eyes.empty());
   const std::vector<std::array<int, 6>> margins{{0, 1, 2, 3, 4, 5}};
   in.lid_margins = &margins;
-  off.seat_lids = false;
+  off.lids.enabled = false;
   EXPECT_EQ(seat_target_lids(m.V, in, m.V, absent, target, 1.0, off).V, m.V);
 }
 

@@ -98,7 +98,7 @@ TEST(FitTemplate, WarpAndProjectionDoNotDependOnTheTargetsPose) {
   const std::vector<char> skin(tmpl.vertex_count(), 1);
   FitParams params;  // the stages up to the projection: the slide and what follows it left out
   params.rbf_levels = {40, 120};
-  params.slide = params.relax = params.smooth = params.tuck = false;
+  params.slide = params.relax = params.smooth = params.tuck.enabled = false;
   const FitResult a = fit_template({&tmpl.V, &tmpl.F, &skin, &tl, &target.V, &target.F, &gl}, params);
   const FitResult b = fit_template({&tmpl.V, &tmpl.F, &skin, &tl, &turned.V, &turned.F, &gl_turned}, params);
   ASSERT_EQ(a.V.rows(), b.V.rows());
@@ -150,7 +150,7 @@ TEST(FitTemplate, MirroredIcpPairsKeepTheTemplateOnTheTargetsPlaneOfSymmetry) {
   const std::vector<int> mirror = mirror_partners(SurfaceIndex(tmpl.V, tmpl.F), plane, 1e-9);
   FitParams params;  // the similarity is what is judged
   params.rbf_levels = {40};
-  params.slide = params.relax = params.smooth = params.tuck = params.landmark_rbf = false;
+  params.slide = params.relax = params.smooth = params.tuck.enabled = params.landmark_rbf = false;
   FitInput in{&tmpl.V, &tmpl.F, &skin, &tl, &target.V, &target.F, &gl};
   in.mirror = &mirror;
   // How far the template's plane x = 0 ends from the target's, in the target's own frame:
@@ -197,7 +197,7 @@ TEST(FitTemplate, AnAbsentPartTakesItsFringeButASmallOneDoesNot) {
   const std::vector<char> skin(n, 1);
   FitParams params;
   params.rbf_levels = {40};
-  params.slide = params.relax = params.smooth = params.tuck = false;
+  params.slide = params.relax = params.smooth = params.tuck.enabled = false;
   FitInput in{&tmpl.V, &tmpl.F, &skin, &c.tl, &c.target.V, &c.target.F, &c.gl};
   in.hidden = &hidden;
   in.hidden_fringe = &fringe;
@@ -242,7 +242,7 @@ TEST(FitTemplate, AnAbsentPartTakesItsFringeButASmallOneDoesNot) {
   for (int v = 0; v < n && lip.size() < 8; ++v)
     if (cap[v]) lip.push_back(v);
   in.inner_lip = &lip;
-  params.close_lips = false;  // the fringe alone, not what closing the lips moves
+  params.lips.enabled = false;  // the fringe alone, not what closing the lips moves
   const FitResult at_lips = fit_template(in, params);
   EXPECT_EQ(at_lips.absent_parts, 1);
   EXPECT_EQ(at_lips.absent_vertices, cap_size);

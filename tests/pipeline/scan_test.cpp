@@ -158,7 +158,7 @@ TEST_F(ScanRealData, AutomaticFitOfAScanFollowsTheVisibleSurfaceAndKeepsHiddenWa
   const auto lid = [&](int k) { return static_cast<int>(c["landmarks68_template_vertices"][k]); };
   const std::array<std::array<int, 4>, 2> lids = {{{37, 41, 38, 40}, {43, 47, 44, 46}}};
   TargetParams unseated = params;
-  unseated.fit_detected.seat_lids = false;
+  unseated.fit_detected.lids.enabled = false;
   const TargetResult slid = compute_target(blinking, {"scan-01", (cdir / "target.obj").string(), ""}, model_, unseated);
   TargetResult plain = slid;
   plain.keep_contacts = false;
@@ -198,7 +198,8 @@ TEST_F(ScanRealData, ARoundingErrorInATemplateLandmarkLeavesTheWarpedSkinWhereIt
     if (l.name == "right_eye_inner") l.xyz.x() += 4e-15, found = true;
   ASSERT_TRUE(found);
   TargetParams params;  // the stages up to the projection
-  params.fit_detected.slide = params.fit_detected.relax = params.fit_detected.smooth = params.fit_detected.tuck = false;
+  params.fit_detected.slide = params.fit_detected.relax = params.fit_detected.smooth = params.fit_detected.tuck.enabled =
+      false;
   const PreparedTarget target =
       prepare_target({"ict-01", (shared / "bench/ict-dev/ict-01-scan-cm/target.obj").string(), ""}, model_, params);
   const TargetResult a = fit_prepared_target(tmpl, target, params);
@@ -220,7 +221,7 @@ TEST_F(ScanRealData, LidsAreSeatedOnAScansEyeballsAndTheEyeballsSitOnThem) {
   const fs::path cdir = shared / "bench/scan-dev/scan-02-frontal-mm";
   TargetParams params;
   TargetResult r = compute_target(tmpl, {"scan-02", (cdir / "target.ply").string(), ""}, model_, params);
-  params.fit_detected.seat_lids = false;
+  params.fit_detected.lids.enabled = false;
   const TargetResult plain = compute_target(tmpl, {"scan-02", (cdir / "target.ply").string(), ""}, model_, params);
   ASSERT_EQ(r.fit.eyes.size(), 2u);
   EXPECT_EQ(r.fit.lids_seated, 2);
