@@ -61,7 +61,7 @@ AbsentParts find_absent_parts(const Eigen::MatrixX3d& X, const FitInput& in, con
   const std::vector<char>& skin = *in.skin;
   const Adjacency vv = vertex_vertex_adjacency(*in.template_F, static_cast<int>(n));
   const Eigen::MatrixX3d N = vertex_normals(X, *in.template_F);
-  const double gate = params.part_gate_iod * iod;
+  const double gate = params.absent_parts.gate_iod * iod;
   const ExposureCone cone({.directions = kPartRays});
   const double eps = 1e-9 * bounding_box(*in.target_V).diagonal();
   std::vector<char> hidden_skin(n, 0);
@@ -69,7 +69,7 @@ AbsentParts find_absent_parts(const Eigen::MatrixX3d& X, const FitInput& in, con
   const std::vector<std::vector<int>> parts = marked_pieces(vv, hidden_skin);
   std::vector<const std::vector<int>*> absent_pieces;
   for (const std::vector<int>& part : parts) {
-    if (static_cast<int>(part.size()) < params.min_tested_part) {
+    if (static_cast<int>(part.size()) < params.absent_parts.min_tested) {
       // Too small to tell: kept in the template's shape, hanging from the skin around it.
       for (int v : part) absent[v] = 1;
       ++r.untested_parts;
@@ -88,9 +88,9 @@ AbsentParts find_absent_parts(const Eigen::MatrixX3d& X, const FitInput& in, con
       if (tn.dot(N.row(v).transpose()) < kPartNormalDot) continue;
       const double own = in.hidden_skin_exposure ? std::max(0.0, (*in.hidden_skin_exposure)[v]) : 0.0;
       const double e = cone.exposure(target.index.bvh(), c.point, tn, eps);
-      present += e >= 0 && e <= own + params.part_exposure_margin;
+      present += e >= 0 && e <= own + params.absent_parts.exposure_margin;
     }
-    if (present >= params.part_presence * samples) continue;
+    if (present >= params.absent_parts.presence * samples) continue;
     for (int v : part) absent[v] = 1;
     absent_pieces.push_back(&part);
     ++r.parts;

@@ -59,26 +59,26 @@ double outline_residual(const Similarity& S, const Eigen::MatrixX3d& TV, const O
 }  // namespace
 
 std::vector<OutlinePoint> similarity_outline(const FitInput& in, const LandmarkPairs& lm, const FitParams& params) {
-  if (!params.outline || !in.target_outline || in.target_outline->empty()) return {};
+  if (!params.similarity.outline || !in.target_outline || in.target_outline->empty()) return {};
   // The gate in target units before the similarity is known: the landmarks' spread stands in.
   const double lm_iod = template_interocular(*in.target_landmarks, lm.to);
   return outline_on_target(*in.target_outline, *in.target_V, *in.target_F,
-                           {.max_distance = params.outline_gate_iod * lm_iod});
+                           {.max_distance = params.similarity.outline_gate_iod * lm_iod});
 }
 
 IcpSimilarity fit_similarity(const FitInput& in, const LandmarkPairs& lm, const std::vector<OutlinePoint>& outline,
                              const TargetSurface& target, const std::vector<int>& skin_ids, const std::vector<int>& shown,
                              double template_iod, const FitParams& params) {
   IcpSimilarity r;
-  if (params.outline && in.target_outline) r.outline_points = static_cast<int>(in.target_outline->size());
+  if (params.similarity.outline && in.target_outline) r.outline_points = static_cast<int>(in.target_outline->size());
   r.outline_usable = static_cast<int>(outline.size());
   const Eigen::MatrixX3d& TV = *in.template_V;
   const Similarity initial = umeyama_similarity(lm.from, lm.to);
   r.landmark_fit = refine_similarity(lm.from, lm.to, initial, lm.weight,
                                      {.huber_scale = kLandmarkHuberIod * initial.scale * template_iod});
   Similarity S = r.landmark_fit.similarity;
-  const bool mirrored = params.mirror_icp_pairs && in.mirror && !in.mirror->empty();
-  std::vector<int> sample = spread_on_template(TV, skin_ids, params.icp_samples);
+  const bool mirrored = params.similarity.mirror_pairs && in.mirror && !in.mirror->empty();
+  std::vector<int> sample = spread_on_template(TV, skin_ids, params.similarity.icp_samples);
   if (mirrored) sample = with_mirror_images(std::move(sample), *in.mirror, *in.skin);
   std::vector<char> sampled(TV.rows(), 0);
   for (int v : sample) sampled[v] = 1;
@@ -86,7 +86,7 @@ IcpSimilarity fit_similarity(const FitInput& in, const LandmarkPairs& lm, const 
   const Adjacency template_faces =
       outline.empty() ? Adjacency{} : vertex_face_adjacency(*in.template_F, static_cast<int>(TV.rows()));
   const Eigen::Index nl = lm.from.rows();
-  for (int round = 0; round < params.similarity_icp_rounds; ++round) {
+  for (int round = 0; round < params.similarity.icp_rounds; ++round) {
     const double iod = S.scale * template_iod;
     const Eigen::MatrixX3d X = S.apply(TV), N = S.apply_linear(template_normals) / S.scale;
     Pairs p = dense_pairs(X, N, sample, target, kIcpGateIod * iod);
@@ -98,11 +98,10 @@ IcpSimilarity fit_similarity(const FitInput& in, const LandmarkPairs& lm, const 
     if (p.index.size() < kMinIcpPairs) break;
     // The outline points paired with this placement's silhouette (landmark marching), together
     // weighing as much as the landmarks: the jaw line is one curve, however many views drew it.
-    const OutlinePairs o =
-        outline.empty()
-            ? OutlinePairs{}
-            : pair_outline(X, *in.template_F, template_faces, shown, outline,
-                           {.max_distance = params.outline_gate_iod * iod, .dead_zone = params.outline_dead_zone_iod * iod});
+    const OutlinePairs o = outline.empty() ? OutlinePairs{}
+                                           : pair_outline(X, *in.template_F, template_faces, shown, outline,
+                                                          {.max_distance = params.similarity.outline_gate_iod * iod,
+                                                           .dead_zone = params.similarity.outline_dead_zone_iod * iod});
     const auto no = static_cast<Eigen::Index>(o.vertex.size());
     const auto first_landmark = static_cast<Eigen::Index>(p.index.size());
     Eigen::MatrixX3d from(first_landmark + nl + no, 3), to(first_landmark + nl + no, 3);
@@ -122,7 +121,7 @@ IcpSimilarity fit_similarity(const FitInput& in, const LandmarkPairs& lm, const 
     S = next;
     r.icp_rounds = round + 1;
     if (no > 0) r.outline_residual = outline_residual(next, TV, o, outline);
-    if (motion / static_cast<double>(sample.size()) < params.icp_tolerance_iod * iod) break;
+    if (motion / static_cast<double>(sample.size()) < params.similarity.icp_tolerance_iod * iod) break;
   }
   r.similarity = S;
   r.interocular = S.scale * template_iod;

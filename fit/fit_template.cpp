@@ -117,11 +117,11 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
   timer.lap("similarity");
   // 2. Warps: the landmark RBF, the dense coarse-to-fine RBF; the rest shape (FitParams::rest_*).
   Eigen::MatrixX3d X = r.similarity.apply(TV);
-  if (params.landmark_rbf) X = warp_by_landmarks(std::move(X), lm, r.similarity, iod, params);
+  if (params.warps.landmark_rbf) X = warp_by_landmarks(std::move(X), lm, r.similarity, iod, params);
   timer.lap("rbf_landmarks");
-  Eigen::MatrixX3d rest = params.rest_from_landmark_warp ? X : Eigen::MatrixX3d();
+  Eigen::MatrixX3d rest = params.warps.rest_from_landmark_warp ? X : Eigen::MatrixX3d();
   X = warp_densely(std::move(X), TV, TF, skin.shown, target, iod, params);
-  if (params.rest_from_landmark_warp && params.place_rest_on_dense_warp) {
+  if (params.warps.rest_from_landmark_warp && params.warps.place_rest_on_dense_warp) {
     RestShape placed = rest_on_warp(rest, X, skin.shown, r.similarity);
     rest = std::move(placed.V), r.rest_similarity = placed.similarity;
   }
@@ -129,7 +129,7 @@ FitResult fit_template(const FitInput& in, const FitParams& params) {
   // 3. Absent parts.
   record(find_absent_parts(X, in, target, iod, params), r);
   timer.lap("absent_parts");
-  if (!params.rest_from_landmark_warp) rest = X;
+  if (!params.warps.rest_from_landmark_warp) rest = X;
   // 4. Projection.
   const ProjectionResult proj = project_skin(X, TF, *in.skin, r.absent, target, iod, params);
   r.snapped = proj.snapped_count;

@@ -24,6 +24,104 @@
 
 namespace fx::fit {
 
+//! Which landmark pairs place the template (pair_landmarks, stage 1).
+struct LandmarkPairParams {
+  //! Detected iBUG jaw-line points (0–16) follow the 2D silhouette, not a fixed place on the
+  //! skin: with automatic landmarks leave them out of the fit (they stay in landmarks.json).
+  bool ignore_jaw_contour = false;
+  //! Also leave out the brows (iBUG 17–26): on untextured renders the detector has little to
+  //! see there and their place varies with the brow ridge.
+  bool ignore_brows = false;
+  //! Landmarks below this confidence (0..1, when known) are left out.
+  double min_confidence = 0.0;
+  //! Weigh each pair in the similarity by its confidences (the target's and the template's,
+  //! when known: the detector's agreement between views), normalised to a mean of 1. Off: it
+  //! measured no better (docs/experiments.md, "Automatic landmarks on scans"): views agree as
+  //! well on a point dlib misplaces as on one it places well.
+  bool confidence_weights = false;
+};
+
+//! Stage 1 (fit_similarity): the landmark similarity refined by ICP rounds. Lengths in
+//! inter-ocular distances; the measurements behind the values are in docs/algorithms.md
+//! (#measured-reasons-for-the-defaults) and docs/experiments.md.
+struct SimilarityStageParams {
+  //! Pair the target's outline points (FitInput::target_outline: the detected jaw line as rays)
+  //! with the template's own silhouette seen from their cameras (pair_outline), anew in every
+  //! ICP round, weighing together as much as the landmarks (landmark marching). Only points on
+  //! the target's own outline count (outline_on_target); a point with no template silhouette
+  //! vertex within `outline_gate_iod` of its ray is left out, one within `outline_dead_zone_iod`
+  //! already lies on it as far as the detector can tell (dlib draws its jaw line a pixel or two
+  //! off the outline it sees).
+  bool outline = true;
+  double outline_gate_iod = 0.05;
+  double outline_dead_zone_iod = 0.02;
+  //! ICP rounds at most: they end when a round moves the template's samples by less than
+  //! `icp_tolerance_iod` on average (or a round finds fewer than 10 pairs).
+  int icp_rounds = 10;
+  double icp_tolerance_iod = 0.002;
+  int icp_samples = 1500;  //!< template skin points used per round (and their mirror images)
+  //! With FitInput::mirror: the samples come with their mirror images, and a round keeps a
+  //! sample's pair only when its mirror image found one too; a target seen more on one side (a
+  //! turned head's frontal scan, a hole, a crop) otherwise pulls the template towards that side.
+  bool mirror_pairs = true;
+};
+
+//! Stage 2 (warps): the similarity-placed template warped onto the target, and the rest shape
+//! the slide restores and folds are judged against. Lengths in inter-ocular distances; the
+//! measurements behind the values are in docs/algorithms.md#measured-reasons-for-the-defaults.
+struct WarpStageParams {
+  //! Warp the template by an RBF through the landmark pairs (off for detected landmarks: their
+  //! few millimetres of inconsistent noise bend the template more than they help).
+  bool landmark_rbf = true;
+  //! Its smoothing λ (with the Gaussian kernel used as it is: the kernel is dimensionless).
+  //! Manual landmarks are near exact (small value); detected ones should only guide (≈ 0.5).
+  double landmark_regularization_iod = 0.02;
+  //! Linear (biharmonic, with affine part) extrapolates the face's displacements across the
+  //! head; Gaussian (no affine part) keeps them local, leaving regions far from landmarks to the
+  //! similarity and the dense warp.
+  RbfKernel landmark_kernel = RbfKernel::Linear;
+  double landmark_gaussian_width_iod = 0.8;  //!< the Gaussian kernel's width
+  //! With fewer pairs than this (e.g. the 9 named points a person picks), a biharmonic warp
+  //! extrapolates their small errors across the head: the local Gaussian kernel with
+  //! `sparse_landmark_regularization` (dimensionless) instead.
+  int sparse_landmark_count = 20;
+  double sparse_landmark_regularization = 0.5;
+  //! Coarse-to-fine dense RBF levels: centres per level (farthest-point samples of the skin).
+  std::vector<int> rbf_levels = {100, 300, 1000};
+  //! RBF fits per level, each re-pairing the centres (a level stops with fewer than 8 pairs).
+  int iterations_per_level = 2;
+  //! The dense pairs' gate, shrinking linearly from the first level to the last.
+  double gate_first_iod = 0.25, gate_last_iod = 0.06;
+  double dense_regularization_iod = 0.01;  //!< λ of the dense (linear-kernel) RBFs
+  //! The rest shape: the template after the landmark warp only (true), or after the dense
+  //! closest-point warp too (false). The dense warp's closest points carry tangential errors
+  //! where the template meets the target at a slant; with exact landmarks the landmark warp has
+  //! placed the template so that these are small, with detected ones (similarity only) it has
+  //! not (docs/algorithms.md#the-rest-shape).
+  bool rest_from_landmark_warp = false;
+  //! With rest_from_landmark_warp: that rest placed by the similarity that best maps it onto the
+  //! densely warped template (Umeyama over the skin that pulled the warp): the ICP's scale drifts
+  //! where the target covers only part of the skin, and the slide restores the rest's spacing.
+  bool place_rest_on_dense_warp = true;
+};
+
+//! Stage 3 (find_absent_parts): a hidden part (FitInput::hidden) is present on the target when at
+//! least `presence` of its sampled vertices, on the densely warped template, find a target point
+//! within `gate_iod` whose normal agrees with theirs (within 60°) and whose exposure
+//! (core/geometry/exposure.h) exceeds the template's own there (FitInput::hidden_skin_exposure)
+//! by at most `exposure_margin`: a cavity like the template's, not a surface closing over one (a
+//! scan's, over a nostril or between the lips, faces another way than the walls behind it).
+//! docs/algorithms.md#measured-reasons-for-the-defaults has the measurements behind the values.
+struct AbsentPartParams {
+  double presence = 0.25;
+  double gate_iod = 0.03;
+  double exposure_margin = 0.25;
+  //! Parts of fewer vertices are not tested (a few samples cannot tell a cavity from a surface
+  //! closing over it): like an absent part they keep the template's shape, hanging from the
+  //! fitted skin around them (FitResult::untested_parts).
+  int min_tested = 16;
+};
+
 //! Stage 4 (project_skin): skin vertices onto the target, lengths in inter-ocular distances.
 struct ProjectionStageParams {
   double gate_iod = 0.1;  //!< farthest a skin vertex may be snapped
@@ -84,144 +182,30 @@ struct TuckStageParams {
   TuckParams in_target_units(double iod) const;
 };
 
+//! The fit's parameters, one struct per stage in the stages' order (fit/README.md); lengths in
+//! the target's inter-ocular distances throughout.
 struct FitParams {
-  //! Detected iBUG jaw-line points (0–16) follow the 2D silhouette, not a fixed place on the
-  //! skin: with automatic landmarks leave them out of the fit (they stay in landmarks.json).
-  bool ignore_jaw_contour = false;
-  //! Also leave out the brows (iBUG 17–26): on untextured renders the detector has little to
-  //! see there and their place varies with the brow ridge.
-  bool ignore_brows = false;
-  //! Pair the target's outline points (FitInput::target_outline: the detected jaw line as rays)
-  //! with the template's own silhouette seen from their cameras (pair_outline), anew in every
-  //! ICP round of the similarity, weighing together as much as the landmarks (landmark
-  //! marching). Only points on the target's own outline count (outline_on_target), and a point
-  //! with no template silhouette vertex within `outline_gate_iod` inter-ocular distances of its
-  //! ray is left out; one within `outline_dead_zone_iod` already lies on it as far as the
-  //! detector can tell. Measured over four turned runs (docs/accuracy.md, "The jaw line as an
-  //! outline"): scan-dev visible fit −0.10 ± 0.03 mm, ict-dev +0.02 ± 0.00 mm. In the dense warp
-  //! too (its RBF pulled by them) it measured no better on scan-dev and 0.02 mm worse on ict-dev.
-  bool outline = true;
-  double outline_gate_iod = 0.05;  //!< IOD
-  //! IOD: dlib draws its jaw line a pixel or two off the outline it sees (on the template itself
-  //! the paired vertices end about 0.02 IOD from their rays); pulled into that, the template
-  //! fitted onto itself shrank by 0.12 %. 0.03 measured alike on scan-dev, worse on foreign-dev.
-  double outline_dead_zone_iod = 0.02;
-  //! Landmarks below this confidence (0..1, when known) are left out.
-  double min_landmark_confidence = 0.0;
-  //! Weigh each landmark pair in the similarity by its confidences (the target's and the
-  //! template's, when known: the detector's agreement between views), normalised to a mean of 1.
-  //! Off: measured no better (scan-dev visible +0.05, ict-dev −0.01 mm; docs/accuracy.md,
-  //! "Several views, one consensus") — views agree as well on a point dlib misplaces as on one it
-  //! places well.
-  bool confidence_weights = false;
-  //! Dense closest-point rounds that refine the landmark similarity (ICP with a robust loss), at
-  //! most this many: they end when a round moves the template's samples by less than
-  //! `icp_tolerance_iod` on average (or a round finds fewer than 10 pairs). Run to convergence
-  //! rather than for a fixed few rounds: the placement keeps improving with detected landmarks
-  //! and loses nothing with exact ones (docs/algorithms.md#measured-reasons-for-the-defaults).
-  int similarity_icp_rounds = 10;
-  //! IOD: the mean sample motion that ends the ICP rounds.
-  double icp_tolerance_iod = 0.002;
-  int icp_samples = 1500;  //!< template skin points used per ICP round (and their mirror images)
-  //! With FitInput::mirror: the ICP's samples come with their mirror images, and a round keeps a
-  //! sample's pair only when its mirror image found one too. A target the scanner saw more of on
-  //! one side (cameras in front of a head turned aside, a hole, a crop) otherwise pulls the
-  //! template towards that side: on scan-dev's frontal scan the fitted plane of symmetry ended
-  //! 3.7° off, 0.4° with mirrored pairs (docs/algorithms.md#measured-reasons-for-the-defaults).
-  bool mirror_icp_pairs = true;
-  //! Warp the template by an RBF through the landmark pairs. Off for detected landmarks: their
-  //! few millimetres of inconsistent noise bend the template more than they help
-  //! (docs/algorithms.md#measured-reasons-for-the-defaults).
-  bool landmark_rbf = true;
-  //! Landmark RBF: smoothing λ in inter-ocular distances (with the Gaussian kernel it is used
-  //! as it is, unscaled). Manual landmarks are near exact (small value); detected ones carry a few
-  //! millimetres of noise and should only guide (≈ 0.5).
-  double landmark_regularization_iod = 0.02;
-  //! Kernel of the landmark RBF. Linear (biharmonic, with affine part) extrapolates the face's
-  //! displacements across the head; Gaussian (width in inter-ocular distances, no affine part)
-  //! keeps them local, leaving regions far from landmarks to the similarity and dense steps.
-  RbfKernel landmark_kernel = RbfKernel::Linear;
-  //! IOD: the Gaussian kernel's width.
-  double landmark_gaussian_width_iod = 0.8;
-  //! With fewer landmark pairs than this (e.g. the 9 named points a person picks), a biharmonic
-  //! warp extrapolates their small errors across the head: use the local Gaussian kernel with
-  //! `sparse_landmark_regularization` instead, which fits a person's few points better
-  //! (docs/algorithms.md#measured-reasons-for-the-defaults).
-  int sparse_landmark_count = 20;
-  //! λ of that Gaussian landmark RBF, dimensionless (the Gaussian kernel is).
-  double sparse_landmark_regularization = 0.5;
-  //! Coarse-to-fine dense RBF levels: centres per level (farthest-point samples of the skin).
-  std::vector<int> rbf_levels = {100, 300, 1000};
-  //! RBF fits per level, each re-pairing the centres (a level stops with fewer than 8 pairs).
-  int iterations_per_level = 2;
-  //! Dense correspondence gate: farthest accepted closest point per level, in inter-ocular
-  //! distances, shrinking from the first level to the last.
-  double gate_first_iod = 0.25;
-  //! IOD; the gates of the levels in between are interpolated linearly.
-  double gate_last_iod = 0.06;
-  //! IOD: λ of the dense (linear-kernel) RBFs.
-  double dense_regularization_iod = 0.01;
-  //! Stage 4: the projection of the skin onto the target.
-  ProjectionStageParams projection;
-  //! After projection, slide the snapped skin along the target until its displacement from the
-  //! rest shape is smoothest (slide_on_surface): undoes the bunching of closest-point
-  //! projection (docs/algorithms.md#measured-reasons-for-the-defaults).
+  LandmarkPairParams landmark_pairs;  //!< which landmark pairs place the template
+  SimilarityStageParams similarity;   //!< 1. the similarity
+  WarpStageParams warps;              //!< 2. the landmark and dense RBF warps, the rest shape
+  AbsentPartParams absent_parts;      //!< 3. the template's hidden parts the target lacks
+  ProjectionStageParams projection;   //!< 4. the skin projected onto the target
+  //! 5. Slide the snapped skin along the target until its displacement from the rest shape is
+  //! smoothest (slide_on_surface): undoes the bunching of closest-point projection.
   bool slide = true;
-  //! The slide's rounds and solver.
-  SlideParams slide_params;
-  //! The rest shape the slide restores and folds are judged against: the template after the
-  //! landmark warp only (true), or after the dense closest-point warp too (false). The dense
-  //! warp's closest points carry tangential errors wherever the template meets the target at a
-  //! slant; with exact landmarks the landmark warp has already placed the template so that these
-  //! are small and the dense shape is the better rest, with detected landmarks (similarity only)
-  //! they are not (docs/algorithms.md#the-rest-shape). The dense warp still gives the projection
-  //! its starting points.
-  bool rest_from_landmark_warp = false;
-  //! With rest_from_landmark_warp: place that rest shape by the similarity that best maps it onto
-  //! the densely warped template (Umeyama over the skin that pulled the warp). The ICP's
-  //! similarity is fitted to closest points over the whole skin and its scale drifts where the
-  //! target covers only part of it (a frontal scan: the template shrinks onto what is there,
-  //! which brings more of it into reach); the dense warp has laid the shown skin on the target,
-  //! so its best similarity is where the template sits. The slide restores the rest shape's
-  //! spacing, and a rest 3 % too small spaces the face 3 % too tight (docs/accuracy.md, "The
-  //! rest shape placed by the dense warp").
-  bool place_rest_on_dense_warp = true;
-  //! A hidden part (FitInput::hidden) counts as present on the target when at least this
-  //! fraction of its vertices, on the densely warped template, find a target point within
-  //! `part_gate_iod` inter-ocular distances whose normal agrees with theirs (within 60°): a scan's
-  //! surface closing over a nostril or between the lips faces another way than the walls behind it.
-  //! Measured (docs/algorithms.md#measured-reasons-for-the-defaults): on ict-dev's targets, which
-  //! have every part, 0.47–0.79 of the sampled vertices of each large part find it; on
-  //! scan-dev's, at most 0.15.
-  double part_presence = 0.25;
-  //! Hidden parts of fewer vertices than this are not tested: a few samples cannot tell a
-  //! cavity from a surface closing over it (the ICT template's two ear-canal floors, of 2 and 3
-  //! vertices, came out absent on 5 of ict-dev's 7 targets, which have them, and on 4 of them
-  //! decimated to 2.5k vertices). They are not snapped: like an absent part they keep the
-  //! template's shape, hanging from the fitted skin around them (FitResult::untested_parts).
-  int min_tested_part = 16;
-  double part_gate_iod = 0.03;
-  //! ... and whose exposure (core/geometry/exposure.h) exceeds the template's own there
-  //! (FitInput::hidden_skin_exposure) by at most this: the target's surface there is as hidden as
-  //! the template's, a cavity like it, not a surface closing over one.
-  double part_exposure_margin = 0.25;
-  //! Stage 10: the tuck of skin lying on the target inside-out.
-  TuckStageParams tuck;
-  //! FitResult::inside_out counts triangles with every corner within this many IODs of the
+  SlideParams slide_params;  //!< the slide's rounds and solver
+  LipStageParams lips;       //!< 6. the lips closed where the target's are one surface
+  LidStageParams lids;       //!< 7. the lids seated where the target's eyes are closed over
+  //! 8. Relax folds (relax_folds) after the slide, and again after smoothing.
+  bool relax = true;
+  RelaxParams relax_params;  //!< the relaxation's rounds and solves
+  //! 9. Bilateral normal smoothing, with re-projection onto the target.
+  bool smooth = true;
+  BilateralParams smoothing;  //!< the smoothing's widths and rounds
+  TuckStageParams tuck;       //!< 10. skin lying on the target inside-out tucked behind it
+  //! 11. FitResult::inside_out counts triangles with every corner within this many IODs of the
   //! target (0.5 mm at a typical 90 mm between the outer eye corners, as score_foreign.py does).
   double inside_out_on_surface_iod = 0.0055;
-  //! Stage 6: the lips closed where the target's are one surface.
-  LipStageParams lips;
-  //! Stage 7: the lids seated where the target's eyes are closed over.
-  LidStageParams lids;
-  //! Relax folds (relax_folds) after the slide, and again after smoothing.
-  bool relax = true;
-  //! The relaxation's rounds and solves.
-  RelaxParams relax_params;
-  //! Bilateral normal smoothing, with re-projection onto the target.
-  bool smooth = true;
-  //! The smoothing's widths and rounds.
-  BilateralParams smoothing;
 };
 
 //! What the fit reads (not owned; every pointer must be set).
@@ -257,10 +241,10 @@ struct FitInput {
   //! corner, two upper, inner corner, two lower), for FitParams::lids.
   const std::vector<std::array<int, 6>>* lid_margins = nullptr;
   //! Optional: the target's outline points (the detector's jaw line, as each view's rays), target
-  //! frame, for FitParams::outline.
+  //! frame, for SimilarityStageParams::outline.
   const std::vector<OutlinePoint>* target_outline = nullptr;
   //! Optional, #V: each template vertex's mirror image across the template's plane of left–right
-  //! symmetry, −1 where it has none (mirror_partners), for FitParams::mirror_icp_pairs.
+  //! symmetry, −1 where it has none (mirror_partners), for SimilarityStageParams::mirror_pairs.
   const std::vector<int>* mirror = nullptr;
   //! Optional: a spatial index of exactly target_V and target_F the caller keeps (built here
   //! when null).

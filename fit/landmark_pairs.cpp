@@ -18,14 +18,14 @@ LandmarkPairs pair_landmarks(const FitInput& in, const FitParams& params) {
   std::vector<double> w;
   for (const Landmark& t : in.target_landmarks->points) {
     const auto k = ibug_index(t.name);
-    if (params.ignore_jaw_contour && k && *k <= kLastJawPoint) continue;
-    if (params.ignore_brows && k && *k >= kFirstBrowPoint && *k <= kLastBrowPoint) continue;
-    if (t.confidence >= 0 && t.confidence < params.min_landmark_confidence) continue;
+    if (params.landmark_pairs.ignore_jaw_contour && k && *k <= kLastJawPoint) continue;
+    if (params.landmark_pairs.ignore_brows && k && *k >= kFirstBrowPoint && *k <= kLastBrowPoint) continue;
+    if (t.confidence >= 0 && t.confidence < params.landmark_pairs.min_confidence) continue;
     if (const Landmark* s = in.template_landmarks->find(t.name)) {
       names.push_back(t.name), a.push_back(s->xyz), b.push_back(t.xyz);
       // A confidence is known when ≥ 0; the floor keeps every pair in the fit.
       const auto trust = [](double c) { return c >= 0 ? std::max(c, 0.05) : 1.0; };
-      w.push_back(params.confidence_weights ? trust(t.confidence) * trust(s->confidence) : 1.0);
+      w.push_back(params.landmark_pairs.confidence_weights ? trust(t.confidence) * trust(s->confidence) : 1.0);
     }
   }
   if (names.size() < kMinLandmarkPairs)

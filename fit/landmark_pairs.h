@@ -17,13 +17,13 @@ inline constexpr std::size_t kMinLandmarkPairs = 4;
 struct LandmarkPairs {
   std::vector<std::string> names;
   Eigen::MatrixX3d from, to;
-  //! Per pair, mean 1: how far the similarity trusts it (FitParams::confidence_weights).
+  //! Per pair, mean 1: how far the similarity trusts it (LandmarkPairParams::confidence_weights).
   Eigen::VectorXd weight;
 };
 
 //! The target's landmarks (FitInput::target_landmarks) the template has too, in the target's
 //! order, without the jaw line or the brows when FitParams says so and without those below
-//! FitParams::min_landmark_confidence. Throws InvalidInputError for fewer than
+//! LandmarkPairParams::min_confidence. Throws InvalidInputError for fewer than
 //! kMinLandmarkPairs.
 LandmarkPairs pair_landmarks(const FitInput& in, const FitParams& params);
 

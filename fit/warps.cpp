@@ -12,14 +12,14 @@ constexpr std::size_t kMinRbfPairs = 8;  // fewer: the level stops
 Eigen::MatrixX3d warp_by_landmarks(Eigen::MatrixX3d X, const LandmarkPairs& lm, const Similarity& S, double iod,
                                    const FitParams& params) {
   const Eigen::MatrixX3d c = S.apply(lm.from);
-  const bool sparse = static_cast<int>(lm.names.size()) < params.sparse_landmark_count;
-  const RbfKernel kernel = sparse ? RbfKernel::Gaussian : params.landmark_kernel;
+  const bool sparse = static_cast<int>(lm.names.size()) < params.warps.sparse_landmark_count;
+  const RbfKernel kernel = sparse ? RbfKernel::Gaussian : params.warps.landmark_kernel;
   const bool gaussian = kernel == RbfKernel::Gaussian;
-  const double lambda = sparse ? params.sparse_landmark_regularization : params.landmark_regularization_iod;
+  const double lambda = sparse ? params.warps.sparse_landmark_regularization : params.warps.landmark_regularization_iod;
   const RbfWarp w = fit_rbf(c, lm.to - c,
                             {.kernel = kernel,
                              .regularization = lambda * (gaussian ? 1.0 : iod),
-                             .gaussian_width = params.landmark_gaussian_width_iod * iod,
+                             .gaussian_width = params.warps.landmark_gaussian_width_iod * iod,
                              .affine = !gaussian});
   X += w.displacement(X);
   return X;
@@ -28,16 +28,16 @@ Eigen::MatrixX3d warp_by_landmarks(Eigen::MatrixX3d X, const LandmarkPairs& lm, 
 Eigen::MatrixX3d warp_densely(Eigen::MatrixX3d X, const Eigen::MatrixX3d& TV, const Eigen::MatrixX3i& TF,
                               const std::vector<int>& skin_ids, const TargetSurface& target, double iod,
                               const FitParams& params) {
-  const int levels = static_cast<int>(params.rbf_levels.size());
+  const int levels = static_cast<int>(params.warps.rbf_levels.size());
   for (int level = 0; level < levels; ++level) {
     const double f = levels > 1 ? static_cast<double>(level) / (levels - 1) : 1.0;
-    const double gate = iod * (params.gate_first_iod * (1 - f) + params.gate_last_iod * f);
-    const std::vector<int> centres = spread_on_template(TV, skin_ids, params.rbf_levels[level]);
-    for (int it = 0; it < params.iterations_per_level; ++it) {
+    const double gate = iod * (params.warps.gate_first_iod * (1 - f) + params.warps.gate_last_iod * f);
+    const std::vector<int> centres = spread_on_template(TV, skin_ids, params.warps.rbf_levels[level]);
+    for (int it = 0; it < params.warps.iterations_per_level; ++it) {
       const Eigen::MatrixX3d N = vertex_normals(X, TF);
       const Pairs p = dense_pairs(X, N, centres, target, gate);
       if (p.index.size() < kMinRbfPairs) break;
-      const RbfWarp w = fit_rbf(p.from, p.to - p.from, {.regularization = params.dense_regularization_iod * iod});
+      const RbfWarp w = fit_rbf(p.from, p.to - p.from, {.regularization = params.warps.dense_regularization_iod * iod});
       X += w.displacement(X);
     }
   }

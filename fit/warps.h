@@ -13,13 +13,13 @@
 namespace fx::fit {
 
 //! X (the similarity-placed template) warped by an RBF through the landmark pairs: the kernel
-//! FitParams::landmark_kernel, or a local Gaussian for fewer than
-//! FitParams::sparse_landmark_count pairs. `iod` in target units.
+//! WarpStageParams::landmark_kernel, or a local Gaussian for fewer than
+//! WarpStageParams::sparse_landmark_count pairs. `iod` in target units.
 Eigen::MatrixX3d warp_by_landmarks(Eigen::MatrixX3d X, const LandmarkPairs& lm, const Similarity& S, double iod,
                                    const FitParams& params);
 
-//! X warped coarse to fine (FitParams::rbf_levels) by RBFs pulling `skin_ids` samples to their
-//! closest target points, the gate shrinking from FitParams::gate_first_iod to gate_last_iod.
+//! X warped coarse to fine (WarpStageParams::rbf_levels) by RBFs pulling `skin_ids` samples to their
+//! closest target points, the gate shrinking from WarpStageParams::gate_first_iod to gate_last_iod.
 //! The samples (RBF centres) are spread over the template's own shape TV (spread_on_template), not
 //! over the shape being warped, whose picks would follow every rounding of the levels before:
 //! farthest-point sampling is full of ties on a left–right symmetric template (docs/algorithms.md).
@@ -35,7 +35,7 @@ struct RestShape {
 
 //! `rest` (placed by `placed`) moved by the similarity that best maps it onto the densely warped
 //! template `warped` over the skin that pulled the warp (`pulling`; Umeyama), or left as it is
-//! with fewer than kMinLandmarkPairs (FitParams::place_rest_on_dense_warp).
+//! with fewer than kMinLandmarkPairs (WarpStageParams::place_rest_on_dense_warp).
 RestShape rest_on_warp(const Eigen::MatrixX3d& rest, const Eigen::MatrixX3d& warped, const std::vector<int>& pulling,
                        const Similarity& placed);
 

@@ -21,20 +21,20 @@ void apply_fit_options(const FitOptions& o, fit::FitParams& p, bool detected) {
   p.smooth = !o.no_smooth;
   p.tuck.enabled = !o.no_tuck;
   p.lids.enabled = !o.no_seat_lids;
-  p.outline = !o.no_outline;
-  if (o.snap_hidden_parts) p.part_presence = 0;
+  p.similarity.outline = !o.no_outline;
+  if (o.snap_hidden_parts) p.absent_parts.presence = 0;
   p.projection.mode = o.projection;
   if (o.rbf_levels) {
-    p.rbf_levels.clear();
+    p.warps.rbf_levels.clear();
     for (int n : *o.rbf_levels)
-      if (n > 0) p.rbf_levels.push_back(n);
+      if (n > 0) p.warps.rbf_levels.push_back(n);
   }
-  if (o.icp_rounds) p.similarity_icp_rounds = *o.icp_rounds;
-  if (o.landmark_regularization) p.landmark_regularization_iod = *o.landmark_regularization;
-  if (o.landmark_kernel) p.landmark_kernel = *o.landmark_kernel;
+  if (o.icp_rounds) p.similarity.icp_rounds = *o.icp_rounds;
+  if (o.landmark_regularization) p.warps.landmark_regularization_iod = *o.landmark_regularization;
+  if (o.landmark_kernel) p.warps.landmark_kernel = *o.landmark_kernel;
   // Asking for a landmark RBF setting asks for the landmark RBF, also with detected landmarks.
-  if (detected && (o.landmark_regularization || o.landmark_kernel)) p.landmark_rbf = true;
-  if (o.no_brows) p.ignore_brows = true;
+  if (detected && (o.landmark_regularization || o.landmark_kernel)) p.warps.landmark_rbf = true;
+  if (o.no_brows) p.landmark_pairs.ignore_brows = true;
 }
 
 }  // namespace

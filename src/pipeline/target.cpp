@@ -123,12 +123,12 @@ std::string detection_look_name(const detect::LandmarkResult& detection, const r
 }
 
 fit::FitParams detected_landmark_fit_params(fit::FitParams given) {
-  given.ignore_jaw_contour = true;
-  given.landmark_rbf = false;
-  given.landmark_regularization_iod = 0.5;  // if switched back on: guide, do not interpolate
-  given.landmark_kernel = RbfKernel::Gaussian;
-  given.rbf_levels = {100, 300};
-  given.rest_from_landmark_warp = true;
+  given.landmark_pairs.ignore_jaw_contour = true;
+  given.warps.landmark_rbf = false;
+  given.warps.landmark_regularization_iod = 0.5;  // if switched back on: guide, do not interpolate
+  given.warps.landmark_kernel = RbfKernel::Gaussian;
+  given.warps.rbf_levels = {100, 300};
+  given.warps.rest_from_landmark_warp = true;
   return given;
 }
 

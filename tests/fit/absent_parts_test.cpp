@@ -27,7 +27,7 @@ TEST(AbsentParts, NoHiddenPartsNoneAbsent) {
 }
 
 // A hidden cap of the sphere: on the sphere itself (its surface there is open to the sky, as
-// exposed as nothing hidden is) it is absent; a part smaller than FitParams::min_tested_part is
+// exposed as nothing hidden is) it is absent; a part smaller than AbsentPartParams::min_tested is
 // not tested but kept in the template's shape all the same.
 TEST(AbsentParts, AHiddenCapOverOpenSurfaceIsAbsentASmallOneUntested) {
   Case c;
@@ -41,7 +41,7 @@ TEST(AbsentParts, AHiddenCapOverOpenSurfaceIsAbsentASmallOneUntested) {
   EXPECT_EQ(a.parts, 1);
   EXPECT_EQ(a.vertices, cap);
   FitParams p;
-  p.min_tested_part = cap + 1;
+  p.absent_parts.min_tested = cap + 1;
   const AbsentParts b = find_absent_parts(c.tmpl.V, in, target, 1.0, p);
   EXPECT_EQ(b.parts, 0);
   EXPECT_EQ(b.untested_parts, 1);

@@ -97,7 +97,7 @@ TEST(FitTemplate, WarpAndProjectionDoNotDependOnTheTargetsPose) {
   }
   const std::vector<char> skin(tmpl.vertex_count(), 1);
   FitParams params;  // the stages up to the projection: the slide and what follows it left out
-  params.rbf_levels = {40, 120};
+  params.warps.rbf_levels = {40, 120};
   params.slide = params.relax = params.smooth = params.tuck.enabled = false;
   const FitResult a = fit_template({&tmpl.V, &tmpl.F, &skin, &tl, &target.V, &target.F, &gl}, params);
   const FitResult b = fit_template({&tmpl.V, &tmpl.F, &skin, &tl, &turned.V, &turned.F, &gl_turned}, params);
@@ -149,8 +149,8 @@ TEST(FitTemplate, MirroredIcpPairsKeepTheTemplateOnTheTargetsPlaneOfSymmetry) {
   MirrorPlane plane;  // x = 0
   const std::vector<int> mirror = mirror_partners(SurfaceIndex(tmpl.V, tmpl.F), plane, 1e-9);
   FitParams params;  // the similarity is what is judged
-  params.rbf_levels = {40};
-  params.slide = params.relax = params.smooth = params.tuck.enabled = params.landmark_rbf = false;
+  params.warps.rbf_levels = {40};
+  params.slide = params.relax = params.smooth = params.tuck.enabled = params.warps.landmark_rbf = false;
   FitInput in{&tmpl.V, &tmpl.F, &skin, &tl, &target.V, &target.F, &gl};
   in.mirror = &mirror;
   // How far the template's plane x = 0 ends from the target's, in the target's own frame:
@@ -161,7 +161,7 @@ TEST(FitTemplate, MirroredIcpPairsKeepTheTemplateOnTheTargetsPlaneOfSymmetry) {
     return std::pair{std::acos(std::min(1.0, std::abs(normal.x()))) * 180 / std::numbers::pi, std::abs(centre.x())};
   };
   const auto [turn, shift] = off_plane(fit_template(in, params).similarity);
-  params.mirror_icp_pairs = false;
+  params.similarity.mirror_pairs = false;
   const double shift_one_sided = off_plane(fit_template(in, params).similarity).second;
   EXPECT_LT(turn, 0.05);
   EXPECT_LT(shift, 1e-3);
@@ -196,14 +196,14 @@ TEST(FitTemplate, AnAbsentPartTakesItsFringeButASmallOneDoesNot) {
   ASSERT_LT(patch_size, 16);
   const std::vector<char> skin(n, 1);
   FitParams params;
-  params.rbf_levels = {40};
+  params.warps.rbf_levels = {40};
   params.slide = params.relax = params.smooth = params.tuck.enabled = false;
   FitInput in{&tmpl.V, &tmpl.F, &skin, &c.tl, &c.target.V, &c.target.F, &c.gl};
   in.hidden = &hidden;
   in.hidden_fringe = &fringe;
   const FitResult r = fit_template(in, params);
   ASSERT_EQ(r.absent.size(), static_cast<std::size_t>(n));
-  // The patch is too small to test (FitParams::min_tested_part): kept in the template's shape like
+  // The patch is too small to test (AbsentPartParams::min_tested): kept in the template's shape like
   // an absent part, counted apart.
   EXPECT_EQ(r.absent_parts, 1);
   EXPECT_EQ(r.untested_parts, 1);
@@ -226,11 +226,11 @@ TEST(FitTemplate, AnAbsentPartTakesItsFringeButASmallOneDoesNot) {
   // Without a fringe only the parts themselves are absent.
   in.hidden_fringe = nullptr;
   EXPECT_EQ(fit_template(in, params).absent_vertices, cap_size);
-  // Tested whatever its size (min_tested_part 0), the patch is judged absent and still takes no
+  // Tested whatever its size (min_tested 0), the patch is judged absent and still takes no
   // fringe.
   in.hidden_fringe = &fringe;
   FitParams test_all = params;
-  test_all.min_tested_part = 0;
+  test_all.absent_parts.min_tested = 0;
   const FitResult all = fit_template(in, test_all);
   EXPECT_EQ(all.absent_parts, 2);
   EXPECT_EQ(all.untested_parts, 0);
@@ -250,7 +250,7 @@ TEST(FitTemplate, AnAbsentPartTakesItsFringeButASmallOneDoesNot) {
 
 // Landmarks that put the template 6 % too large (and no ICP to mend it): the dense warp lays the
 // template on the target, and the rest shape the slide restores is placed where the warp put
-// the template, at the true scale, not at the landmarks' (FitParams::place_rest_on_dense_warp).
+// the template, at the true scale, not at the landmarks' (WarpStageParams::place_rest_on_dense_warp).
 TEST(FitTemplate, TheRestShapeIsPlacedWhereTheDenseWarpPutTheTemplate) {
   const Similarity S = known();
   Similarity too_large = S;
@@ -259,16 +259,16 @@ TEST(FitTemplate, TheRestShapeIsPlacedWhereTheDenseWarpPutTheTemplate) {
   const Mesh& tmpl = c.tmpl;
   const std::vector<char> skin(tmpl.vertex_count(), 1);
   FitParams params;
-  params.similarity_icp_rounds = 0;
-  params.landmark_rbf = false;
-  params.rest_from_landmark_warp = true;
-  params.rbf_levels = {40, 120};
+  params.similarity.icp_rounds = 0;
+  params.warps.landmark_rbf = false;
+  params.warps.rest_from_landmark_warp = true;
+  params.warps.rbf_levels = {40, 120};
   FitInput in{&tmpl.V, &tmpl.F, &skin, &c.tl, &c.target.V, &c.target.F, &c.gl};
   const FitResult placed = fit_template(in, params);
   EXPECT_NEAR(placed.similarity.scale, too_large.scale, 1e-6 * S.scale);
   EXPECT_NEAR(placed.rest_similarity.scale, S.scale, 0.005 * S.scale);
   EXPECT_LT((placed.rest_similarity.t - S.t).norm(), 0.005 * S.scale);
-  params.place_rest_on_dense_warp = false;
+  params.warps.place_rest_on_dense_warp = false;
   const FitResult kept = fit_template(in, params);
   EXPECT_EQ(kept.rest_similarity.scale, kept.similarity.scale);
   EXPECT_NEAR(kept.rest_similarity.scale, too_large.scale, 1e-6 * S.scale);

@@ -28,9 +28,9 @@ TEST(LandmarkPairs, PairByNameAndLeaveOutTheJawAndBrowsOnRequest) {
   EXPECT_EQ(all.to(30, 2) - all.from(30, 2), 1.0);
   EXPECT_DOUBLE_EQ(all.weight.mean(), 1.0);
   FitParams p;
-  p.ignore_jaw_contour = true;
+  p.landmark_pairs.ignore_jaw_contour = true;
   EXPECT_EQ(pair_landmarks(in, p).names.size(), 68u - 17u);
-  p.ignore_brows = true;
+  p.landmark_pairs.ignore_brows = true;
   const LandmarkPairs some = pair_landmarks(in, p);
   EXPECT_EQ(some.names.size(), 68u - 27u);
   EXPECT_EQ(some.names.front(), ibug_name(27));

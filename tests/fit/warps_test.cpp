@@ -29,7 +29,7 @@ TEST(Warps, NothingToPullMovesNothing) {
   const LandmarkPairs lm = identical_pairs(m, S);
   FitParams p;
   EXPECT_LT((warp_by_landmarks(X, lm, S, 1.0, p) - X).cwiseAbs().maxCoeff(), 1e-9);
-  p.sparse_landmark_count = 100;  // 12 pairs: the local Gaussian kernel
+  p.warps.sparse_landmark_count = 100;  // 12 pairs: the local Gaussian kernel
   EXPECT_LT((warp_by_landmarks(X, lm, S, 1.0, p) - X).cwiseAbs().maxCoeff(), 1e-9);
   const TargetSurface target(X, m.F);
   std::vector<int> skin(static_cast<std::size_t>(m.vertex_count()));

@@ -71,5 +71,4 @@ LidSeating seat_lids(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const
                      const std::vector<char>& skin, const std::vector<char>& absent,
                      const std::vector<std::array<int, 6>>& eyes, const SurfaceIndex& target, const LidSeatParams& params);
 
-
 }  // namespace fx
