@@ -39,8 +39,8 @@ struct LandmarkParams {
   double face_radius_iod = 1.6;
   double face_fill = 0.95;
   //! The views fused, as (yaw, pitch) in degrees around the frontal one (0, 0), which comes first.
-  //! Nine views (adding ±30° yaw and ±15° pitch) measured no better than these five, with either
-  //! fusion, on scan-dev and ict-dev (docs/accuracy.md, "Several views, one consensus").
+  //! Nine views measured no better than these five (docs/experiments.md, "Automatic landmarks on
+  //! scans": "Several views, one consensus").
   std::vector<std::pair<double, double>> view_offsets_deg = {{0, 0}, {12, 0}, {-12, 0}, {0, 8}, {0, -8}};
   //! How the views' points become one: the point nearest to their rays (brows, nose, eyes, mouth)
   //! or the geometric median of their surface points. The two measure alike: the detector's
@@ -53,9 +53,8 @@ struct LandmarkParams {
   //! Then turn the frame onto the face's plane of left–right mirror symmetry (ICP of the surface
   //! within `symmetry_radius_iod` of the face centre against its mirror image, mirror pairs
   //! within `symmetry_gate_iod`, `symmetry_rounds` rounds): the detector's eye axis moves with its
-  //! points from view to view, the plane only with the surface. On scan-dev the fitted
-  //! similarity of a target turned by 2° then differs by 0.02–1.8° instead of 0.1–4.7°
-  //! (docs/accuracy.md). A plane more than `symmetry_max_turn_deg` away is not trusted.
+  //! points from view to view, the plane only with the surface (docs/experiments.md, "The
+  //! symmetric face frame"). A plane more than `symmetry_max_turn_deg` away is not trusted.
   bool symmetric_frame = true;
   double symmetry_radius_iod = 1.0;  //!< in IOD
   double symmetry_gate_iod = 0.1;    //!< in IOD
@@ -66,9 +65,8 @@ struct LandmarkParams {
   //! points' spread (their median distance across the view from their centroid) behind their
   //! median depth is dropped from its view: its pixel shows the inside of the head through a
   //! scanner's hole, or an open eye or mouth socket. Such points tilted the face frame into the
-  //! depth (scan-01 turned by 1.5°: "no face found"). Measured on the benches' views: points on
-  //! the face lie at most 0.9–1.1 spreads behind (a brow's end, eye corners on a side view),
-  //! points seen into an opening 1.2–4.7 (docs/accuracy.md, "Points seen through a scan's holes").
+  //! depth (docs/experiments.md, "Points seen through a scan's holes", has the spreads measured
+  //! on the face and into openings).
   //! The jaw line (iBUG 0–16), drawn on the outline, is not tested. 0 or less turns it off.
   double hole_depth_spreads = 1.0;
   //! Paint the views after the orientation search with the surface's own look (a scan's texture
@@ -109,9 +107,8 @@ struct LandmarkParams {
   //! An opening's rim is a silhouette: across at least this share of the pocket's rim the depth
   //! jumps (by more than the pocket's smoothness step) to the lids in front. A scan's eye closed
   //! over by the eyeball also lies deep in its orbit, but its "pocket" only ends where the rising
-  //! surface crosses the depth threshold; snapping to that contour put scan-dev's eye corners
-  //! 5–14 mm from the points corresponding to the template's (docs/accuracy.md). Measured
-  //! shares: open sockets 0.62–1.0, closed-over eyes 0.0–0.21.
+  //! surface crosses the depth threshold, and snapping to that contour misplaces the corners
+  //! (docs/experiments.md, "Eye points on scans", has the measured shares).
   double min_rim_jump_share = 0.5;
 };
 

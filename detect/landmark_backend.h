@@ -36,11 +36,9 @@ struct BackendParams {
   //! Meshes with fewer triangles (a low-resolution scan, a mask) are detected on their Loop
   //! subdivision, one to three levels until they reach it (the orientation search on the mesh as
   //! it is), and every point is moved to the closest point of the mesh itself: rendered as they
-  //! are, their facets and polygonal outline are not what dlib's detector learned faces from. On
-  //! scan-dev decimated to 2.5k vertices the 68 landmarks came out 2.24 mm from the truth rendered
-  //! as they are, 1.95 subdivided once and 1.92 twice (full resolution: 1.83); meshes of 14–18k
-  //! triangles (ict-04, the real scan) measured alike either way (docs/accuracy.md, "Low-
-  //! resolution scans"). Where no face is found on the subdivision, the mesh as it is is tried.
+  //! are, their facets and polygonal outline are not what dlib's detector learned faces from
+  //! (docs/experiments.md, "Automatic landmarks on scans": "Low-resolution scans"). Where no face
+  //! is found on the subdivision, the mesh as it is is tried.
   int min_triangles = 12000;
 };
 

@@ -29,11 +29,8 @@ struct LidSeatParams {
   double rise = 0;
   //! Degrees: with two eyes, margin vertices seen from the fissure's centre within this of the
   //! inner corner (the one nearer the eyes' midpoint) keep no goal and follow the rebuilt lids:
-  //! there the caruncle stands in front of the eyeball and the walk stops about half way
-  //! (measured on scan-dev against the ground truth's margins: 0.5 of the way, elsewhere
-  //! 0.6–1.2). With 45° scan-dev's margins lie 1.58 mm from the truth's against 1.88 mm with
-  //! every vertex seated (1.72 mm not seated) and no folds are left at the inner corners; with
-  //! 60° or both corners excluded the inside-out count rose (docs/accuracy.md). 0: none.
+  //! there the caruncle stands in front of the eyeball and the walk stops about half way. The
+  //! measurements behind 45° are in docs/experiments.md, "Lids seated on a scan". 0: none.
   double corner_sector_deg = 45;
   //! Distance between samples of that walk.
   double step = 0;
