@@ -11,7 +11,8 @@
 
 namespace fx::detect {
 
-void write_overlay_png(const render::Render& r, const std::vector<OverlayPoint>& points, const std::string& path) {
+void write_overlay_png(const render::Render& r, const std::vector<OverlayPoint>& points, const std::string& path,
+                       const std::vector<LegendEntry>& legend) {
   if (r.rgb.empty()) throw InvalidInputError(path + ": the render has no colour image to draw on");
   cv::Mat bgr = internal::to_bgr(r);
   const double scale = r.width / 512.0;  // marks and labels grow with the image
@@ -21,6 +22,13 @@ void write_overlay_png(const render::Render& r, const std::vector<OverlayPoint>&
     cv::circle(bgr, c, std::max(2, static_cast<int>(3 * scale)), colour, cv::FILLED, cv::LINE_AA);
     if (!p.label.empty())
       cv::putText(bgr, p.label, c + cv::Point(5, -4), cv::FONT_HERSHEY_SIMPLEX, 0.35 * scale, colour, 1, cv::LINE_AA);
+  }
+  const int line = std::max(12, static_cast<int>(18 * scale)), dot = std::max(3, static_cast<int>(5 * scale));
+  for (std::size_t k = 0; k < legend.size(); ++k) {
+    const cv::Point at(line / 2 + dot, line * static_cast<int>(k + 1));
+    const cv::Scalar colour(legend[k].colour.z(), legend[k].colour.y(), legend[k].colour.x());
+    cv::circle(bgr, at - cv::Point(0, line / 3), dot, colour, cv::FILLED, cv::LINE_AA);
+    internal::outlined_text(bgr, legend[k].text, at + cv::Point(2 * dot, 0), 0.45 * scale, colour);
   }
   internal::write_png(bgr, path);
 }

@@ -3,12 +3,14 @@
 #include "cli/environment.h"
 #include "cli/exit_codes.h"
 #include "core/io/landmark_io.h"
+#include "core/io/ljson_io.h"
 #include "detect/dlib_face_model.h"
 #include "detect/overlay.h"
 #include "pipeline/target_landmarks.h"
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 
 namespace fx::cli {
@@ -34,7 +36,10 @@ int run_landmarks(const LandmarksOptions& o) {
   params.reference_file = o.reference;
   params.fit.paint_detection = !o.no_paint;
   const pipeline::TargetLandmarks r = pipeline::detect_target_landmarks(path, tmpl ? &*tmpl : nullptr, model.get(), params);
-  write_landmarks_json(r.landmarks, o.out);
+  if (std::filesystem::path(o.out).extension() == ".ljson")
+    write_ljson(r.landmarks, o.out);  // menpo's format, for the researchers' tools
+  else
+    write_landmarks_json(r.landmarks, o.out);
   if (!o.overlay.empty()) pipeline::write_landmark_overlay(r, o.overlay);
   if (!o.depth_png.empty()) detect::write_depth_png(r.detection.frontal, o.depth_png);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

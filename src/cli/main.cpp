@@ -157,7 +157,7 @@ CLI::App* add_clean(CLI::App& app, fx::cli::CleanOptions& clean) {
 CLI::App* add_landmarks(CLI::App& app, fx::cli::LandmarksOptions& lm) {
   auto* cmd = app.add_subcommand("landmarks", "Find 3D facial landmarks automatically (render, detect, back-project, fuse)");
   cmd->add_option("MESH", lm.mesh, "OBJ, PLY or glTF (.glb/.gltf) file (default: the ICT-FaceKit neutral)");
-  cmd->add_option("-o,--out", lm.out, "Landmarks JSON to write")->required();
+  cmd->add_option("-o,--out", lm.out, "Landmarks to write: JSON, or menpo LJSON when it ends in .ljson")->required();
   cmd->add_option("--overlay", lm.overlay, "Also write the frontal render with the points (PNG)");
   cmd->add_option("--depth-png", lm.depth_png, "Also write the frontal depth image (PNG)");
   cmd->add_option("--reference", lm.reference, "Landmarks to draw in red on the overlay (JSON, .pp, vertex ids)");

@@ -6,6 +6,8 @@ add_library(facexfer_core STATIC
   io/file_bytes.cpp
   io/text_scan.cpp
   io/obj_io.cpp
+  io/ljson_io.cpp
+  io/landmark_csv.cpp
   io/ply_header.cpp
   io/ply_io.cpp
   io/ply_write.cpp

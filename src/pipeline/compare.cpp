@@ -64,9 +64,13 @@ void write_comparison_png(const FaceTemplate& tmpl, const TargetResult& automati
       std::snprintf(text, sizeof text, "%s %.1f mm", d.name.c_str(), d.distance * mm_per_unit);
     else
       std::snprintf(text, sizeof text, "%s %.1f%%", d.name.c_str(), d.percent_iod);
-    pairs.push_back({is_named_landmark(d.name) ? text : "", a->xyz, m->xyz});
+    detect::LandmarkPair pair{is_named_landmark(d.name) ? text : "", a->xyz, m->xyz, std::nullopt};
+    if (const Landmark* f = automatic.fitted_landmarks.find(d.name)) pair.refined = f->xyz;
+    pairs.push_back(std::move(pair));
   }
-  detect::write_landmark_pairs_png(manual.cleaned.mesh.V, manual.cleaned.mesh.F, face_view(tmpl, manual), pairs, path);
+  detect::write_landmark_pairs_png(
+      manual.cleaned.mesh.V, manual.cleaned.mesh.F, face_view(tmpl, manual), pairs, path, 768,
+      mm_per_unit > 0 ? "labels: automatic to manual, mm" : "labels: automatic to manual, % IOD");
 }
 
 void write_comparison(const FitComparison& c, const std::string& path, double mm_per_unit) {

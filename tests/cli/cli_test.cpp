@@ -288,6 +288,40 @@ TEST(Cli, FitRefusesToReplaceAFolderThatIsNotItsOutput) {
   EXPECT_EQ(entries(dir.path() / "photos"), std::vector<std::string>{"cat.jpg"});
 }
 
+// A researcher's LJSON file (menpo's layout, the case's 68 true points) as `compare --manual`:
+// read as the iBUG 68, the automatic and manual fits compared on them.
+TEST(Cli, CompareReadsAManualLjsonFile) {
+  FX_REQUIRE_SHARED(shared);
+  test::TempDir dir;
+  const fs::path c = shared / "bench/ict-dev/ict-04-coarse-zup";
+  std::ifstream case_file(c / "case.json");
+  const auto ids = nlohmann::json::parse(case_file).at("landmarks68_template_vertices");
+  const Mesh truth = read_mesh((c / "gt_neutral.obj").string());
+  nlohmann::json points = nlohmann::json::array();
+  for (int k = 0; k < 68; ++k) {
+    const int v = ids[static_cast<std::size_t>(k)].get<int>();
+    points.push_back({truth.V(v, 0), truth.V(v, 1), truth.V(v, 2)});
+  }
+  const nlohmann::json ljson = {{"groups",
+                                 {{"face_ibug_68",
+                                   {{"landmarks", {{"connectivity", nlohmann::json::array()}, {"points", points}}},
+                                    {"labels", {{{"label", "jaw"}, {"mask", {0, 1, 2}}}}}}}}},
+                                {"version", 3}};
+  test::write_text(dir.file("scan.ljson"), ljson.dump(4));
+  const CommandResult r = run("compare --target " + (c / "target.obj").string() + " --manual " + dir.file("scan.ljson") +
+                              " --out " + dir.file("out") + " -q --no-expressions --no-glb --no-previews");
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream compare(dir.file("out/compare.json"));
+  const auto j = nlohmann::json::parse(compare);
+  ASSERT_TRUE(j.contains("landmarks")) << j.dump();
+  EXPECT_GE(j["landmarks"].size(), 40u);  // the points both sides have (the detector leaves some out)
+  EXPECT_TRUE(j["landmarks"].contains("right_eye_outer"));
+  // The manual fit used all 68, in iBUG order: the template's refined points land near them.
+  std::ifstream used(dir.file("out/manual/target_landmarks.json"));
+  EXPECT_EQ(nlohmann::json::parse(used).at("landmarks").size(), 68u);
+  EXPECT_LT(j["fitted_landmark_mean"].get<double>(), 0.1 * j["interocular"].get<double>()) << j.dump();
+}
+
 TEST(Cli, InfoOnDefaultTemplate) {
   FX_REQUIRE_SHARED(shared);
   const CommandResult r = run("info");

@@ -1,7 +1,7 @@
 # One test file per source file of src/core (tests/core/<dir>/<name>_test.cpp tests src/core/<dir>/<name>.cpp).
 facexfer_add_test(core_io_tests LABELS "core;io"
   SOURCES io/obj_io_test.cpp io/ply_io_test.cpp io/mesh_io_test.cpp io/gltf_io_test.cpp io/file_bytes_test.cpp
-          io/landmark_io_test.cpp io/weights_csv_test.cpp io/mtl_io_test.cpp io/surface_colour_test.cpp)
+          io/landmark_io_test.cpp io/ljson_io_test.cpp io/landmark_csv_test.cpp io/weights_csv_test.cpp io/mtl_io_test.cpp io/surface_colour_test.cpp)
 facexfer_add_test(core_tests LABELS "core"
   SOURCES mesh_test.cpp landmarks_test.cpp
           geometry/measures_test.cpp geometry/bounding_box_test.cpp geometry/median_test.cpp geometry/fit_sphere_test.cpp geometry/adjacency_test.cpp

@@ -59,15 +59,17 @@ TEST(Overlay, ARenderWithoutColourIsRefusedAndNothingIsWritten) {
   EXPECT_FALSE(fs::exists(dir.file("o.png")));
 }
 
-TEST(Comparison, ManualRedAndAutomaticYellowAtTheirPoints) {
+// Manual red, automatic yellow, refined cyan at their points, and a legend at the top left
+// saying which is which in words, its dots in the same colours.
+TEST(Comparison, ManualRedAutomaticYellowRefinedCyanAndALegend) {
   test::TempDir dir;
   const Mesh sphere = test::sphere_mesh(1.0, 3);
   render::FaceView view;
   view.direction = -Eigen::Vector3d::UnitZ();
   view.center = Eigen::Vector3d::Zero();
   view.radius = 1.0;
-  const Eigen::Vector3d manual(-0.3, 0, 0.95), automatic(0.3, 0, 0.95);
-  write_landmark_pairs_png(sphere.V, sphere.F, view, {{"", automatic, manual}}, dir.file("c.png"), 300);
+  const Eigen::Vector3d manual(-0.3, 0, 0.95), automatic(0.3, 0, 0.95), refined(0, 0.3, 0.95);
+  write_landmark_pairs_png(sphere.V, sphere.F, view, {{"", automatic, manual, refined}}, dir.file("c.png"), 300);
   const cv::Mat img = cv::imread(dir.file("c.png"), cv::IMREAD_COLOR);
   ASSERT_EQ(img.cols, 300);
   render::FramingParams framing;
@@ -77,6 +79,16 @@ TEST(Comparison, ManualRedAndAutomaticYellowAtTheirPoints) {
   const Eigen::Vector3d m = camera.project(manual), a = camera.project(automatic);
   EXPECT_EQ(img.at<cv::Vec3b>(static_cast<int>(m.y()), static_cast<int>(m.x())), cv::Vec3b(60, 60, 255));
   EXPECT_EQ(img.at<cv::Vec3b>(static_cast<int>(a.y()), static_cast<int>(a.x())), cv::Vec3b(0, 220, 255));
+  const Eigen::Vector3d f = camera.project(refined);
+  EXPECT_EQ(img.at<cv::Vec3b>(static_cast<int>(f.y()), static_cast<int>(f.x())), cv::Vec3b(255, 200, 0));
+  // The legend's dots: one line each (12 px at this size), manual, automatic, refined.
+  EXPECT_EQ(img.at<cv::Vec3b>(8, 9), cv::Vec3b(60, 60, 255));
+  EXPECT_EQ(img.at<cv::Vec3b>(20, 9), cv::Vec3b(0, 220, 255));
+  EXPECT_EQ(img.at<cv::Vec3b>(32, 9), cv::Vec3b(255, 200, 0));
+  // Without refined points the legend does not name them.
+  write_landmark_pairs_png(sphere.V, sphere.F, view, {{"", automatic, manual, std::nullopt}}, dir.file("d.png"), 300);
+  const cv::Mat two = cv::imread(dir.file("d.png"), cv::IMREAD_COLOR);
+  EXPECT_NE(two.at<cv::Vec3b>(32, 9), cv::Vec3b(255, 200, 0));
 }
 
 // A sphere fitted onto itself, every vertex skin at distance 0.

@@ -2,6 +2,8 @@
 
 #include "core/errors.h"
 #include "core/io/file_bytes.h"
+#include "core/io/landmark_csv.h"
+#include "core/io/ljson_io.h"
 
 #include <nlohmann/json.hpp>
 
@@ -193,7 +195,10 @@ LandmarkSet read_vertex_landmarks(const std::string& path, const Mesh& mesh) {
 }
 
 LandmarkSet read_landmarks(const std::string& path, const Mesh* mesh) {
-  if (lower_extension(path) == ".pp") return read_picked_points(path);
+  const std::string extension = lower_extension(path);
+  if (extension == ".pp") return read_picked_points(path);
+  if (extension == ".csv") return canonical(read_landmarks_csv(path), path);
+  if (extension == ".ljson" || is_ljson_text(read_file_bytes(path))) return canonical(read_ljson(path), path);
   const json doc = parse_json(path);
   if (is_vertex_file(doc)) {
     if (!mesh) throw InvalidInputError(path + ": landmarks given as vertex ids need their mesh");

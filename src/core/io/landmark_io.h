@@ -1,4 +1,5 @@
-// facexfer — landmark files: facexfer JSON, MeshLab picked points (.pp), vertex-index maps.
+// facexfer — landmark files: facexfer JSON, MeshLab picked points (.pp), vertex-index maps, and
+// (core/io/ljson_io, core/io/landmark_csv) menpo's LJSON and name,x,y,z CSV.
 #pragma once
 
 #include "core/landmarks.h"
@@ -30,7 +31,8 @@ LandmarkSet read_picked_points(const std::string& path);
 //! an integer), InvalidInputError for an id outside `mesh`'s vertices.
 LandmarkSet read_vertex_landmarks(const std::string& path, const Mesh& mesh);
 
-//! Reads any of the above by content/extension: .pp → picked points; JSON with vertex ids (ICT
+//! Reads any of the above by content/extension: .pp → picked points; .csv → name,x,y,z;
+//! .ljson, or JSON with menpo's `groups` / `landmarks.points` → LJSON; JSON with vertex ids (ICT
 //! file or integer values) → needs `mesh`; otherwise coordinates. Throws what those readers
 //! throw, and InvalidInputError for vertex ids without a `mesh`.
 LandmarkSet read_landmarks(const std::string& path, const Mesh* mesh = nullptr);
