@@ -27,9 +27,9 @@ LandmarkSet read_landmarks_csv(const std::string& path) {
     if (header) continue;
     if (row.cells.size() != 4) throw ParseError(path, "expected name,x,y,z", row.line);
     Eigen::Vector3d xyz;
-    for (int a = 0; a < 3; ++a)
-      if (!number(row.cells[static_cast<std::size_t>(a + 1)], xyz[a]))
-        throw ParseError(path, "'" + row.cells[static_cast<std::size_t>(a + 1)] + "' is not a finite number", row.line);
+    for (std::size_t a = 0; a < 3; ++a)
+      if (!number(row.cells[a + 1], xyz[static_cast<Eigen::Index>(a)]))
+        throw ParseError(path, "'" + row.cells[a + 1] + "' is not a finite number", row.line);
     if (row.cells[0].empty()) throw ParseError(path, "a landmark without a name", row.line);
     set.points.push_back({row.cells[0], xyz, -1, Eigen::Vector3d::Zero(), -1});
   }
