@@ -18,8 +18,7 @@ namespace {
 
 using nlohmann::json;
 
-json parse_json(const std::string& path) {
-  const std::string text = read_file_bytes(path);
+json parse_json(const std::string& text, const std::string& path) {
   if (text.empty()) throw ParseError(path, "empty file", std::nullopt);
   try {
     return json::parse(text);
@@ -124,7 +123,7 @@ LandmarkSet coordinates_from(const json& doc, const std::string& path) {
 }  // namespace
 
 LandmarkSet read_landmarks_json(const std::string& path) {
-  return canonical(coordinates_from(parse_json(path), path), path);
+  return canonical(coordinates_from(parse_json(read_file_bytes(path), path), path), path);
 }
 
 void write_landmarks_json(const LandmarkSet& set, const std::string& path) {
@@ -191,15 +190,16 @@ LandmarkSet vertices_from(const json& doc, const std::string& path, const Mesh& 
 }  // namespace
 
 LandmarkSet read_vertex_landmarks(const std::string& path, const Mesh& mesh) {
-  return canonical(vertices_from(parse_json(path), path, mesh), path);
+  return canonical(vertices_from(parse_json(read_file_bytes(path), path), path, mesh), path);
 }
 
 LandmarkSet read_landmarks(const std::string& path, const Mesh* mesh) {
   const std::string extension = lower_extension(path);
   if (extension == ".pp") return read_picked_points(path);
   if (extension == ".csv") return canonical(read_landmarks_csv(path), path);
-  if (extension == ".ljson" || is_ljson_text(read_file_bytes(path))) return canonical(read_ljson(path), path);
-  const json doc = parse_json(path);
+  const std::string text = read_file_bytes(path);  // read once, whichever JSON it is
+  if (extension == ".ljson" || is_ljson_text(text)) return canonical(parse_ljson(text, path), path);
+  const json doc = parse_json(text, path);
   if (is_vertex_file(doc)) {
     if (!mesh) throw InvalidInputError(path + ": landmarks given as vertex ids need their mesh");
     return canonical(vertices_from(doc, path, *mesh), path);

@@ -91,8 +91,10 @@ bool is_ljson_text(const std::string& text) {
   }
 }
 
-LandmarkSet read_ljson(const std::string& path) {
-  const json doc = parse(read_file_bytes(path), path);
+LandmarkSet read_ljson(const std::string& path) { return parse_ljson(read_file_bytes(path), path); }
+
+LandmarkSet parse_ljson(const std::string& text, const std::string& path) {
+  const json doc = parse(text, path);
   if (!doc.is_object()) throw ParseError(path, "LJSON must be an object", std::nullopt);
   const auto [group_name, group] = chosen_group(doc, path);
   const json& points = (*group)["landmarks"]["points"];

@@ -18,6 +18,9 @@ namespace fx {
 //! (image landmarks), a malformed point or mask, or no point left.
 LandmarkSet read_ljson(const std::string& path);
 
+//! read_ljson on a file's text already read (`path` names it in errors).
+LandmarkSet parse_ljson(const std::string& text, const std::string& path);
+
 //! True when the parsed text of `path` is LJSON rather than facexfer's own JSON: it has `groups`,
 //! or `landmarks.points` as an array.
 bool is_ljson_text(const std::string& text);
